@@ -1,0 +1,41 @@
+cmake_minimum_required(VERSION 3.25)
+project(parapath VERSION 0.1.0 LANGUAGES CXX)
+
+# Parapath: collision-free parabolic paths by Geometry Mapping, served over gRPC.
+#   core/    the planning library (Eigen + Abseil status only)
+#   proto/   the parapath.v1 messages and the one proto <-> core conversion
+#   client/  the `parapath` CLI
+#   tests/   unit/, integration/, reference/ (brute force), bench/
+
+option(PARAPATH_BUILD_TESTS "Build the test suite" ON)
+option(PARAPATH_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(PARAPATH_BUILD_FUZZ "Build libFuzzer targets (clang only)" OFF)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+# Binaries land at build/parapath and build/parapath_server.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+find_package(Threads REQUIRED)
+find_package(absl CONFIG REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+
+# Warnings for the project's own targets only.
+add_library(parapath_warnings INTERFACE)
+target_compile_options(parapath_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
+                       -Wnon-virtual-dtor -Wno-unused-parameter)
+
+add_subdirectory(core)
+add_subdirectory(proto)
+add_subdirectory(client)
+
+if(PARAPATH_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

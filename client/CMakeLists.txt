@@ -1,0 +1,1 @@
+# parapath CLI: filled in by the CLI work

@@ -1,0 +1,46 @@
+#include "core/cps_mapper.h"
+
+#include <atomic>
+#include <vector>
+
+#include "core/slice_kernel.h"
+
+namespace parapath {
+
+absl::StatusOr<Cps> CpsMapper::Map(const EdgeArrays& edges, const QueryFrame& frame,
+                                   const CpsMapperOptions& options,
+                                   const StopToken& stop) const {
+  const uint32_t n = options.theta_slices;
+  const EdgeArrays local = frame.ToFrame(edges);
+  const double k = frame.k();
+  std::vector<CpsSlice> slices(n);
+  std::atomic<bool> stopped{false};
+
+  auto map_range = [&](size_t begin, size_t end) {
+    if (stopped.load(std::memory_order_relaxed)) return;
+    if (!stop.Check().ok()) {
+      stopped.store(true, std::memory_order_relaxed);
+      return;
+    }
+    SliceScratch scratch;
+    for (size_t i = begin; i < end; ++i) {
+      const SliceParams p = SliceParams::ForIndex(static_cast<uint32_t>(i), n, k);
+      slices[i].theta = p.theta;
+      slices[i].clear = MapSlice(local, p, &scratch);
+    }
+  };
+  if (pool_ != nullptr) {
+    pool_->ParallelFor(n, options.slices_per_chunk, map_range);
+  } else {
+    for (size_t b = 0; b < n; b += options.slices_per_chunk) {
+      map_range(b, std::min<size_t>(n, b + options.slices_per_chunk));
+    }
+  }
+  if (stopped.load()) {
+    absl::Status s = stop.Check();
+    return s.ok() ? absl::CancelledError("mapping stopped") : s;
+  }
+  return Cps(frame, std::move(slices));
+}
+
+}  // namespace parapath

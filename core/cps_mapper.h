@@ -1,0 +1,49 @@
+// Maps a scene into the Control Point Space of one query, slices in parallel.
+//
+// Every slice is computed independently by the same deterministic code and
+// written to its own slot, so the result is bit-identical for any thread count
+// (a test pins 1, 2 and 8 threads).
+//
+// Thread-safe: Map may be called concurrently; each call shares only the pool.
+
+#ifndef PARAPATH_CORE_CPS_MAPPER_H_
+#define PARAPATH_CORE_CPS_MAPPER_H_
+
+#include <cstdint>
+
+#include "absl/status/statusor.h"
+#include "core/cps.h"
+#include "core/query_frame.h"
+#include "core/scene.h"
+#include "core/stop_token.h"
+#include "core/thread_pool.h"
+
+namespace parapath {
+
+struct CpsMapperOptions {
+  uint32_t theta_slices = 360;
+  // Slices per task on the pool; small enough to balance, large enough to
+  // amortise the hand-off and keep a chunk's slices together in cache.
+  uint32_t slices_per_chunk = 8;
+};
+
+class CpsMapper {
+ public:
+  // `pool` may be null (map on the calling thread). Not owned; must outlive
+  // the mapper.
+  explicit CpsMapper(ThreadPool* pool) : pool_(pool) {}
+
+  // Maps `edges` (world coordinates) for the query `frame`. Stops early with
+  // CANCELLED or DEADLINE_EXCEEDED when `stop` says so.
+  // REQUIRES: options.theta_slices > 0.
+  [[nodiscard]] absl::StatusOr<Cps> Map(const EdgeArrays& edges, const QueryFrame& frame,
+                                        const CpsMapperOptions& options,
+                                        const StopToken& stop = StopToken()) const;
+
+ private:
+  ThreadPool* pool_;
+};
+
+}  // namespace parapath
+
+#endif  // PARAPATH_CORE_CPS_MAPPER_H_

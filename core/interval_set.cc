@@ -1,0 +1,76 @@
+#include "core/interval_set.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace parapath {
+
+bool Interval::ApproxEquals(const Interval& o, double max_error) const {
+  return std::abs(lo - o.lo) <= max_error && std::abs(hi - o.hi) <= max_error;
+}
+
+IntervalSet IntervalSet::UnionOf(std::vector<Interval>* intervals) {
+  std::vector<Interval>& v = *intervals;
+  size_t kept = 0;
+  for (const Interval& i : v) {
+    const Interval c{std::max(i.lo, 0.0), std::min(i.hi, 1.0)};
+    if (!c.is_empty()) v[kept++] = c;
+  }
+  v.resize(kept);
+  std::sort(v.begin(), v.end(), [](const Interval& a, const Interval& b) {
+    return a.lo < b.lo || (a.lo == b.lo && a.hi < b.hi);
+  });
+  std::vector<Interval> merged;
+  for (const Interval& i : v) {
+    if (!merged.empty() && i.lo <= merged.back().hi) {
+      merged.back().hi = std::max(merged.back().hi, i.hi);
+    } else {
+      merged.push_back(i);
+    }
+  }
+  return IntervalSet(std::move(merged));
+}
+
+IntervalSet IntervalSet::ComplementInUnit() const {
+  std::vector<Interval> out;
+  double cursor = 0.0;  // End of the last blocked interval (or 0).
+  for (const Interval& i : intervals_) {
+    if (i.lo > cursor) out.push_back({cursor, i.lo});
+    cursor = i.hi;
+  }
+  if (cursor < 1.0) out.push_back({cursor, 1.0});
+  return IntervalSet(std::move(out));
+}
+
+double IntervalSet::Measure() const {
+  double m = 0.0;
+  for (const Interval& i : intervals_) m += i.length();
+  return m;
+}
+
+bool IntervalSet::Contains(double v) const {
+  auto it = std::upper_bound(intervals_.begin(), intervals_.end(), v,
+                             [](double x, const Interval& i) { return x < i.lo; });
+  if (it == intervals_.begin()) return false;
+  return std::prev(it)->Contains(v);
+}
+
+double IntervalSet::DistanceTo(double v) const {
+  double best = std::numeric_limits<double>::infinity();
+  for (const Interval& i : intervals_) {
+    if (i.Contains(v)) return 0.0;
+    best = std::min(best, v < i.lo ? i.lo - v : v - i.hi);
+  }
+  return best;
+}
+
+bool IntervalSet::ApproxEquals(const IntervalSet& o, double max_error) const {
+  if (intervals_.size() != o.intervals_.size()) return false;
+  for (size_t i = 0; i < intervals_.size(); ++i) {
+    if (!intervals_[i].ApproxEquals(o.intervals_[i], max_error)) return false;
+  }
+  return true;
+}
+
+}  // namespace parapath

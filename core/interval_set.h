@@ -1,0 +1,74 @@
+// Closed intervals and sets of them on the unit range [0, 1] of rho.
+//
+// The slice kernel produces one closed blocked interval per edge; the mapper
+// unions them and takes the complement, which is the slice's clear set. A
+// clear component is relatively open in [0, 1] (its ends touch an obstacle,
+// except an end at rho = 0 when the straight segment ST is free); it is stored
+// by its closure [lo, hi].
+//
+// Plain copyable values; const methods are safe to share between threads.
+
+#ifndef PARAPATH_CORE_INTERVAL_SET_H_
+#define PARAPATH_CORE_INTERVAL_SET_H_
+
+#include <cstddef>
+#include <utility>
+#include <vector>
+
+namespace parapath {
+
+struct Interval {
+  double lo = 0.0;
+  double hi = 0.0;
+
+  [[nodiscard]] static Interval Empty() { return {1.0, 0.0}; }
+  [[nodiscard]] bool is_empty() const { return !(lo <= hi); }
+  [[nodiscard]] double length() const { return is_empty() ? 0.0 : hi - lo; }
+  [[nodiscard]] double mid() const { return 0.5 * (lo + hi); }
+  [[nodiscard]] bool Contains(double v) const { return lo <= v && v <= hi; }
+  [[nodiscard]] bool ApproxEquals(const Interval& o, double max_error) const;
+  friend bool operator==(const Interval& a, const Interval& b) {
+    return a.lo == b.lo && a.hi == b.hi;
+  }
+};
+
+// A sorted list of disjoint, non-touching closed intervals inside [0, 1].
+class IntervalSet {
+ public:
+  IntervalSet() = default;
+
+  [[nodiscard]] static IntervalSet Empty() { return {}; }
+  [[nodiscard]] static IntervalSet Unit() { return IntervalSet({{0.0, 1.0}}); }
+
+  // Clips each interval to [0, 1], drops empty ones, sorts and merges
+  // overlapping or touching intervals. Sorts `intervals` in place.
+  [[nodiscard]] static IntervalSet UnionOf(std::vector<Interval>* intervals);
+
+  // The closure of [0, 1] minus this set: the components left between the
+  // intervals. A component is dropped only when it has zero length.
+  [[nodiscard]] IntervalSet ComplementInUnit() const;
+
+  [[nodiscard]] const std::vector<Interval>& intervals() const { return intervals_; }
+  [[nodiscard]] bool empty() const { return intervals_.empty(); }
+  [[nodiscard]] size_t size() const { return intervals_.size(); }
+  [[nodiscard]] double Measure() const;
+  // True when v lies in some interval (ends included).
+  [[nodiscard]] bool Contains(double v) const;
+  // Distance from v to the nearest interval (0 inside); +inf for an empty set.
+  [[nodiscard]] double DistanceTo(double v) const;
+
+  [[nodiscard]] bool ApproxEquals(const IntervalSet& o, double max_error) const;
+  friend bool operator==(const IntervalSet& a, const IntervalSet& b) {
+    return a.intervals_ == b.intervals_;
+  }
+
+ private:
+  // REQUIRES: sorted, disjoint, inside [0, 1].
+  explicit IntervalSet(std::vector<Interval> sorted) : intervals_(std::move(sorted)) {}
+
+  std::vector<Interval> intervals_;
+};
+
+}  // namespace parapath
+
+#endif  // PARAPATH_CORE_INTERVAL_SET_H_

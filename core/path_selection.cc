@@ -1,0 +1,208 @@
+#include "core/path_selection.h"
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <numbers>
+
+#include "core/path_verifier.h"
+#include "core/quadratic_bezier.h"
+
+namespace parapath {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+// Intervals refined by golden-section search for kSafest and kCpsCenter.
+constexpr size_t kRefined = 8;
+constexpr int kGoldenIterations = 40;
+
+bool Offered(const CpsSlice& s) { return s.theta != 0.0 && s.theta != kPi; }
+
+QuadraticBezier CurveAt(const QueryFrame& f, double theta, double rho) {
+  return {f.start(), f.ControlPoint(theta, rho), f.goal()};
+}
+
+// True when rho = 0 (the segment ST) is clear in every slice.
+bool StraightClear(const Cps& cps) {
+  for (const CpsSlice& s : cps.slices()) {
+    if (s.clear.empty() || s.clear.intervals().front().lo != 0.0) return false;
+  }
+  return !cps.slices().empty();
+}
+
+double Inset(const Interval& iv) { return std::min(kEndInset, 0.25 * iv.length()); }
+
+// Maximises f on [a, b] by golden-section search; returns the best argument
+// seen and writes its value.
+double GoldenMax(const std::function<double(double)>& f, double a, double b,
+                 double* best_value) {
+  const double r = (std::sqrt(5.0) - 1.0) / 2.0;
+  double x1 = b - r * (b - a);
+  double x2 = a + r * (b - a);
+  double f1 = f(x1);
+  double f2 = f(x2);
+  for (int i = 0; i < kGoldenIterations; ++i) {
+    if (f1 < f2) {
+      a = x1;
+      x1 = x2;
+      f1 = f2;
+      x2 = a + r * (b - a);
+      f2 = f(x2);
+    } else {
+      b = x2;
+      x2 = x1;
+      f2 = f1;
+      x1 = b - r * (b - a);
+      f1 = f(x1);
+    }
+  }
+  if (f1 >= f2) {
+    *best_value = f1;
+    return x1;
+  }
+  *best_value = f2;
+  return x2;
+}
+
+void SortBest(std::vector<CpsPoint>* c) {
+  std::stable_sort(c->begin(), c->end(),
+                   [](const CpsPoint& a, const CpsPoint& b) { return a.score > b.score; });
+}
+
+struct IntervalRef {
+  double theta;
+  Interval iv;
+};
+
+std::vector<IntervalRef> OfferedIntervals(const Cps& cps) {
+  std::vector<IntervalRef> out;
+  for (const CpsSlice& s : cps.slices()) {
+    if (!Offered(s)) continue;
+    for (const Interval& iv : s.clear.intervals()) {
+      if (iv.length() > 0.0) out.push_back({s.theta, iv});
+    }
+  }
+  return out;
+}
+
+// Scores each interval at its middle, keeps the best kRefined, refines them by
+// golden-section search of `score` over the interval's inner part.
+std::vector<CpsPoint> ScoreAndRefine(const std::vector<IntervalRef>& intervals,
+                                     const std::function<double(double, double)>& score) {
+  std::vector<CpsPoint> mids;
+  mids.reserve(intervals.size());
+  std::vector<size_t> order(intervals.size());
+  for (size_t i = 0; i < intervals.size(); ++i) {
+    const IntervalRef& r = intervals[i];
+    mids.push_back({r.theta, r.iv.mid(), score(r.theta, r.iv.mid())});
+    order[i] = i;
+  }
+  std::stable_sort(order.begin(), order.end(),
+                   [&](size_t a, size_t b) { return mids[a].score > mids[b].score; });
+  for (size_t n = 0; n < std::min(kRefined, order.size()); ++n) {
+    const IntervalRef& r = intervals[order[n]];
+    const double inset = Inset(r.iv);
+    double value = 0.0;
+    const double rho = GoldenMax([&](double x) { return score(r.theta, x); },
+                                 r.iv.lo + inset, r.iv.hi - inset, &value);
+    if (value > mids[order[n]].score) mids[order[n]] = {r.theta, rho, value};
+  }
+  return mids;
+}
+
+// Distance in the control-point plane (units of |Q_max - C|) from the point
+// (theta_k, rho) of slice k to the nearest blocked point of any slice or to the
+// outer circle rho = 1.
+class BlockedDistance {
+ public:
+  explicit BlockedDistance(const Cps& cps) : n_(cps.theta_slices()) {
+    blocked_.resize(n_);
+    dir_.resize(n_);
+    for (uint32_t j = 0; j < n_; ++j) {
+      const CpsSlice& s = cps.slices()[j];
+      dir_[j] = {std::cos(s.theta), std::sin(s.theta)};
+      double cursor = 0.0;  // The blocked set is the complement of the clear one.
+      for (const Interval& iv : s.clear.intervals()) {
+        if (iv.lo > cursor) blocked_[j].push_back({cursor, iv.lo});
+        cursor = iv.hi;
+      }
+      blocked_[j].push_back({cursor, 1.0});
+    }
+  }
+
+  double operator()(uint32_t k, double rho) const {
+    const Point2 p = rho * dir_[k];
+    double best = 1.0 - rho;
+    for (uint32_t step = 0; step <= n_ / 2; ++step) {
+      const double delta = 2.0 * kPi * step / n_;
+      const double bound = rho * std::sin(std::min(delta, kPi / 2));
+      if (bound >= best) break;
+      for (uint32_t j : {(k + step) % n_, (k + n_ - step) % n_}) {
+        for (const Interval& b : blocked_[j]) {
+          best = std::min(best, PointSegmentDistance(p, {b.lo * dir_[j], b.hi * dir_[j]}));
+        }
+        if (step == 0 || 2 * step == n_) break;  // One slice at this step.
+      }
+    }
+    return best;
+  }
+
+ private:
+  uint32_t n_;
+  std::vector<std::vector<Interval>> blocked_;
+  std::vector<Point2> dir_;
+};
+
+}  // namespace
+
+std::vector<CpsPoint> RankCandidates(const Cps& cps, Objective objective,
+                                     const EdgeArrays& edges) {
+  const QueryFrame& frame = cps.frame();
+  const bool straight = StraightClear(cps);
+  const std::vector<IntervalRef> intervals = OfferedIntervals(cps);
+  std::vector<CpsPoint> out;
+  switch (objective) {
+    case Objective::kShortest: {
+      if (straight) out.push_back({0.0, 0.0, -frame.length()});
+      for (const IntervalRef& r : intervals) {
+        if (straight && r.iv.lo == 0.0) continue;  // The straight segment is shorter.
+        const double rho = r.iv.lo + Inset(r.iv);
+        out.push_back({r.theta, rho, -CurveAt(frame, r.theta, rho).ArcLength()});
+      }
+      break;
+    }
+    case Objective::kWidestRange: {
+      for (const IntervalRef& r : intervals) {
+        out.push_back({r.theta, r.iv.mid(), r.iv.length()});
+      }
+      break;
+    }
+    case Objective::kSafest: {
+      auto clearance = [&](double theta, double rho) {
+        const CurveCheck c = CheckCurve(CurveAt(frame, theta, rho), edges);
+        return c.collides ? 0.0 : c.clearance;
+      };
+      out = ScoreAndRefine(intervals, clearance);
+      if (straight) out.push_back({0.0, 0.0, clearance(0.0, 0.0)});
+      break;
+    }
+    case Objective::kCpsCenter: {
+      const BlockedDistance distance(cps);
+      // Slice index of each theta, for the distance functor.
+      auto index_of = [&](double theta) {
+        return static_cast<uint32_t>(std::lround(theta / (2.0 * kPi) * cps.theta_slices())) %
+               cps.theta_slices();
+      };
+      out = ScoreAndRefine(intervals, [&](double theta, double rho) {
+        return distance(index_of(theta), rho);
+      });
+      if (straight) out.push_back({0.0, 0.0, distance(0, 0.0)});
+      break;
+    }
+  }
+  SortBest(&out);
+  return out;
+}
+
+}  // namespace parapath

@@ -1,0 +1,55 @@
+// Picking points of the CPS's clear area by objective (design.md section 1,
+// "Picking a path from the clear area"; the seed paper, sec. 3.3).
+//
+//   kShortest    least exact arc length. Length grows with rho on every slice
+//                (it is convex in rho with its minimum at rho = 0), so each clear
+//                interval's candidate sits just inside its lower end.
+//   kSafest      largest exact clearance: every clear interval is scored at its
+//                middle, and the best intervals are refined by golden-section
+//                search in rho.
+//   kCpsCenter   the paper's largest inscribed circle of the clear area, in
+//                the control-point plane (units of |Q_max - C|): the distance
+//                from a candidate to the nearest blocked rho of any slice, or to
+//                the outer circle rho = 1.
+//   kWidestRange the paper's approximation: the middle of the widest clear
+//                rho-range.
+//
+// The degenerate slices theta = 0 and theta = pi are mapped exactly but not
+// offered as paths (their curves run along ST past the goal or the start and
+// back); the straight segment ST (rho = 0) is offered whenever it is clear.
+//
+// Candidates come ranked best first; the planner returns the first one that
+// passes verification. Pure functions; thread-safe.
+
+#ifndef PARAPATH_CORE_PATH_SELECTION_H_
+#define PARAPATH_CORE_PATH_SELECTION_H_
+
+#include <cstdint>
+#include <vector>
+
+#include "core/cps.h"
+#include "core/scene.h"
+
+namespace parapath {
+
+enum class Objective { kShortest, kSafest, kCpsCenter, kWidestRange };
+
+struct CpsPoint {
+  double theta = 0.0;
+  double rho = 0.0;
+  double score = 0.0;  // Objective value; larger is better.
+};
+
+// How far inside a clear interval's blocked end a candidate sits, as a
+// fraction of the rho range, and never more than a quarter of the interval.
+inline constexpr double kEndInset = 1e-5;
+
+// Ranked candidates of the clear area, best first. `edges` are the world
+// edges the clearance of kSafest is measured against. Empty when the CPS is
+// full.
+[[nodiscard]] std::vector<CpsPoint> RankCandidates(const Cps& cps, Objective objective,
+                                                   const EdgeArrays& edges);
+
+}  // namespace parapath
+
+#endif  // PARAPATH_CORE_PATH_SELECTION_H_

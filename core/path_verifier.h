@@ -1,0 +1,37 @@
+// Closed-form verification of a curve against every edge of a scene.
+//
+// A path is returned only after this check: the curve meets no edge (exact
+// Bezier-segment intersection, a quadratic) and its clearance, the least
+// distance from the curve to any edge (quadratic_bezier.h: a cubic per segment
+// end, a curve end per segment, a tangency linear in s), is computed exactly.
+// Edges whose bounding box is farther from the curve's control-triangle box
+// than the best distance so far are skipped; that bound is exact (the curve
+// lies in its control triangle), so the skip never changes the result.
+//
+// Pure functions; thread-safe.
+
+#ifndef PARAPATH_CORE_PATH_VERIFIER_H_
+#define PARAPATH_CORE_PATH_VERIFIER_H_
+
+#include <cstddef>
+
+#include "core/quadratic_bezier.h"
+#include "core/scene.h"
+
+namespace parapath {
+
+struct CurveCheck {
+  bool collides = false;   // The curve meets an edge (touching counts).
+  double clearance = 0.0;  // Least distance to any edge; 0 when it collides.
+  size_t nearest_edge = 0;
+};
+
+[[nodiscard]] CurveCheck CheckCurve(const QuadraticBezier& curve, const EdgeArrays& edges);
+
+// The clearance required of a returned path: > 0 (with a margin for rounding,
+// relative to the scene's scale) and >= robot_radius.
+[[nodiscard]] double RequiredClearance(double robot_radius, double scene_scale);
+
+}  // namespace parapath
+
+#endif  // PARAPATH_CORE_PATH_VERIFIER_H_

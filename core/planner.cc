@@ -1,0 +1,107 @@
+#include "core/planner.h"
+
+#include <chrono>
+#include <cmath>
+
+#include "absl/strings/str_cat.h"
+#include "core/cps_mapper.h"
+#include "core/path_verifier.h"
+#include "core/quadratic_bezier.h"
+#include "core/query_frame.h"
+#include "core/robot_offset.h"
+#include "core/scene_validation.h"
+
+namespace parapath {
+namespace {
+
+double SecondsSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace
+
+absl::Status ValidateQuery(const Scene& scene, Point2 start, Point2 goal,
+                           const PlanOptions& options, absl::string_view scene_prefix) {
+  if (options.theta_slices < kMinThetaSlices || options.theta_slices > kMaxThetaSlices) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "options.theta_slices: ", options.theta_slices, " is outside [", kMinThetaSlices,
+        ", ", kMaxThetaSlices, "]"));
+  }
+  if (!std::isfinite(options.robot_radius) || options.robot_radius < 0.0) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "options.robot_radius: must be a finite number >= 0, got ", options.robot_radius));
+  }
+  if (options.path_samples == 1 || options.path_samples > kMaxPathSamples) {
+    return absl::InvalidArgumentError(absl::StrCat("options.path_samples: ",
+                                                   options.path_samples,
+                                                   " is neither 0 nor in [2, ",
+                                                   kMaxPathSamples, "]"));
+  }
+  if (absl::Status s =
+          ValidateEndpoint(scene, start, "start", options.robot_radius, scene_prefix);
+      !s.ok()) {
+    return s;
+  }
+  if (absl::Status s =
+          ValidateEndpoint(scene, goal, "goal", options.robot_radius, scene_prefix);
+      !s.ok()) {
+    return s;
+  }
+  const QueryFrame frame = QueryFrame::Create(start, goal, scene.workspace());
+  if (!(frame.length() > 1e-12 * frame.r_star())) {
+    return absl::InvalidArgumentError("goal: coincides with start");
+  }
+  return absl::OkStatus();
+}
+
+absl::StatusOr<PlanResult> Plan(const Scene& scene, Point2 start, Point2 goal,
+                                const PlanOptions& options, ThreadPool* pool,
+                                const StopToken& stop) {
+  if (absl::Status s = ValidateQuery(scene, start, goal, options); !s.ok()) return s;
+  const QueryFrame frame = QueryFrame::Create(start, goal, scene.workspace());
+  const EdgeArrays& edges = scene.edges();
+
+  auto t0 = std::chrono::steady_clock::now();
+  const bool grow = options.robot_radius > 0.0;
+  const EdgeArrays grown = grow ? GrowEdges(edges, options.robot_radius) : EdgeArrays();
+  const EdgeArrays& mapped = grow ? grown : edges;
+  CpsMapperOptions mapper_options;
+  mapper_options.theta_slices = options.theta_slices;
+  absl::StatusOr<Cps> cps = CpsMapper(pool).Map(mapped, frame, mapper_options, stop);
+  if (!cps.ok()) return cps.status();
+
+  PlanResult result{PlanStatus::kNoParabolicPath, std::nullopt, *std::move(cps), {}};
+  result.stats.theta_slices = options.theta_slices;
+  result.stats.scene_edges = edges.num_edges();
+  result.stats.kernel_edges = mapped.num_edges();
+  result.stats.clear_fraction = result.cps.ClearFraction();
+  result.stats.map_seconds = SecondsSince(t0);
+
+  t0 = std::chrono::steady_clock::now();
+  const std::vector<CpsPoint> ranked = RankCandidates(result.cps, options.objective, edges);
+  const double required = RequiredClearance(options.robot_radius, frame.r_star());
+  for (const CpsPoint& c : ranked) {
+    if (absl::Status s = stop.Check(); !s.ok()) return s;
+    ++result.stats.candidates_checked;
+    const QuadraticBezier curve(start, frame.ControlPoint(c.theta, c.rho), goal);
+    const CurveCheck check = CheckCurve(curve, edges);
+    if (check.collides || check.clearance < required) continue;
+    PlannedPath path;
+    path.start = start;
+    path.control = curve.p1();
+    path.goal = goal;
+    path.theta = c.theta;
+    path.rho = c.rho;
+    path.length = curve.ArcLength();
+    path.clearance = check.clearance;
+    path.max_curvature = curve.MaxCurvature();
+    if (options.path_samples >= 2) path.samples = curve.Sample(options.path_samples);
+    result.path = std::move(path);
+    result.status = PlanStatus::kFound;
+    break;
+  }
+  result.stats.select_seconds = SecondsSince(t0);
+  return result;
+}
+
+}  // namespace parapath

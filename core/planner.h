@@ -1,0 +1,90 @@
+// The planner entry point: scene + start + goal -> a verified parabola, or the
+// full CPS that proves none exists at the requested theta resolution.
+//
+//   1. Validate the query against the scene (scene_validation.h).
+//   2. Grow the edges by the robot radius when one is given (robot_offset.h).
+//   3. Map the CPS on the pool (cps_mapper.h).
+//   4. Rank the clear area by the objective (path_selection.h).
+//   5. Return the first candidate that passes the closed-form check against
+//      every original edge with clearance >= RequiredClearance (path_verifier.h).
+//
+// FOUND and NO_PARABOLIC_PATH are answers, not errors. Errors are only bad
+// input (INVALID_ARGUMENT) and stopping (CANCELLED, DEADLINE_EXCEEDED).
+//
+// Thread-safe: concurrent calls share only the pool.
+
+#ifndef PARAPATH_CORE_PLANNER_H_
+#define PARAPATH_CORE_PLANNER_H_
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "absl/strings/string_view.h"
+#include "core/cps.h"
+#include "core/geometry.h"
+#include "core/path_selection.h"
+#include "core/scene.h"
+#include "core/stop_token.h"
+#include "core/thread_pool.h"
+
+namespace parapath {
+
+struct PlanOptions {
+  uint32_t theta_slices = 360;  // REQUIRES: kMinThetaSlices..kMaxThetaSlices.
+  Objective objective = Objective::kShortest;
+  double robot_radius = 0.0;    // World units, >= 0.
+  uint32_t path_samples = 0;    // Points of the curve to return; 0 for none.
+};
+
+inline constexpr uint32_t kMinThetaSlices = 4;
+inline constexpr uint32_t kMaxThetaSlices = 1'000'000;
+inline constexpr uint32_t kMaxPathSamples = 100'000;
+
+struct PlannedPath {
+  Point2 start;
+  Point2 control;
+  Point2 goal;
+  double theta = 0.0;          // Radians.
+  double rho = 0.0;            // In [0, 1).
+  double length = 0.0;         // Exact arc length, world units.
+  double clearance = 0.0;      // Exact least distance to any edge, world units.
+  double max_curvature = 0.0;  // 1 / world units.
+  std::vector<Point2> samples;
+};
+
+enum class PlanStatus { kFound, kNoParabolicPath };
+
+struct PlanStats {
+  uint32_t theta_slices = 0;
+  size_t scene_edges = 0;   // Edges of the scene as given.
+  size_t kernel_edges = 0;  // Edges mapped (8x scene_edges with a robot radius).
+  double clear_fraction = 0.0;
+  uint32_t candidates_checked = 0;
+  double map_seconds = 0.0;
+  double select_seconds = 0.0;
+};
+
+struct PlanResult {
+  PlanStatus status = PlanStatus::kNoParabolicPath;
+  std::optional<PlannedPath> path;  // Set when status == kFound.
+  Cps cps;
+  PlanStats stats;
+};
+
+// Checks options and endpoints; messages name the PlanRequest fields
+// ("start", "goal", "options.theta_slices", ...), scene fields prefixed by
+// `scene_prefix`.
+[[nodiscard]] absl::Status ValidateQuery(const Scene& scene, Point2 start, Point2 goal,
+                                         const PlanOptions& options,
+                                         absl::string_view scene_prefix = "scene.");
+
+// `pool` may be null (plan on the calling thread).
+[[nodiscard]] absl::StatusOr<PlanResult> Plan(const Scene& scene, Point2 start, Point2 goal,
+                                              const PlanOptions& options, ThreadPool* pool,
+                                              const StopToken& stop = StopToken());
+
+}  // namespace parapath
+
+#endif  // PARAPATH_CORE_PLANNER_H_

@@ -1,0 +1,66 @@
+// A planning scene: the workspace polygon (the paper's AWS), obstacle polygons
+// and walls, plus the same geometry as flat edge arrays ready for the kernel.
+//
+// Every boundary is a list of edges: the workspace ring, each obstacle ring and
+// each wall chain. Vertices are stored once (structure of arrays), and each
+// edge names its two vertices, so a kernel transforms every vertex once and
+// shares it between the vertex's edges.
+//
+// A Scene is an immutable value once built; const methods may be called from
+// many threads without synchronisation.
+
+#ifndef PARAPATH_CORE_SCENE_H_
+#define PARAPATH_CORE_SCENE_H_
+
+#include <cstdint>
+#include <vector>
+
+#include "core/geometry.h"
+
+namespace parapath {
+
+// Flat edge arrays: vertex coordinates and, per edge, the indices of its ends.
+struct EdgeArrays {
+  std::vector<double> x;
+  std::vector<double> y;
+  std::vector<uint32_t> from;
+  std::vector<uint32_t> to;
+
+  [[nodiscard]] size_t num_vertices() const { return x.size(); }
+  [[nodiscard]] size_t num_edges() const { return from.size(); }
+  [[nodiscard]] Segment2 edge(size_t i) const {
+    return {{x[from[i]], y[from[i]]}, {x[to[i]], y[to[i]]}};
+  }
+  // Appends a closed ring (n edges) or an open chain (n - 1 edges).
+  void AppendRing(const std::vector<Point2>& points);
+  void AppendChain(const std::vector<Point2>& points);
+  void AppendSegment(Point2 a, Point2 b);
+};
+
+class Scene {
+ public:
+  // REQUIRES: the inputs passed ValidateScene (scene_validation.h).
+  [[nodiscard]] static Scene Build(Polygon2 workspace, std::vector<Polygon2> obstacles,
+                                   std::vector<Polyline2> walls);
+
+  [[nodiscard]] const Polygon2& workspace() const { return workspace_; }
+  [[nodiscard]] const std::vector<Polygon2>& obstacles() const { return obstacles_; }
+  [[nodiscard]] const std::vector<Polyline2>& walls() const { return walls_; }
+
+  // All edges: the workspace ring first, then obstacles, then walls.
+  [[nodiscard]] const EdgeArrays& edges() const { return edges_; }
+  [[nodiscard]] size_t num_edges() const { return edges_.num_edges(); }
+
+  // Approximate heap footprint, for caches bounded in bytes.
+  [[nodiscard]] size_t ByteSize() const;
+
+ private:
+  Polygon2 workspace_;
+  std::vector<Polygon2> obstacles_;
+  std::vector<Polyline2> walls_;
+  EdgeArrays edges_;
+};
+
+}  // namespace parapath
+
+#endif  // PARAPATH_CORE_SCENE_H_

@@ -1,0 +1,144 @@
+#include "core/scene_validation.h"
+
+#include <cmath>
+#include <limits>
+
+#include "absl/strings/str_cat.h"
+
+namespace parapath {
+namespace {
+
+absl::Status CheckPoints(const std::vector<Point2>& points, absl::string_view path,
+                         size_t min_points, bool closed, const SceneLimits& limits) {
+  if (points.size() < min_points) {
+    return absl::InvalidArgumentError(absl::StrCat(path, ".points: has ", points.size(),
+                                                   " points, fewer than ", min_points));
+  }
+  for (size_t i = 0; i < points.size(); ++i) {
+    const Point2 p = points[i];
+    if (!IsFinite(p)) {
+      return absl::InvalidArgumentError(
+          absl::StrCat(path, ".points[", i, "]: coordinate is not a finite number"));
+    }
+    if (std::abs(p.x) > limits.max_abs_coordinate ||
+        std::abs(p.y) > limits.max_abs_coordinate) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          path, ".points[", i, "]: coordinate magnitude exceeds ", limits.max_abs_coordinate));
+    }
+  }
+  for (size_t i = 1; i < points.size(); ++i) {
+    if (points[i] == points[i - 1]) {
+      return absl::InvalidArgumentError(
+          absl::StrCat(path, ".points[", i, "]: repeats the previous point"));
+    }
+  }
+  if (closed && points.front() == points.back()) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        path, ".points[", points.size() - 1,
+        "]: repeats the first point (rings close implicitly; omit the last point)"));
+  }
+  return absl::OkStatus();
+}
+
+}  // namespace
+
+absl::Status ValidateScene(const Polygon2& workspace, const std::vector<Polygon2>& obstacles,
+                           const std::vector<Polyline2>& walls, const SceneLimits& limits) {
+  // Size first, so that an absurd scene is refused before any O(n) work.
+  size_t edges = workspace.points.size();
+  for (const Polygon2& o : obstacles) edges += o.points.size();
+  for (const Polyline2& w : walls) edges += w.num_edges();
+  if (edges > limits.max_edges) {
+    return absl::ResourceExhaustedError(absl::StrCat(
+        "obstacles: the scene has ", edges, " edges, over the limit of ", limits.max_edges));
+  }
+  if (absl::Status s = CheckPoints(workspace.points, "workspace", 3, true, limits); !s.ok()) {
+    return s;
+  }
+  if (SignedArea(workspace) == 0.0) {
+    return absl::InvalidArgumentError("workspace.points: the ring has zero area");
+  }
+  size_t e1 = 0;
+  size_t e2 = 0;
+  if (FindSelfIntersection(workspace, &e1, &e2)) {
+    return absl::InvalidArgumentError(absl::StrCat("workspace.points: edges ", e1, " and ",
+                                                   e2, " intersect (self-intersecting ring)"));
+  }
+  for (size_t i = 0; i < obstacles.size(); ++i) {
+    if (absl::Status s = CheckPoints(obstacles[i].points, absl::StrCat("obstacles[", i, "]"),
+                                     3, true, limits);
+        !s.ok()) {
+      return s;
+    }
+  }
+  for (size_t i = 0; i < walls.size(); ++i) {
+    if (absl::Status s =
+            CheckPoints(walls[i].points, absl::StrCat("walls[", i, "]"), 2, false, limits);
+        !s.ok()) {
+      return s;
+    }
+  }
+  return absl::OkStatus();
+}
+
+std::string EdgeOwner(const Scene& scene, size_t edge_index) {
+  size_t begin = scene.workspace().num_edges();
+  if (edge_index < begin) return "workspace";
+  for (size_t i = 0; i < scene.obstacles().size(); ++i) {
+    const size_t end = begin + scene.obstacles()[i].num_edges();
+    if (edge_index < end) return absl::StrCat("obstacles[", i, "]");
+    begin = end;
+  }
+  for (size_t i = 0; i < scene.walls().size(); ++i) {
+    const size_t end = begin + scene.walls()[i].num_edges();
+    if (edge_index < end) return absl::StrCat("walls[", i, "]");
+    begin = end;
+  }
+  return "edges";
+}
+
+absl::Status ValidateEndpoint(const Scene& scene, Point2 p, absl::string_view field,
+                              double robot_radius, absl::string_view scene_prefix) {
+  if (!IsFinite(p)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat(field, ": coordinate is not a finite number"));
+  }
+  switch (ClassifyPoint(scene.workspace(), p)) {
+    case RingSide::kOutside:
+      return absl::InvalidArgumentError(
+          absl::StrCat(field, ": outside ", scene_prefix, "workspace"));
+    case RingSide::kOnBoundary:
+      return absl::InvalidArgumentError(
+          absl::StrCat(field, ": on the boundary of ", scene_prefix, "workspace"));
+    case RingSide::kInside:
+      break;
+  }
+  for (size_t i = 0; i < scene.obstacles().size(); ++i) {
+    if (ClassifyPoint(scene.obstacles()[i], p) == RingSide::kInside) {
+      return absl::InvalidArgumentError(
+          absl::StrCat(field, ": inside ", scene_prefix, "obstacles[", i, "]"));
+    }
+  }
+  const EdgeArrays& e = scene.edges();
+  double best = std::numeric_limits<double>::infinity();
+  size_t best_edge = 0;
+  for (size_t i = 0; i < e.num_edges(); ++i) {
+    if (PointOnSegment(p, e.edge(i))) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          field, ": lies on an edge of ", scene_prefix, EdgeOwner(scene, i)));
+    }
+    const double d = PointSegmentDistance(p, e.edge(i));
+    if (d < best) {
+      best = d;
+      best_edge = i;
+    }
+  }
+  if (robot_radius > 0.0 && best <= robot_radius) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        field, ": ", best, " from ", scene_prefix, EdgeOwner(scene, best_edge),
+        ", not more than options.robot_radius (", robot_radius, ")"));
+  }
+  return absl::OkStatus();
+}
+
+}  // namespace parapath

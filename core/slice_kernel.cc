@@ -1,0 +1,162 @@
+#include "core/slice_kernel.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+namespace parapath {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// Smallest rho whose degenerate curve reaches tau beyond the far end of ST
+// (tau > 0 in units of |L|): (m + 1)^2 / (4 m) = 1 + tau with m = 2 k rho.
+double DegenerateReachRho(double tau, double k) {
+  const double m = 1.0 + 2.0 * tau + 2.0 * std::sqrt(tau * (1.0 + tau));
+  return m / (2.0 * k);
+}
+
+// theta = 0 or pi: curves lie on the x'-axis.
+Interval DegenerateEdgeInterval(Point2 a, Point2 b, const SliceParams& p) {
+  // Where the edge meets the line y' = 0, as a range of x'.
+  double sig_lo;
+  double sig_hi;
+  if (a.y == 0.0 && b.y == 0.0) {
+    sig_lo = std::min(a.x, b.x);
+    sig_hi = std::max(a.x, b.x);
+  } else if ((a.y > 0.0 && b.y > 0.0) || (a.y < 0.0 && b.y < 0.0)) {
+    return Interval::Empty();
+  } else {
+    const double t = a.y / (a.y - b.y);
+    sig_lo = sig_hi = a.x + t * (b.x - a.x);
+  }
+  if (p.kind == SliceKind::kTowardGoal) {
+    // Curves cover [0, sigma_max], sigma_max >= 1.
+    if (sig_hi < 0.0) return Interval::Empty();
+    if (sig_lo <= 1.0) return {-kInf, kInf};
+    return {DegenerateReachRho(sig_lo - 1.0, p.k), kInf};
+  }
+  // kTowardStart: curves cover [sigma_min, 1], sigma_min <= 0.
+  if (sig_lo > 1.0) return Interval::Empty();
+  if (sig_hi >= 0.0) return {-kInf, kInf};
+  return {DegenerateReachRho(-sig_hi, p.k), kInf};
+}
+
+// The kernel proper, in terms of the ends' oblique s and their y'.
+// Returns the blocked range of f = y' / (s (1 - s)); rho = g f.
+Interval EdgeBlockedF(double s0, double y0, double s1, double y1) {
+  if ((s0 <= 0.0 && s1 <= 0.0) || (s0 >= 1.0 && s1 >= 1.0)) return Interval::Empty();
+  double lo = kInf;
+  double hi = -kInf;
+  auto take = [&](double f) {
+    lo = std::min(lo, f);
+    hi = std::max(hi, f);
+  };
+  // Ends inside the strip: vertex contact (eqs. 7-8).
+  if (s0 > 0.0 && s0 < 1.0) take(y0 / (s0 * (1.0 - s0)));
+  if (s1 > 0.0 && s1 < 1.0) take(y1 / (s1 * (1.0 - s1)));
+  const double ds = s1 - s0;
+  if (ds == 0.0) return {lo, hi};  // Parallel to d: f is linear in y' on the edge.
+  const double dy = y1 - y0;
+  // y' on the edge's line at s = 0 and at s = 1.
+  const double alpha = y0 + dy * (0.0 - s0) / ds;
+  const double gamma = y0 + dy * (1.0 - s0) / ds;
+  // A piece reaching the strip's sides runs off to +-infinity there.
+  auto run_off = [&](double y_side) {
+    if (y_side > 0.0) {
+      hi = kInf;
+    } else if (y_side < 0.0) {
+      lo = -kInf;
+    } else {
+      lo = -kInf;  // Through S or T itself: block everything (conservative).
+      hi = kInf;
+    }
+  };
+  if ((s0 <= 0.0) != (s1 <= 0.0)) run_off(alpha);
+  if ((s0 >= 1.0) != (s1 >= 1.0)) run_off(gamma);
+  // Tangency contact (eqs. 10-13): one stationary point when alpha gamma > 0.
+  if (alpha * gamma > 0.0) {
+    const double abs_alpha = std::abs(alpha);
+    const double s_star = abs_alpha / (abs_alpha + std::sqrt(alpha * gamma));
+    if (s_star > std::min(s0, s1) && s_star < std::max(s0, s1)) {
+      // f at s*, evaluated on the edge itself (second-order in any error of s*).
+      const double y_star = y0 + dy * ((s_star - s0) / ds);
+      take(y_star / (s_star * (1.0 - s_star)));
+    }
+  }
+  return {lo, hi};
+}
+
+Interval FToRho(Interval f, double g) {
+  if (f.is_empty()) return f;
+  const double a = g * f.lo;
+  const double b = g * f.hi;
+  return a <= b ? Interval{a, b} : Interval{b, a};
+}
+
+}  // namespace
+
+SliceParams SliceParams::ForIndex(uint32_t index, uint32_t n, double k) {
+  if (index == 0) return ForTheta(0.0, k);
+  if (2 * static_cast<uint64_t>(index) == n) return ForTheta(std::numbers::pi, k);
+  return ForTheta(2.0 * std::numbers::pi * index / n, k);
+}
+
+SliceParams SliceParams::ForTheta(double theta, double k) {
+  SliceParams p;
+  p.theta = theta;
+  p.k = k;
+  if (theta == 0.0) {
+    p.kind = SliceKind::kTowardGoal;
+  } else if (theta == std::numbers::pi) {
+    p.kind = SliceKind::kTowardStart;
+  } else {
+    const double sn = std::sin(theta);
+    p.cot = std::cos(theta) / sn;
+    p.g = 1.0 / (2.0 * k * sn);
+  }
+  return p;
+}
+
+Interval EdgeBlockedInterval(Point2 a, Point2 b, const SliceParams& p) {
+  if (p.kind != SliceKind::kRegular) return DegenerateEdgeInterval(a, b, p);
+  const double s0 = a.x - a.y * p.cot;
+  const double s1 = b.x - b.y * p.cot;
+  return FToRho(EdgeBlockedF(s0, a.y, s1, b.y), p.g);
+}
+
+IntervalSet MapSlice(const EdgeArrays& e, const SliceParams& p, SliceScratch* scratch) {
+  std::vector<Interval>& blocked = scratch->blocked;
+  blocked.clear();
+  const size_t ne = e.num_edges();
+  if (p.kind != SliceKind::kRegular) {
+    for (size_t i = 0; i < ne; ++i) {
+      const Interval r = DegenerateEdgeInterval({e.x[e.from[i]], e.y[e.from[i]]},
+                                                {e.x[e.to[i]], e.y[e.to[i]]}, p);
+      if (!r.is_empty()) blocked.push_back(r);
+    }
+    return IntervalSet::UnionOf(&blocked).ComplementInUnit();
+  }
+  // Each vertex is transformed once and shared by its edges.
+  std::vector<double>& s = scratch->s;
+  const size_t nv = e.num_vertices();
+  s.resize(nv);
+  const double cot = p.cot;
+  for (size_t v = 0; v < nv; ++v) s[v] = e.x[v] - e.y[v] * cot;
+  // Curves with rho in [0, 1] lie on the side of ST where sign(y') = sign(g);
+  // an edge strictly on the other side blocks only rho < 0.
+  const bool upper = p.g > 0.0;
+  for (size_t i = 0; i < ne; ++i) {
+    const uint32_t a = e.from[i];
+    const uint32_t b = e.to[i];
+    const double ya = e.y[a];
+    const double yb = e.y[b];
+    if (upper ? (ya < 0.0 && yb < 0.0) : (ya > 0.0 && yb > 0.0)) continue;
+    const Interval r = FToRho(EdgeBlockedF(s[a], ya, s[b], yb), p.g);
+    if (!r.is_empty() && r.hi >= 0.0 && r.lo <= 1.0) blocked.push_back(r);
+  }
+  return IntervalSet::UnionOf(&blocked).ComplementInUnit();
+}
+
+}  // namespace parapath

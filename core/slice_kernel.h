@@ -1,0 +1,89 @@
+// The Geometry Mapping slice kernel (design.md section 1; the seed paper,
+// Namgung, "A Global Collision-Free Path Planning Using Parametric Parabola
+// Through Geometry Mapping of Obstacles in Robot Work Space", sec. 3.2).
+//
+// For one slice theta, every curve of the bundle is R(s) = S + s L + 2 rho s(1-s) d
+// (eq. 6). In the query's normalised frame (query_frame.h) write a point in
+// oblique coordinates P = S + s L + u d; then
+//
+//   s = x' - y' cot(theta),   u = y' / (k sin(theta))              (eq. 7)
+//
+// and a point with 0 < s < 1 lies on exactly one curve of the bundle,
+//
+//   rho(P) = u / (2 s (1 - s)) = g * y' / (s (1 - s)),  g = 1 / (2 k sin theta)
+//                                                                   (eq. 8).
+//
+// Along an edge's line y' = alpha + beta s (alpha at s = 0, gamma = alpha + beta
+// at s = 1) the function f(s) = y' / (s (1 - s)) is stationary where
+//
+//   beta s^2 + 2 alpha s - alpha = 0,
+//
+// the tangency contact of eqs. 10-13 in another form: it has a root in (0, 1)
+// exactly when alpha * gamma > 0, at s* = |alpha| / (|alpha| + sqrt(alpha gamma)),
+// where f(s*) = sign(alpha) (sqrt|alpha| + sqrt|gamma|)^2, which is eq. 12's
+// larger root (B + 2C + 2 sqrt((B + C) C)) / A up to the common factor.
+//
+// The part of an edge inside the strip 0 < s < 1 is connected and rho is
+// continuous on it, so each edge blocks exactly one closed rho-interval:
+// [min rho, max rho] over the piece's ends and s*. A piece that reaches s = 0
+// or s = 1 at y' > 0 makes it unbounded above (y' < 0: below).
+//
+// theta = 0 and theta = pi (d parallel to L) are handled exactly on their own:
+// every curve lies on line ST, covering x' in [0, sigma_max] (theta = 0) or
+// [sigma_min, 1] (theta = pi), with sigma_max = (m + 1)^2 / (4 m) for
+// m = 2 k rho > 1 (else 1), and sigma_min = 1 - sigma_max.
+//
+// All functions are pure and thread-safe.
+
+#ifndef PARAPATH_CORE_SLICE_KERNEL_H_
+#define PARAPATH_CORE_SLICE_KERNEL_H_
+
+#include <cstdint>
+#include <vector>
+
+#include "core/geometry.h"
+#include "core/interval_set.h"
+#include "core/scene.h"
+
+namespace parapath {
+
+enum class SliceKind {
+  kRegular,
+  kTowardGoal,   // theta = 0: curves on line ST overshooting T.
+  kTowardStart,  // theta = pi: curves on line ST overshooting S.
+};
+
+// The per-slice constants of the kernel.
+struct SliceParams {
+  double theta = 0.0;
+  SliceKind kind = SliceKind::kRegular;
+  double cot = 0.0;  // cot(theta), kRegular only.
+  double g = 0.0;    // 1 / (2 k sin theta), kRegular only.
+  double k = 1.0;    // 2 R* / |L|.
+
+  // theta_index = 2 pi index / n. Index 0 and index n/2 (n even) are the exact
+  // degenerate slices, decided by index rather than by sin(theta) == 0.
+  // REQUIRES: n > 0, index < n, k > 0.
+  [[nodiscard]] static SliceParams ForIndex(uint32_t index, uint32_t n, double k);
+  // The same for an arbitrary theta in [0, 2 pi) (exact 0 and pi degenerate).
+  [[nodiscard]] static SliceParams ForTheta(double theta, double k);
+};
+
+// The rho-interval blocked by the edge a-b (normalised frame) in slice p,
+// before clipping to [0, 1]. Ends may be +-infinity; Interval::Empty() when the
+// edge blocks no curve of the slice.
+[[nodiscard]] Interval EdgeBlockedInterval(Point2 a, Point2 b, const SliceParams& p);
+
+// Reusable buffers for MapSlice; one per thread.
+struct SliceScratch {
+  std::vector<double> s;  // Per-vertex oblique coordinate s.
+  std::vector<Interval> blocked;
+};
+
+// The clear rho-set of slice p for edges in the normalised frame.
+[[nodiscard]] IntervalSet MapSlice(const EdgeArrays& frame_edges, const SliceParams& p,
+                                   SliceScratch* scratch);
+
+}  // namespace parapath
+
+#endif  // PARAPATH_CORE_SLICE_KERNEL_H_

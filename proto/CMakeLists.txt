@@ -1,0 +1,1 @@
+# parapath_proto: filled in by the proto work
