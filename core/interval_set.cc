@@ -73,4 +73,27 @@ bool IntervalSet::ApproxEquals(const IntervalSet& o, double max_error) const {
   return true;
 }
 
+void ClearSetBuilder::Reset() {
+  zero_cap_ = -1.0;
+  one_cap_ = 2.0;
+  middle_.clear();
+}
+
+IntervalSet ClearSetBuilder::ClearSet() {
+  const double lo = zero_cap_ >= 0.0 ? zero_cap_ : 0.0;  // Clear area starts at or after lo.
+  const double hi = one_cap_ <= 1.0 ? one_cap_ : 1.0;    // ... and ends at or before hi.
+  if (zero_cap_ >= 1.0 || one_cap_ <= 0.0 || (zero_cap_ >= 0.0 && zero_cap_ >= one_cap_)) {
+    return IntervalSet();
+  }
+  // Keep the middle intervals that poke out of the caps.
+  size_t kept = 0;
+  for (const Interval& i : middle_) {
+    if (i.hi > lo && i.lo < hi) middle_[kept++] = i;
+  }
+  middle_.resize(kept);
+  if (zero_cap_ >= 0.0) middle_.push_back({0.0, zero_cap_});
+  if (one_cap_ <= 1.0) middle_.push_back({one_cap_, 1.0});
+  return IntervalSet::UnionOf(&middle_).ComplementInUnit();
+}
+
 }  // namespace parapath

@@ -35,6 +35,8 @@ struct Interval {
 // A sorted list of disjoint, non-touching closed intervals inside [0, 1].
 class IntervalSet {
  public:
+  friend class ClearSetBuilder;
+
   IntervalSet() = default;
 
   [[nodiscard]] static IntervalSet Empty() { return {}; }
@@ -67,6 +69,33 @@ class IntervalSet {
   explicit IntervalSet(std::vector<Interval> sorted) : intervals_(std::move(sorted)) {}
 
   std::vector<Interval> intervals_;
+};
+
+// Collects closed intervals (any range, +-infinity allowed) and builds the
+// union's complement in [0, 1]. Intervals that reach 0 or 1 are folded into two
+// caps as they arrive, and intervals hidden under a cap are dropped before the
+// sort, so a dense slice sorts only the few intervals between the caps.
+// Reusable: Reset() keeps the buffer's capacity. Not thread-safe.
+class ClearSetBuilder {
+ public:
+  void Reset();
+  void Add(Interval blocked) {
+    if (!(blocked.lo <= blocked.hi) || blocked.hi < 0.0 || blocked.lo > 1.0) return;
+    if (blocked.lo <= 0.0) {
+      if (blocked.hi > zero_cap_) zero_cap_ = blocked.hi;
+    } else if (blocked.hi >= 1.0) {
+      if (blocked.lo < one_cap_) one_cap_ = blocked.lo;
+    } else {
+      middle_.push_back(blocked);
+    }
+  }
+  // [0, 1] minus the union of everything added since Reset().
+  [[nodiscard]] IntervalSet ClearSet();
+
+ private:
+  double zero_cap_ = -1.0;  // Max hi over intervals with lo <= 0; -1: none.
+  double one_cap_ = 2.0;    // Min lo over intervals with hi >= 1; 2: none.
+  std::vector<Interval> middle_;
 };
 
 }  // namespace parapath

@@ -43,9 +43,10 @@ Interval DegenerateEdgeInterval(Point2 a, Point2 b, const SliceParams& p) {
   return {DegenerateReachRho(-sig_hi, p.k), kInf};
 }
 
-// The kernel proper, in terms of the ends' oblique s and their y'.
-// Returns the blocked range of f = y' / (s (1 - s)); rho = g f.
-Interval EdgeBlockedF(double s0, double y0, double s1, double y1) {
+// The kernel proper, in terms of the ends' oblique s, their y', and their
+// f = y' / (s (1 - s)) (read only for an end inside the strip 0 < s < 1).
+// Returns the blocked range of f; rho = g f.
+Interval EdgeBlockedF(double s0, double y0, double f0, double s1, double y1, double f1) {
   if ((s0 <= 0.0 && s1 <= 0.0) || (s0 >= 1.0 && s1 >= 1.0)) return Interval::Empty();
   double lo = kInf;
   double hi = -kInf;
@@ -54,14 +55,15 @@ Interval EdgeBlockedF(double s0, double y0, double s1, double y1) {
     hi = std::max(hi, f);
   };
   // Ends inside the strip: vertex contact (eqs. 7-8).
-  if (s0 > 0.0 && s0 < 1.0) take(y0 / (s0 * (1.0 - s0)));
-  if (s1 > 0.0 && s1 < 1.0) take(y1 / (s1 * (1.0 - s1)));
+  if (s0 > 0.0 && s0 < 1.0) take(f0);
+  if (s1 > 0.0 && s1 < 1.0) take(f1);
   const double ds = s1 - s0;
   if (ds == 0.0) return {lo, hi};  // Parallel to d: f is linear in y' on the edge.
   const double dy = y1 - y0;
+  const double slope = dy / ds;
   // y' on the edge's line at s = 0 and at s = 1.
-  const double alpha = y0 + dy * (0.0 - s0) / ds;
-  const double gamma = y0 + dy * (1.0 - s0) / ds;
+  const double alpha = y0 - slope * s0;
+  const double gamma = y0 + slope * (1.0 - s0);
   // A piece reaching the strip's sides runs off to +-infinity there.
   auto run_off = [&](double y_side) {
     if (y_side > 0.0) {
@@ -81,12 +83,14 @@ Interval EdgeBlockedF(double s0, double y0, double s1, double y1) {
     const double s_star = abs_alpha / (abs_alpha + std::sqrt(alpha * gamma));
     if (s_star > std::min(s0, s1) && s_star < std::max(s0, s1)) {
       // f at s*, evaluated on the edge itself (second-order in any error of s*).
-      const double y_star = y0 + dy * ((s_star - s0) / ds);
+      const double y_star = y0 + slope * (s_star - s0);
       take(y_star / (s_star * (1.0 - s_star)));
     }
   }
   return {lo, hi};
 }
+
+double VertexF(double s, double y) { return y / (s * (1.0 - s)); }
 
 Interval FToRho(Interval f, double g) {
   if (f.is_empty()) return f;
@@ -123,27 +127,31 @@ Interval EdgeBlockedInterval(Point2 a, Point2 b, const SliceParams& p) {
   if (p.kind != SliceKind::kRegular) return DegenerateEdgeInterval(a, b, p);
   const double s0 = a.x - a.y * p.cot;
   const double s1 = b.x - b.y * p.cot;
-  return FToRho(EdgeBlockedF(s0, a.y, s1, b.y), p.g);
+  return FToRho(EdgeBlockedF(s0, a.y, VertexF(s0, a.y), s1, b.y, VertexF(s1, b.y)), p.g);
 }
 
 IntervalSet MapSlice(const EdgeArrays& e, const SliceParams& p, SliceScratch* scratch) {
-  std::vector<Interval>& blocked = scratch->blocked;
-  blocked.clear();
+  ClearSetBuilder& blocked = scratch->blocked;
+  blocked.Reset();
   const size_t ne = e.num_edges();
   if (p.kind != SliceKind::kRegular) {
     for (size_t i = 0; i < ne; ++i) {
-      const Interval r = DegenerateEdgeInterval({e.x[e.from[i]], e.y[e.from[i]]},
-                                                {e.x[e.to[i]], e.y[e.to[i]]}, p);
-      if (!r.is_empty()) blocked.push_back(r);
+      blocked.Add(DegenerateEdgeInterval({e.x[e.from[i]], e.y[e.from[i]]},
+                                         {e.x[e.to[i]], e.y[e.to[i]]}, p));
     }
-    return IntervalSet::UnionOf(&blocked).ComplementInUnit();
+    return blocked.ClearSet();
   }
   // Each vertex is transformed once and shared by its edges.
   std::vector<double>& s = scratch->s;
+  std::vector<double>& f = scratch->f;
   const size_t nv = e.num_vertices();
   s.resize(nv);
+  f.resize(nv);
   const double cot = p.cot;
-  for (size_t v = 0; v < nv; ++v) s[v] = e.x[v] - e.y[v] * cot;
+  for (size_t v = 0; v < nv; ++v) {
+    s[v] = e.x[v] - e.y[v] * cot;
+    f[v] = VertexF(s[v], e.y[v]);
+  }
   // Curves with rho in [0, 1] lie on the side of ST where sign(y') = sign(g);
   // an edge strictly on the other side blocks only rho < 0.
   const bool upper = p.g > 0.0;
@@ -153,10 +161,9 @@ IntervalSet MapSlice(const EdgeArrays& e, const SliceParams& p, SliceScratch* sc
     const double ya = e.y[a];
     const double yb = e.y[b];
     if (upper ? (ya < 0.0 && yb < 0.0) : (ya > 0.0 && yb > 0.0)) continue;
-    const Interval r = FToRho(EdgeBlockedF(s[a], ya, s[b], yb), p.g);
-    if (!r.is_empty() && r.hi >= 0.0 && r.lo <= 1.0) blocked.push_back(r);
+    blocked.Add(FToRho(EdgeBlockedF(s[a], ya, f[a], s[b], yb, f[b]), p.g));
   }
-  return IntervalSet::UnionOf(&blocked).ComplementInUnit();
+  return blocked.ClearSet();
 }
 
 }  // namespace parapath

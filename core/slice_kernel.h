@@ -77,7 +77,8 @@ struct SliceParams {
 // Reusable buffers for MapSlice; one per thread.
 struct SliceScratch {
   std::vector<double> s;  // Per-vertex oblique coordinate s.
-  std::vector<Interval> blocked;
+  std::vector<double> f;  // Per-vertex y' / (s (1 - s)), used when 0 < s < 1.
+  ClearSetBuilder blocked;
 };
 
 // The clear rho-set of slice p for edges in the normalised frame.

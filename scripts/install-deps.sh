@@ -5,7 +5,7 @@
 set -euo pipefail
 
 PACKAGES=(
-  cmake pkg-config g++ make
+  cmake pkg-config g++ make clang-format clang-tidy
   libgrpc++-dev libgrpc-dev protobuf-compiler-grpc libprotobuf-dev protobuf-compiler
   grpc-proto libabsl-dev
   libeigen3-dev libspdlog-dev libfmt-dev libcli11-dev
