@@ -333,6 +333,14 @@ TEST(QuadraticBezier, ArcLengthOfNearlyStraightCurvesMatchesAdaptiveSimpson) {
     SCOPED_TRACE(offset);
     for (int i = 0; i < 50; ++i) ExpectArcLength(gen.NearlyStraight(offset));
   }
+  // Control points a random small vector (1e-7 to 1e-1 of the chord) off the
+  // midpoint: both sides of the formula switch, the vertex near or far.
+  std::uniform_real_distribution<double> expo(-7, -1), ang(0, 2 * std::numbers::pi);
+  for (int i = 0; i < 300; ++i) {
+    const Point2 p0 = gen.RandomPoint(), p2 = gen.RandomPoint();
+    const double len = Norm(p2 - p0) * std::pow(10.0, expo(gen.rng())), a = ang(gen.rng());
+    ExpectArcLength({p0, 0.5 * (p0 + p2) + Point2{len * std::cos(a), len * std::sin(a)}, p2});
+  }
   // Control point 1e-6 off the midpoint along the chord (straight, speed
   // nearly constant) and off it in both directions.
   for (int i = 0; i < 50; ++i) {
@@ -364,6 +372,12 @@ TEST(QuadraticBezier, ArcLengthOfCollinearOvershootWithCusp) {
     SCOPED_TRACE(i);
     ExpectArcLength(gen.Overshoot(/*axis_aligned=*/true));
     ExpectArcLength(gen.Overshoot(/*axis_aligned=*/false));
+  }
+  // Nearly collinear overshoot: the speed dips close to 0 without vanishing.
+  for (double off : {1e-12, 1e-9, 1e-6, 1e-3}) {
+    SCOPED_TRACE(off);
+    ExpectArcLength({{0, 0}, {3, off}, {1, 0}});
+    ExpectArcLength({{1, 2}, {7, 5 + off}, {3, 3}});
   }
   // Exact: P0 = 0, P1 = 3, P2 = 1 on the x axis. x(s) = 6 s (1 - s) + s^2,
   // turning at s = 3/5 with x = 9/5: length 9/5 + 4/5.
@@ -522,8 +536,24 @@ int RefContact(const QuadraticBezier& c, const Segment2& seg) {
 TEST(QuadraticBezier, IntersectsMatchesBruteForceOnRandomPairs) {
   CurveGenerator gen(30);
   int hits = 0, misses = 0;
-  for (int i = 0; i < 1500; ++i) {
-    const QuadraticBezier c = i % 5 == 4 ? gen.NearlyStraight(1e-3) : gen.Random();
+  for (int i = 0; i < 3000; ++i) {
+    QuadraticBezier c = gen.Random();
+    switch (i % 8) {
+      case 4:
+        c = gen.NearlyStraight(1e-3);
+        break;
+      case 5:
+        c = gen.NearlyStraight(1e-6);
+        break;
+      case 6:
+        c = gen.Straight();
+        break;
+      case 7:
+        c = gen.Overshoot(i % 16 == 7);
+        break;
+      default:
+        break;
+    }
     // A segment through a point near the curve, so that both outcomes occur.
     std::uniform_real_distribution<double> s(0, 1), off(-3, 3), ang(0, 2 * std::numbers::pi);
     const Point2 near = c.Eval(s(gen.rng())) + Point2{off(gen.rng()), off(gen.rng())};
@@ -537,8 +567,8 @@ TEST(QuadraticBezier, IntersectsMatchesBruteForceOnRandomPairs) {
                                           << Str(seg);
     ASSERT_EQ(c.Intersects({seg.b, seg.a}), ref > 0) << "reversed, iteration " << i;
   }
-  EXPECT_GT(hits, 200);
-  EXPECT_GT(misses, 200);
+  EXPECT_GT(hits, 400);
+  EXPECT_GT(misses, 400);
 }
 
 TEST(QuadraticBezier, IntersectsHandCases) {
@@ -614,6 +644,33 @@ TEST(QuadraticBezier, DistanceToPointMatchesBruteForce) {
     ASSERT_GE(s_at, 0.0);
     ASSERT_LE(s_at, 1.0);
     EXPECT_NEAR(Norm(c.Eval(s_at) - p), got, 1e-12);
+  }
+}
+
+TEST(QuadraticBezier, DistanceToPointNearTheEvoluteMatchesBruteForce) {
+  // At a centre of curvature the distance cubic has a double root (a triple
+  // one at the vertex's); points just off it have two nearly equal roots.
+  CurveGenerator gen(41);
+  std::uniform_real_distribution<double> s01(0, 1);
+  for (int i = 0; i < 400; ++i) {
+    const QuadraticBezier c = gen.Random();
+    const RefCurve r(c);
+    const ld s0 = i % 10 == 0 ? 0.0L : (i % 10 == 1 ? 1.0L : ld(s01(gen.rng())));
+    const LPoint q = r.At(s0), d = r.D1(s0), dd = r.D2();
+    const ld cross = d.x * dd.y - d.y * dd.x;
+    if (std::fabs(cross) < 1e-6L) continue;
+    const ld sp2 = d.x * d.x + d.y * d.y;
+    // Centre of curvature: R + (|R'|^2 / (R' x R'')) perp(R').
+    const ld k = sp2 / cross;
+    for (ld eps : {0.0L, 1e-9L, -1e-9L, 1e-6L, -1e-6L}) {
+      const ld f = k * (1 + eps);
+      const Point2 p{static_cast<double>(q.x - f * d.y), static_cast<double>(q.y + f * d.x)};
+      const ld ref = RefDistanceToPoint(c, p);
+      const double got = c.DistanceToPoint(p);
+      SCOPED_TRACE(absl::StrCat("iteration ", i, " eps ", static_cast<double>(eps), " ", Str(c)));
+      ASSERT_LE(std::fabs(got - ref), 1e-9L) << "got " << got << " ref " << double(ref);
+      ASSERT_LE(got, ref + 1e-12L) << "larger than an attained distance: unsafe";
+    }
   }
 }
 
