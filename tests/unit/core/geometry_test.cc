@@ -265,6 +265,57 @@ TEST(SignedArea, PositiveForCounterClockwiseNegativeForClockwise) {
   }
 }
 
+// Reference: the shoelace formula about the first vertex in long double. For
+// the rings below the differences of coordinates are exact, so this is the
+// area of the ring as given.
+long double RefArea(const Polygon2& ring) {
+  const Point2 o = ring.points[0];
+  long double twice = 0;
+  for (size_t i = 1; i + 1 < ring.points.size(); ++i) {
+    const long double ax = static_cast<long double>(ring.points[i].x) - o.x;
+    const long double ay = static_cast<long double>(ring.points[i].y) - o.y;
+    const long double bx = static_cast<long double>(ring.points[i + 1].x) - o.x;
+    const long double by = static_cast<long double>(ring.points[i + 1].y) - o.y;
+    twice += ax * by - ay * bx;
+  }
+  return twice / 2;
+}
+
+TEST(SignedArea, TranslatedSquaresNearTheOrigin) {
+  for (double offset : {0.0, -3.0, 100.0, 1e3}) {
+    for (double h : {1.0 / 1024, 1.0, 16.0}) {
+      SCOPED_TRACE(absl::StrCat("offset ", offset, " size ", h));
+      const Polygon2 sq{{{offset, offset}, {offset + h, offset}, {offset + h, offset + h},
+                         {offset, offset + h}}};
+      const double ref = static_cast<double>(RefArea(sq));
+      EXPECT_NEAR(SignedArea(sq), ref, 1e-12 * ref);
+      EXPECT_NEAR(SignedArea(Reversed(sq)), -ref, 1e-12 * ref);
+    }
+  }
+}
+
+// BUG (core/geometry.cc, SignedArea): the shoelace sum of Cross(p_j, p_i) uses
+// absolute coordinates, so far from the origin it cancels catastrophically.
+// Minimal repro: the unit square at (1e8, 1e8), i.e. {(1e8, 1e8),
+// (1e8 + 1, 1e8), (1e8 + 1, 1e8 + 1), (1e8, 1e8 + 1)}, has SignedArea 0 (should
+// be 1), and at (1e12, 1e12) it is -1.3e8 (wrong sign). ValidateScene then
+// rejects such a workspace as "zero area" although every coordinate is far
+// under max_abs_coordinate (1e15) (see scene_validation_test). Summing
+// Cross(p_j - p_0, p_i - p_0) fixes it. Disabled until core is fixed.
+TEST(SignedArea, DISABLED_AccurateFarFromTheOrigin) {
+  for (double offset : {1e4, 1e6, 1e8, 1e10, 1e12, 1e14}) {
+    for (double h : {1.0 / 1024, 1.0, 16.0}) {
+      SCOPED_TRACE(absl::StrCat("offset ", offset, " size ", h));
+      const Polygon2 sq{{{offset, offset}, {offset + h, offset}, {offset + h, offset + h},
+                         {offset, offset + h}}};
+      const double ref = static_cast<double>(RefArea(sq));
+      ASSERT_GT(ref, 0.0);
+      EXPECT_NEAR(SignedArea(sq), ref, 1e-9 * ref);
+      EXPECT_NEAR(SignedArea(Reversed(sq)), -ref, 1e-9 * ref);
+    }
+  }
+}
+
 TEST(SignedArea, CollinearRingHasZeroArea) {
   EXPECT_EQ(SignedArea(Polygon2{{{0, 0}, {1, 1}, {3, 3}}}), 0.0);
 }

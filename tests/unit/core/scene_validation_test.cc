@@ -172,6 +172,27 @@ TEST(ValidateScene, CoordinateLimitIsInclusive) {
   EXPECT_TRUE(Validate(big).ok()) << Validate(big);
 }
 
+// BUG (core/geometry.cc, SignedArea; seen here through ValidateScene): a
+// small valid workspace far from the origin is rejected with
+// "workspace.points: the ring has zero area" because SignedArea cancels
+// catastrophically on absolute coordinates. Minimal repro: ValidateScene on
+// the unit square {(1e8, 1e8), (1e8 + 1, 1e8), (1e8 + 1, 1e8 + 1),
+// (1e8, 1e8 + 1)} with no obstacles. Disabled until core is fixed.
+TEST(ValidateScene, DISABLED_AcceptsASmallWorkspaceFarFromTheOrigin) {
+  struct Case {
+    double offset, size;
+  };
+  const Case cases[] = {{1e8, 1.0}, {1e9, 1.0}, {1e12, 10.0}, {1e14, 10.0}, {1e7, 1.0 / 1024}};
+  for (const Case& c : cases) {
+    SCOPED_TRACE(absl::StrCat("offset ", c.offset, " size ", c.size));
+    const double o = c.offset, h = c.size;
+    const Polygon2 ws{{{o, o}, {o + h, o}, {o + h, o + h}, {o, o + h}}};
+    const Polygon2 obstacle{{{o + h / 4, o + h / 4}, {o + h / 2, o + h / 4}, {o + h / 2, o + h / 2}}};
+    const absl::Status status = ValidateScene(ws, {obstacle}, {});
+    EXPECT_TRUE(status.ok()) << status;
+  }
+}
+
 TEST(ValidateScene, ResourceExhaustedOverMaxEdges) {
   // The box scene has 4 + 4 + 3 + 2 = 13 edges.
   SceneLimits limits;
