@@ -296,6 +296,61 @@ TEST(SolveCubic, SmallLeadingCoefficientAboveTheQuadraticCutoff) {
   ExpectRootsNear(moderate, expected, 1e-12);
 }
 
+// Monic cubic with the given roots, coefficients in long double then rounded.
+std::vector<double> CubicFromRoots(double r0, double r1, double r2) {
+  const long double a = r0, b = r1, c = r2;
+  return Cubic(1, static_cast<double>(-(a + b + c)), static_cast<double>(a * b + a * c + b * c),
+               static_cast<double>(-a * b * c));
+}
+
+// Roots of very different sizes are each well conditioned (a moderate root
+// r of (x - r)(x - R)(x - r') moves by about eps |r| when the coefficients
+// are rounded), so each must come back to near full relative accuracy.
+TEST(SolveCubic, WidelySpreadRootsUpTo1e7) {
+  struct Case {
+    double r[3];
+  };
+  const Case cases[] = {
+      {{1e-3, 1, 1e3}}, {{0.25, 0.5, 1e4}}, {{1e-6, 1, 1e6}}, {{0.5, 1, 1e7}}, {{-1e7, 0.5, 0.75}},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(absl::StrCat(c.r[0], " ", c.r[1], " ", c.r[2]));
+    const std::vector<double> got = CubicFromRoots(c.r[0], c.r[1], c.r[2]);
+    ASSERT_EQ(got.size(), 3u) << Str(got);
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_NEAR(got[k], c.r[k], 1e-12 * std::max(1.0, std::abs(c.r[k])));
+    }
+  }
+}
+
+// BUG (core/polynomial.cc, SolveCubic): with one root much larger than the
+// others (spread >= ~1e8), the trigonometric form loses the moderate roots
+// (acos near +-1 amplifies rounding by 1 / sqrt(eps), times the root scale)
+// and the three Newton steps of PolishCubicRoot are not enough to recover
+// them. Minimal repro: the roots of (x - 0.1)(x - 0.2)(x - 1e9), i.e.
+// SolveCubic(1, -1000000000.3, 300000000.02, -20000000), come back as
+// 0.1499997 and 0.1500002 (errors of 0.05), though each is conditioned to
+// ~1e-16. Also
+// (x - 1e-8)(x - 1)(x - 1e8) gives -4e-9 and 1.000000014. Newton iterated to
+// convergence (or deflation by the large root) fixes it. In DistanceToPoint
+// such cubics arise only for points near the evolute of a nearly straight
+// curve, where the distance is flat, so no distance error was observed.
+// Disabled until core is fixed.
+TEST(SolveCubic, DISABLED_WidelySpreadRootsBeyond1e8) {
+  struct Case {
+    double r[3];
+  };
+  const Case cases[] = {{{0.1, 0.2, 1e9}}, {{1e-8, 1, 1e8}}, {{0.5, 1, 1e8}}};
+  for (const Case& c : cases) {
+    SCOPED_TRACE(absl::StrCat(c.r[0], " ", c.r[1], " ", c.r[2]));
+    const std::vector<double> got = CubicFromRoots(c.r[0], c.r[1], c.r[2]);
+    ASSERT_EQ(got.size(), 3u) << Str(got);
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_NEAR(got[k], c.r[k], 1e-9 * std::max(1.0, std::abs(c.r[k])));
+    }
+  }
+}
+
 TEST(SolveCubic, ZeroLeadingCoefficientIsQuadratic) {
   ExpectRootsNear(Cubic(0, 1, -3, 2), {1, 2}, 1e-15);
   ExpectRootsNear(Cubic(0, 0, 2, -1), {0.5}, 1e-15);
