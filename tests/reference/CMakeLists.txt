@@ -8,3 +8,4 @@ add_library(parapath_reference STATIC
 target_link_libraries(parapath_reference PUBLIC parapath_core PRIVATE parapath_warnings)
 
 parapath_test(kernel_agreement_test.cc LIBS parapath_reference parapath_core)
+parapath_test(paper_formulas_test.cc LIBS parapath_reference parapath_core)
