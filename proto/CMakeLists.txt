@@ -1,1 +1,67 @@
-# parapath_proto: filled in by the proto work
+# parapath_proto: the C++ messages generated from parapath/v1/*.proto.
+find_package(Protobuf REQUIRED)
+
+# The include root of every .proto: files register as "parapath/v1/<name>.proto"
+# (reflection names them so). The gRPC service and the Python/Node stubs use the
+# same root.
+set(PARAPATH_PROTO_ROOT "${PROJECT_SOURCE_DIR}/proto" CACHE INTERNAL "protoc -I root")
+set(PARAPATH_PROTO_GEN_DIR "${CMAKE_CURRENT_BINARY_DIR}/gen" CACHE INTERNAL
+    "Generated C++ from the protos")
+
+# parapath_generate_cpp(<srcs_var> <hdrs_var> PROTOS <files relative to the root>...
+#                       [GRPC])
+# Runs protoc on each file: <name>.pb.{h,cc}, and with GRPC also
+# <name>.grpc.pb.{h,cc} through gRPC::grpc_cpp_plugin (the caller must have run
+# find_package(gRPC CONFIG REQUIRED)). Outputs go to PARAPATH_PROTO_GEN_DIR,
+# mirroring the files' paths under the root.
+function(parapath_generate_cpp srcs_var hdrs_var)
+  cmake_parse_arguments(ARG "GRPC" "" "PROTOS" ${ARGN})
+  set(srcs)
+  set(hdrs)
+  foreach(proto ${ARG_PROTOS})
+    get_filename_component(dir ${proto} DIRECTORY)
+    get_filename_component(stem ${proto} NAME_WE)
+    set(base "${PARAPATH_PROTO_GEN_DIR}/${dir}/${stem}")
+    set(outputs "${base}.pb.cc" "${base}.pb.h")
+    set(args --cpp_out=${PARAPATH_PROTO_GEN_DIR})
+    set(deps protobuf::protoc)
+    if(ARG_GRPC)
+      list(APPEND outputs "${base}.grpc.pb.cc" "${base}.grpc.pb.h")
+      list(APPEND args --grpc_out=${PARAPATH_PROTO_GEN_DIR}
+           --plugin=protoc-gen-grpc=$<TARGET_FILE:gRPC::grpc_cpp_plugin>)
+      list(APPEND deps gRPC::grpc_cpp_plugin)
+    endif()
+    add_custom_command(
+      OUTPUT ${outputs}
+      COMMAND ${CMAKE_COMMAND} -E make_directory ${PARAPATH_PROTO_GEN_DIR}
+      COMMAND protobuf::protoc -I ${PARAPATH_PROTO_ROOT} ${args}
+              ${PARAPATH_PROTO_ROOT}/${proto}
+      DEPENDS ${PARAPATH_PROTO_ROOT}/${proto} ${deps}
+      COMMENT "protoc ${proto}"
+      VERBATIM)
+    foreach(out ${outputs})
+      if(out MATCHES "\\.cc$")
+        list(APPEND srcs ${out})
+      else()
+        list(APPEND hdrs ${out})
+      endif()
+    endforeach()
+  endforeach()
+  set(${srcs_var} ${srcs} PARENT_SCOPE)
+  set(${hdrs_var} ${hdrs} PARENT_SCOPE)
+endfunction()
+
+# The message files. The service file (with GRPC) is generated separately.
+set(PARAPATH_MESSAGE_PROTOS
+  parapath/v1/geometry.proto
+  parapath/v1/scene.proto
+  parapath/v1/cps.proto
+  parapath/v1/plan.proto
+  parapath/v1/queries.proto
+)
+parapath_generate_cpp(message_srcs message_hdrs PROTOS ${PARAPATH_MESSAGE_PROTOS})
+
+add_library(parapath_proto ${message_srcs} ${message_hdrs})
+# SYSTEM: generated headers are not held to the project's warning flags.
+target_include_directories(parapath_proto SYSTEM PUBLIC ${PARAPATH_PROTO_GEN_DIR})
+target_link_libraries(parapath_proto PUBLIC protobuf::libprotobuf)
