@@ -1,4 +1,6 @@
 # parapath_proto: the C++ messages generated from parapath/v1/*.proto.
+# parapath_convert: the one place that converts and validates proto <-> core,
+# plus the JSON helpers (used by the server and the CLI's embedded mode).
 find_package(Protobuf REQUIRED)
 
 # The include root of every .proto: files register as "parapath/v1/<name>.proto"
@@ -65,3 +67,9 @@ add_library(parapath_proto ${message_srcs} ${message_hdrs})
 # SYSTEM: generated headers are not held to the project's warning flags.
 target_include_directories(parapath_proto SYSTEM PUBLIC ${PARAPATH_PROTO_GEN_DIR})
 target_link_libraries(parapath_proto PUBLIC protobuf::libprotobuf)
+
+add_library(parapath_convert convert.cc json.cc)
+target_include_directories(parapath_convert PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(parapath_convert
+  PUBLIC parapath_proto parapath_core absl::status absl::statusor absl::strings
+  PRIVATE parapath_warnings)

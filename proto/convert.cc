@@ -1,0 +1,352 @@
+#include "proto/convert.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <utility>
+#include <vector>
+
+#include "absl/strings/str_cat.h"
+
+namespace parapath {
+namespace {
+
+// The same code, with `prefix` before the message (which already starts with
+// a field path relative to what `prefix` names).
+absl::Status Prefixed(absl::string_view prefix, const absl::Status& status) {
+  if (status.ok()) return status;
+  return absl::Status(status.code(), absl::StrCat(prefix, status.message()));
+}
+
+std::vector<Point2> PointsFromProto(
+    const google::protobuf::RepeatedPtrField<v1::Point2>& points) {
+  std::vector<Point2> out;
+  out.reserve(points.size());
+  for (const v1::Point2& p : points) out.push_back({p.x(), p.y()});
+  return out;
+}
+
+uint32_t Saturate32(size_t n) {
+  return static_cast<uint32_t>(std::min<size_t>(n, std::numeric_limits<uint32_t>::max()));
+}
+
+// Checks the request's start and goal fields: present and finite.
+absl::Status EndpointsFromProto(const v1::Point2* start, const v1::Point2* goal,
+                                absl::string_view prefix, Endpoints* out) {
+  if (start == nullptr) {
+    return absl::InvalidArgumentError(absl::StrCat(prefix, "start: missing"));
+  }
+  if (goal == nullptr) {
+    return absl::InvalidArgumentError(absl::StrCat(prefix, "goal: missing"));
+  }
+  absl::StatusOr<Point2> s = PointFromProto(*start, absl::StrCat(prefix, "start"));
+  if (!s.ok()) return s.status();
+  absl::StatusOr<Point2> g = PointFromProto(*goal, absl::StrCat(prefix, "goal"));
+  if (!g.ok()) return g.status();
+  out->start = *s;
+  out->goal = *g;
+  return absl::OkStatus();
+}
+
+}  // namespace
+
+absl::StatusOr<Point2> PointFromProto(const v1::Point2& point, absl::string_view field) {
+  const Point2 p{point.x(), point.y()};
+  if (!IsFinite(p)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat(field, ": coordinate is not a finite number"));
+  }
+  return p;
+}
+
+absl::StatusOr<Scene> SceneFromProto(const v1::Scene& scene, const SceneLimits& limits) {
+  Polygon2 workspace{PointsFromProto(scene.workspace().points())};
+  std::vector<Polygon2> obstacles;
+  obstacles.reserve(scene.obstacles_size());
+  for (const v1::Polygon2& o : scene.obstacles()) {
+    obstacles.push_back({PointsFromProto(o.points())});
+  }
+  std::vector<Polyline2> walls;
+  walls.reserve(scene.walls_size());
+  for (const v1::Polyline2& w : scene.walls())
+    walls.push_back({PointsFromProto(w.points())});
+  if (absl::Status s = ValidateScene(workspace, obstacles, walls, limits); !s.ok()) {
+    return Prefixed("scene.", s);
+  }
+  return Scene::Build(std::move(workspace), std::move(obstacles), std::move(walls));
+}
+
+absl::StatusOr<Objective> ObjectiveFromProto(v1::Objective objective,
+                                             absl::string_view field) {
+  switch (objective) {
+    case v1::SHORTEST:
+      return Objective::kShortest;
+    case v1::SAFEST:
+      return Objective::kSafest;
+    case v1::CPS_CENTER:
+      return Objective::kCpsCenter;
+    case v1::WIDEST_RANGE:
+      return Objective::kWidestRange;
+    default:
+      break;
+  }
+  return absl::InvalidArgumentError(
+      absl::StrCat(field, ": unknown value ", static_cast<int>(objective),
+                   " (expected SHORTEST, SAFEST, CPS_CENTER or WIDEST_RANGE)"));
+}
+
+absl::StatusOr<RequestOptions> OptionsFromProto(const v1::PlanOptions& options) {
+  RequestOptions out;
+  out.plan.theta_slices =
+      options.theta_slices() == 0 ? kDefaultThetaSlices : options.theta_slices();
+  if (out.plan.theta_slices < kMinThetaSlices ||
+      out.plan.theta_slices > kMaxThetaSlices) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "options.theta_slices: ", out.plan.theta_slices, " is outside [", kMinThetaSlices,
+        ", ", kMaxThetaSlices, "] (0 means ", kDefaultThetaSlices, ")"));
+  }
+  absl::StatusOr<Objective> objective = ObjectiveFromProto(options.objective());
+  if (!objective.ok()) return objective.status();
+  out.plan.objective = *objective;
+  out.plan.robot_radius = options.robot_radius();
+  if (!std::isfinite(out.plan.robot_radius) || out.plan.robot_radius < 0.0) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("options.robot_radius: must be a finite number >= 0, got ",
+                     out.plan.robot_radius));
+  }
+  out.plan.path_samples = options.path_samples();
+  if (out.plan.path_samples == 1 || out.plan.path_samples > kMaxPathSamples) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("options.path_samples: ", out.plan.path_samples,
+                     " is neither 0 nor in [2, ", kMaxPathSamples, "]"));
+  }
+  out.include_cps = options.include_cps();
+  out.cps_raster_rho_cells = options.cps_raster_rho_cells();
+  if (out.cps_raster_rho_cells > kMaxCpsRasterRhoCells) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("options.cps_raster_rho_cells: ", out.cps_raster_rho_cells,
+                     " is over the limit of ", kMaxCpsRasterRhoCells));
+  }
+  const uint64_t cells = uint64_t{out.cps_raster_rho_cells} * out.plan.theta_slices;
+  if (cells > kMaxCpsRasterCells) {
+    return absl::ResourceExhaustedError(absl::StrCat(
+        "options.cps_raster_rho_cells: a raster of ", out.plan.theta_slices, " x ",
+        out.cps_raster_rho_cells, " cells is over the limit of ", kMaxCpsRasterCells));
+  }
+  return out;
+}
+
+absl::StatusOr<PlanQuery> PlanQueryFromProto(const v1::PlanRequest& request,
+                                             const SceneLimits& limits) {
+  PlanQuery query;
+  switch (request.scene_source_case()) {
+    case v1::PlanRequest::kScene: {
+      absl::StatusOr<Scene> scene = SceneFromProto(request.scene(), limits);
+      if (!scene.ok()) return scene.status();
+      query.scene = std::make_shared<const Scene>(*std::move(scene));
+      break;
+    }
+    case v1::PlanRequest::kSceneId:
+      if (request.scene_id().empty()) {
+        return absl::InvalidArgumentError("scene_id: empty");
+      }
+      if (request.scene_id().size() > kMaxSceneIdBytes) {
+        return absl::InvalidArgumentError(
+            absl::StrCat("scene_id: ", request.scene_id().size(),
+                         " bytes long, over the limit of ", kMaxSceneIdBytes));
+      }
+      query.scene_id = request.scene_id();
+      break;
+    case v1::PlanRequest::SCENE_SOURCE_NOT_SET:
+      return absl::InvalidArgumentError("scene: missing (give scene or scene_id)");
+  }
+  absl::StatusOr<RequestOptions> options = OptionsFromProto(request.options());
+  if (!options.ok()) return options.status();
+  query.options = *std::move(options);
+  Endpoints endpoints;
+  if (absl::Status s = EndpointsFromProto(
+          request.has_start() ? &request.start() : nullptr,
+          request.has_goal() ? &request.goal() : nullptr, "", &endpoints);
+      !s.ok()) {
+    return s;
+  }
+  query.start = endpoints.start;
+  query.goal = endpoints.goal;
+  if (query.scene != nullptr) {
+    if (absl::Status s = ValidateQuery(*query.scene, query.start, query.goal,
+                                       query.options.plan, "scene.");
+        !s.ok()) {
+      return s;
+    }
+  }
+  return query;
+}
+
+absl::StatusOr<PlanQuery> InlinePlanQueryFromProto(const v1::PlanRequest& request,
+                                                   const SceneLimits& limits) {
+  if (request.scene_source_case() == v1::PlanRequest::kSceneId) {
+    return absl::InvalidArgumentError(
+        "scene_id: stored scenes need a server; send the scene inline");
+  }
+  return PlanQueryFromProto(request, limits);
+}
+
+absl::Status AttachScene(std::shared_ptr<const Scene> scene, PlanQuery* query) {
+  if (absl::Status s =
+          ValidateQuery(*scene, query->start, query->goal, query->options.plan, "scene.");
+      !s.ok()) {
+    return s;
+  }
+  query->scene = std::move(scene);
+  return absl::OkStatus();
+}
+
+absl::StatusOr<Endpoints> QueryFromProto(const v1::Query& query, const Scene& scene,
+                                         const PlanOptions& options,
+                                         absl::string_view field) {
+  const std::string prefix = absl::StrCat(field, ".");
+  Endpoints out;
+  if (absl::Status s =
+          EndpointsFromProto(query.has_start() ? &query.start() : nullptr,
+                             query.has_goal() ? &query.goal() : nullptr, prefix, &out);
+      !s.ok()) {
+    return s;
+  }
+  if (absl::Status s = ValidateQuery(scene, out.start, out.goal, options, "scene.");
+      !s.ok()) {
+    return Prefixed(prefix, s);
+  }
+  return out;
+}
+
+v1::Point2 ToProto(Point2 point) {
+  v1::Point2 out;
+  out.set_x(point.x);
+  out.set_y(point.y);
+  return out;
+}
+
+v1::Polygon2 ToProto(const Polygon2& ring) {
+  v1::Polygon2 out;
+  out.mutable_points()->Reserve(static_cast<int>(ring.points.size()));
+  for (const Point2& p : ring.points) *out.add_points() = ToProto(p);
+  return out;
+}
+
+v1::Polyline2 ToProto(const Polyline2& chain) {
+  v1::Polyline2 out;
+  out.mutable_points()->Reserve(static_cast<int>(chain.points.size()));
+  for (const Point2& p : chain.points) *out.add_points() = ToProto(p);
+  return out;
+}
+
+v1::Scene ToProto(const Scene& scene) {
+  v1::Scene out;
+  *out.mutable_workspace() = ToProto(scene.workspace());
+  for (const Polygon2& o : scene.obstacles()) *out.add_obstacles() = ToProto(o);
+  for (const Polyline2& w : scene.walls()) *out.add_walls() = ToProto(w);
+  return out;
+}
+
+v1::Objective ToProto(Objective objective) {
+  switch (objective) {
+    case Objective::kShortest:
+      return v1::SHORTEST;
+    case Objective::kSafest:
+      return v1::SAFEST;
+    case Objective::kCpsCenter:
+      return v1::CPS_CENTER;
+    case Objective::kWidestRange:
+      return v1::WIDEST_RANGE;
+  }
+  return v1::SHORTEST;
+}
+
+v1::PlanOptions ToProto(const RequestOptions& options) {
+  v1::PlanOptions out;
+  out.set_theta_slices(options.plan.theta_slices);
+  out.set_objective(ToProto(options.plan.objective));
+  out.set_robot_radius(options.plan.robot_radius);
+  out.set_include_cps(options.include_cps);
+  out.set_path_samples(options.plan.path_samples);
+  out.set_cps_raster_rho_cells(options.cps_raster_rho_cells);
+  return out;
+}
+
+v1::PlanStatus ToProto(PlanStatus status) {
+  switch (status) {
+    case PlanStatus::kFound:
+      return v1::FOUND;
+    case PlanStatus::kNoParabolicPath:
+      return v1::NO_PARABOLIC_PATH;
+  }
+  return v1::PLAN_STATUS_UNSPECIFIED;
+}
+
+v1::Path ToProto(const PlannedPath& path) {
+  v1::Path out;
+  *out.mutable_start() = ToProto(path.start);
+  *out.mutable_control() = ToProto(path.control);
+  *out.mutable_goal() = ToProto(path.goal);
+  out.set_theta(path.theta);
+  out.set_rho(path.rho);
+  out.set_length(path.length);
+  out.set_clearance(path.clearance);
+  out.set_max_curvature(path.max_curvature);
+  out.mutable_samples()->Reserve(static_cast<int>(path.samples.size()));
+  for (const Point2& p : path.samples) *out.add_samples() = ToProto(p);
+  return out;
+}
+
+v1::PlanStats ToProto(const PlanStats& stats) {
+  v1::PlanStats out;
+  out.set_theta_slices(stats.theta_slices);
+  out.set_scene_edges(Saturate32(stats.scene_edges));
+  out.set_kernel_edges(Saturate32(stats.kernel_edges));
+  out.set_clear_fraction(stats.clear_fraction);
+  out.set_candidates_checked(stats.candidates_checked);
+  out.set_map_seconds(stats.map_seconds);
+  out.set_select_seconds(stats.select_seconds);
+  return out;
+}
+
+v1::CpsGrid ToProto(const Cps& cps, uint32_t raster_rho_cells) {
+  v1::CpsGrid out;
+  out.set_theta_slices(cps.theta_slices());
+  out.mutable_slices()->Reserve(static_cast<int>(cps.slices().size()));
+  for (const CpsSlice& slice : cps.slices()) {
+    v1::CpsSlice* s = out.add_slices();
+    s->set_theta(slice.theta);
+    for (const Interval& iv : slice.clear.intervals()) {
+      v1::Interval* i = s->add_clear();
+      i->set_lo(iv.lo);
+      i->set_hi(iv.hi);
+    }
+  }
+  const QueryFrame& frame = cps.frame();
+  *out.mutable_start() = ToProto(frame.start());
+  *out.mutable_goal() = ToProto(frame.goal());
+  *out.mutable_center() = ToProto(frame.center());
+  out.set_max_control_distance(2.0 * frame.r_star());
+  if (raster_rho_cells > 0) {
+    const CpsRaster raster = cps.Raster(raster_rho_cells);
+    out.set_rho_cells(raster.rho_cells);
+    out.set_raster(std::string(raster.clear.begin(), raster.clear.end()));
+  }
+  return out;
+}
+
+v1::PlanResponse ToProto(const PlanResult& result, const RequestOptions& options) {
+  v1::PlanResponse out;
+  out.set_status(ToProto(result.status));
+  if (result.status == PlanStatus::kFound && result.path.has_value()) {
+    *out.mutable_path() = ToProto(*result.path);
+  }
+  if (options.include_cps) {
+    *out.mutable_cps() = ToProto(result.cps, options.cps_raster_rho_cells);
+  }
+  *out.mutable_stats() = ToProto(result.stats);
+  return out;
+}
+
+}  // namespace parapath
