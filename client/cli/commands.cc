@@ -1,0 +1,134 @@
+#include "client/cli/commands.h"
+
+#include <utility>
+
+#include "absl/status/statusor.h"
+#include "absl/strings/match.h"
+#include "absl/strings/str_cat.h"
+#include "google/protobuf/struct.pb.h"
+#include "parapath/v1/queries.pb.h"
+#include "parapath/v1/scene.pb.h"
+#include "proto/json.h"
+
+namespace parapath::cli {
+namespace {
+
+// Prints "parapath: [where: ]message" and returns the status's exit code.
+int Fail(std::ostream& err, absl::string_view where, const absl::Status& status) {
+  err << "parapath: " << where << (where.empty() ? "" : ": ") << status.message() << " ["
+      << absl::StatusCodeToString(status.code()) << "]\n";
+  return ExitCodeFor(status);
+}
+
+// Reads a PlanRequest file and applies the command-line overrides.
+absl::StatusOr<v1::PlanRequest> ReadRequest(const std::string& path,
+                                            const RequestOverrides& overrides) {
+  v1::PlanRequest request;
+  if (absl::Status s = ReadJsonFile(path, &request); !s.ok()) return s;
+  if (overrides.theta_slices.has_value()) {
+    request.mutable_options()->set_theta_slices(*overrides.theta_slices);
+  }
+  if (overrides.cps_raster_rho_cells.has_value()) {
+    request.mutable_options()->set_cps_raster_rho_cells(*overrides.cps_raster_rho_cells);
+  }
+  return request;
+}
+
+int Print(const google::protobuf::Message& message, JsonStyle style, std::ostream& out,
+          std::ostream& err) {
+  absl::StatusOr<std::string> json = ToJson(message, style);
+  if (!json.ok()) return Fail(err, "", json.status());
+  out << *json << '\n';
+  out.flush();
+  return kExitOk;
+}
+
+// `text` as a JSON string literal, quotes included.
+std::string JsonQuote(absl::string_view text) {
+  google::protobuf::Value value;
+  value.set_string_value(std::string(text));
+  absl::StatusOr<std::string> json = ToJson(value, JsonStyle::kCompact);
+  return json.ok() ? *json : "\"\"";
+}
+
+// The batch line of a query that failed: {"index":i,"error":{"code":..,"message":..}}.
+std::string ErrorLine(size_t index, const absl::Status& status) {
+  return absl::StrCat("{\"index\":", index, ",\"error\":{\"code\":",
+                      JsonQuote(absl::StatusCodeToString(status.code())),
+                      ",\"message\":", JsonQuote(status.message()), "}}");
+}
+
+// Orders exit codes by how bad they are: bad input before other errors.
+int Worse(int a, int b) {
+  auto rank = [](int code) {
+    return code == kExitBadInput ? 2 : code == kExitError ? 1 : 0;
+  };
+  return rank(a) >= rank(b) ? a : b;
+}
+
+}  // namespace
+
+int ExitCodeFor(const absl::Status& status) {
+  switch (status.code()) {
+    case absl::StatusCode::kOk:
+      return kExitOk;
+    case absl::StatusCode::kInvalidArgument:
+    case absl::StatusCode::kOutOfRange:
+    case absl::StatusCode::kResourceExhausted:
+      return kExitBadInput;
+    default:
+      return kExitError;
+  }
+}
+
+int RunPlan(PlannerBackend& backend, const std::string& request_path,
+            const RequestOverrides& overrides, std::ostream& out, std::ostream& err) {
+  absl::StatusOr<v1::PlanRequest> request = ReadRequest(request_path, overrides);
+  if (!request.ok()) return Fail(err, "", request.status());
+  absl::StatusOr<v1::PlanResponse> response = backend.Plan(*request);
+  if (!response.ok()) return Fail(err, request_path, response.status());
+  return Print(*response, JsonStyle::kPretty, out, err);
+}
+
+int RunCps(PlannerBackend& backend, const std::string& request_path,
+           const RequestOverrides& overrides, std::ostream& out, std::ostream& err) {
+  absl::StatusOr<v1::PlanRequest> request = ReadRequest(request_path, overrides);
+  if (!request.ok()) return Fail(err, "", request.status());
+  request->mutable_options()->set_include_cps(true);
+  absl::StatusOr<v1::PlanResponse> response = backend.Plan(*request);
+  if (!response.ok()) return Fail(err, request_path, response.status());
+  return Print(response->cps(), JsonStyle::kPretty, out, err);
+}
+
+int RunBatch(PlannerBackend& backend, const std::string& scene_path,
+             const std::string& queries_path, const v1::PlanOptions& options,
+             std::ostream& out, std::ostream& err) {
+  v1::Scene scene;
+  if (absl::Status s = ReadJsonFile(scene_path, &scene); !s.ok()) return Fail(err, "", s);
+  v1::QuerySet queries;
+  if (absl::Status s = ReadJsonFile(queries_path, &queries); !s.ok()) {
+    return Fail(err, "", s);
+  }
+  int exit_code = kExitOk;
+  const absl::Status batch = backend.PlanBatch(
+      scene, queries, options,
+      [&](size_t index, const absl::StatusOr<v1::PlanResponse>& response) {
+        // Every query gets its line: a response, or why there is none.
+        absl::StatusOr<std::string> line =
+            response.ok() ? ToJson(*response, JsonStyle::kCompact) : response.status();
+        if (!line.ok()) {
+          exit_code = Worse(exit_code, Fail(err, "", line.status()));
+          line = ErrorLine(index, line.status());
+        }
+        out << *line << '\n';
+        out.flush();
+      });
+  if (!batch.ok()) {
+    // Name the file a scene problem comes from; option problems come from flags.
+    const bool from_scene = absl::StartsWith(batch.message(), "scene.");
+    return Fail(err, from_scene ? scene_path : "flags", batch);
+  }
+  return exit_code;
+}
+
+}  // namespace parapath::cli

@@ -1,0 +1,53 @@
+#include "client/cli/embedded_backend.h"
+
+#include <utility>
+
+#include "absl/strings/str_cat.h"
+#include "core/planner.h"
+#include "proto/convert.h"
+
+namespace parapath::cli {
+
+EmbeddedBackend::EmbeddedBackend(int num_threads, const SceneLimits& limits)
+    : limits_(limits), pool_(num_threads) {}
+
+absl::StatusOr<v1::PlanResponse> EmbeddedBackend::Plan(const v1::PlanRequest& request) {
+  absl::StatusOr<PlanQuery> query = InlinePlanQueryFromProto(request, limits_);
+  if (!query.ok()) return query.status();
+  absl::StatusOr<PlanResult> result = parapath::Plan(
+      *query->scene, query->start, query->goal, query->options.plan, &pool_);
+  if (!result.ok()) return result.status();
+  return ToProto(*result, query->options);
+}
+
+absl::Status EmbeddedBackend::PlanBatch(const v1::Scene& scene,
+                                        const v1::QuerySet& queries,
+                                        const v1::PlanOptions& options,
+                                        const BatchSink& sink) {
+  absl::StatusOr<Scene> core_scene = SceneFromProto(scene, limits_);
+  if (!core_scene.ok()) return core_scene.status();
+  absl::StatusOr<RequestOptions> core_options = OptionsFromProto(options);
+  if (!core_options.ok()) return core_options.status();
+  for (int i = 0; i < queries.queries_size(); ++i) {
+    const size_t index = static_cast<size_t>(i);
+    absl::StatusOr<Endpoints> endpoints =
+        QueryFromProto(queries.queries(i), *core_scene, core_options->plan,
+                       absl::StrCat("queries[", i, "]"));
+    if (!endpoints.ok()) {
+      sink(index, endpoints.status());
+      continue;
+    }
+    absl::StatusOr<PlanResult> result = parapath::Plan(
+        *core_scene, endpoints->start, endpoints->goal, core_options->plan, &pool_);
+    if (!result.ok()) {
+      sink(index,
+           absl::Status(result.status().code(),
+                        absl::StrCat("queries[", i, "]: ", result.status().message())));
+      continue;
+    }
+    sink(index, ToProto(*result, *core_options));
+  }
+  return absl::OkStatus();
+}
+
+}  // namespace parapath::cli

@@ -1,0 +1,136 @@
+// `parapath`: plans collision-free parabolic paths (design.md section 3).
+//
+//   parapath plan  REQUEST.json               prints the PlanResponse JSON
+//   parapath cps   REQUEST.json               prints the CpsGrid JSON
+//   parapath batch SCENE.json QUERIES.json    one PlanResponse JSON a line
+//
+// The planner runs in-process (embedded mode) on a pool of --threads threads.
+// Exit codes and error output: client/cli/commands.h.
+
+#include <cstdint>
+#include <exception>
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include "CLI/CLI.hpp"
+#include "client/cli/commands.h"
+#include "client/cli/embedded_backend.h"
+#include "core/thread_pool.h"
+#include "parapath/v1/plan.pb.h"
+
+namespace parapath::cli {
+namespace {
+
+constexpr char kFooter[] =
+    "Exit codes: 0 answered (FOUND or NO_PARABOLIC_PATH), 2 bad input (the message\n"
+    "names the field, e.g. scene.obstacles[0].points), 1 other errors.\n"
+    "batch: line i answers queries[i]; a query that fails prints\n"
+    "{\"index\": i, \"error\": {\"code\": ..., \"message\": ...}} on its line and to\n"
+    "stderr, and the others still run.";
+
+int Main(int argc, char** argv) {
+  CLI::App app{"parapath: collision-free parabolic paths by Geometry Mapping",
+               "parapath"};
+  app.footer(kFooter);
+  app.require_subcommand(1);
+  app.fallthrough();  // Common flags may follow the subcommand.
+
+  int threads = ThreadPool::HardwareThreads();
+  uint32_t slices = 0;
+  app.add_option("--threads", threads, "Threads of the embedded planner's pool")
+      ->check(CLI::Range(1, 1024))
+      ->capture_default_str();
+  CLI::Option* slices_flag =
+      app.add_option("--slices", slices,
+                     "Theta-slices of the CPS; overrides options.theta_slices "
+                     "(0 means 360)");
+
+  std::string request_path;
+  CLI::App* plan = app.add_subcommand("plan", "Plan one request; print the PlanResponse");
+  plan->add_option("REQUEST", request_path, "PlanRequest JSON file")
+      ->required()
+      ->check(CLI::ExistingFile);
+
+  uint32_t rho_cells = 0;
+  CLI::App* cps = app.add_subcommand("cps", "Map one request's CPS; print the CpsGrid");
+  cps->add_option("REQUEST", request_path, "PlanRequest JSON file")
+      ->required()
+      ->check(CLI::ExistingFile);
+  CLI::Option* rho_cells_flag = cps->add_option(
+      "--rho-cells", rho_cells,
+      "Add a raster with this many rho cells a slice (options.cps_raster_rho_cells)");
+
+  std::string scene_path;
+  std::string queries_path;
+  std::string objective = "SHORTEST";
+  double robot_radius = 0.0;
+  bool include_cps = false;
+  uint32_t path_samples = 0;
+  CLI::App* batch = app.add_subcommand(
+      "batch", "Plan many queries against one scene; print one PlanResponse a line");
+  batch->add_option("SCENE", scene_path, "Scene JSON file")
+      ->required()
+      ->check(CLI::ExistingFile);
+  batch->add_option("QUERIES", queries_path, "QuerySet JSON file")
+      ->required()
+      ->check(CLI::ExistingFile);
+  batch->add_option("--objective", objective, "options.objective")
+      ->check(CLI::IsMember({"SHORTEST", "SAFEST", "CPS_CENTER", "WIDEST_RANGE"}))
+      ->capture_default_str();
+  batch->add_option("--robot-radius", robot_radius, "options.robot_radius, world units")
+      ->capture_default_str();
+  batch->add_flag("--include-cps", include_cps, "options.include_cps");
+  batch->add_option("--path-samples", path_samples, "options.path_samples")
+      ->capture_default_str();
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? kExitOk : kExitBadInput;
+  }
+
+  // The embedded planner; a server-backed PlannerBackend slots in here.
+  const std::unique_ptr<PlannerBackend> backend =
+      std::make_unique<EmbeddedBackend>(threads);
+  RequestOverrides overrides;
+  if (slices_flag->count() > 0) overrides.theta_slices = slices;
+  if (rho_cells_flag->count() > 0) overrides.cps_raster_rho_cells = rho_cells;
+
+  if (plan->parsed()) {
+    return RunPlan(*backend, request_path, overrides, std::cout, std::cerr);
+  }
+  if (cps->parsed()) {
+    return RunCps(*backend, request_path, overrides, std::cout, std::cerr);
+  }
+
+  v1::PlanOptions options;
+  v1::Objective objective_value = v1::SHORTEST;
+  if (!v1::Objective_Parse(objective, &objective_value)) {  // IsMember checked it.
+    std::cerr << "parapath: --objective: unknown value " << objective << '\n';
+    return kExitBadInput;
+  }
+  options.set_objective(objective_value);
+  options.set_robot_radius(robot_radius);
+  options.set_include_cps(include_cps);
+  options.set_path_samples(path_samples);
+  if (overrides.theta_slices.has_value()) {
+    options.set_theta_slices(*overrides.theta_slices);
+  }
+  return RunBatch(*backend, scene_path, queries_path, options, std::cout, std::cerr);
+}
+
+}  // namespace
+}  // namespace parapath::cli
+
+int main(int argc, char** argv) {
+  // Errors are statuses; this only catches what a library throws (CLI11 on a
+  // malformed option definition, std::bad_alloc).
+  try {
+    return parapath::cli::Main(argc, argv);
+  } catch (const std::exception& e) {
+    std::cerr << "parapath: internal error: " << e.what() << '\n';
+    return parapath::cli::kExitError;
+  }
+}

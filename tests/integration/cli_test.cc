@@ -1,0 +1,411 @@
+// Runs the real `parapath` binary (embedded mode) and checks what it prints
+// and how it exits.
+
+#include <sys/wait.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <initializer_list>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "absl/strings/match.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
+#include "absl/strings/str_split.h"
+#include "google/protobuf/util/message_differencer.h"
+#include "gtest/gtest.h"
+#include "parapath/v1/cps.pb.h"
+#include "parapath/v1/plan.pb.h"
+#include "parapath/v1/queries.pb.h"
+#include "proto/json.h"
+
+#ifndef PARAPATH_CLI
+#error "PARAPATH_CLI must name the parapath binary"
+#endif
+
+namespace parapath {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CliRun {
+  int exit_code = -1;
+  std::string out;
+  std::string err;
+};
+
+std::string ReadAll(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string Quote(const std::string& arg) {
+  std::string q = "'";
+  for (char c : arg) {
+    if (c == '\'') {
+      q += "'\\''";
+    } else {
+      q += c;
+    }
+  }
+  return q + "'";
+}
+
+// Runs `parapath args...`, capturing stdout, stderr and the exit code.
+CliRun RunCli(const std::vector<std::string>& args) {
+  static int counter = 0;
+  const std::string base =
+      absl::StrCat(testing::TempDir(), "cli_test_", ::getpid(), "_", counter++);
+  std::string command = Quote(PARAPATH_CLI);
+  for (const std::string& a : args) absl::StrAppend(&command, " ", Quote(a));
+  absl::StrAppend(&command, " >", Quote(base + ".out"), " 2>", Quote(base + ".err"));
+  const int status = std::system(command.c_str());
+  CliRun run;
+  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  run.out = ReadAll(base + ".out");
+  run.err = ReadAll(base + ".err");
+  fs::remove(base + ".out");
+  fs::remove(base + ".err");
+  return run;
+}
+
+std::string Example(const std::string& name) {
+  return absl::StrCat(PARAPATH_SOURCE_DIR, "/examples/", name);
+}
+
+std::string WriteTemp(const std::string& name, const std::string& text) {
+  const std::string path = testing::TempDir() + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+std::vector<std::string> Lines(const std::string& text) {
+  std::vector<std::string> lines = absl::StrSplit(text, '\n', absl::SkipEmpty());
+  return lines;
+}
+
+// Timing fields differ from run to run; everything else must not.
+void ClearTimings(v1::PlanResponse* r) {
+  r->mutable_stats()->clear_map_seconds();
+  r->mutable_stats()->clear_select_seconds();
+}
+
+bool SameIgnoringTimings(v1::PlanResponse a, v1::PlanResponse b) {
+  ClearTimings(&a);
+  ClearTimings(&b);
+  return google::protobuf::util::MessageDifferencer::Equals(a, b);
+}
+
+TEST(CliPlan, AnswersEveryExample) {
+  std::vector<fs::path> files;
+  for (const auto& entry :
+       fs::directory_iterator(absl::StrCat(PARAPATH_SOURCE_DIR, "/examples"))) {
+    if (absl::EndsWith(entry.path().filename().string(), ".request.json")) {
+      files.push_back(entry.path());
+    }
+  }
+  ASSERT_GE(files.size(), 5u);
+  for (const fs::path& file : files) {
+    SCOPED_TRACE(file.string());
+    const CliRun run = RunCli({"plan", file.string()});
+    EXPECT_EQ(run.exit_code, 0) << run.err;
+    v1::PlanResponse response;
+    ASSERT_TRUE(ParseJson(run.out, "stdout", &response).ok()) << run.out;
+    const bool blocked = file.filename() == "blocked.request.json";
+    EXPECT_EQ(response.status(), blocked ? v1::NO_PARABOLIC_PATH : v1::FOUND);
+    EXPECT_EQ(response.has_path(), !blocked);
+    EXPECT_GT(response.stats().theta_slices(), 0u);
+    if (!blocked) {
+      EXPECT_GE(response.path().clearance(), 0.0);
+      EXPECT_GT(response.path().length(), 0.0);
+    }
+  }
+}
+
+TEST(CliPlan, PrintsProtoFieldNamesPretty) {
+  const CliRun run = RunCli({"plan", Example("two_boxes.request.json")});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_TRUE(absl::StrContains(run.out, "\"max_curvature\"")) << run.out;
+  EXPECT_TRUE(absl::StrContains(run.out, "\"theta_slices\"")) << run.out;
+  EXPECT_GT(Lines(run.out).size(), 10u);
+}
+
+TEST(CliPlan, HonoursSlices) {
+  const CliRun run =
+      RunCli({"plan", Example("two_boxes.request.json"), "--slices", "90"});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  v1::PlanResponse response;
+  ASSERT_TRUE(ParseJson(run.out, "stdout", &response).ok()) << run.out;
+  EXPECT_EQ(response.stats().theta_slices(), 90u);
+
+  // Before the subcommand too.
+  const CliRun before =
+      RunCli({"--slices", "90", "plan", Example("two_boxes.request.json")});
+  ASSERT_EQ(before.exit_code, 0) << before.err;
+  v1::PlanResponse response_before;
+  ASSERT_TRUE(ParseJson(before.out, "stdout", &response_before).ok()) << before.out;
+  EXPECT_TRUE(SameIgnoringTimings(response, response_before));
+}
+
+TEST(CliPlan, SameAnswerAtOneAndTwoThreads) {
+  for (const char* name : {"two_boxes.request.json", "walls.request.json",
+                           "hexagon_workspace.request.json"}) {
+    SCOPED_TRACE(name);
+    const CliRun one = RunCli({"plan", Example(name), "--threads", "1"});
+    const CliRun two = RunCli({"plan", Example(name), "--threads", "2"});
+    ASSERT_EQ(one.exit_code, 0) << one.err;
+    ASSERT_EQ(two.exit_code, 0) << two.err;
+    v1::PlanResponse a;
+    v1::PlanResponse b;
+    ASSERT_TRUE(ParseJson(one.out, "one", &a).ok());
+    ASSERT_TRUE(ParseJson(two.out, "two", &b).ok());
+    EXPECT_TRUE(SameIgnoringTimings(a, b)) << one.out << "\n---\n" << two.out;
+  }
+}
+
+TEST(CliCps, PrintsEverySlice) {
+  const CliRun run = RunCli({"cps", Example("two_boxes.request.json")});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  v1::CpsGrid grid;
+  ASSERT_TRUE(ParseJson(run.out, "stdout", &grid).ok()) << run.out.substr(0, 500);
+  EXPECT_EQ(grid.theta_slices(), 360u);
+  ASSERT_EQ(grid.slices_size(), 360);
+  for (int k = 0; k < 360; ++k) {
+    EXPECT_NEAR(grid.slices(k).theta(), 2 * M_PI * k / 360, 1e-12);
+  }
+  EXPECT_GT(grid.max_control_distance(), 0.0);
+  EXPECT_EQ(grid.rho_cells(), 0u);
+}
+
+TEST(CliCps, HonoursSlicesAndRhoCells) {
+  const CliRun run = RunCli(
+      {"cps", Example("two_boxes.request.json"), "--slices", "48", "--rho-cells", "10"});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  v1::CpsGrid grid;
+  ASSERT_TRUE(ParseJson(run.out, "stdout", &grid).ok()) << run.out.substr(0, 500);
+  EXPECT_EQ(grid.theta_slices(), 48u);
+  EXPECT_EQ(grid.slices_size(), 48);
+  EXPECT_EQ(grid.rho_cells(), 10u);
+  EXPECT_EQ(grid.raster().size(), 480u);
+}
+
+TEST(CliCps, PrintsAFullGridWhenBlocked) {
+  const CliRun run = RunCli({"cps", Example("blocked.request.json")});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  v1::CpsGrid grid;
+  ASSERT_TRUE(ParseJson(run.out, "stdout", &grid).ok());
+  ASSERT_EQ(grid.slices_size(), 360);
+  for (const v1::CpsSlice& s : grid.slices()) EXPECT_EQ(s.clear_size(), 0);
+}
+
+TEST(CliCps, SameGridAtOneAndTwoThreads) {
+  const CliRun one = RunCli({"cps", Example("walls.request.json"), "--threads", "1"});
+  const CliRun two = RunCli({"cps", Example("walls.request.json"), "--threads", "2"});
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  ASSERT_EQ(two.exit_code, 0) << two.err;
+  EXPECT_EQ(one.out, two.out);
+}
+
+class CliBatchOmpl : public testing::Test {
+ protected:
+  void SetUp() override {
+    const std::string dir = absl::StrCat(PARAPATH_SHARED_SCENES, "/ompl");
+    scene_ = dir + "/BugTrap.scene.json";
+    queries_ = dir + "/BugTrap.queries.json";
+    if (!fs::exists(scene_) || !fs::exists(queries_)) {
+      GTEST_SKIP() << "shared OMPL scenes not found under " << dir;
+    }
+  }
+  std::string scene_;
+  std::string queries_;
+};
+
+TEST_F(CliBatchOmpl, PrintsOneResponseAQuery) {
+  v1::QuerySet queries;
+  ASSERT_TRUE(ReadJsonFile(queries_, &queries).ok());
+  ASSERT_EQ(queries.queries_size(), 40);
+
+  const CliRun run = RunCli({"batch", scene_, queries_});
+  EXPECT_EQ(run.exit_code, 0) << run.err;
+  const std::vector<std::string> lines = Lines(run.out);
+  ASSERT_EQ(lines.size(), 40u);
+  int found = 0;
+  for (size_t i = 0; i < lines.size(); ++i) {
+    SCOPED_TRACE(i);
+    v1::PlanResponse response;
+    ASSERT_TRUE(ParseJson(lines[i], "line", &response).ok()) << lines[i];
+    EXPECT_NE(response.status(), v1::PLAN_STATUS_UNSPECIFIED);
+    if (response.status() == v1::FOUND) {
+      ++found;
+      // In input order: line i answers queries[i].
+      EXPECT_EQ(response.path().start().x(),
+                queries.queries(static_cast<int>(i)).start().x());
+      EXPECT_EQ(response.path().goal().y(),
+                queries.queries(static_cast<int>(i)).goal().y());
+    }
+  }
+  EXPECT_GT(found, 0);
+}
+
+TEST_F(CliBatchOmpl, SameAnswersAtOneAndTwoThreads) {
+  const CliRun one =
+      RunCli({"batch", scene_, queries_, "--threads", "1", "--slices", "120"});
+  const CliRun two =
+      RunCli({"batch", scene_, queries_, "--threads", "2", "--slices", "120"});
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  ASSERT_EQ(two.exit_code, 0) << two.err;
+  const std::vector<std::string> a = Lines(one.out);
+  const std::vector<std::string> b = Lines(two.out);
+  ASSERT_EQ(a.size(), 40u);
+  ASSERT_EQ(b.size(), 40u);
+  for (size_t i = 0; i < a.size(); ++i) {
+    SCOPED_TRACE(i);
+    v1::PlanResponse ra;
+    v1::PlanResponse rb;
+    ASSERT_TRUE(ParseJson(a[i], "one", &ra).ok());
+    ASSERT_TRUE(ParseJson(b[i], "two", &rb).ok());
+    EXPECT_EQ(ra.stats().theta_slices(), 120u);
+    EXPECT_TRUE(SameIgnoringTimings(ra, rb));
+  }
+}
+
+TEST_F(CliBatchOmpl, TakesOptionsFromFlags) {
+  const CliRun run =
+      RunCli({"batch", scene_, queries_, "--objective", "SAFEST", "--robot-radius",
+              "0.25", "--include-cps", "--slices", "36", "--path-samples", "4"});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const std::vector<std::string> lines = Lines(run.out);
+  ASSERT_EQ(lines.size(), 40u);
+  for (const std::string& line : lines) {
+    v1::PlanResponse r;
+    ASSERT_TRUE(ParseJson(line, "line", &r).ok());
+    EXPECT_EQ(r.cps().slices_size(), 36);
+    EXPECT_GT(r.stats().kernel_edges(), r.stats().scene_edges());  // Grown by the radius.
+    if (r.status() == v1::FOUND) {
+      EXPECT_GE(r.path().clearance(), 0.25);
+      EXPECT_EQ(r.path().samples_size(), 4);
+    }
+  }
+}
+
+constexpr char kSquareScene[] =
+    R"({"workspace": {"points": [{"x": 0, "y": 0}, {"x": 10, "y": 0},
+                                 {"x": 10, "y": 10}, {"x": 0, "y": 10}]},
+        "obstacles": [{"points": [{"x": 4, "y": 4}, {"x": 6, "y": 4},
+                                  {"x": 6, "y": 6}, {"x": 4, "y": 6}]}]})";
+
+TEST(CliBatch, ReportsABadQueryOnItsOwnLine) {
+  const std::string scene = WriteTemp("square.scene.json", kSquareScene);
+  const std::string queries = WriteTemp("mixed.queries.json", R"({"queries": [
+      {"start": {"x": 1, "y": 1}, "goal": {"x": 9, "y": 1}},
+      {"start": {"x": 5, "y": 5}, "goal": {"x": 9, "y": 1}},
+      {"start": {"x": 1, "y": 9}, "goal": {"x": 9, "y": 9}}]})");
+  const CliRun run = RunCli({"batch", scene, queries});
+  EXPECT_EQ(run.exit_code, 2);
+  const std::vector<std::string> lines = Lines(run.out);
+  ASSERT_EQ(lines.size(), 3u) << run.out;
+  v1::PlanResponse first;
+  v1::PlanResponse last;
+  EXPECT_TRUE(ParseJson(lines[0], "line 0", &first).ok()) << lines[0];
+  EXPECT_TRUE(ParseJson(lines[2], "line 2", &last).ok()) << lines[2];
+  EXPECT_EQ(first.status(), v1::FOUND);
+  EXPECT_EQ(last.status(), v1::FOUND);
+  EXPECT_TRUE(
+      absl::StartsWith(lines[1], R"({"index":1,"error":{"code":"INVALID_ARGUMENT")"))
+      << lines[1];
+  EXPECT_TRUE(absl::StrContains(lines[1], "queries[1].start: inside scene.obstacles[0]"))
+      << lines[1];
+  EXPECT_TRUE(absl::StrContains(run.err, "queries[1].start: inside scene.obstacles[0]"))
+      << run.err;
+}
+
+TEST(CliBatch, ABadSceneFailsTheBatch) {
+  const std::string scene =
+      WriteTemp("bad.scene.json",
+                R"({"workspace": {"points": [{"x": 0, "y": 0}, {"x": 1, "y": 0}]}})");
+  const std::string queries = WriteTemp(
+      "one.queries.json",
+      R"({"queries": [{"start": {"x": 1, "y": 1}, "goal": {"x": 2, "y": 2}}]})");
+  const CliRun run = RunCli({"batch", scene, queries});
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_TRUE(run.out.empty()) << run.out;
+  EXPECT_TRUE(
+      absl::StrContains(run.err, scene + ": scene.workspace.points: has 2 points"))
+      << run.err;
+}
+
+TEST(CliErrors, BadInputNamesTheFieldAndExitsWithTwo) {
+  struct Case {
+    std::string name;
+    std::string json;
+    std::string expected;  // In stderr.
+  };
+  const std::string workspace =
+      R"("workspace": {"points": [{"x": 0, "y": 0}, {"x": 10, "y": 0}, {"x": 10, "y": 10}]})";
+  const std::vector<Case> cases = {
+      {"two-point obstacle",
+       absl::StrCat(R"({"scene": {)", workspace,
+                    R"(, "obstacles": [{"points": [{"x": 1, "y": 1}, {"x": 2, "y": 2}]}]},
+                        "start": {"x": 5, "y": 1}, "goal": {"x": 8, "y": 2}})"),
+       "scene.obstacles[0].points: has 2 points, fewer than 3"},
+      {"start outside",
+       absl::StrCat(R"({"scene": {)", workspace,
+                    R"(}, "start": {"x": -5, "y": 1}, "goal": {"x": 8, "y": 2}})"),
+       "start: outside scene.workspace"},
+      {"theta slices",
+       absl::StrCat(R"({"scene": {)", workspace,
+                    R"(}, "start": {"x": 5, "y": 1}, "goal": {"x": 8, "y": 2},
+                        "options": {"theta_slices": 2}})"),
+       "options.theta_slices: 2 is outside"},
+      {"typo", R"({"scene": {}, "strat": {"x": 1}})", "strat"},
+      {"not JSON", "{{", "not a valid parapath.v1.PlanRequest"},
+      {"scene_id", R"({"scene_id": "abc", "start": {"x": 1}, "goal": {"x": 2}})",
+       "scene_id: stored scenes need a server"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    const std::string path = WriteTemp("bad.request.json", c.json);
+    for (const char* command : {"plan", "cps"}) {
+      SCOPED_TRACE(command);
+      const CliRun run = RunCli({command, path});
+      EXPECT_EQ(run.exit_code, 2);
+      EXPECT_TRUE(run.out.empty()) << run.out;
+      EXPECT_TRUE(absl::StrContains(run.err, c.expected)) << run.err;
+      EXPECT_TRUE(absl::StrContains(run.err, path)) << run.err;
+    }
+  }
+}
+
+TEST(CliErrors, UsageErrorsExitWithTwo) {
+  const std::vector<std::vector<std::string>> cases = {
+      {},
+      {"plan"},
+      {"plan", "/no/such/file.json"},
+      {"render", Example("two_boxes.request.json")},
+      {"plan", Example("two_boxes.request.json"), "--threads", "0"},
+      {"batch", Example("two_boxes.request.json")},
+      {"batch", Example("two_boxes.request.json"), Example("two_boxes.request.json"),
+       "--objective", "FASTEST"},
+  };
+  for (const auto& args : cases) {
+    SCOPED_TRACE(absl::StrJoin(args, " "));
+    const CliRun run = RunCli(args);
+    EXPECT_EQ(run.exit_code, 2) << run.err;
+    EXPECT_FALSE(run.err.empty());
+  }
+}
+
+TEST(CliErrors, HelpExitsWithZero) {
+  const CliRun run = RunCli({"--help"});
+  EXPECT_EQ(run.exit_code, 0);
+  EXPECT_TRUE(absl::StrContains(run.out, "batch")) << run.out;
+}
+
+}  // namespace
+}  // namespace parapath
