@@ -17,7 +17,8 @@ namespace parapath {
 namespace {
 
 QueryFrame Frame() {
-  return QueryFrame::Create({1, 1}, {3, 1}, Polygon2{{{0, 0}, {10, 0}, {10, 10}, {0, 10}}});
+  return QueryFrame::Create({1, 1}, {3, 1},
+                            Polygon2{{{0, 0}, {10, 0}, {10, 10}, {0, 10}}});
 }
 
 IntervalSet Set(std::vector<Interval> v) { return IntervalSet::UnionOf(&v); }
@@ -57,10 +58,13 @@ TEST(Cps, ClearFractionIsTheMeanClearMeasure) {
   };
   const Case cases[] = {
       {"all clear", {IntervalSet::Unit(), IntervalSet::Unit()}, 1.0},
-      {"all blocked", {IntervalSet::Empty(), IntervalSet::Empty(), IntervalSet::Empty()}, 0.0},
+      {"all blocked",
+       {IntervalSet::Empty(), IntervalSet::Empty(), IntervalSet::Empty()},
+       0.0},
       {"half the slices", {IntervalSet::Unit(), IntervalSet::Empty()}, 0.5},
       {"mixed",
-       {Set({{0.0, 0.25}}), Set({{0.5, 1.0}}), Set({{0.1, 0.2}, {0.3, 0.4}}), IntervalSet::Empty()},
+       {Set({{0.0, 0.25}}), Set({{0.5, 1.0}}), Set({{0.1, 0.2}, {0.3, 0.4}}),
+        IntervalSet::Empty()},
        (0.25 + 0.5 + 0.2 + 0.0) / 4},
       {"no slices", {}, 0.0},
   };
@@ -105,7 +109,9 @@ TEST(Cps, RasterCentreOnABlockedEndIsBlocked) {
       {"ends exactly on two centres", Set({{0.375, 0.875}}), {0, 0, 1, 0}},
       {"just around a centre", Set({{0.3749, 0.3751}}), {0, 1, 0, 0}},
       {"a clear point on a centre", Set({{0.625, 0.625}}), {0, 0, 0, 0}},
-      {"blocked point on a centre", Set({{0.375, 0.375}}).ComplementInUnit(), {1, 0, 1, 1}},
+      {"blocked point on a centre",
+       Set({{0.375, 0.375}}).ComplementInUnit(),
+       {1, 0, 1, 1}},
       {"everything", IntervalSet::Unit(), {1, 1, 1, 1}},
   };
   for (const Case& c : cases) {
@@ -157,7 +163,8 @@ TEST(Cps, EqualityComparesThetasAndClearSets) {
   const std::vector<IntervalSet> base = {Set({{0.1, 0.2}}), IntervalSet::Unit()};
   const Cps a = Make(base);
   EXPECT_TRUE(a == Make(base));
-  EXPECT_FALSE(a == Make({Set({{0.1, 0.2}}), Set({{0.0, 0.999}})})) << "different clear set";
+  EXPECT_FALSE(a == Make({Set({{0.1, 0.2}}), Set({{0.0, 0.999}})}))
+      << "different clear set";
   EXPECT_FALSE(a == Make({Set({{0.1, 0.2 + 1e-16}}), IntervalSet::Unit()})) << "exact";
   EXPECT_FALSE(a == Make({Set({{0.1, 0.2}})})) << "different slice count";
   std::vector<CpsSlice> shifted = a.slices();

@@ -20,9 +20,7 @@
 namespace parapath {
 namespace {
 
-std::string Str(Point2 p) {
-  return absl::StrCat("(", p.x, ", ", p.y, ")");
-}
+std::string Str(Point2 p) { return absl::StrCat("(", p.x, ", ", p.y, ")"); }
 
 Polygon2 Reversed(Polygon2 ring) {
   std::reverse(ring.points.begin(), ring.points.end());
@@ -46,14 +44,14 @@ TEST(PointSegmentDistance, MatchesHandComputedCases) {
     double expected;
   };
   const Case cases[] = {
-      {{2, 3}, 3.0},              // Foot inside the segment.
-      {{2, -3}, 3.0},             // Other side.
-      {{-3, 4}, 5.0},             // Beyond a: distance to a.
-      {{7, -4}, 5.0},             // Beyond b: distance to b.
-      {{0, 0}, 0.0},              // On an end.
-      {{1.5, 0}, 0.0},            // On the segment.
-      {{6, 0}, 2.0},              // On the line, beyond b.
-      {{4, 1e-9}, 1e-9},          // Just off the end.
+      {{2, 3}, 3.0},      // Foot inside the segment.
+      {{2, -3}, 3.0},     // Other side.
+      {{-3, 4}, 5.0},     // Beyond a: distance to a.
+      {{7, -4}, 5.0},     // Beyond b: distance to b.
+      {{0, 0}, 0.0},      // On an end.
+      {{1.5, 0}, 0.0},    // On the segment.
+      {{6, 0}, 2.0},      // On the line, beyond b.
+      {{4, 1e-9}, 1e-9},  // Just off the end.
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(Str(c.p));
@@ -79,7 +77,8 @@ TEST(PointSegmentDistance, RandomPointsMatchProjectionReference) {
     const long double py = static_cast<long double>(p.y) - s.a.y;
     const long double qx = static_cast<long double>(p.x) - s.b.x;
     const long double qy = static_cast<long double>(p.y) - s.b.y;
-    long double ref = std::min(std::sqrt(px * px + py * py), std::sqrt(qx * qx + qy * qy));
+    long double ref =
+        std::min(std::sqrt(px * px + py * py), std::sqrt(qx * qx + qy * qy));
     const long double t = (px * dx + py * dy) / (dx * dx + dy * dy);
     if (t > 0 && t < 1) {
       ref = std::min(ref, std::fabs(px * dy - py * dx) / std::sqrt(dx * dx + dy * dy));
@@ -98,9 +97,9 @@ TEST(PointOnSegment, ExactPredicateOnRepresentablePoints) {
     bool on;
   };
   const Case cases[] = {
-      {{0, 0}, true},   {{4, 2}, true},      {{2, 1}, true},   {{1, 0.5}, true},
-      {{6, 3}, false},  {{-2, -1}, false},   {{2, 1.0000001}, false},
-      {{2, 0.9999999}, false},               {{3, 0}, false},
+      {{0, 0}, true},          {{4, 2}, true},          {{2, 1}, true},
+      {{1, 0.5}, true},        {{6, 3}, false},         {{-2, -1}, false},
+      {{2, 1.0000001}, false}, {{2, 0.9999999}, false}, {{3, 0}, false},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(Str(c.p));
@@ -166,13 +165,13 @@ TEST(ClassifyPoint, SquareInsideOutsideEdgeVertexBothOrientations) {
     RingSide side;
   };
   const Case cases[] = {
-      {{2, 2}, RingSide::kInside},      {{0.001, 3.999}, RingSide::kInside},
-      {{5, 2}, RingSide::kOutside},     {{-1, -1}, RingSide::kOutside},
-      {{2, 4.5}, RingSide::kOutside},   {{2, 0}, RingSide::kOnBoundary},
-      {{4, 3}, RingSide::kOnBoundary},  {{0, 1}, RingSide::kOnBoundary},
-      {{0, 0}, RingSide::kOnBoundary},  {{4, 4}, RingSide::kOnBoundary},
-      {{5, 0}, RingSide::kOutside},     // On the line of an edge, beyond it.
-      {{-3, 4}, RingSide::kOutside},    // Ray level with a vertex.
+      {{2, 2}, RingSide::kInside},     {{0.001, 3.999}, RingSide::kInside},
+      {{5, 2}, RingSide::kOutside},    {{-1, -1}, RingSide::kOutside},
+      {{2, 4.5}, RingSide::kOutside},  {{2, 0}, RingSide::kOnBoundary},
+      {{4, 3}, RingSide::kOnBoundary}, {{0, 1}, RingSide::kOnBoundary},
+      {{0, 0}, RingSide::kOnBoundary}, {{4, 4}, RingSide::kOnBoundary},
+      {{5, 0}, RingSide::kOutside},   // On the line of an edge, beyond it.
+      {{-3, 4}, RingSide::kOutside},  // Ray level with a vertex.
       {{6, 4}, RingSide::kOutside},
   };
   for (const Polygon2& ring : {ccw, Reversed(ccw)}) {
@@ -192,15 +191,14 @@ TEST(ClassifyPoint, ConcaveRingAllRotationsAndOrientations) {
     RingSide side;
   };
   const Case cases[] = {
-      {{2, 1}, RingSide::kInside},      {{0.5, 3}, RingSide::kInside},
-      {{3.5, 3.9}, RingSide::kInside},  {{2, 3}, RingSide::kOutside},   // In the notch.
-      {{2, 2}, RingSide::kOnBoundary},  {{3, 3}, RingSide::kOnBoundary},
-      {{1, 2}, RingSide::kOnBoundary},  {{3, 4}, RingSide::kOnBoundary},
-      {{2, 4}, RingSide::kOutside},     // Level with the top, across the notch.
-      {{-1, 2}, RingSide::kOutside},    // Level with the notch floor.
-      {{0.5, 2}, RingSide::kInside},    // Level with the notch floor, inside.
-      {{3.5, 2}, RingSide::kInside},
-      {{5, 4}, RingSide::kOutside},
+      {{2, 1}, RingSide::kInside},     {{0.5, 3}, RingSide::kInside},
+      {{3.5, 3.9}, RingSide::kInside}, {{2, 3}, RingSide::kOutside},  // In the notch.
+      {{2, 2}, RingSide::kOnBoundary}, {{3, 3}, RingSide::kOnBoundary},
+      {{1, 2}, RingSide::kOnBoundary}, {{3, 4}, RingSide::kOnBoundary},
+      {{2, 4}, RingSide::kOutside},   // Level with the top, across the notch.
+      {{-1, 2}, RingSide::kOutside},  // Level with the notch floor.
+      {{0.5, 2}, RingSide::kInside},  // Level with the notch floor, inside.
+      {{3.5, 2}, RingSide::kInside},   {{5, 4}, RingSide::kOutside},
   };
   for (int orientation = 0; orientation < 2; ++orientation) {
     const Polygon2 base = orientation == 0 ? u : Reversed(u);
@@ -229,9 +227,10 @@ TEST(ClassifyPoint, RandomPointsInConvexPolygonMatchHalfPlaneTest) {
     bool inside = true;
     for (size_t e = 0; e < ring.num_edges(); ++e) {
       const Segment2 s = ring.edge(e);
-      const long double cr =
-          (static_cast<long double>(s.b.x) - s.a.x) * (static_cast<long double>(p.y) - s.a.y) -
-          (static_cast<long double>(s.b.y) - s.a.y) * (static_cast<long double>(p.x) - s.a.x);
+      const long double cr = (static_cast<long double>(s.b.x) - s.a.x) *
+                                 (static_cast<long double>(p.y) - s.a.y) -
+                             (static_cast<long double>(s.b.y) - s.a.y) *
+                                 (static_cast<long double>(p.x) - s.a.x);
       if (cr <= 0) inside = false;
     }
     const RingSide expected = inside ? RingSide::kInside : RingSide::kOutside;
@@ -253,7 +252,9 @@ TEST(SignedArea, PositiveForCounterClockwiseNegativeForClockwise) {
       {"unit square", {{{0, 0}, {1, 0}, {1, 1}, {0, 1}}}, 1.0},
       {"triangle", {{{0, 0}, {4, 0}, {0, 3}}}, 6.0},
       {"offset square", {{{10, 10}, {12, 10}, {12, 13}, {10, 13}}}, 6.0},
-      {"concave U", {{{0, 0}, {4, 0}, {4, 4}, {3, 4}, {3, 2}, {1, 2}, {1, 4}, {0, 4}}}, 12.0},
+      {"concave U",
+       {{{0, 0}, {4, 0}, {4, 4}, {3, 4}, {3, 2}, {1, 2}, {1, 4}, {0, 4}}},
+       12.0},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.name);
@@ -285,7 +286,9 @@ TEST(SignedArea, TranslatedSquaresNearTheOrigin) {
   for (double offset : {0.0, -3.0, 100.0, 1e3}) {
     for (double h : {1.0 / 1024, 1.0, 16.0}) {
       SCOPED_TRACE(absl::StrCat("offset ", offset, " size ", h));
-      const Polygon2 sq{{{offset, offset}, {offset + h, offset}, {offset + h, offset + h},
+      const Polygon2 sq{{{offset, offset},
+                         {offset + h, offset},
+                         {offset + h, offset + h},
                          {offset, offset + h}}};
       const double ref = static_cast<double>(RefArea(sq));
       EXPECT_NEAR(SignedArea(sq), ref, 1e-12 * ref);
@@ -306,7 +309,9 @@ TEST(SignedArea, DISABLED_AccurateFarFromTheOrigin) {
   for (double offset : {1e4, 1e6, 1e8, 1e10, 1e12, 1e14}) {
     for (double h : {1.0 / 1024, 1.0, 16.0}) {
       SCOPED_TRACE(absl::StrCat("offset ", offset, " size ", h));
-      const Polygon2 sq{{{offset, offset}, {offset + h, offset}, {offset + h, offset + h},
+      const Polygon2 sq{{{offset, offset},
+                         {offset + h, offset},
+                         {offset + h, offset + h},
                          {offset, offset + h}}};
       const double ref = static_cast<double>(RefArea(sq));
       ASSERT_GT(ref, 0.0);
@@ -363,7 +368,8 @@ bool RefSelfIntersecting(const Polygon2& ring) {
       const Point2 y = (i + 1) % n == j ? d : c;
       if (RefOrient(x, v, y) == 0) {
         const long double dot =
-            (static_cast<long double>(x.x) - v.x) * (static_cast<long double>(y.x) - v.x) +
+            (static_cast<long double>(x.x) - v.x) *
+                (static_cast<long double>(y.x) - v.x) +
             (static_cast<long double>(x.y) - v.y) * (static_cast<long double>(y.y) - v.y);
         if (dot > 0) return true;
       }
@@ -381,13 +387,17 @@ TEST(FindSelfIntersection, TableOfRingsAllRotationsAndOrientations) {
   const Case cases[] = {
       {"square", {{{0, 0}, {1, 0}, {1, 1}, {0, 1}}}, false},
       {"triangle", {{{0, 0}, {5, 0}, {2, 3}}}, false},
-      {"concave U", {{{0, 0}, {4, 0}, {4, 4}, {3, 4}, {3, 2}, {1, 2}, {1, 4}, {0, 4}}}, false},
+      {"concave U",
+       {{{0, 0}, {4, 0}, {4, 4}, {3, 4}, {3, 2}, {1, 2}, {1, 4}, {0, 4}}},
+       false},
       {"straight-through vertex", {{{0, 0}, {1, 0}, {2, 0}, {2, 2}, {0, 2}}}, false},
       {"bow-tie", {{{0, 0}, {2, 2}, {2, 0}, {0, 2}}}, true},
       {"asymmetric bow-tie", {{{0, 0}, {3, 2}, {3, 0}, {0, 1}}}, true},
       // A spike from the top edge down to (3, 1) that folds back on itself to
       // (3, 3) instead of returning to where it started.
-      {"spike folding back", {{{0, 0}, {4, 0}, {4, 4}, {3, 4}, {3, 1}, {3, 3}, {0, 4}}}, true},
+      {"spike folding back",
+       {{{0, 0}, {4, 0}, {4, 4}, {3, 4}, {3, 1}, {3, 3}, {0, 4}}},
+       true},
       // The spike folds all the way back past its root: overlaps an adjacent
       // edge beyond the shared vertex.
       {"fold back onto previous edge", {{{0, 0}, {4, 0}, {2, 0}, {2, 3}}}, true},

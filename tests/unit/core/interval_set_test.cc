@@ -87,14 +87,19 @@ TEST(IntervalSet, UnionOfTable) {
       {"keeps a touching point at 0", {{-1, 0}}, {{0.0, 0.0}}},
       {"keeps a touching point at 1", {{1, 2}}, {{1.0, 1.0}}},
       {"keeps a single point", {{0.5, 0.5}}, {{0.5, 0.5}}},
-      {"sorts", {{0.7, 0.8}, {0.1, 0.2}, {0.4, 0.5}}, {{0.1, 0.2}, {0.4, 0.5}, {0.7, 0.8}}},
+      {"sorts",
+       {{0.7, 0.8}, {0.1, 0.2}, {0.4, 0.5}},
+       {{0.1, 0.2}, {0.4, 0.5}, {0.7, 0.8}}},
       {"merges overlapping", {{0.1, 0.4}, {0.3, 0.6}}, {{0.1, 0.6}}},
       {"merges touching", {{0.1, 0.3}, {0.3, 0.6}}, {{0.1, 0.6}}},
       {"merges touching, unsorted", {{0.3, 0.6}, {0.1, 0.3}}, {{0.1, 0.6}}},
       {"merges a point touching an end", {{0.1, 0.3}, {0.3, 0.3}}, {{0.1, 0.3}}},
       {"merges nested", {{0.1, 0.9}, {0.2, 0.3}, {0.4, 0.5}}, {{0.1, 0.9}}},
-      {"merges a chain", {{0.5, 0.6}, {0.1, 0.2}, {0.15, 0.35}, {0.3, 0.5}}, {{0.1, 0.6}}},
-      {"keeps nearly touching apart", {{0.1, 0.3}, {0.30000000001, 0.6}},
+      {"merges a chain",
+       {{0.5, 0.6}, {0.1, 0.2}, {0.15, 0.35}, {0.3, 0.5}},
+       {{0.1, 0.6}}},
+      {"keeps nearly touching apart",
+       {{0.1, 0.3}, {0.30000000001, 0.6}},
        {{0.1, 0.3}, {0.30000000001, 0.6}}},
       {"drops NaN", {{std::nan(""), 0.5}, {0.2, std::nan("")}, {0.6, 0.7}}, {{0.6, 0.7}}},
   };
@@ -199,9 +204,9 @@ TEST(IntervalSet, ContainsTable) {
     bool in;
   };
   const Case cases[] = {
-      {0.0, false}, {0.1, true},  {0.15, true}, {0.2, true},   {0.2000001, false},
-      {0.49, false}, {0.5, true}, {0.51, false}, {0.8, true},  {1.0, true},
-      {1.1, false}, {-0.1, false},
+      {0.0, false},       {0.1, true},   {0.15, true}, {0.2, true},
+      {0.2000001, false}, {0.49, false}, {0.5, true},  {0.51, false},
+      {0.8, true},        {1.0, true},   {1.1, false}, {-0.1, false},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.v);
@@ -219,7 +224,7 @@ TEST(IntervalSet, DistanceToTable) {
     double d;
   };
   const Case cases[] = {
-      {0.15, 0.0}, {0.1, 0.0}, {0.7, 0.0}, {0.0, 0.1}, {0.3, 0.1},
+      {0.15, 0.0}, {0.1, 0.0}, {0.7, 0.0}, {0.0, 0.1},  {0.3, 0.1},
       {0.5, 0.1},  {0.4, 0.2}, {1.0, 0.3}, {0.65, 0.0},
   };
   for (const Case& c : cases) {

@@ -89,7 +89,8 @@ Brute BruteCheck(const QuadraticBezier& c, const EdgeArrays& edges) {
 }
 
 EdgeArrays RandomScene(std::mt19937_64& rng, int segments) {
-  std::uniform_real_distribution<double> u(-10, 10), len(0.2, 4), ang(0, 6.283185307179586);
+  std::uniform_real_distribution<double> u(-10, 10), len(0.2, 4),
+      ang(0, 6.283185307179586);
   EdgeArrays e;
   for (int i = 0; i < segments; ++i) {
     const Point2 a{u(rng), u(rng)};
@@ -151,7 +152,8 @@ TEST(CheckCurve, ClearCurveHandComputedClearance) {
 }
 
 TEST(CheckCurve, NoEdgesMeansInfiniteClearance) {
-  const CurveCheck check = CheckCurve(QuadraticBezier({0, 0}, {1, 1}, {2, 0}), EdgeArrays{});
+  const CurveCheck check =
+      CheckCurve(QuadraticBezier({0, 0}, {1, 1}, {2, 0}), EdgeArrays{});
   EXPECT_FALSE(check.collides);
   EXPECT_EQ(check.clearance, std::numeric_limits<double>::infinity());
 }
@@ -185,7 +187,8 @@ TEST(CheckCurve, ClearanceMatchesBruteForceOnRandomScenes) {
       continue;
     }
     ++clear;
-    ASSERT_FALSE(got.collides) << "brute-force clearance " << static_cast<double>(ref.clearance);
+    ASSERT_FALSE(got.collides) << "brute-force clearance "
+                               << static_cast<double>(ref.clearance);
     ASSERT_NEAR(got.clearance, static_cast<double>(ref.clearance), 1e-9);
     ASSERT_LE(got.clearance, static_cast<double>(ref.clearance) + 1e-12) << "unsafe";
     // The nearest edge is the brute force's, unless two edges tie.
@@ -227,7 +230,7 @@ TEST(RequiredClearance, IsRobotRadiusOrATinyPositiveMargin) {
   struct Case {
     double radius, scale;
   };
-  const Case cases[] = {{0.0, 10.0}, {0.0, 1.0}, {0.0, 1e6}, {0.5, 10.0},
+  const Case cases[] = {{0.0, 10.0}, {0.0, 1.0},    {0.0, 1e6}, {0.5, 10.0},
                         {2.0, 1.0},  {1e-20, 10.0}, {1e-3, 1e3}};
   for (const Case& c : cases) {
     SCOPED_TRACE(absl::StrCat("radius ", c.radius, " scale ", c.scale));

@@ -67,13 +67,13 @@ TEST(SolveQuadratic, TwoDistinctRootsAscending) {
     std::vector<double> roots;
   };
   const Case cases[] = {
-      {1, -3, 2, {1, 2}},          // (x-1)(x-2)
-      {1, 3, 2, {-2, -1}},         // (x+1)(x+2)
-      {-1, 3, -2, {1, 2}},         // Negative leading coefficient.
-      {2, 0, -8, {-2, 2}},         // b = 0.
-      {1, -1, 0, {0, 1}},          // c = 0: a root at 0.
+      {1, -3, 2, {1, 2}},   // (x-1)(x-2)
+      {1, 3, 2, {-2, -1}},  // (x+1)(x+2)
+      {-1, 3, -2, {1, 2}},  // Negative leading coefficient.
+      {2, 0, -8, {-2, 2}},  // b = 0.
+      {1, -1, 0, {0, 1}},   // c = 0: a root at 0.
       {4, -4, -3, {-0.5, 1.5}},
-      {1e-8, -3e-8, 2e-8, {1, 2}}, // Tiny but proper coefficients.
+      {1e-8, -3e-8, 2e-8, {1, 2}},  // Tiny but proper coefficients.
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(absl::StrCat(c.a, " ", c.b, " ", c.c));
@@ -135,7 +135,8 @@ TEST(SolveQuadratic, RandomRootPairsRecovered) {
     const double r1 = u(rng), r2 = u(rng), k = scale(rng);
     // k (x - r1)(x - r2) in long double, then rounded.
     const long double a = k;
-    const long double b = -static_cast<long double>(k) * (static_cast<long double>(r1) + r2);
+    const long double b =
+        -static_cast<long double>(k) * (static_cast<long double>(r1) + r2);
     const long double c = static_cast<long double>(k) * r1 * r2;
     const std::vector<double> r =
         Quadratic(static_cast<double>(a), static_cast<double>(b), static_cast<double>(c));
@@ -158,10 +159,10 @@ TEST(SolveCubic, ThreeDistinctRealRoots) {
     std::vector<double> roots;
   };
   const Case cases[] = {
-      {1, -6, 11, -6, {1, 2, 3}},          // (x-1)(x-2)(x-3)
-      {2, 0, -2, 0, {-1, 0, 1}},           // 2x(x^2-1)
-      {-1, 0, 7, 6, {-2, -1, 3}},          // -(x+1)(x+2)(x-3)
-      {1, 0, -1e6, 0, {-1e3, 0, 1e3}},     // Wide spread.
+      {1, -6, 11, -6, {1, 2, 3}},       // (x-1)(x-2)(x-3)
+      {2, 0, -2, 0, {-1, 0, 1}},        // 2x(x^2-1)
+      {-1, 0, 7, 6, {-2, -1, 3}},       // -(x+1)(x+2)(x-3)
+      {1, 0, -1e6, 0, {-1e3, 0, 1e3}},  // Wide spread.
       {4, 0, -1, 0, {-0.5, 0, 0.5}},
   };
   for (size_t i = 0; i < std::size(cases); ++i) {
@@ -299,7 +300,8 @@ TEST(SolveCubic, SmallLeadingCoefficientAboveTheQuadraticCutoff) {
 // Monic cubic with the given roots, coefficients in long double then rounded.
 std::vector<double> CubicFromRoots(double r0, double r1, double r2) {
   const long double a = r0, b = r1, c = r2;
-  return Cubic(1, static_cast<double>(-(a + b + c)), static_cast<double>(a * b + a * c + b * c),
+  return Cubic(1, static_cast<double>(-(a + b + c)),
+               static_cast<double>(a * b + a * c + b * c),
                static_cast<double>(-a * b * c));
 }
 
@@ -311,7 +313,8 @@ TEST(SolveCubic, WidelySpreadRootsUpTo1e7) {
     double r[3];
   };
   const Case cases[] = {
-      {{1e-3, 1, 1e3}}, {{0.25, 0.5, 1e4}}, {{1e-6, 1, 1e6}}, {{0.5, 1, 1e7}}, {{-1e7, 0.5, 0.75}},
+      {{1e-3, 1, 1e3}}, {{0.25, 0.5, 1e4}},  {{1e-6, 1, 1e6}},
+      {{0.5, 1, 1e7}},  {{-1e7, 0.5, 0.75}},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(absl::StrCat(c.r[0], " ", c.r[1], " ", c.r[2]));
@@ -376,9 +379,8 @@ TEST(SolveCubic, RandomCubicsFromKnownThreeRealRoots) {
                                static_cast<long double>(r[0]) * r[2] +
                                static_cast<long double>(r[1]) * r[2]);
     const long double d = -k * static_cast<long double>(r[0]) * r[1] * r[2];
-    const std::vector<double> got =
-        Cubic(static_cast<double>(a), static_cast<double>(b), static_cast<double>(c),
-              static_cast<double>(d));
+    const std::vector<double> got = Cubic(static_cast<double>(a), static_cast<double>(b),
+                                          static_cast<double>(c), static_cast<double>(d));
     ASSERT_EQ(got.size(), 3u) << "iteration " << i << " " << Str(got);
     for (int j = 0; j < 3; ++j) {
       ASSERT_NEAR(got[j], r[j], 1e-9) << "iteration " << i << " root " << j;
@@ -397,9 +399,8 @@ TEST(SolveCubic, RandomCubicsFromOneRealRootAndAComplexPair) {
     const long double b = k * (-2 * p - r);
     const long double c = k * (p * p + q * q + 2 * p * r);
     const long double d = -k * r * (p * p + q * q);
-    const std::vector<double> got =
-        Cubic(static_cast<double>(a), static_cast<double>(b), static_cast<double>(c),
-              static_cast<double>(d));
+    const std::vector<double> got = Cubic(static_cast<double>(a), static_cast<double>(b),
+                                          static_cast<double>(c), static_cast<double>(d));
     ASSERT_EQ(got.size(), 1u) << "iteration " << i << " " << Str(got);
     ASSERT_NEAR(got[0], static_cast<double>(r), 1e-9) << "iteration " << i;
   }

@@ -34,8 +34,8 @@ LPoint L(Point2 p) { return {p.x, p.y}; }
 std::string Str(const QuadraticBezier& c) {
   std::ostringstream out;
   out.precision(17);
-  out << "P0=(" << c.p0().x << ", " << c.p0().y << ") P1=(" << c.p1().x << ", " << c.p1().y
-      << ") P2=(" << c.p2().x << ", " << c.p2().y << ")";
+  out << "P0=(" << c.p0().x << ", " << c.p0().y << ") P1=(" << c.p1().x << ", "
+      << c.p1().y << ") P2=(" << c.p2().x << ", " << c.p2().y << ")";
   return out.str();
 }
 
@@ -49,7 +49,8 @@ std::string Str(const Segment2& s) {
 // Reference curve in long double, Bernstein form.
 struct RefCurve {
   LPoint p0, p1, p2;
-  explicit RefCurve(const QuadraticBezier& c) : p0(L(c.p0())), p1(L(c.p1())), p2(L(c.p2())) {}
+  explicit RefCurve(const QuadraticBezier& c)
+      : p0(L(c.p0())), p1(L(c.p1())), p2(L(c.p2())) {}
   LPoint At(ld s) const {
     const ld t = 1 - s;
     return {t * t * p0.x + 2 * s * t * p1.x + s * s * p2.x,
@@ -86,8 +87,8 @@ ld RefPointSegmentDistance(LPoint p, LPoint a, LPoint b) {
 }
 
 // Adaptive Simpson on [a, b] in long double.
-ld Simpson(const std::function<ld(ld)>& f, ld a, ld b, ld fa, ld fm, ld fb, ld whole, ld eps,
-           int depth) {
+ld Simpson(const std::function<ld(ld)>& f, ld a, ld b, ld fa, ld fm, ld fb, ld whole,
+           ld eps, int depth) {
   const ld m = (a + b) / 2, lm = (a + m) / 2, rm = (m + b) / 2;
   const ld flm = f(lm), frm = f(rm);
   const ld left = (m - a) / 6 * (fa + 4 * flm + fm);
@@ -110,7 +111,8 @@ ld RefArcLength(const QuadraticBezier& c) {
   for (int i = 0; i < panels; ++i) {
     const ld a = ld(i) / panels, b = ld(i + 1) / panels, m = (a + b) / 2;
     const ld fa = f(a), fm = f(m), fb = f(b);
-    total += Simpson(f, a, b, fa, fm, fb, (b - a) / 6 * (fa + 4 * fm + fb), eps / panels, 40);
+    total +=
+        Simpson(f, a, b, fa, fm, fb, (b - a) / 6 * (fa + 4 * fm + fb), eps / panels, 40);
   }
   return total;
 }
@@ -300,8 +302,8 @@ void ExpectArcLength(const QuadraticBezier& c) {
   const ld ref = RefArcLength(c);
   const double got = c.ArcLength();
   ASSERT_TRUE(std::isfinite(got)) << Str(c);
-  ASSERT_LE(std::fabs(got - ref), 1e-10L * ref) << Str(c) << " got " << got << " ref "
-                                                  << static_cast<double>(ref);
+  ASSERT_LE(std::fabs(got - ref), 1e-10L * ref)
+      << Str(c) << " got " << got << " ref " << static_cast<double>(ref);
 }
 
 TEST(QuadraticBezier, ArcLengthHandComputedCases) {
@@ -311,7 +313,8 @@ TEST(QuadraticBezier, ArcLengthHandComputedCases) {
   EXPECT_NEAR(QuadraticBezier({0, 0}, {0, 0}, {3, 4}).ArcLength(), 5.0, 1e-14);
   // Runs from 0 to 4/3 and back to 1 on the x axis: (x(s) = 4s - 3s^2/...)
   // P1 = (2, 0): x(s) = 4 s (1 - s) + s^2, max at s = 2/3 with x = 4/3.
-  EXPECT_NEAR(QuadraticBezier({0, 0}, {2, 0}, {1, 0}).ArcLength(), 4.0 / 3 + 1.0 / 3, 1e-14);
+  EXPECT_NEAR(QuadraticBezier({0, 0}, {2, 0}, {1, 0}).ArcLength(), 4.0 / 3 + 1.0 / 3,
+              1e-14);
   // A point: zero length.
   EXPECT_EQ(QuadraticBezier({1, 1}, {1, 1}, {1, 1}).ArcLength(), 0.0);
   // y = x^2 from (-1, 1) to (1, 1): sqrt(5) + asinh(2) / 2.
@@ -338,8 +341,10 @@ TEST(QuadraticBezier, ArcLengthOfNearlyStraightCurvesMatchesAdaptiveSimpson) {
   std::uniform_real_distribution<double> expo(-7, -1), ang(0, 2 * std::numbers::pi);
   for (int i = 0; i < 300; ++i) {
     const Point2 p0 = gen.RandomPoint(), p2 = gen.RandomPoint();
-    const double len = Norm(p2 - p0) * std::pow(10.0, expo(gen.rng())), a = ang(gen.rng());
-    ExpectArcLength({p0, 0.5 * (p0 + p2) + Point2{len * std::cos(a), len * std::sin(a)}, p2});
+    const double len = Norm(p2 - p0) * std::pow(10.0, expo(gen.rng())),
+                 a = ang(gen.rng());
+    ExpectArcLength(
+        {p0, 0.5 * (p0 + p2) + Point2{len * std::cos(a), len * std::sin(a)}, p2});
   }
   // Control point 1e-6 off the midpoint along the chord (straight, speed
   // nearly constant) and off it in both directions.
@@ -439,8 +444,10 @@ TEST(QuadraticBezier, MaxCurvatureMatchesDenseSampling) {
         best_k = k;
       }
     }
-    const ld lo = std::max<ld>(0, ld(best_k - 1) / n), hi = std::min<ld>(1, ld(best_k + 1) / n);
-    for (int k = 0; k <= n; ++k) sampled = std::max(sampled, r.Curvature(lo + (hi - lo) * k / n));
+    const ld lo = std::max<ld>(0, ld(best_k - 1) / n),
+             hi = std::min<ld>(1, ld(best_k + 1) / n);
+    for (int k = 0; k <= n; ++k)
+      sampled = std::max(sampled, r.Curvature(lo + (hi - lo) * k / n));
     // Golden-section refinement of the maximum, for a tighter comparison.
     const ld refined = -RefMinimise([&](ld s) { return -r.Curvature(s); }, 2000);
     const double got = c.MaxCurvature();
@@ -456,8 +463,8 @@ TEST(QuadraticBezier, MaxCurvatureOfVertexInsideAndOutside) {
   EXPECT_NEAR(QuadraticBezier({-1, 1}, {0, -1}, {1, 1}).MaxCurvature(), 2.0, 1e-14);
   // y = x^2 over [1, 3] (P1 = (2, 3), where the end tangents meet): vertex
   // outside, so the maximum is at x = 1: 2 / (1 + 4)^1.5.
-  EXPECT_NEAR(QuadraticBezier({1, 1}, {2, 3}, {3, 9}).MaxCurvature(), 2 / std::pow(5.0, 1.5),
-              1e-14);
+  EXPECT_NEAR(QuadraticBezier({1, 1}, {2, 3}, {3, 9}).MaxCurvature(),
+              2 / std::pow(5.0, 1.5), 1e-14);
 }
 
 TEST(QuadraticBezier, MaxCurvatureOfStraightCurveIsZero) {
@@ -496,8 +503,8 @@ TEST(QuadraticBezier, DISABLED_MaxCurvatureOfCollinearOvershootIsInfinite) {
     Point2 p0, p1, p2;
   };
   const Case cases[] = {
-      {{0, 0}, {2, 0}, {1, 0}},   {{0, 0}, {-1, 0}, {1, 0}}, {{0, 0}, {3, 0}, {1, 0}},
-      {{0, 0}, {0, 2}, {0, 1}},   {{0, 0}, {1.5, 1.5}, {1, 1}}, {{-2, 1}, {-6, 1}, {4, 1}},
+      {{0, 0}, {2, 0}, {1, 0}}, {{0, 0}, {-1, 0}, {1, 0}},    {{0, 0}, {3, 0}, {1, 0}},
+      {{0, 0}, {0, 2}, {0, 1}}, {{0, 0}, {1.5, 1.5}, {1, 1}}, {{-2, 1}, {-6, 1}, {4, 1}},
   };
   for (const Case& c : cases) {
     const QuadraticBezier q(c.p0, c.p1, c.p2);
@@ -518,7 +525,9 @@ int RefContact(const QuadraticBezier& c, const Segment2& seg) {
   const ld dx = b.x - a.x, dy = b.y - a.y, len = std::sqrt(dx * dx + dy * dy);
   const int n = 4000;
   auto side = [&](LPoint q) { return (dx * (q.y - a.y) - dy * (q.x - a.x)) / len; };
-  auto along = [&](LPoint q) { return (dx * (q.x - a.x) + dy * (q.y - a.y)) / (len * len); };
+  auto along = [&](LPoint q) {
+    return (dx * (q.x - a.x) + dy * (q.y - a.y)) / (len * len);
+  };
   LPoint prev = r.At(0);
   for (int i = 1; i <= n; ++i) {
     const LPoint q = r.At(ld(i) / n);
@@ -555,7 +564,8 @@ TEST(QuadraticBezier, IntersectsMatchesBruteForceOnRandomPairs) {
         break;
     }
     // A segment through a point near the curve, so that both outcomes occur.
-    std::uniform_real_distribution<double> s(0, 1), off(-3, 3), ang(0, 2 * std::numbers::pi);
+    std::uniform_real_distribution<double> s(0, 1), off(-3, 3),
+        ang(0, 2 * std::numbers::pi);
     const Point2 near = c.Eval(s(gen.rng())) + Point2{off(gen.rng()), off(gen.rng())};
     const double a = ang(gen.rng()), len = 0.5 + 5 * s(gen.rng()), t = s(gen.rng());
     const Point2 dir{std::cos(a), std::sin(a)};
@@ -563,8 +573,8 @@ TEST(QuadraticBezier, IntersectsMatchesBruteForceOnRandomPairs) {
     const int ref = RefContact(c, seg);
     if (ref == 0) continue;
     (ref > 0 ? hits : misses)++;
-    ASSERT_EQ(c.Intersects(seg), ref > 0) << "iteration " << i << " " << Str(c) << " "
-                                          << Str(seg);
+    ASSERT_EQ(c.Intersects(seg), ref > 0)
+        << "iteration " << i << " " << Str(c) << " " << Str(seg);
     ASSERT_EQ(c.Intersects({seg.b, seg.a}), ref > 0) << "reversed, iteration " << i;
   }
   EXPECT_GT(hits, 400);
@@ -664,10 +674,12 @@ TEST(QuadraticBezier, DistanceToPointNearTheEvoluteMatchesBruteForce) {
     const ld k = sp2 / cross;
     for (ld eps : {0.0L, 1e-9L, -1e-9L, 1e-6L, -1e-6L}) {
       const ld f = k * (1 + eps);
-      const Point2 p{static_cast<double>(q.x - f * d.y), static_cast<double>(q.y + f * d.x)};
+      const Point2 p{static_cast<double>(q.x - f * d.y),
+                     static_cast<double>(q.y + f * d.x)};
       const ld ref = RefDistanceToPoint(c, p);
       const double got = c.DistanceToPoint(p);
-      SCOPED_TRACE(absl::StrCat("iteration ", i, " eps ", static_cast<double>(eps), " ", Str(c)));
+      SCOPED_TRACE(
+          absl::StrCat("iteration ", i, " eps ", static_cast<double>(eps), " ", Str(c)));
       ASSERT_LE(std::fabs(got - ref), 1e-9L) << "got " << got << " ref " << double(ref);
       ASSERT_LE(got, ref + 1e-12L) << "larger than an attained distance: unsafe";
     }
@@ -719,14 +731,16 @@ TEST(QuadraticBezier, DistanceToSegmentMatchesBruteForce) {
 
 TEST(QuadraticBezier, DistanceToSegmentHandCases) {
   const QuadraticBezier arch({0, 0}, {1, 2}, {2, 0});  // Apex (1, 1).
-  EXPECT_NEAR(arch.DistanceToSegment({{-1, 1.5}, {3, 1.5}}), 0.5, 1e-15) << "tangent parallel";
+  EXPECT_NEAR(arch.DistanceToSegment({{-1, 1.5}, {3, 1.5}}), 0.5, 1e-15)
+      << "tangent parallel";
   EXPECT_NEAR(arch.DistanceToSegment({{3, 0}, {4, 0}}), 1.0, 1e-15) << "curve end";
   EXPECT_NEAR(arch.DistanceToSegment({{1, 1.25}, {1, 3}}), 0.25, 1e-15) << "segment end";
   EXPECT_EQ(arch.DistanceToSegment({{1, 0}, {1, 3}}), 0.0) << "crossing";
   EXPECT_EQ(arch.DistanceToSegment({{0, 1}, {2, 1}}), 0.0) << "touching";
   // Parallel to a straight curve.
-  EXPECT_NEAR(QuadraticBezier({0, 0}, {1, 0}, {2, 0}).DistanceToSegment({{0.5, 2}, {1.5, 2}}),
-              2.0, 1e-15);
+  EXPECT_NEAR(
+      QuadraticBezier({0, 0}, {1, 0}, {2, 0}).DistanceToSegment({{0.5, 2}, {1.5, 2}}),
+      2.0, 1e-15);
 }
 
 }  // namespace

@@ -60,13 +60,17 @@ TEST(QueryFrame, BasicQuantities) {
 TEST(QueryFrame, RStarIsTheFarthestWorkspaceVertexDistance) {
   for (const Query& q : RandomQueries(3, 300)) {
     const QueryFrame f = QueryFrame::Create(q.s, q.t, q.workspace);
-    const ld cx = (static_cast<ld>(q.s.x) + q.t.x) / 2, cy = (static_cast<ld>(q.s.y) + q.t.y) / 2;
+    const ld cx = (static_cast<ld>(q.s.x) + q.t.x) / 2,
+             cy = (static_cast<ld>(q.s.y) + q.t.y) / 2;
     ld r = 0;
-    for (const Point2& w : q.workspace.points) r = std::max(r, std::hypot(w.x - cx, w.y - cy));
+    for (const Point2& w : q.workspace.points)
+      r = std::max(r, std::hypot(w.x - cx, w.y - cy));
     ASSERT_NEAR(f.r_star(), static_cast<double>(r), 1e-12 * static_cast<double>(r));
-    const ld len = std::hypot(static_cast<ld>(q.t.x) - q.s.x, static_cast<ld>(q.t.y) - q.s.y);
+    const ld len =
+        std::hypot(static_cast<ld>(q.t.x) - q.s.x, static_cast<ld>(q.t.y) - q.s.y);
     ASSERT_NEAR(f.length(), static_cast<double>(len), 1e-13 * static_cast<double>(len));
-    ASSERT_NEAR(f.k(), static_cast<double>(2 * r / len), 1e-12 * static_cast<double>(2 * r / len));
+    ASSERT_NEAR(f.k(), static_cast<double>(2 * r / len),
+                1e-12 * static_cast<double>(2 * r / len));
   }
 }
 
@@ -110,9 +114,9 @@ TEST(QueryFrame, PointLeftOfStartGoalHasPositiveY) {
     double sign;
   };
   const Case cases[] = {
-      {{0, 0}, {1, 0}, {0.5, 1}, +1},   {{0, 0}, {1, 0}, {0.5, -1}, -1},
-      {{0, 0}, {0, 1}, {-1, 0.5}, +1},  {{0, 0}, {0, 1}, {1, 0.5}, -1},
-      {{3, 3}, {1, 1}, {1, 3}, -1},     {{3, 3}, {1, 1}, {3, 1}, +1},
+      {{0, 0}, {1, 0}, {0.5, 1}, +1},  {{0, 0}, {1, 0}, {0.5, -1}, -1},
+      {{0, 0}, {0, 1}, {-1, 0.5}, +1}, {{0, 0}, {0, 1}, {1, 0.5}, -1},
+      {{3, 3}, {1, 1}, {1, 3}, -1},    {{3, 3}, {1, 1}, {3, 1}, +1},
       {{0, 0}, {1, 0}, {5, 0}, 0},
   };
   for (const Case& c : cases) {
@@ -186,7 +190,8 @@ TEST(QueryFrame, ControlPointMatchesPaperEquations4And5) {
   for (const Query& q : RandomQueries(9, 200)) {
     const QueryFrame f = QueryFrame::Create(q.s, q.t, q.workspace);
     // R* recomputed independently.
-    const ld cx = (static_cast<ld>(q.s.x) + q.t.x) / 2, cy = (static_cast<ld>(q.s.y) + q.t.y) / 2;
+    const ld cx = (static_cast<ld>(q.s.x) + q.t.x) / 2,
+             cy = (static_cast<ld>(q.s.y) + q.t.y) / 2;
     ld r_star = 0;
     for (const Point2& w : q.workspace.points) {
       r_star = std::max(r_star, std::hypot(w.x - cx, w.y - cy));

@@ -80,7 +80,8 @@ TEST(GrowEdges, OctagonIsSimpleAndConvexWithSidesAtDistanceR) {
       // Convex: every turn has the same sign.
       int positive = 0, negative = 0;
       for (size_t k = 0; k < 8; ++k) {
-        const Point2 a = oct.points[k], b = oct.points[(k + 1) % 8], c = oct.points[(k + 2) % 8];
+        const Point2 a = oct.points[k], b = oct.points[(k + 1) % 8],
+                     c = oct.points[(k + 2) % 8];
         const double cr = Cross(b - a, c - b);
         (cr > 0 ? positive : negative)++;
       }
@@ -100,7 +101,8 @@ TEST(GrowEdges, VerticesLieAtVertexRadiusFromTheirEnd) {
         const Point2 v = grown.edge(8 * i + k).a;
         // Each vertex sits at r / cos(pi/8) from one of the edge's ends.
         const double da = Norm(v - e.a), db = Norm(v - e.b);
-        const double d = std::min(std::abs(da - r * kVertexRadius), std::abs(db - r * kVertexRadius));
+        const double d =
+            std::min(std::abs(da - r * kVertexRadius), std::abs(db - r * kVertexRadius));
         ASSERT_LE(d, 1e-12 * (1 + r)) << "edge " << i << " vertex " << k;
         // And at least r from the edge itself.
         ASSERT_GE(static_cast<double>(RefDistance(v, e)), r - 1e-12) << i << " " << k;

@@ -31,9 +31,10 @@ struct RawScene {
 
 // The valid 10 x 10 box with two obstacles and a wall.
 RawScene BoxScene() {
-  return {Polygon2{{{0, 0}, {10, 0}, {10, 10}, {0, 10}}},
-          {Polygon2{{{4, 4}, {6, 4}, {6, 6}, {4, 6}}}, Polygon2{{{7, 1}, {9, 1}, {8, 3}}}},
-          {Polyline2{{{1, 8}, {3, 8}, {3, 9}}}}};
+  return {
+      Polygon2{{{0, 0}, {10, 0}, {10, 10}, {0, 10}}},
+      {Polygon2{{{4, 4}, {6, 4}, {6, 6}, {4, 6}}}, Polygon2{{{7, 1}, {9, 1}, {8, 3}}}},
+      {Polyline2{{{1, 8}, {3, 8}, {3, 9}}}}};
 }
 
 absl::Status Validate(const RawScene& s, const SceneLimits& limits = SceneLimits()) {
@@ -42,10 +43,12 @@ absl::Status Validate(const RawScene& s, const SceneLimits& limits = SceneLimits
 
 Scene Build(const RawScene& s) { return Scene::Build(s.workspace, s.obstacles, s.walls); }
 
-void ExpectError(const absl::Status& status, absl::StatusCode code, const std::string& prefix) {
+void ExpectError(const absl::Status& status, absl::StatusCode code,
+                 const std::string& prefix) {
   EXPECT_EQ(status.code(), code) << status;
   EXPECT_TRUE(absl::StartsWith(status.message(), prefix))
-      << "message \"" << status.message() << "\" does not start with \"" << prefix << "\"";
+      << "message \"" << status.message() << "\" does not start with \"" << prefix
+      << "\"";
 }
 
 // ---------------------------------------------------------------------------
@@ -64,7 +67,8 @@ TEST(ValidateScene, AcceptsEitherOrientationAndOptionalParts) {
   s.walls.clear();
   EXPECT_TRUE(Validate(s).ok()) << Validate(s);
   // A concave workspace.
-  s.workspace = Polygon2{{{0, 0}, {4, 0}, {4, 4}, {3, 4}, {3, 2}, {1, 2}, {1, 4}, {0, 4}}};
+  s.workspace =
+      Polygon2{{{0, 0}, {4, 0}, {4, 4}, {3, 4}, {3, 2}, {1, 2}, {1, 4}, {0, 4}}};
   EXPECT_TRUE(Validate(s).ok()) << Validate(s);
   // A two-point wall.
   s.walls.push_back(Polyline2{{{0.5, 0.5}, {0.5, 1.5}}});
@@ -81,53 +85,67 @@ TEST(ValidateScene, RejectsEachBadFieldWithItsPath) {
   using absl::StatusCode;
   const StatusCode kBad = StatusCode::kInvalidArgument;
   const std::vector<Case> cases = {
-      {"workspace with 2 points", [](RawScene* s) { s->workspace.points.resize(2); }, kBad,
-       "workspace.points:"},
+      {"workspace with 2 points", [](RawScene* s) { s->workspace.points.resize(2); },
+       kBad, "workspace.points:"},
       {"workspace with no points", [](RawScene* s) { s->workspace.points.clear(); }, kBad,
        "workspace.points:"},
-      {"obstacle with 2 points", [](RawScene* s) { s->obstacles[1].points.resize(2); }, kBad,
-       "obstacles[1].points:"},
+      {"obstacle with 2 points", [](RawScene* s) { s->obstacles[1].points.resize(2); },
+       kBad, "obstacles[1].points:"},
       {"NaN in the workspace", [](RawScene* s) { s->workspace.points[2].x = kNaN; }, kBad,
        "workspace.points[2]:"},
-      {"NaN y in an obstacle", [](RawScene* s) { s->obstacles[1].points[0].y = kNaN; }, kBad,
-       "obstacles[1].points[0]:"},
-      {"Inf in an obstacle", [](RawScene* s) { s->obstacles[0].points[1].y = kInf; }, kBad,
-       "obstacles[0].points[1]:"},
+      {"NaN y in an obstacle", [](RawScene* s) { s->obstacles[1].points[0].y = kNaN; },
+       kBad, "obstacles[1].points[0]:"},
+      {"Inf in an obstacle", [](RawScene* s) { s->obstacles[0].points[1].y = kInf; },
+       kBad, "obstacles[0].points[1]:"},
       {"-Inf in a wall", [](RawScene* s) { s->walls[0].points[2].x = -kInf; }, kBad,
        "walls[0].points[2]:"},
       {"1e300 in a wall", [](RawScene* s) { s->walls[0].points[1].x = 1e300; }, kBad,
        "walls[0].points[1]:"},
-      {"-1e300 in the workspace", [](RawScene* s) { s->workspace.points[3].y = -1e300; }, kBad,
-       "workspace.points[3]:"},
+      {"-1e300 in the workspace", [](RawScene* s) { s->workspace.points[3].y = -1e300; },
+       kBad, "workspace.points[3]:"},
       {"repeated consecutive workspace point",
        [](RawScene* s) {
-         s->workspace.points.insert(s->workspace.points.begin() + 2, s->workspace.points[1]);
+         s->workspace.points.insert(s->workspace.points.begin() + 2,
+                                    s->workspace.points[1]);
        },
        kBad, "workspace.points[2]:"},
       {"repeated consecutive obstacle point",
-       [](RawScene* s) { s->obstacles[0].points.push_back(s->obstacles[0].points.back()); },
+       [](RawScene* s) {
+         s->obstacles[0].points.push_back(s->obstacles[0].points.back());
+       },
        kBad, "obstacles[0].points[4]:"},
       {"workspace repeating its first point at the end",
-       [](RawScene* s) { s->workspace.points.push_back(s->workspace.points.front()); }, kBad,
-       "workspace.points[4]:"},
+       [](RawScene* s) { s->workspace.points.push_back(s->workspace.points.front()); },
+       kBad, "workspace.points[4]:"},
       {"obstacle repeating its first point at the end",
-       [](RawScene* s) { s->obstacles[1].points.push_back(s->obstacles[1].points.front()); },
+       [](RawScene* s) {
+         s->obstacles[1].points.push_back(s->obstacles[1].points.front());
+       },
        kBad, "obstacles[1].points[3]:"},
       {"zero-area workspace (collinear)",
-       [](RawScene* s) { s->workspace = Polygon2{{{0, 0}, {5, 0}, {10, 0}}}; }, kBad,
-       "workspace.points:"},
+       [](RawScene* s) {
+         s->workspace = Polygon2{{{0, 0}, {5, 0}, {10, 0}}};
+       },
+       kBad, "workspace.points:"},
       {"zero-area workspace (folded)",
-       [](RawScene* s) { s->workspace = Polygon2{{{0, 0}, {10, 0}, {10, 10}, {10, 0}}}; },
+       [](RawScene* s) {
+         s->workspace = Polygon2{{{0, 0}, {10, 0}, {10, 10}, {10, 0}}};
+       },
        kBad, "workspace.points:"},
       {"bow-tie workspace (symmetric)",
-       [](RawScene* s) { s->workspace = Polygon2{{{0, 0}, {10, 10}, {10, 0}, {0, 10}}}; }, kBad,
-       "workspace.points:"},
+       [](RawScene* s) {
+         s->workspace = Polygon2{{{0, 0}, {10, 10}, {10, 0}, {0, 10}}};
+       },
+       kBad, "workspace.points:"},
       {"bow-tie workspace (asymmetric)",
-       [](RawScene* s) { s->workspace = Polygon2{{{0, 0}, {10, 10}, {10, 0}, {0, 4}}}; }, kBad,
-       "workspace.points:"},
+       [](RawScene* s) {
+         s->workspace = Polygon2{{{0, 0}, {10, 10}, {10, 0}, {0, 4}}};
+       },
+       kBad, "workspace.points:"},
       {"workspace with a spike folding back",
        [](RawScene* s) {
-         s->workspace = Polygon2{{{0, 0}, {10, 0}, {10, 10}, {6, 10}, {6, 2}, {6, 8}, {0, 10}}};
+         s->workspace =
+             Polygon2{{{0, 0}, {10, 0}, {10, 10}, {6, 10}, {6, 2}, {6, 8}, {0, 10}}};
        },
        kBad, "workspace.points:"},
       {"1-point wall", [](RawScene* s) { s->walls[0].points.resize(1); }, kBad,
@@ -135,8 +153,10 @@ TEST(ValidateScene, RejectsEachBadFieldWithItsPath) {
       {"empty wall", [](RawScene* s) { s->walls.push_back(Polyline2{}); }, kBad,
        "walls[1].points:"},
       {"zero-length wall",
-       [](RawScene* s) { s->walls[0] = Polyline2{{{2, 2}, {2, 2}}}; }, kBad,
-       "walls[0].points[1]:"},
+       [](RawScene* s) {
+         s->walls[0] = Polyline2{{{2, 2}, {2, 2}}};
+       },
+       kBad, "walls[0].points[1]:"},
       {"zero-length segment inside a wall",
        [](RawScene* s) { s->walls[0].points.push_back(s->walls[0].points.back()); }, kBad,
        "walls[0].points[3]:"},
@@ -165,7 +185,8 @@ TEST(ValidateScene, CoordinateLimitIsInclusive) {
   s.workspace.points[2] = {100, 100};
   EXPECT_TRUE(Validate(s, limits).ok()) << Validate(s, limits);
   s.workspace.points[2] = {100.5, 100};
-  ExpectError(Validate(s, limits), absl::StatusCode::kInvalidArgument, "workspace.points[2]:");
+  ExpectError(Validate(s, limits), absl::StatusCode::kInvalidArgument,
+              "workspace.points[2]:");
   // The default limit accepts large but sane coordinates.
   RawScene big = BoxScene();
   for (Point2& p : big.workspace.points) p = 1e12 * p;
@@ -182,12 +203,14 @@ TEST(ValidateScene, DISABLED_AcceptsASmallWorkspaceFarFromTheOrigin) {
   struct Case {
     double offset, size;
   };
-  const Case cases[] = {{1e8, 1.0}, {1e9, 1.0}, {1e12, 10.0}, {1e14, 10.0}, {1e7, 1.0 / 1024}};
+  const Case cases[] = {
+      {1e8, 1.0}, {1e9, 1.0}, {1e12, 10.0}, {1e14, 10.0}, {1e7, 1.0 / 1024}};
   for (const Case& c : cases) {
     SCOPED_TRACE(absl::StrCat("offset ", c.offset, " size ", c.size));
     const double o = c.offset, h = c.size;
     const Polygon2 ws{{{o, o}, {o + h, o}, {o + h, o + h}, {o, o + h}}};
-    const Polygon2 obstacle{{{o + h / 4, o + h / 4}, {o + h / 2, o + h / 4}, {o + h / 2, o + h / 2}}};
+    const Polygon2 obstacle{
+        {{o + h / 4, o + h / 4}, {o + h / 2, o + h / 4}, {o + h / 2, o + h / 2}}};
     const absl::Status status = ValidateScene(ws, {obstacle}, {});
     EXPECT_TRUE(status.ok()) << status;
   }
@@ -217,10 +240,10 @@ TEST(EdgeOwner, NamesWorkspaceObstaclesAndWalls) {
   // Edges: workspace 0-3, obstacles[0] 4-7, obstacles[1] 8-10, walls[0]
   // 11-12, walls[1] 13.
   ASSERT_EQ(scene.num_edges(), 14u);
-  const char* expected[] = {"workspace",    "workspace",    "workspace",    "workspace",
-                            "obstacles[0]", "obstacles[0]", "obstacles[0]", "obstacles[0]",
-                            "obstacles[1]", "obstacles[1]", "obstacles[1]", "walls[0]",
-                            "walls[0]",     "walls[1]"};
+  const char* expected[] = {
+      "workspace",    "workspace",    "workspace",    "workspace",    "obstacles[0]",
+      "obstacles[0]", "obstacles[0]", "obstacles[0]", "obstacles[1]", "obstacles[1]",
+      "obstacles[1]", "walls[0]",     "walls[0]",     "walls[1]"};
   for (size_t i = 0; i < scene.num_edges(); ++i) {
     SCOPED_TRACE(i);
     EXPECT_EQ(EdgeOwner(scene, i), expected[i]);
@@ -228,9 +251,9 @@ TEST(EdgeOwner, NamesWorkspaceObstaclesAndWalls) {
 }
 
 TEST(EdgeOwner, SceneWithOnlyWalls) {
-  const Scene scene =
-      Scene::Build(Polygon2{{{0, 0}, {1, 0}, {0, 1}}}, {},
-                   {Polyline2{{{0.1, 0.1}, {0.2, 0.1}}}, Polyline2{{{0.1, 0.3}, {0.2, 0.3}}}});
+  const Scene scene = Scene::Build(
+      Polygon2{{{0, 0}, {1, 0}, {0, 1}}}, {},
+      {Polyline2{{{0.1, 0.1}, {0.2, 0.1}}}, Polyline2{{{0.1, 0.3}, {0.2, 0.3}}}});
   EXPECT_EQ(EdgeOwner(scene, 2), "workspace");
   EXPECT_EQ(EdgeOwner(scene, 3), "walls[0]");
   EXPECT_EQ(EdgeOwner(scene, 4), "walls[1]");

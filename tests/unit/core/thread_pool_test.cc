@@ -63,8 +63,8 @@ TEST(ThreadPool, ParallelForVisitsEveryIndexExactlyOnce) {
 TEST(ThreadPool, DISABLED_HugeChunkVisitsEveryIndexOnce) {
   for (int threads : {1, 2, 8}) {
     ThreadPool pool(threads);
-    for (size_t chunk : {std::numeric_limits<size_t>::max(),
-                         std::numeric_limits<size_t>::max() - 3}) {
+    for (size_t chunk :
+         {std::numeric_limits<size_t>::max(), std::numeric_limits<size_t>::max() - 3}) {
       SCOPED_TRACE(absl::StrCat("threads ", threads, " chunk ", chunk));
       std::vector<std::atomic<int>> visits(10);
       pool.ParallelFor(10, chunk, [&](size_t begin, size_t end) {
@@ -141,9 +141,11 @@ TEST(ThreadPool, ManyConcurrentCallersAllCompleteWithCorrectResults) {
         for (int round = 0; round < rounds; ++round) {
           const size_t n = 500 + 37 * static_cast<size_t>(c) + static_cast<size_t>(round);
           std::vector<long> out(n, 0);
-          pool.ParallelFor(n, 1 + static_cast<size_t>(c % 5), [&](size_t begin, size_t end) {
-            for (size_t i = begin; i < end; ++i) out[i] += static_cast<long>(i) * (c + 1);
-          });
+          pool.ParallelFor(n, 1 + static_cast<size_t>(c % 5),
+                           [&](size_t begin, size_t end) {
+                             for (size_t i = begin; i < end; ++i)
+                               out[i] += static_cast<long>(i) * (c + 1);
+                           });
           long sum = 0;
           for (long v : out) sum += v;
           const long n_l = static_cast<long>(n);
