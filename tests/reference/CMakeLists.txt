@@ -10,3 +10,4 @@ target_link_libraries(parapath_reference PUBLIC parapath_core PRIVATE parapath_w
 parapath_test(kernel_agreement_test.cc LIBS parapath_reference parapath_core)
 parapath_test(paper_formulas_test.cc LIBS parapath_reference parapath_core)
 parapath_test(metamorphic_test.cc LIBS parapath_reference parapath_core)
+parapath_test(determinism_test.cc LIBS parapath_reference parapath_core)
