@@ -215,7 +215,8 @@ Point2 BruteForceMapper::DirectionFromCosSin(double cos_theta, double sin_theta)
           k * (sin_theta * l_.x + cos_theta * l_.y)};
 }
 
-std::vector<Interval> BruteForceMapper::EdgeBlocked(const Segment2& edge, Point2 d) const {
+std::vector<Interval> BruteForceMapper::EdgeBlocked(const Segment2& edge,
+                                                    Point2 d) const {
   Scratch scratch;
   std::vector<Interval> out;
   EdgeBlockedInto(edge, d, &scratch, &out);
@@ -316,13 +317,13 @@ void BruteForceMapper::EdgeBlockedInto(const Segment2& edge, Point2 d, Scratch* 
       const size_t m = pts.size();
       for (size_t j = 0; j < m; ++j) {
         const double v = value(pts[j]);
-        if ((j == 0 || v >= value(pts[j - 1])) && (j + 1 == m || v >= value(pts[j + 1]))) {
+        if ((j == 0 || v >= value(pts[j - 1])) &&
+            (j + 1 == m || v >= value(pts[j + 1]))) {
           peaks.push_back({v, j});
         }
       }
-      std::sort(peaks.begin(), peaks.end(), [](const auto& x, const auto& y) {
-        return x.first > y.first;
-      });
+      std::sort(peaks.begin(), peaks.end(),
+                [](const auto& x, const auto& y) { return x.first > y.first; });
       double best = -kInf;
       for (size_t q = 0; q < std::min<size_t>(3, peaks.size()); ++q) {
         const size_t j = peaks[q].second;
@@ -333,8 +334,11 @@ void BruteForceMapper::EdgeBlockedInto(const Segment2& edge, Point2 d, Scratch* 
       }
       return best;
     };
-    if (!hi_inf) hi = std::max(hi, refine([](const Scratch::Sample& p) { return p.hi; }, hi_at));
-    if (!lo_inf) lo = std::min(lo, -refine([](const Scratch::Sample& p) { return -p.lo; }, neg_lo_at));
+    if (!hi_inf)
+      hi = std::max(hi, refine([](const Scratch::Sample& p) { return p.hi; }, hi_at));
+    if (!lo_inf)
+      lo = std::min(lo,
+                    -refine([](const Scratch::Sample& p) { return -p.lo; }, neg_lo_at));
     if (lo_inf) lo = -kInf;
     if (hi_inf) hi = kInf;
     out->push_back({lo, hi});
@@ -403,7 +407,8 @@ bool BruteForceMapper::PolylineTouchesEdges(Point2 d, double rho, int pieces) co
     int o0 = Orient(e.a, e.b, pts[0]);
     for (int j = 0; j < pieces; ++j) {
       const int o1 = Orient(e.a, e.b, pts[j + 1]);
-      if ((o0 == 0 || o1 == 0 || o0 != o1) && SegmentsTouch(pts[j], pts[j + 1], e.a, e.b)) {
+      if ((o0 == 0 || o1 == 0 || o0 != o1) &&
+          SegmentsTouch(pts[j], pts[j + 1], e.a, e.b)) {
         return true;
       }
       o0 = o1;
@@ -436,7 +441,8 @@ double DistanceToSegment(Point2 p, Point2 a, Point2 b) {
 std::vector<Segment2> SceneSegments(const Scene& scene) {
   std::vector<Segment2> out;
   auto ring = [&](const std::vector<Point2>& pts) {
-    for (size_t i = 0; i < pts.size(); ++i) out.push_back({pts[i], pts[(i + 1) % pts.size()]});
+    for (size_t i = 0; i < pts.size(); ++i)
+      out.push_back({pts[i], pts[(i + 1) % pts.size()]});
   };
   ring(scene.workspace().points);
   for (const Polygon2& o : scene.obstacles()) ring(o.points);

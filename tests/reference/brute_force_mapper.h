@@ -22,17 +22,19 @@
 //   2. group consecutive hit samples into runs;
 //   3. refine each run: its ends by bisection in s on the hit predicate (an end
 //      inside (0, 1) is where the hit point leaves the edge through one of its
-//      ends; a run that reaches the first or last sample runs off to +-infinity
-//      because the curves all converge on S and T), and its interior extremes
-//      by golden-section search in s;
+//      ends, so the run's limit there is the rho of the one curve through that
+//      end of the edge; a run that reaches the first or last sample runs off to
+//      +-infinity because the curves all converge on S and T), and its interior
+//      extremes by golden-section search in s around the best sampled ones;
 //   4. each run blocks [min rho, max rho].
 // All edges' blocked ranges are clipped to [0, 1], unioned and complemented.
 //
-// Resolution: points within touch_tolerance * R* of a ray count as on it, and
-// blocked ranges closer than merge_gap in rho are merged (two edges sharing a
-// vertex meet there; sampling sees the shared end twice with rounding). The
-// clear sets are closures, like the kernel's: a clear component of zero length
-// is dropped.
+// Resolution: points within touch_tolerance * R* of a sample's line count as
+// on it (so a vertex on line ST, or an edge along d, is seen despite rounding),
+// blocked ranges closer than merge_gap in rho are merged, and clear components
+// no longer than merge_gap are dropped. The clear sets are closures, like the
+// kernel's (interval_set.h). Differences from the kernel below these
+// resolutions are not evidence either way.
 //
 // A BruteForceMapper is an immutable value; const methods are thread-safe.
 
@@ -49,10 +51,10 @@
 namespace parapath::reference {
 
 struct BruteForceOptions {
-  int uniform_samples = 2048;    // s = i / uniform_samples, 0 < i < uniform_samples.
-  int geometric_first = 12;      // s = 2^-j and 1 - 2^-j for j in
-  int geometric_last = 50;       //   [geometric_first, geometric_last].
-  int seeds_per_edge = 9;        // Extra samples across an edge's own s-range.
+  int uniform_samples = 2048;      // s = i / uniform_samples, 0 < i < uniform_samples.
+  int geometric_first = 12;        // s = 2^-j and 1 - 2^-j for j in
+  int geometric_last = 50;         //   [geometric_first, geometric_last].
+  int seeds_per_edge = 9;          // Extra samples across an edge's own s-range.
   double touch_tolerance = 1e-12;  // Relative to R*.
   double merge_gap = 1e-12;        // In rho.
 };

@@ -45,7 +45,8 @@ TEST(Determinism, CpsIsBitIdenticalAtOneTwoAndEightThreads) {
     const RandomQuery q = MakeRandomQuery(seed);
     for (uint32_t n : {36u, 360u, 1000u}) {
       for (uint32_t chunk : {1u, 8u, 64u}) {
-        SCOPED_TRACE(testing::Message() << "seed " << seed << " N " << n << " chunk " << chunk);
+        SCOPED_TRACE(testing::Message()
+                     << "seed " << seed << " N " << n << " chunk " << chunk);
         const Cps expected = Map(serial, q, n, chunk);
         ASSERT_EQ(expected.theta_slices(), n);
         for (const Pooled& m : mappers) {

@@ -107,7 +107,8 @@ TEST(KernelAgreement, PolylineSamplingAgreesAwayFromIntervalEnds) {
         bool near_end = false;
         bool clear = false;
         for (const Interval& c : k) {
-          near_end |= std::abs(rho - c.lo) <= kEndMargin || std::abs(rho - c.hi) <= kEndMargin;
+          near_end |=
+              std::abs(rho - c.lo) <= kEndMargin || std::abs(rho - c.hi) <= kEndMargin;
           clear |= c.lo < rho && rho < c.hi;
         }
         if (near_end) continue;
@@ -121,8 +122,9 @@ TEST(KernelAgreement, PolylineSamplingAgreesAwayFromIntervalEnds) {
   }
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::printf("[kernel vs polyline] %u scenes, %zu (theta, rho) points (%zu clear); %.1f s\n",
-              kCrudeScenes, checked, clear_points, seconds);
+  std::printf(
+      "[kernel vs polyline] %u scenes, %zu (theta, rho) points (%zu clear); %.1f s\n",
+      kCrudeScenes, checked, clear_points, seconds);
   EXPECT_GT(clear_points, checked / 10);
   EXPECT_GT(checked - clear_points, checked / 10);
 }

@@ -58,12 +58,15 @@ Transform Rotation(double angle, Point2 about) {
 }
 
 Transform Scaling(double k) {
-  return {"scale " + std::to_string(k), [=](Point2 p) { return Point2{k * p.x, k * p.y}; }};
+  return {"scale " + std::to_string(k), [=](Point2 p) {
+            return Point2{k * p.x, k * p.y};
+          }};
 }
 
 Transform Translation(double dx, double dy) {
-  return {"translate " + std::to_string(dx) + ", " + std::to_string(dy),
-          [=](Point2 p) { return Point2{p.x + dx, p.y + dy}; }};
+  return {"translate " + std::to_string(dx) + ", " + std::to_string(dy), [=](Point2 p) {
+            return Point2{p.x + dx, p.y + dy};
+          }};
 }
 
 // Runs every transform over every scene and compares slices.
@@ -75,7 +78,8 @@ void ExpectInvariant(const std::vector<Transform>& transforms) {
       const RandomQuery q = MakeRandomQuery(3000 + seed);
       const Cps original = MapQuery(q, n);
       for (const Transform& t : transforms) {
-        SCOPED_TRACE(testing::Message() << t.name << ", seed " << 3000 + seed << ", N " << n);
+        SCOPED_TRACE(testing::Message()
+                     << t.name << ", seed " << 3000 + seed << ", N " << n);
         const Cps moved = MapQuery(TransformQuery(q, t.f), n);
         ASSERT_EQ(moved.theta_slices(), n);
         for (uint32_t i = 0; i < n; ++i) {
@@ -112,8 +116,8 @@ TEST(Metamorphic, RigidMotionWithScalingLeavesEverySliceUnchanged) {
   const Transform r = Rotation(0.7, {1, 2});
   const Transform s = Scaling(1e-4);
   const Transform t = Translation(-3e-3, 5e-3);
-  ExpectInvariant({{"rotate, scale 1e-4, translate",
-                    [=](Point2 p) { return t.f(s.f(r.f(p))); }}});
+  ExpectInvariant(
+      {{"rotate, scale 1e-4, translate", [=](Point2 p) { return t.f(s.f(r.f(p))); }}});
 }
 
 TEST(Metamorphic, ReflectionMapsSliceThetaToTwoPiMinusTheta) {

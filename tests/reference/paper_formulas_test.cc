@@ -67,10 +67,11 @@ PaperSlice MakePaperSlice(Point2 s, Point2 t, const Polygon2& workspace, double 
   }
   const double q_len = 2.0 * r_star;  // eq. 3: |Q_max - C| = 2 |R* - C|.
   const double ts = std::hypot(t.x - s.x, t.y - s.y);
-  p.q_max = {q_len / ts * ((t.x - s.x) * std::cos(theta) - (t.y - s.y) * std::sin(theta)) +
-                 p.c.x,
-             q_len / ts * ((t.y - s.y) * std::cos(theta) + (t.x - s.x) * std::sin(theta)) +
-                 p.c.y};
+  p.q_max = {
+      q_len / ts * ((t.x - s.x) * std::cos(theta) - (t.y - s.y) * std::sin(theta)) +
+          p.c.x,
+      q_len / ts * ((t.y - s.y) * std::cos(theta) + (t.x - s.x) * std::sin(theta)) +
+          p.c.y};
   return p;
 }
 
@@ -119,17 +120,17 @@ Eq10 PaperEq10(const PaperSlice& p, Point2 pi, Point2 pj) {
 // eq. 6: the curve point R(rho, s).
 Point2 PaperCurve(const PaperSlice& p, double rho, double s) {
   const Point2 d{p.q_max.x - p.c.x, p.q_max.y - p.c.y};
-  return {2 * (p.c.x - p.q_max.x) * rho * s * s + 2 * d.x * rho * s + (p.t.x - p.s.x) * s +
-              p.s.x,
-          2 * (p.c.y - p.q_max.y) * rho * s * s + 2 * d.y * rho * s + (p.t.y - p.s.y) * s +
-              p.s.y};
+  return {2 * (p.c.x - p.q_max.x) * rho * s * s + 2 * d.x * rho * s +
+              (p.t.x - p.s.x) * s + p.s.x,
+          2 * (p.c.y - p.q_max.y) * rho * s * s + 2 * d.y * rho * s +
+              (p.t.y - p.s.y) * s + p.s.y};
 }
 
 struct Tangency {
-  bool exists = false;  // eq. 11 has two real roots (A != 0, (B + C) C > 0).
-  double rho = 0.0;     // eq. 12, the root larger in magnitude.
-  double s = 0.0;       // eq. 13 for it.
-  double t = 0.0;       // eq. 9 for it.
+  bool exists = false;     // eq. 11 has two real roots (A != 0, (B + C) C > 0).
+  double rho = 0.0;        // eq. 12, the root larger in magnitude.
+  double s = 0.0;          // eq. 13 for it.
+  double t = 0.0;          // eq. 9 for it.
   double other_rho = 0.0;  // eq. 12, the other root.
   double other_s = 0.0;    // eq. 13 for the other root.
 };
@@ -249,7 +250,8 @@ void ExpectEnd(double kernel, const PaperEnd& paper, const Tangency& tg, Counts*
     EXPECT_GE(tg.t, 0.0);
     EXPECT_LE(tg.t, 1.0);
     // ... and, as the paper says (Fig. 5), the smaller root's contact does not.
-    EXPECT_TRUE(tg.other_s <= 0.0 || tg.other_s >= 1.0) << "other root's s " << tg.other_s;
+    EXPECT_TRUE(tg.other_s <= 0.0 || tg.other_s >= 1.0)
+        << "other root's s " << tg.other_s;
     // The valid root is the larger one when it is positive.
     if (tg.rho > 0) {
       EXPECT_GT(tg.rho, tg.other_rho);
@@ -299,11 +301,12 @@ TEST(PaperFormulas, KernelEndsAreVertexOrTangencyContactsOnRandomEdges) {
       CompareEdge(start, goal, workspace, a, b, i, kSlices, &counts);
     }
   }
-  std::printf("[paper formulas] vertex ends %zu, tangency ends %zu, run-off ends %zu, "
-              "empty %zu; max relative error %.3g (over the condition factor), "
-              "%.3g for ends in [0, 1]\n",
-              counts.vertex, counts.tangency, counts.run_off, counts.empty,
-              counts.max_rel_error, counts.max_rel_in_unit);
+  std::printf(
+      "[paper formulas] vertex ends %zu, tangency ends %zu, run-off ends %zu, "
+      "empty %zu; max relative error %.3g (over the condition factor), "
+      "%.3g for ends in [0, 1]\n",
+      counts.vertex, counts.tangency, counts.run_off, counts.empty, counts.max_rel_error,
+      counts.max_rel_in_unit);
   EXPECT_GT(counts.vertex, 50000u);
   EXPECT_GT(counts.tangency, 10000u);
   EXPECT_GT(counts.run_off, 10000u);
@@ -338,7 +341,8 @@ TEST(PaperFormulas, EdgeTangentToAChosenCurveEndsAtItsRho) {
     const double h = rng.Uniform(0.001, 0.05);  // Short, so it stays in the strip.
     const double before = rng.Uniform(0.2, 0.8);
     const Point2 a{x.x - before * h * tangent.x, x.y - before * h * tangent.y};
-    const Point2 b{x.x + (1 - before) * h * tangent.x, x.y + (1 - before) * h * tangent.y};
+    const Point2 b{x.x + (1 - before) * h * tangent.x,
+                   x.y + (1 - before) * h * tangent.y};
     SCOPED_TRACE(testing::Message() << "trial " << trial << " slice " << i);
     const Interval k = EdgeBlockedInterval(frame.ToFrame(a), frame.ToFrame(b), params);
     ASSERT_FALSE(k.is_empty());
@@ -354,8 +358,9 @@ TEST(PaperFormulas, EdgeTangentToAChosenCurveEndsAtItsRho) {
     EXPECT_NEAR(tg.t, before, 1e-4) << "eq. 9";
     CompareEdge(start, goal, workspace, a, b, i, kSlices, &counts);
   }
-  std::printf("[paper formulas, tangent edges] %zu tangency ends; max relative error %.3g\n",
-              counts.tangency, max_rel);
+  std::printf(
+      "[paper formulas, tangent edges] %zu tangency ends; max relative error %.3g\n",
+      counts.tangency, max_rel);
   EXPECT_GE(counts.tangency, 3000u);
 }
 
@@ -401,7 +406,8 @@ TEST(PaperFormulas, EdgeParallelToCqHasZeroAAndVertexContactEnds) {
     const Point2 a{1.5 + 0.05 * d.x, 0.05 * d.y};
     const Point2 b{1.5 + 0.15 * d.x, 0.15 * d.y};
     const Eq10 e = PaperEq10(p, a, b);
-    EXPECT_LE(std::abs(e.a), 1e-12 * std::hypot(d.x, d.y) * std::hypot(b.x - a.x, b.y - a.y));
+    EXPECT_LE(std::abs(e.a),
+              1e-12 * std::hypot(d.x, d.y) * std::hypot(b.x - a.x, b.y - a.y));
     const Interval k = EdgeBlockedInterval(frame.ToFrame(a), frame.ToFrame(b), params);
     const double ra = PaperRho(p, a, PaperS(p, a));
     const double rb = PaperRho(p, b, PaperS(p, b));

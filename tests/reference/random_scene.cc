@@ -49,8 +49,8 @@ RandomQuery MakeRandomQuery(uint32_t seed) {
   Rng rng(seed * 7919u + 17u);
   for (;;) {
     const Point2 offset{rng.Uniform(-30.0, 30.0), rng.Uniform(-30.0, 30.0)};
-    Polygon2 workspace{RandomStar(rng, offset, rng.Uniform(7.0, 10.0),
-                                  rng.UniformInt(5, 12), 0.6)};
+    Polygon2 workspace{
+        RandomStar(rng, offset, rng.Uniform(7.0, 10.0), rng.UniformInt(5, 12), 0.6)};
     std::vector<Polygon2> obstacles;
     const int num_obstacles = rng.UniformInt(1, 4);
     for (int i = 0; i < num_obstacles; ++i) {
@@ -76,7 +76,8 @@ RandomQuery MakeRandomQuery(uint32_t seed) {
       }
       walls.push_back(std::move(w));
     }
-    Scene scene = Scene::Build(std::move(workspace), std::move(obstacles), std::move(walls));
+    Scene scene =
+        Scene::Build(std::move(workspace), std::move(obstacles), std::move(walls));
     auto draw = [&](Point2* p) {
       for (int attempt = 0; attempt < 2000; ++attempt) {
         *p = {offset.x + rng.Uniform(-10.0, 10.0), offset.y + rng.Uniform(-10.0, 10.0)};
