@@ -392,6 +392,11 @@ TEST(DegenerateGeometry, ForThetaCloseToZeroOrPiMatchesReference) {
   const Segment2 before_s{{-1, -1}, {-1, 1}};
   const QueryFrame frame = QueryFrame::Create(start, goal, workspace);
   const BruteForceMapper brute(start, goal, workspace, {beyond_t, before_s});
+  EdgeArrays edges;
+  edges.AppendRing(workspace.points);
+  edges.AppendSegment(beyond_t.a, beyond_t.b);
+  edges.AppendSegment(before_s.a, before_s.b);
+  const EdgeArrays local = frame.ToFrame(edges);
   const double pi = std::numbers::pi;
   struct Row {
     double theta;
@@ -407,6 +412,9 @@ TEST(DegenerateGeometry, ForThetaCloseToZeroOrPiMatchesReference) {
         EdgeBlockedInterval(frame.ToFrame(row.wall.a), frame.ToFrame(row.wall.b), p);
     const std::vector<Interval> r = brute.EdgeBlocked(
         row.wall, brute.DirectionFromCosSin(std::cos(row.theta), std::sin(row.theta)));
+    // Whatever its accuracy, the slice's clear set stays well formed.
+    SliceScratch scratch;
+    EXPECT_TRUE(WellFormedClearSet(MapSlice(local, p, &scratch).intervals()));
     ASSERT_EQ(r.size(), 1u);
     EXPECT_EQ(k.hi, r[0].hi);
     EXPECT_NEAR(k.lo, r[0].lo, kReferenceTol)

@@ -8,7 +8,8 @@
 //    18), the kernel -- called as core/cps_mapper.cc calls it: QueryFrame,
 //    ToFrame, SliceParams::ForIndex, MapSlice -- gives the same number of clear
 //    intervals as the brute-force sampler of brute_force_mapper.h, with every
-//    end within 1e-6 in rho. Prints the largest end error seen.
+//    end within 1e-6 in rho. Prints the largest end error seen. The same again
+//    at N = 360 on 24 more scenes (MatchesBruteForceAtOneDegreeSlices).
 // 2. PolylineSamplingAgreesAwayFromIntervalEnds: a cruder check that does not
 //    look for interval ends at all. It samples (theta_k, rho) points, draws the
 //    curve as a 2048-chord polyline and tests the chords against every edge by
@@ -83,6 +84,36 @@ TEST(KernelAgreement, MatchesBruteForceOnRandomConcaveScenes) {
   EXPECT_GT(interior_ends, slices);
   EXPECT_GT(multi, slices / 20);
   EXPECT_GT(full, 0u);
+}
+
+// The same at N = 360 on fewer scenes: ten times as many distinct thetas,
+// including the sharp slices one degree from theta = 0 and pi.
+TEST(KernelAgreement, MatchesBruteForceAtOneDegreeSlices) {
+  constexpr uint32_t kFineScenes = 24;
+  constexpr uint32_t kFineSlices = 360;
+  const auto t0 = std::chrono::steady_clock::now();
+  double max_error = 0.0;
+  size_t slices = 0;
+  for (uint32_t seed = 2000; seed < 2000 + kFineScenes; ++seed) {
+    const RandomQuery q = MakeRandomQuery(seed);
+    const std::vector<IntervalSet> kernel =
+        KernelClearSets(q.scene, q.start, q.goal, kFineSlices);
+    const BruteForceMapper brute(q.start, q.goal, q.scene);
+    for (uint32_t i = 0; i < kFineSlices; ++i) {
+      const std::vector<Interval>& k = kernel[i].intervals();
+      const std::vector<Interval> r = brute.ClearIntervals(i, kFineSlices);
+      EXPECT_TRUE(IntervalsAgree(k, r, kMaxError)) << "seed " << seed << " slice " << i;
+      const double e = MaxEndError(k, r);
+      if (std::isfinite(e)) max_error = std::max(max_error, e);
+      ++slices;
+    }
+  }
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::printf(
+      "[kernel vs brute force, N = %u] %u scenes, %zu slices; max end error %.3g; "
+      "%.1f s\n",
+      kFineSlices, kFineScenes, slices, max_error, seconds);
 }
 
 TEST(KernelAgreement, PolylineSamplingAgreesAwayFromIntervalEnds) {
