@@ -40,6 +40,12 @@ CpsRaster Cps::Raster(uint32_t rho_cells) const {
 }
 
 bool operator==(const Cps& a, const Cps& b) {
+  const QueryFrame& fa = a.frame_;
+  const QueryFrame& fb = b.frame_;
+  if (!(fa.start() == fb.start()) || !(fa.goal() == fb.goal()) ||
+      fa.r_star() != fb.r_star()) {
+    return false;
+  }
   if (a.slices_.size() != b.slices_.size()) return false;
   for (size_t i = 0; i < a.slices_.size(); ++i) {
     if (a.slices_[i].theta != b.slices_[i].theta) return false;

@@ -55,6 +55,7 @@ class Cps {
   // REQUIRES: rho_cells > 0.
   [[nodiscard]] CpsRaster Raster(uint32_t rho_cells) const;
 
+  // Same query (start, goal, R*) and bit-identical slices.
   friend bool operator==(const Cps& a, const Cps& b);
 
  private:

@@ -64,10 +64,14 @@ RingSide ClassifyPoint(const Polygon2& ring, Point2 p) {
 }
 
 double SignedArea(const Polygon2& ring) {
+  // Relative to the first point, so that rings far from the origin do not
+  // cancel.
   double twice = 0.0;
   const size_t n = ring.points.size();
-  for (size_t i = 0, j = n - 1; i < n; j = i++) {
-    twice += Cross(ring.points[j], ring.points[i]);
+  if (n < 3) return 0.0;
+  const Point2 o = ring.points[0];
+  for (size_t i = 1; i + 1 < n; ++i) {
+    twice += Cross(ring.points[i] - o, ring.points[i + 1] - o);
   }
   return 0.5 * twice;
 }

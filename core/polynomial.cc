@@ -2,13 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 namespace parapath {
 namespace {
 
 double PolishCubicRoot(double a, double b, double c, double d, double x) {
-  for (int iter = 0; iter < 3; ++iter) {
+  for (int iter = 0; iter < 8; ++iter) {
     const double f = ((a * x + b) * x + c) * x + d;
     const double df = (3.0 * a * x + 2.0 * b) * x + c;
     if (df == 0.0 || !std::isfinite(f)) break;
@@ -67,22 +68,52 @@ int SolveCubic(double a, double b, double c, double d, double roots[3]) {
   const double half_q = 0.5 * big_q;
   const double third_p = big_p / 3.0;
   const double disc = half_q * half_q + third_p * third_p * third_p;
+  // A discriminant within rounding of 0 is a double root. Bound the rounding
+  // error of P and Q by the size of the terms they are computed from, and
+  // carry it into (Q/2)^2 + (P/3)^3.
+  constexpr double kEps = std::numeric_limits<double>::epsilon();
+  const double err_p = 4.0 * kEps * (std::abs(q) + std::abs(p * p3));
+  const double err_q =
+      4.0 * kEps * (std::abs(2.0 * p3 * p3 * p3) + std::abs(p3 * q) + std::abs(r));
+  const double disc_tol = 4.0 * (std::abs(half_q) * err_q + third_p * third_p * err_p) +
+                          4.0 * kEps * (half_q * half_q + std::abs(third_p * third_p * third_p));
   int n = 0;
-  if (disc > 0.0) {
+  if (disc > disc_tol) {
     // One real root; choose the cube root without cancellation.
     const double u = std::cbrt(-half_q - std::copysign(std::sqrt(disc), half_q));
     const double y = u != 0.0 ? u - third_p / u : 0.0;
     roots[n++] = y - p3;
-  } else if (big_p == 0.0) {
+  } else if (big_p >= 0.0) {
     roots[n++] = -p3;  // Triple root.
   } else {
-    // Three real roots (two may coincide): the trigonometric form.
+    // Three real roots (two may coincide): the trigonometric form gives the
+    // largest one accurately; deflating by it gives the other two from a
+    // quadratic, without the acos round-off that widely spread roots suffer.
     const double m = 2.0 * std::sqrt(-third_p);
     const double arg = std::clamp(-half_q / (-third_p * std::sqrt(-third_p)), -1.0, 1.0);
     const double phi = std::acos(arg) / 3.0;
+    double big = 0.0;
     for (int k = 0; k < 3; ++k) {
-      roots[n++] = m * std::cos(phi - 2.0 * std::numbers::pi * k / 3.0) - p3;
+      const double root = m * std::cos(phi - 2.0 * std::numbers::pi * k / 3.0) - p3;
+      if (std::abs(root) > std::abs(big)) big = root;
     }
+    big = PolishCubicRoot(a, b, c, d, big);
+    roots[n++] = big;
+    // (x - big)(a x^2 + qb x + qc): backward deflation, from the constant
+    // term up, is the stable direction for the largest root.
+    double qb = 0.0;
+    double qc = 0.0;
+    if (big != 0.0) {
+      qc = -d / big;
+      qb = (qc - c) / big;
+    }
+    double rest[2];
+    const int m_rest = SolveQuadratic(a, qb, qc, rest);
+    if (m_rest == 0) {
+      // Rounding pushed a double root's pair off the real line: keep its middle.
+      roots[n++] = -qb / (2.0 * a);
+    }
+    for (int i = 0; i < m_rest; ++i) roots[n++] = rest[i];
   }
   for (int i = 0; i < n; ++i) roots[i] = PolishCubicRoot(a, b, c, d, roots[i]);
   std::sort(roots, roots + n);

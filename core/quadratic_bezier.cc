@@ -94,11 +94,14 @@ double QuadraticBezier::MaxCurvature() const {
   if (mm > 0.0) {
     s_star = std::clamp(-Dot(f.b, f.m) / (2.0 * mm), 0.0, 1.0);
   }
-  const double speed = Norm(Derivative(s_star));
   const double cross = 2.0 * std::abs(Cross(f.b, f.m));  // |R' x R''|, constant.
-  if (speed == 0.0) {
-    return cross == 0.0 && mm == 0.0 ? 0.0 : std::numeric_limits<double>::infinity();
+  if (cross <= 1e-14 * Norm(f.b) * Norm(f.m)) {
+    // Collinear control points: a straight curve (curvature 0), unless the
+    // control point lies beyond an end, so that the curve stops and reverses
+    // inside (0, 1): a cusp.
+    return s_star > 0.0 && s_star < 1.0 ? std::numeric_limits<double>::infinity() : 0.0;
   }
+  const double speed = Norm(Derivative(s_star));
   return cross / (speed * speed * speed);
 }
 

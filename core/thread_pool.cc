@@ -74,7 +74,7 @@ void ThreadPool::ParallelFor(size_t n, size_t chunk,
                              const std::function<void(size_t, size_t)>& body) {
   if (n == 0) return;
   chunk = std::max<size_t>(chunk, 1);
-  const size_t num_chunks = (n + chunk - 1) / chunk;
+  const size_t num_chunks = n / chunk + (n % chunk != 0);  // No overflow for huge chunks.
   if (workers_.empty() || num_chunks == 1) {
     for (size_t begin = 0; begin < n; begin += chunk) body(begin, std::min(n, begin + chunk));
     return;

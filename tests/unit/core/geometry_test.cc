@@ -286,6 +286,7 @@ TEST(SignedArea, TranslatedSquaresNearTheOrigin) {
   for (double offset : {0.0, -3.0, 100.0, 1e3}) {
     for (double h : {1.0 / 1024, 1.0, 16.0}) {
       SCOPED_TRACE(absl::StrCat("offset ", offset, " size ", h));
+      if ((offset + h) - offset != h) continue;  // Not representable at this offset.
       const Polygon2 sq{{{offset, offset},
                          {offset + h, offset},
                          {offset + h, offset + h},
@@ -297,18 +298,19 @@ TEST(SignedArea, TranslatedSquaresNearTheOrigin) {
   }
 }
 
-// BUG (core/geometry.cc, SignedArea): the shoelace sum of Cross(p_j, p_i) uses
+// Regression (once a bug in core/geometry.cc, SignedArea): the shoelace sum of Cross(p_j, p_i) uses
 // absolute coordinates, so far from the origin it cancels catastrophically.
 // Minimal repro: the unit square at (1e8, 1e8), i.e. {(1e8, 1e8),
 // (1e8 + 1, 1e8), (1e8 + 1, 1e8 + 1), (1e8, 1e8 + 1)}, has SignedArea 0 (should
 // be 1), and at (1e12, 1e12) it is -1.3e8 (wrong sign). ValidateScene then
 // rejects such a workspace as "zero area" although every coordinate is far
 // under max_abs_coordinate (1e15) (see scene_validation_test). Summing
-// Cross(p_j - p_0, p_i - p_0) fixes it. Disabled until core is fixed.
-TEST(SignedArea, DISABLED_AccurateFarFromTheOrigin) {
+// Cross(p_j - p_0, p_i - p_0) fixes it. Fixed in core; kept as a regression test.
+TEST(SignedArea, AccurateFarFromTheOrigin) {
   for (double offset : {1e4, 1e6, 1e8, 1e10, 1e12, 1e14}) {
     for (double h : {1.0 / 1024, 1.0, 16.0}) {
       SCOPED_TRACE(absl::StrCat("offset ", offset, " size ", h));
+      if ((offset + h) - offset != h) continue;  // Not representable at this offset.
       const Polygon2 sq{{{offset, offset},
                          {offset + h, offset},
                          {offset + h, offset + h},

@@ -224,15 +224,15 @@ TEST(SolveCubic, DoubleRootCubicKeepsItsSimpleRootAndReturnsOnlyRoots) {
   }
 }
 
-// BUG (core/polynomial.cc, SolveCubic): the double root of a cubic with exact
+// Regression (once a bug in core/polynomial.cc, SolveCubic): the double root of a cubic with exact
 // coefficients is lost in about a third of these cases. Minimal repro:
 // SolveCubic(1, -4, 5, -2) = (x - 1)^2 (x - 2) returns only {2}. p / 3 is
 // not exact, so the discriminant (Q/2)^2 + (P/3)^3, exactly 0, comes out as
 // +1.6e-17 and the one-real-root branch runs. The discriminant needs a
 // tolerance relative to the size of its terms (then the trigonometric branch,
 // with the argument of acos clamped, and the Newton polish give both roots).
-// Disabled until core is fixed.
-TEST(SolveCubic, DISABLED_DoubleRootIsReported) {
+// Fixed in core; kept as a regression test.
+TEST(SolveCubic, DoubleRootIsReported) {
   ExpectRootsNear(Cubic(1, -4, 5, -2), {1, 2}, 1e-7);  // The minimal repro.
   for (const DoubleRootCase& c : SmallIntegerDoubleRoots()) {
     SCOPED_TRACE(absl::StrCat("(x - ", c.r, ")^2 (x - ", c.q, ")"));
@@ -326,7 +326,7 @@ TEST(SolveCubic, WidelySpreadRootsUpTo1e7) {
   }
 }
 
-// BUG (core/polynomial.cc, SolveCubic): with one root much larger than the
+// Regression (once a bug in core/polynomial.cc, SolveCubic): with one root much larger than the
 // others (spread >= ~1e8), the trigonometric form loses the moderate roots
 // (acos near +-1 amplifies rounding by 1 / sqrt(eps), times the root scale)
 // and the three Newton steps of PolishCubicRoot are not enough to recover
@@ -338,8 +338,8 @@ TEST(SolveCubic, WidelySpreadRootsUpTo1e7) {
 // convergence (or deflation by the large root) fixes it. In DistanceToPoint
 // such cubics arise only for points near the evolute of a nearly straight
 // curve, where the distance is flat, so no distance error was observed.
-// Disabled until core is fixed.
-TEST(SolveCubic, DISABLED_WidelySpreadRootsBeyond1e8) {
+// Fixed in core; kept as a regression test.
+TEST(SolveCubic, WidelySpreadRootsBeyond1e8) {
   struct Case {
     double r[3];
   };

@@ -476,14 +476,14 @@ TEST(QuadraticBezier, MaxCurvatureOfStraightCurveIsZero) {
   EXPECT_EQ(QuadraticBezier({1, 1}, {1, 1}, {1, 1}).MaxCurvature(), 0.0);
 }
 
-// BUG (core/quadratic_bezier.cc, MaxCurvature): a straight curve whose control
+// Regression (once a bug in core/quadratic_bezier.cc, MaxCurvature): a straight curve whose control
 // point coincides with an end point (zero speed at that end, but no reversal:
 // the curve is the plain segment P0P2 and Curvature(s) is 0 everywhere) gives
 // +inf, against the header's "0 for a straight curve". The speed is exactly 0
 // at s* = 0 (or 1), |R' x R''| is 0, and the `mm == 0.0` condition sends it to
 // +inf. The planner can return such a curve: in the theta = pi slice,
-// rho = |L| / (4 R*) puts Q on S. Disabled until core is fixed.
-TEST(QuadraticBezier, DISABLED_MaxCurvatureOfStraightCurveWithZeroSpeedEndIsZero) {
+// rho = |L| / (4 R*) puts Q on S. Fixed in core; kept as a regression test.
+TEST(QuadraticBezier, MaxCurvatureOfStraightCurveWithZeroSpeedEndIsZero) {
   EXPECT_EQ(QuadraticBezier({-3, 2}, {-3, 2}, {5, 2}).MaxCurvature(), 0.0);  // P1 = P0.
   EXPECT_EQ(QuadraticBezier({-3, 2}, {5, 2}, {5, 2}).MaxCurvature(), 0.0);   // P1 = P2.
   // Curvature agrees that the curve is straight.
@@ -491,14 +491,14 @@ TEST(QuadraticBezier, DISABLED_MaxCurvatureOfStraightCurveWithZeroSpeedEndIsZero
   EXPECT_EQ(QuadraticBezier({-3, 2}, {-3, 2}, {5, 2}).Curvature(0.5), 0.0);
 }
 
-// BUG (core/quadratic_bezier.cc, MaxCurvature): the header promises +inf for a
+// Regression (once a bug in core/quadratic_bezier.cc, MaxCurvature): the header promises +inf for a
 // cusp. A collinear control point outside the chord makes the curve run past
 // an end and reverse (R'(s*) = 0 with s* inside (0, 1)), but the computed
 // speed at s* is a rounding residue (~1e-16) in most cases, and then
 // 0 / tiny^3 = 0 is returned; only when the residue happens to be exactly 0
 // (e.g. P0 (0,0), P1 (1.5,1.5), P2 (1,1)) is the answer +inf. So the same kind
-// of curve reports 0 or +inf by rounding luck. Disabled until core is fixed.
-TEST(QuadraticBezier, DISABLED_MaxCurvatureOfCollinearOvershootIsInfinite) {
+// of curve reports 0 or +inf by rounding luck. Fixed in core; kept as a regression test.
+TEST(QuadraticBezier, MaxCurvatureOfCollinearOvershootIsInfinite) {
   struct Case {
     Point2 p0, p1, p2;
   };

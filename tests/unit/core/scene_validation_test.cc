@@ -193,13 +193,13 @@ TEST(ValidateScene, CoordinateLimitIsInclusive) {
   EXPECT_TRUE(Validate(big).ok()) << Validate(big);
 }
 
-// BUG (core/geometry.cc, SignedArea; seen here through ValidateScene): a
+// Regression (once a bug in core/geometry.cc, SignedArea; seen here through ValidateScene): a
 // small valid workspace far from the origin is rejected with
 // "workspace.points: the ring has zero area" because SignedArea cancels
 // catastrophically on absolute coordinates. Minimal repro: ValidateScene on
 // the unit square {(1e8, 1e8), (1e8 + 1, 1e8), (1e8 + 1, 1e8 + 1),
-// (1e8, 1e8 + 1)} with no obstacles. Disabled until core is fixed.
-TEST(ValidateScene, DISABLED_AcceptsASmallWorkspaceFarFromTheOrigin) {
+// (1e8, 1e8 + 1)} with no obstacles. Fixed in core; kept as a regression test.
+TEST(ValidateScene, AcceptsASmallWorkspaceFarFromTheOrigin) {
   struct Case {
     double offset, size;
   };

@@ -54,13 +54,13 @@ TEST(ThreadPool, ParallelForVisitsEveryIndexExactlyOnce) {
   }
 }
 
-// BUG (core/thread_pool.cc, ParallelFor): `(n + chunk - 1) / chunk` wraps
+// Regression (once a bug in core/thread_pool.cc, ParallelFor): `(n + chunk - 1) / chunk` wraps
 // around for a chunk near SIZE_MAX (a natural way to say "one chunk"), giving
 // num_chunks = 0: on a pool with workers the body is never called and
 // ParallelFor returns at once. Minimal repro: ThreadPool pool(2);
 // pool.ParallelFor(10, SIZE_MAX, body) calls body 0 times (a pool of 1 takes
-// the serial path and is correct). Disabled until core is fixed.
-TEST(ThreadPool, DISABLED_HugeChunkVisitsEveryIndexOnce) {
+// the serial path and is correct). Fixed in core; kept as a regression test.
+TEST(ThreadPool, HugeChunkVisitsEveryIndexOnce) {
   for (int threads : {1, 2, 8}) {
     ThreadPool pool(threads);
     for (size_t chunk :
