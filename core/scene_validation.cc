@@ -11,8 +11,9 @@ namespace {
 absl::Status CheckPoints(const std::vector<Point2>& points, absl::string_view path,
                          size_t min_points, bool closed, const SceneLimits& limits) {
   if (points.size() < min_points) {
-    return absl::InvalidArgumentError(absl::StrCat(path, ".points: has ", points.size(),
-                                                   " points, fewer than ", min_points));
+    return absl::InvalidArgumentError(
+        absl::StrCat(path, ".points: has ", points.size(),
+                     points.size() == 1 ? " point" : " points", ", fewer than ", min_points));
   }
   for (size_t i = 0; i < points.size(); ++i) {
     const Point2 p = points[i];
@@ -40,40 +41,50 @@ absl::Status CheckPoints(const std::vector<Point2>& points, absl::string_view pa
   return absl::OkStatus();
 }
 
+// `field`.`sub`, or `sub` alone for an empty field.
+std::string Join(absl::string_view field, absl::string_view sub) {
+  return field.empty() ? std::string(sub) : absl::StrCat(field, ".", sub);
+}
+
 }  // namespace
 
 absl::Status ValidateScene(const Polygon2& workspace, const std::vector<Polygon2>& obstacles,
-                           const std::vector<Polyline2>& walls, const SceneLimits& limits) {
+                           const std::vector<Polyline2>& walls, const SceneLimits& limits,
+                           absl::string_view field) {
   // Size first, so that an absurd scene is refused before any O(n) work.
   size_t edges = workspace.points.size();
   for (const Polygon2& o : obstacles) edges += o.points.size();
   for (const Polyline2& w : walls) edges += w.num_edges();
   if (edges > limits.max_edges) {
-    return absl::ResourceExhaustedError(absl::StrCat(
-        "obstacles: the scene has ", edges, " edges, over the limit of ", limits.max_edges));
+    return absl::ResourceExhaustedError(
+        absl::StrCat(field.empty() ? "scene" : field, ": has ", edges,
+                     " edges, over the limit of ", limits.max_edges));
   }
-  if (absl::Status s = CheckPoints(workspace.points, "workspace", 3, true, limits); !s.ok()) {
+  const std::string ws = Join(field, "workspace");
+  if (absl::Status s = CheckPoints(workspace.points, ws, 3, true, limits); !s.ok()) {
     return s;
-  }
-  if (SignedArea(workspace) == 0.0) {
-    return absl::InvalidArgumentError("workspace.points: the ring has zero area");
   }
   size_t e1 = 0;
   size_t e2 = 0;
   if (FindSelfIntersection(workspace, &e1, &e2)) {
-    return absl::InvalidArgumentError(absl::StrCat("workspace.points: edges ", e1, " and ",
-                                                   e2, " intersect (self-intersecting ring)"));
+    return absl::InvalidArgumentError(absl::StrCat(
+        ws, ".points: edges ", e1, " and ", e2, " intersect (self-intersecting ring)"));
+  }
+  if (SignedArea(workspace) == 0.0) {
+    return absl::InvalidArgumentError(absl::StrCat(ws, ".points: the ring has zero area"));
   }
   for (size_t i = 0; i < obstacles.size(); ++i) {
-    if (absl::Status s = CheckPoints(obstacles[i].points, absl::StrCat("obstacles[", i, "]"),
-                                     3, true, limits);
+    if (absl::Status s = CheckPoints(obstacles[i].points,
+                                     Join(field, absl::StrCat("obstacles[", i, "]")), 3, true,
+                                     limits);
         !s.ok()) {
       return s;
     }
   }
   for (size_t i = 0; i < walls.size(); ++i) {
-    if (absl::Status s =
-            CheckPoints(walls[i].points, absl::StrCat("walls[", i, "]"), 2, false, limits);
+    if (absl::Status s = CheckPoints(walls[i].points,
+                                     Join(field, absl::StrCat("walls[", i, "]")), 2, false,
+                                     limits);
         !s.ok()) {
       return s;
     }

@@ -5,8 +5,8 @@
 // names of the parapath.v1 messages, e.g.
 //   "workspace.points[3]: repeats the previous point"
 //   "start: inside obstacles[2]"
-// A scene's messages are relative to the Scene message; the conversion layer
-// prefixes "scene.".
+// A scene's messages name its fields below `field`, the path of the Scene
+// itself ("scene" in a PlanRequest; empty for paths relative to the Scene).
 //
 // Pure functions; thread-safe.
 
@@ -40,7 +40,8 @@ struct SceneLimits {
 [[nodiscard]] absl::Status ValidateScene(const Polygon2& workspace,
                                          const std::vector<Polygon2>& obstacles,
                                          const std::vector<Polyline2>& walls,
-                                         const SceneLimits& limits = SceneLimits());
+                                         const SceneLimits& limits = SceneLimits(),
+                                         absl::string_view field = "");
 
 // The Scene field path of the ring or chain that owns edge `edge_index`:
 // "workspace", "obstacles[i]" or "walls[j]".

@@ -151,7 +151,7 @@ std::vector<BadCase> BadCases() {
        [](auto* r) {
          SetPoints(r->mutable_scene()->mutable_workspace()->mutable_points(), {{0, 0}});
        },
-       kInvalid, "scene.workspace.points: has 1 points, fewer than 3"},
+       kInvalid, "scene.workspace.points: has 1 point, fewer than 3"},
       {"workspace with 2 points",
        [](auto* r) {
          SetPoints(r->mutable_scene()->mutable_workspace()->mutable_points(),
@@ -164,7 +164,7 @@ std::vector<BadCase> BadCases() {
        [](auto* r) {
          SetPoints(r->mutable_scene()->mutable_obstacles(0)->mutable_points(), {{1, 1}});
        },
-       kInvalid, "scene.obstacles[0].points: has 1 points, fewer than 3"},
+       kInvalid, "scene.obstacles[0].points: has 1 point, fewer than 3"},
       {"obstacle with 2 points",
        [](auto* r) {
          SetPoints(r->mutable_scene()->add_obstacles()->mutable_points(),
@@ -177,7 +177,7 @@ std::vector<BadCase> BadCases() {
        [](auto* r) {
          SetPoints(r->mutable_scene()->mutable_walls(0)->mutable_points(), {{3, 3}});
        },
-       kInvalid, "scene.walls[0].points: has 1 points, fewer than 2"},
+       kInvalid, "scene.walls[0].points: has 1 point, fewer than 2"},
       // Repeated points.
       {"duplicate consecutive workspace points",
        [](auto* r) {
@@ -221,12 +221,12 @@ std::vector<BadCase> BadCases() {
                    {{0, 0}, {10, 10}, {10, 0}, {0, 10}});
        },
        kInvalid, "scene.workspace.points: "},
-      {"zero-area workspace",
+      {"zero-area workspace (a ring folding back on itself)",
        [](auto* r) {
          SetPoints(r->mutable_scene()->mutable_workspace()->mutable_points(),
                    {{0, 0}, {5, 0}, {10, 0}});
        },
-       kInvalid, "scene.workspace.points: the ring has zero area"},
+       kInvalid, "scene.workspace.points: edges 1 and 2 intersect"},
       // Absurd sizes.
       {"workspace coordinate 1e300", [](auto* r) { WorkspacePoint(r, 2)->set_x(1e300); },
        kInvalid, "scene.workspace.points[2]: coordinate magnitude exceeds"},
@@ -239,7 +239,8 @@ std::vector<BadCase> BadCases() {
        "options.theta_slices: 100000000 is outside"},
       {"theta_slices 3", [](auto* r) { r->mutable_options()->set_theta_slices(3); },
        kInvalid, "options.theta_slices: 3 is outside"},
-      {"scene over max_edges", [](auto*) {}, C::kResourceExhausted, "scene.",
+      {"scene over max_edges", [](auto*) {}, C::kResourceExhausted,
+       "scene: has 9 edges, over the limit of 5",
        SceneLimits{.max_edges = 5}},
       {"path_samples 1", [](auto* r) { r->mutable_options()->set_path_samples(1); },
        kInvalid, "options.path_samples: "},
