@@ -79,21 +79,57 @@ void ClearSetBuilder::Reset() {
   middle_.clear();
 }
 
+void ClearSetBuilder::SortMiddle() {
+  const size_t n = middle_.size();
+  if (n < 32) {
+    std::sort(middle_.begin(), middle_.end(),
+              [](const Interval& a, const Interval& b) { return a.lo < b.lo; });
+    return;
+  }
+  // Counting sort into n buckets of lo (every lo lies in (0, 1)).
+  const auto buckets = static_cast<uint32_t>(n);
+  auto bucket_of = [&](double lo) {
+    const auto b = static_cast<uint32_t>(lo * buckets);
+    return b < buckets ? b : buckets - 1;
+  };
+  bucket_start_.assign(buckets + 1, 0);
+  for (const Interval& i : middle_) ++bucket_start_[bucket_of(i.lo) + 1];
+  for (uint32_t b = 0; b < buckets; ++b) bucket_start_[b + 1] += bucket_start_[b];
+  sorted_.resize(n);
+  for (const Interval& i : middle_) sorted_[bucket_start_[bucket_of(i.lo)]++] = i;
+  // Insertion sort: elements are out of order only within a bucket.
+  for (size_t i = 1; i < n; ++i) {
+    const Interval v = sorted_[i];
+    size_t j = i;
+    while (j > 0 && sorted_[j - 1].lo > v.lo) {
+      sorted_[j] = sorted_[j - 1];
+      --j;
+    }
+    sorted_[j] = v;
+  }
+  middle_.swap(sorted_);
+}
+
 IntervalSet ClearSetBuilder::ClearSet() {
+  if (zero_cap_ >= 1.0 || (zero_cap_ >= 0.0 && zero_cap_ >= one_cap_)) return IntervalSet();
   const double lo = zero_cap_ >= 0.0 ? zero_cap_ : 0.0;  // Clear area starts at or after lo.
   const double hi = one_cap_ <= 1.0 ? one_cap_ : 1.0;    // ... and ends at or before hi.
-  if (zero_cap_ >= 1.0 || one_cap_ <= 0.0 || (zero_cap_ >= 0.0 && zero_cap_ >= one_cap_)) {
-    return IntervalSet();
-  }
   // Keep the middle intervals that poke out of the caps.
   size_t kept = 0;
   for (const Interval& i : middle_) {
     if (i.hi > lo && i.lo < hi) middle_[kept++] = i;
   }
   middle_.resize(kept);
-  if (zero_cap_ >= 0.0) middle_.push_back({0.0, zero_cap_});
-  if (one_cap_ <= 1.0) middle_.push_back({one_cap_, 1.0});
-  return IntervalSet::UnionOf(&middle_).ComplementInUnit();
+  SortMiddle();
+  // Sweep: the gaps between the blocked intervals are the clear components.
+  std::vector<Interval> clear;
+  double cursor = lo;
+  for (const Interval& i : middle_) {
+    if (i.lo > cursor) clear.push_back({cursor, i.lo});
+    cursor = std::max(cursor, i.hi);
+  }
+  if (hi > cursor) clear.push_back({cursor, hi});
+  return IntervalSet(std::move(clear));
 }
 
 }  // namespace parapath

@@ -12,6 +12,7 @@
 #define PARAPATH_CORE_INTERVAL_SET_H_
 
 #include <cstddef>
+#include <cstdint>
 #include <utility>
 #include <vector>
 
@@ -43,7 +44,8 @@ class IntervalSet {
   [[nodiscard]] static IntervalSet Unit() { return IntervalSet({{0.0, 1.0}}); }
 
   // Clips each interval to [0, 1], drops empty ones, sorts and merges
-  // overlapping or touching intervals. Sorts `intervals` in place.
+  // overlapping or touching intervals. Uses `intervals` as scratch: it is left
+  // clipped, filtered and sorted.
   [[nodiscard]] static IntervalSet UnionOf(std::vector<Interval>* intervals);
 
   // The closure of [0, 1] minus this set: the components left between the
@@ -93,9 +95,15 @@ class ClearSetBuilder {
   [[nodiscard]] IntervalSet ClearSet();
 
  private:
+  // Sorts middle_ by lo: a bucket pass by lo, then insertion sort, which
+  // only has to fix order inside buckets. O(n) for spread-out ends.
+  void SortMiddle();
+
   double zero_cap_ = -1.0;  // Max hi over intervals with lo <= 0; -1: none.
   double one_cap_ = 2.0;    // Min lo over intervals with hi >= 1; 2: none.
   std::vector<Interval> middle_;
+  std::vector<Interval> sorted_;       // Scratch for SortMiddle.
+  std::vector<uint32_t> bucket_start_;  // Scratch for SortMiddle.
 };
 
 }  // namespace parapath

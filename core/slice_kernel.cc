@@ -60,23 +60,34 @@ Interval EdgeBlockedF(double s0, double y0, double f0, double s1, double y1, dou
   const double ds = s1 - s0;
   if (ds == 0.0) return {lo, hi};  // Parallel to d: f is linear in y' on the edge.
   const double dy = y1 - y0;
+  const bool inside = s0 > 0.0 && s0 < 1.0 && s1 > 0.0 && s1 < 1.0;
+  if (inside) {
+    // The common case. f' has at most one root in (0, 1), so the piece holds
+    // the stationary point exactly when ds * f' changes sign between its ends:
+    // ds * f'(s) ~ dy s(1 - s) - ds y (1 - 2 s), with no division.
+    const double d0 = dy * s0 * (1.0 - s0) - ds * y0 * (1.0 - 2.0 * s0);
+    const double d1 = dy * s1 * (1.0 - s1) - ds * y1 * (1.0 - 2.0 * s1);
+    if (!(d0 * d1 < 0.0)) return {lo, hi};
+  }
   const double slope = dy / ds;
   // y' on the edge's line at s = 0 and at s = 1.
   const double alpha = y0 - slope * s0;
   const double gamma = y0 + slope * (1.0 - s0);
-  // A piece reaching the strip's sides runs off to +-infinity there.
-  auto run_off = [&](double y_side) {
-    if (y_side > 0.0) {
-      hi = kInf;
-    } else if (y_side < 0.0) {
-      lo = -kInf;
-    } else {
-      lo = -kInf;  // Through S or T itself: block everything (conservative).
-      hi = kInf;
-    }
-  };
-  if ((s0 <= 0.0) != (s1 <= 0.0)) run_off(alpha);
-  if ((s0 >= 1.0) != (s1 >= 1.0)) run_off(gamma);
+  if (!inside) {
+    // A piece reaching the strip's sides runs off to +-infinity there.
+    auto run_off = [&](double y_side) {
+      if (y_side > 0.0) {
+        hi = kInf;
+      } else if (y_side < 0.0) {
+        lo = -kInf;
+      } else {
+        lo = -kInf;  // Through S or T itself: block everything (conservative).
+        hi = kInf;
+      }
+    };
+    if ((s0 <= 0.0) != (s1 <= 0.0)) run_off(alpha);
+    if ((s0 >= 1.0) != (s1 >= 1.0)) run_off(gamma);
+  }
   // Tangency contact (eqs. 10-13): one stationary point when alpha gamma > 0.
   if (alpha * gamma > 0.0) {
     const double abs_alpha = std::abs(alpha);

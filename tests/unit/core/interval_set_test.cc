@@ -257,5 +257,50 @@ TEST(IntervalSet, EqualityIsExact) {
   EXPECT_EQ(IntervalSet::Unit(), Union({{-1, 2}}));
 }
 
+// ClearSetBuilder must give exactly UnionOf(...).ComplementInUnit() for any
+// mix of intervals: reaching below 0 or above 1, infinite, empty, and enough of
+// them (> 32) to take the bucket-sort path, with ties and nested intervals.
+TEST(ClearSetBuilder, MatchesUnionAndComplementOnRandomMixes) {
+  std::mt19937 rng(77);
+  std::uniform_real_distribution<double> u(-0.2, 1.2);
+  std::uniform_int_distribution<int> count(0, 400);
+  std::uniform_int_distribution<int> kind(0, 9);
+  ClearSetBuilder builder;
+  for (int trial = 0; trial < 2000; ++trial) {
+    SCOPED_TRACE(trial);
+    std::vector<Interval> all;
+    const int n = count(rng);
+    for (int i = 0; i < n; ++i) {
+      double a = u(rng);
+      double b = a + 0.02 * std::abs(u(rng));
+      switch (kind(rng)) {
+        case 0: b = kInf; break;
+        case 1: a = -kInf; break;
+        case 2: std::swap(a, b); break;  // Empty.
+        case 3: if (!all.empty()) a = all.back().lo; break;  // A tie.
+        default: break;
+      }
+      all.push_back({a, b});
+    }
+    builder.Reset();
+    for (const Interval& i : all) builder.Add(i);
+    const IntervalSet got = builder.ClearSet();
+    std::vector<Interval> copy = all;
+    const IntervalSet want = IntervalSet::UnionOf(&copy).ComplementInUnit();
+    EXPECT_EQ(got, want);
+  }
+}
+
+TEST(ClearSetBuilder, ResetForgetsEverything) {
+  ClearSetBuilder builder;
+  builder.Add({-1.0, 2.0});
+  EXPECT_TRUE(builder.ClearSet().empty());
+  builder.Reset();
+  EXPECT_EQ(builder.ClearSet(), IntervalSet::Unit());
+  builder.Reset();
+  builder.Add({0.25, 0.5});
+  EXPECT_EQ(builder.ClearSet(), Union({{0.0, 0.25}, {0.5, 1.0}}));
+}
+
 }  // namespace
 }  // namespace parapath
