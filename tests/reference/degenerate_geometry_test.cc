@@ -198,11 +198,13 @@ TEST(DegenerateGeometry, VertexOnLineStBeyondTOrBeforeSBlocksOnlyTheOvershoot) {
 // a clear component's end at rho = 0 means "the straight segment ST is free").
 //
 // Note: this test fails on the current kernel, on purpose. In the slices on
-// the far side of ST from the obstacle the blocked set is the single point
-// rho = 0; the mapper unions it to [0, 0] and ComplementInUnit turns that into
-// the clear component [0, 1], indistinguishable from a free ST. The reference
-// gives the same closure, so the agreement check passes; the hand expectation
-// does not. See the report of this test suite for the analysis.
+// the far side of ST from the obstacle (and in every regular slice for the
+// wall) the blocked set is the single point rho = 0 (the edge's interval is
+// [g f, -0]); the complement in [0, 1] (ClearSetBuilder::ClearSet, as
+// ComplementInUnit before it) starts the clear component at that blocked end,
+// giving [-0, x]: the closure of (0, x], indistinguishable from a free ST.
+// The reference gives the same closure, so the agreement check passes; the
+// hand expectation does not. See the report of this test suite.
 TEST(DegenerateGeometry, VertexOnSegmentStBlocksRhoZeroInEverySlice) {
   Case vertex = MakeCase("vertex on segment ST, obstacle above");
   vertex.obstacles = {Polygon2{{{2, 0}, {3, 1.5}, {1, 1.5}}}};
