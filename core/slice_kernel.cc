@@ -43,10 +43,16 @@ Interval DegenerateEdgeInterval(Point2 a, Point2 b, const SliceParams& p) {
   return {DegenerateReachRho(-sig_hi, p.k), kInf};
 }
 
-// The kernel proper, in terms of the ends' oblique s, their y', and their
-// f = y' / (s (1 - s)) (read only for an end inside the strip 0 < s < 1).
-// Returns the blocked range of f; rho = g f.
-Interval EdgeBlockedF(double s0, double y0, double f0, double s1, double y1, double f1) {
+// One end of an edge in slice coordinates: frame (x', y'), oblique s, and
+// f = y' / (s (1 - s)) (read only when 0 < s < 1).
+struct EdgeEnd {
+  double x, y, s, f;
+};
+
+// The kernel proper. Returns the blocked range of f; rho = g f.
+Interval EdgeBlockedF(const EdgeEnd& e0, const EdgeEnd& e1, const SliceParams& p) {
+  const double s0 = e0.s;
+  const double s1 = e1.s;
   if ((s0 <= 0.0 && s1 <= 0.0) || (s0 >= 1.0 && s1 >= 1.0)) return Interval::Empty();
   double lo = kInf;
   double hi = -kInf;
@@ -55,24 +61,29 @@ Interval EdgeBlockedF(double s0, double y0, double f0, double s1, double y1, dou
     hi = std::max(hi, f);
   };
   // Ends inside the strip: vertex contact (eqs. 7-8).
-  if (s0 > 0.0 && s0 < 1.0) take(f0);
-  if (s1 > 0.0 && s1 < 1.0) take(f1);
+  if (s0 > 0.0 && s0 < 1.0) take(e0.f);
+  if (s1 > 0.0 && s1 < 1.0) take(e1.f);
   const double ds = s1 - s0;
   if (ds == 0.0) return {lo, hi};  // Parallel to d: f is linear in y' on the edge.
-  const double dy = y1 - y0;
+  const double dx = e1.x - e0.x;
+  const double dy = e1.y - e0.y;
   const bool inside = s0 > 0.0 && s0 < 1.0 && s1 > 0.0 && s1 < 1.0;
   if (inside) {
     // The common case. f' has at most one root in (0, 1), so the piece holds
     // the stationary point exactly when ds * f' changes sign between its ends:
     // ds * f'(s) ~ dy s(1 - s) - ds y (1 - 2 s), with no division.
-    const double d0 = dy * s0 * (1.0 - s0) - ds * y0 * (1.0 - 2.0 * s0);
-    const double d1 = dy * s1 * (1.0 - s1) - ds * y1 * (1.0 - 2.0 * s1);
+    const double d0 = dy * s0 * (1.0 - s0) - ds * e0.y * (1.0 - 2.0 * s0);
+    const double d1 = dy * s1 * (1.0 - s1) - ds * e1.y * (1.0 - 2.0 * s1);
     if (!(d0 * d1 < 0.0)) return {lo, hi};
   }
-  const double slope = dy / ds;
-  // y' on the edge's line at s = 0 and at s = 1.
-  const double alpha = y0 - slope * s0;
-  const double gamma = y0 + slope * (1.0 - s0);
+  // y' where the edge's line meets the strip's sides s = 0 (the line through S
+  // along d) and s = 1 (through T): alpha = lambda sin(theta), with lambda the
+  // distance along d from S (or T) to the crossing. Computed from the ends'
+  // coordinates directly, this stays accurate when |cot theta| is huge, where
+  // extrapolating y' along s from far-away ends would cancel.
+  const double den = p.cos * dy - p.sin * dx;
+  const double alpha = p.sin * (e0.x * dy - e0.y * dx) / den;
+  const double gamma = p.sin * ((e0.x - 1.0) * dy - e0.y * dx) / den;
   if (!inside) {
     // A piece reaching the strip's sides runs off to +-infinity there.
     auto run_off = [&](double y_side) {
@@ -88,14 +99,16 @@ Interval EdgeBlockedF(double s0, double y0, double f0, double s1, double y1, dou
     if ((s0 <= 0.0) != (s1 <= 0.0)) run_off(alpha);
     if ((s0 >= 1.0) != (s1 >= 1.0)) run_off(gamma);
   }
-  // Tangency contact (eqs. 10-13): one stationary point when alpha gamma > 0.
+  // Tangency contact (eqs. 10-13): one stationary point when alpha gamma > 0,
+  // at s* = |alpha| / (|alpha| + sqrt(alpha gamma)), with
+  // f(s*) = sign(alpha) (sqrt|alpha| + sqrt|gamma|)^2 (eq. 12's larger root).
   if (alpha * gamma > 0.0) {
     const double abs_alpha = std::abs(alpha);
-    const double s_star = abs_alpha / (abs_alpha + std::sqrt(alpha * gamma));
+    const double root = std::sqrt(alpha * gamma);
+    const double s_star = abs_alpha / (abs_alpha + root);
     if (s_star > std::min(s0, s1) && s_star < std::max(s0, s1)) {
-      // f at s*, evaluated on the edge itself (second-order in any error of s*).
-      const double y_star = y0 + slope * (s_star - s0);
-      take(y_star / (s_star * (1.0 - s_star)));
+      const double sum = std::sqrt(abs_alpha) + std::sqrt(std::abs(gamma));
+      take(std::copysign(sum * sum, alpha));
     }
   }
   return {lo, hi};
@@ -127,9 +140,16 @@ SliceParams SliceParams::ForTheta(double theta, double k) {
   } else if (theta == std::numbers::pi) {
     p.kind = SliceKind::kTowardStart;
   } else {
-    const double sn = std::sin(theta);
-    p.cot = std::cos(theta) / sn;
-    p.g = 1.0 / (2.0 * k * sn);
+    p.sin = std::sin(theta);
+    p.cos = std::cos(theta);
+    if (std::abs(p.sin) < 1e-150) {
+      // Within 1e-150 of 0 or pi the exact degenerate answer is the answer
+      // to far below rounding, and 1 / sin would overflow.
+      p.kind = p.cos > 0.0 ? SliceKind::kTowardGoal : SliceKind::kTowardStart;
+    } else {
+      p.cot = p.cos / p.sin;
+      p.g = 1.0 / (2.0 * k * p.sin);
+    }
   }
   return p;
 }
@@ -138,7 +158,9 @@ Interval EdgeBlockedInterval(Point2 a, Point2 b, const SliceParams& p) {
   if (p.kind != SliceKind::kRegular) return DegenerateEdgeInterval(a, b, p);
   const double s0 = a.x - a.y * p.cot;
   const double s1 = b.x - b.y * p.cot;
-  return FToRho(EdgeBlockedF(s0, a.y, VertexF(s0, a.y), s1, b.y, VertexF(s1, b.y)), p.g);
+  return FToRho(EdgeBlockedF({a.x, a.y, s0, VertexF(s0, a.y)},
+                             {b.x, b.y, s1, VertexF(s1, b.y)}, p),
+                p.g);
 }
 
 IntervalSet MapSlice(const EdgeArrays& e, const SliceParams& p, SliceScratch* scratch) {
@@ -172,7 +194,8 @@ IntervalSet MapSlice(const EdgeArrays& e, const SliceParams& p, SliceScratch* sc
     const double ya = e.y[a];
     const double yb = e.y[b];
     if (upper ? (ya < 0.0 && yb < 0.0) : (ya > 0.0 && yb > 0.0)) continue;
-    blocked.Add(FToRho(EdgeBlockedF(s[a], ya, f[a], s[b], yb, f[b]), p.g));
+    blocked.Add(FToRho(
+        EdgeBlockedF({e.x[a], ya, s[a], f[a]}, {e.x[b], yb, s[b], f[b]}, p), p.g));
   }
   return blocked.ClearSet();
 }

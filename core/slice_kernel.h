@@ -57,6 +57,8 @@ enum class SliceKind {
 struct SliceParams {
   double theta = 0.0;
   SliceKind kind = SliceKind::kRegular;
+  double sin = 0.0;  // sin(theta), kRegular only.
+  double cos = 0.0;  // cos(theta), kRegular only.
   double cot = 0.0;  // cot(theta), kRegular only.
   double g = 0.0;    // 1 / (2 k sin theta), kRegular only.
   double k = 1.0;    // 2 R* / |L|.
@@ -65,7 +67,8 @@ struct SliceParams {
   // degenerate slices, decided by index rather than by sin(theta) == 0.
   // REQUIRES: n > 0, index < n, k > 0.
   [[nodiscard]] static SliceParams ForIndex(uint32_t index, uint32_t n, double k);
-  // The same for an arbitrary theta in [0, 2 pi) (exact 0 and pi degenerate).
+  // The same for an arbitrary theta in [0, 2 pi): exactly 0 and pi, and within
+  // |sin theta| < 1e-150 of them, are the degenerate slices.
   [[nodiscard]] static SliceParams ForTheta(double theta, double k);
 };
 

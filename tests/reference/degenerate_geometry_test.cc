@@ -194,31 +194,33 @@ TEST(DegenerateGeometry, VertexOnLineStBeyondTOrBeforeSBlocksOnlyTheOvershoot) {
 
 // A vertex of an obstacle on the segment ST (or a wall lying on it) touches the
 // straight curve rho = 0, which is the same curve in every slice, so rho = 0 is
-// blocked in every slice and no clear interval may start at 0 (interval_set.h:
-// a clear component's end at rho = 0 means "the straight segment ST is free").
-//
-// Note: this test fails on the current kernel, on purpose. In the slices on
-// the far side of ST from the obstacle (and in every regular slice for the
-// wall) the blocked set is the single point rho = 0 (the edge's interval is
-// [g f, -0]); the complement in [0, 1] (ClearSetBuilder::ClearSet, as
-// ComplementInUnit before it) starts the clear component at that blocked end,
-// giving [-0, x]: the closure of (0, x], indistinguishable from a free ST.
-// The reference gives the same closure, so the agreement check passes; the
-// hand expectation does not. See the report of this test suite.
+// blocked in every slice. The CPS says so once (Cps::straight_clear, false);
+// a slice whose only contact at rho = 0 is that touch keeps a clear interval
+// starting at 0, open there (cps.h). No end is ever -0.
 TEST(DegenerateGeometry, VertexOnSegmentStBlocksRhoZeroInEverySlice) {
   Case vertex = MakeCase("vertex on segment ST, obstacle above");
   vertex.obstacles = {Polygon2{{{2, 0}, {3, 1.5}, {1, 1.5}}}};
   Case wall = MakeCase("wall lying on segment ST");
   wall.walls = {Polyline2{{{1, 0}, {3, 0}}}};
-  for (const Case& c : {vertex, wall}) {
+  Case free = MakeCase("obstacle above, clear of ST");
+  free.obstacles = {Polygon2{{{2, 0.1}, {3, 1.5}, {1, 1.5}}}};
+  for (const Case& c : {vertex, wall, free}) {
     SCOPED_TRACE(c.name);
     const std::vector<IntervalSet> kernel = CheckAgainstReference(c);
     for (uint32_t i = 0; i < kSlices; ++i) {
-      const std::vector<Interval>& k = kernel[i].intervals();
-      EXPECT_TRUE(k.empty() || k.front().lo > 0.0)
-          << "slice " << i << ": clear " << FormatIntervals(k)
-          << " starts at rho = 0, but the segment ST touches the obstacle";
+      for (const Interval& iv : kernel[i].intervals()) {
+        EXPECT_FALSE(std::signbit(iv.lo)) << "slice " << i << ": " << iv.lo;
+      }
     }
+    const Scene scene = Build(c);
+    const QueryFrame frame = QueryFrame::Create(c.start, c.goal, scene.workspace());
+    CpsMapperOptions options;
+    options.theta_slices = kSlices;
+    absl::StatusOr<Cps> cps = CpsMapper(nullptr).Map(scene.edges(), frame, options);
+    ASSERT_TRUE(cps.ok()) << cps.status();
+    const bool touches = c.name != free.name;
+    EXPECT_EQ(cps->straight_clear(), !touches);
+    if (!touches) continue;
     // theta = 0 and pi: the contact is inside [0, 1] on line ST, so every
     // curve of those slices touches it.
     EXPECT_TRUE(kernel[0].empty());
@@ -380,12 +382,10 @@ TEST(DegenerateGeometry, SlicesNextToThetaZeroAndPiAtTheLargestNMatchReference) 
 // rho >= 0.316090841133 (tau = 1); the reference gives the same for every
 // theta below (its mirror image, a wall at x = -1, for theta near pi).
 //
-// Note: this test fails on the current kernel, on purpose. The kernel's error
-// grows like eps / theta (3e-8 at theta = 1e-9, 6e-6 at 1e-12) and below
-// ~1e-15 its answer is wrong outright: (-inf, inf) at 1e-16 and 1e-20, and at
-// 1e-18 nothing in [0, 1] at all, i.e. curves through the wall reported
-// clear. ForIndex never makes theta < 2 pi / (2^32 - 1), so CpsMapper is not
-// affected (see the previous test). See the report of this suite.
+// This test once failed: with s = x' - y' cot(theta) the edge's crossings of
+// the strip's sides were extrapolated from far-away ends, an error growing like
+// eps / theta (wrong outright below ~1e-15). The kernel now computes them from
+// the ends' coordinates (alpha = lambda sin(theta)), which stays accurate.
 TEST(DegenerateGeometry, ForThetaCloseToZeroOrPiMatchesReference) {
   const Polygon2 workspace{{{-3, -3}, {3, -3}, {3, 3}, {-3, 3}}};
   const Point2 start{0, 0};
