@@ -46,6 +46,7 @@ bool operator==(const Cps& a, const Cps& b) {
       fa.r_star() != fb.r_star()) {
     return false;
   }
+  if (a.straight_clear_ != b.straight_clear_) return false;
   if (a.slices_.size() != b.slices_.size()) return false;
   for (size_t i = 0; i < a.slices_.size(); ++i) {
     if (a.slices_[i].theta != b.slices_[i].theta) return false;

@@ -6,6 +6,10 @@
 // Q = C + rho d(theta_k) (query_frame.h). Mapping is discrete in theta and
 // exact in rho.
 //
+// rho = 0 is the same curve, the segment ST, in every slice. Whether it is
+// clear is kept once, in straight_clear(): a clear interval [0, hi] of a slice
+// is [0, hi) when ST is clear and (0, hi) when ST only touches an obstacle.
+//
 // An immutable value after construction; const methods are thread-safe.
 
 #ifndef PARAPATH_CORE_CPS_H_
@@ -37,11 +41,13 @@ struct CpsRaster {
 
 class Cps {
  public:
-  Cps(QueryFrame frame, std::vector<CpsSlice> slices)
-      : frame_(frame), slices_(std::move(slices)) {}
+  Cps(QueryFrame frame, std::vector<CpsSlice> slices, bool straight_clear)
+      : frame_(frame), slices_(std::move(slices)), straight_clear_(straight_clear) {}
 
   [[nodiscard]] const QueryFrame& frame() const { return frame_; }
   [[nodiscard]] const std::vector<CpsSlice>& slices() const { return slices_; }
+  // True when rho = 0, the straight segment ST, touches nothing.
+  [[nodiscard]] bool straight_clear() const { return straight_clear_; }
   [[nodiscard]] uint32_t theta_slices() const {
     return static_cast<uint32_t>(slices_.size());
   }
@@ -55,12 +61,13 @@ class Cps {
   // REQUIRES: rho_cells > 0.
   [[nodiscard]] CpsRaster Raster(uint32_t rho_cells) const;
 
-  // Same query (start, goal, R*) and bit-identical slices.
+  // Same query (start, goal, R*), same straight_clear and bit-identical slices.
   friend bool operator==(const Cps& a, const Cps& b);
 
  private:
   QueryFrame frame_;
   std::vector<CpsSlice> slices_;
+  bool straight_clear_ = false;
 };
 
 }  // namespace parapath

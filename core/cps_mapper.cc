@@ -40,7 +40,12 @@ absl::StatusOr<Cps> CpsMapper::Map(const EdgeArrays& edges, const QueryFrame& fr
     absl::Status s = stop.Check();
     return s.ok() ? absl::CancelledError("mapping stopped") : s;
   }
-  return Cps(frame, std::move(slices));
+  // rho = 0 is the segment ST, (0, 0)-(1, 0) in the frame, in every slice.
+  bool straight_clear = true;
+  for (size_t i = 0; i < local.num_edges() && straight_clear; ++i) {
+    straight_clear = !SegmentsIntersect({{0.0, 0.0}, {1.0, 0.0}}, local.edge(i));
+  }
+  return Cps(frame, std::move(slices), straight_clear);
 }
 
 }  // namespace parapath

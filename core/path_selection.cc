@@ -23,14 +23,6 @@ QuadraticBezier CurveAt(const QueryFrame& f, double theta, double rho) {
   return {f.start(), f.ControlPoint(theta, rho), f.goal()};
 }
 
-// True when rho = 0 (the segment ST) is clear in every slice.
-bool StraightClear(const Cps& cps) {
-  for (const CpsSlice& s : cps.slices()) {
-    if (s.clear.empty() || s.clear.intervals().front().lo != 0.0) return false;
-  }
-  return !cps.slices().empty();
-}
-
 double Inset(const Interval& iv) { return std::min(kEndInset, 0.25 * iv.length()); }
 
 // Maximises f on [a, b] by golden-section search; returns the best argument
@@ -116,7 +108,8 @@ std::vector<CpsPoint> ScoreAndRefine(const std::vector<IntervalRef>& intervals,
 // outer circle rho = 1.
 class BlockedDistance {
  public:
-  explicit BlockedDistance(const Cps& cps) : n_(cps.theta_slices()) {
+  explicit BlockedDistance(const Cps& cps)
+      : n_(cps.theta_slices()), origin_blocked_(!cps.straight_clear()) {
     blocked_.resize(n_);
     dir_.resize(n_);
     for (uint32_t j = 0; j < n_; ++j) {
@@ -134,6 +127,7 @@ class BlockedDistance {
   double operator()(uint32_t k, double rho) const {
     const Point2 p = rho * dir_[k];
     double best = 1.0 - rho;
+    if (origin_blocked_) best = std::min(best, rho);  // ST itself touches an obstacle.
     for (uint32_t step = 0; step <= n_ / 2; ++step) {
       const double delta = 2.0 * kPi * step / n_;
       const double bound = rho * std::sin(std::min(delta, kPi / 2));
@@ -150,6 +144,7 @@ class BlockedDistance {
 
  private:
   uint32_t n_;
+  bool origin_blocked_;
   std::vector<std::vector<Interval>> blocked_;
   std::vector<Point2> dir_;
 };
@@ -159,7 +154,7 @@ class BlockedDistance {
 std::vector<CpsPoint> RankCandidates(const Cps& cps, Objective objective,
                                      const EdgeArrays& edges) {
   const QueryFrame& frame = cps.frame();
-  const bool straight = StraightClear(cps);
+  const bool straight = cps.straight_clear();
   const std::vector<IntervalRef> intervals = OfferedIntervals(cps);
   std::vector<CpsPoint> out;
   switch (objective) {

@@ -328,6 +328,7 @@ v1::CpsGrid ToProto(const Cps& cps, uint32_t raster_rho_cells) {
   *out.mutable_goal() = ToProto(frame.goal());
   *out.mutable_center() = ToProto(frame.center());
   out.set_max_control_distance(2.0 * frame.r_star());
+  out.set_straight_clear(cps.straight_clear());
   if (raster_rho_cells > 0) {
     const CpsRaster raster = cps.Raster(raster_rho_cells);
     out.set_rho_cells(raster.rho_cells);

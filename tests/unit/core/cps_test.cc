@@ -30,7 +30,7 @@ Cps Make(const std::vector<IntervalSet>& clear) {
   std::vector<CpsSlice> slices;
   const auto n = static_cast<uint32_t>(clear.size());
   for (uint32_t k = 0; k < n; ++k) slices.push_back({Theta(k, n), clear[k]});
-  return Cps(Frame(), slices);
+  return Cps(Frame(), slices, /*straight_clear=*/false);
 }
 
 TEST(Cps, ThetaSlicesAndFrame) {
@@ -169,8 +169,15 @@ TEST(Cps, EqualityComparesThetasAndClearSets) {
   EXPECT_FALSE(a == Make({Set({{0.1, 0.2}})})) << "different slice count";
   std::vector<CpsSlice> shifted = a.slices();
   shifted[1].theta += 1e-12;
-  EXPECT_FALSE(a == Cps(Frame(), shifted)) << "different theta";
+  EXPECT_FALSE(a == Cps(Frame(), shifted, false)) << "different theta";
   EXPECT_TRUE(Make({}) == Make({}));
+}
+
+TEST(Cps, StraightClearIsKeptAndCompared) {
+  const std::vector<CpsSlice> slices = {{0.0, IntervalSet::Unit()}};
+  EXPECT_TRUE(Cps(Frame(), slices, true).straight_clear());
+  EXPECT_FALSE(Cps(Frame(), slices, false).straight_clear());
+  EXPECT_FALSE(Cps(Frame(), slices, true) == Cps(Frame(), slices, false));
 }
 
 }  // namespace
