@@ -15,8 +15,8 @@
 #ifndef PARAPATH_CORE_CPS_H_
 #define PARAPATH_CORE_CPS_H_
 
-#include <cstdint>
 #include <cstddef>
+#include <cstdint>
 #include <utility>
 #include <vector>
 

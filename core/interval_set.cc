@@ -111,9 +111,11 @@ void ClearSetBuilder::SortMiddle() {
 }
 
 IntervalSet ClearSetBuilder::ClearSet() {
-  if (zero_cap_ >= 1.0 || (zero_cap_ >= 0.0 && zero_cap_ >= one_cap_)) return IntervalSet();
-  const double lo = zero_cap_ > 0.0 ? zero_cap_ : 0.0;  // Clear area starts at or after lo.
-  const double hi = one_cap_ <= 1.0 ? one_cap_ : 1.0;    // ... and ends at or before hi.
+  if (zero_cap_ >= 1.0 || (zero_cap_ >= 0.0 && zero_cap_ >= one_cap_))
+    return IntervalSet();
+  const double lo =
+      zero_cap_ > 0.0 ? zero_cap_ : 0.0;  // Clear area starts at or after lo.
+  const double hi = one_cap_ <= 1.0 ? one_cap_ : 1.0;  // ... and ends at or before hi.
   // Keep the middle intervals that poke out of the caps.
   size_t kept = 0;
   for (const Interval& i : middle_) {

@@ -102,7 +102,7 @@ class ClearSetBuilder {
   double zero_cap_ = -1.0;  // Max hi over intervals with lo <= 0; -1: none.
   double one_cap_ = 2.0;    // Min lo over intervals with hi >= 1; 2: none.
   std::vector<Interval> middle_;
-  std::vector<Interval> sorted_;       // Scratch for SortMiddle.
+  std::vector<Interval> sorted_;        // Scratch for SortMiddle.
   std::vector<uint32_t> bucket_start_;  // Scratch for SortMiddle.
 };
 

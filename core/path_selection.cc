@@ -58,8 +58,9 @@ double GoldenMax(const std::function<double(double)>& f, double a, double b,
 }
 
 void SortBest(std::vector<CpsPoint>* c) {
-  std::stable_sort(c->begin(), c->end(),
-                   [](const CpsPoint& a, const CpsPoint& b) { return a.score > b.score; });
+  std::stable_sort(c->begin(), c->end(), [](const CpsPoint& a, const CpsPoint& b) {
+    return a.score > b.score;
+  });
 }
 
 struct IntervalRef {
@@ -134,7 +135,8 @@ class BlockedDistance {
       if (bound >= best) break;
       for (uint32_t j : {(k + step) % n_, (k + n_ - step) % n_}) {
         for (const Interval& b : blocked_[j]) {
-          best = std::min(best, PointSegmentDistance(p, {b.lo * dir_[j], b.hi * dir_[j]}));
+          best =
+              std::min(best, PointSegmentDistance(p, {b.lo * dir_[j], b.hi * dir_[j]}));
         }
         if (step == 0 || 2 * step == n_) break;  // One slice at this step.
       }
@@ -186,7 +188,8 @@ std::vector<CpsPoint> RankCandidates(const Cps& cps, Objective objective,
       const BlockedDistance distance(cps);
       // Slice index of each theta, for the distance functor.
       auto index_of = [&](double theta) {
-        return static_cast<uint32_t>(std::lround(theta / (2.0 * kPi) * cps.theta_slices())) %
+        return static_cast<uint32_t>(
+                   std::lround(theta / (2.0 * kPi) * cps.theta_slices())) %
                cps.theta_slices();
       };
       out = ScoreAndRefine(intervals, [&](double theta, double rho) {

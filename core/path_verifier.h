@@ -26,7 +26,8 @@ struct CurveCheck {
   size_t nearest_edge = 0;
 };
 
-[[nodiscard]] CurveCheck CheckCurve(const QuadraticBezier& curve, const EdgeArrays& edges);
+[[nodiscard]] CurveCheck CheckCurve(const QuadraticBezier& curve,
+                                    const EdgeArrays& edges);
 
 // The clearance required of a returned path: > 0 (with a margin for rounding,
 // relative to the scene's scale) and >= robot_radius.

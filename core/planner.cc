@@ -23,19 +23,19 @@ double SecondsSince(std::chrono::steady_clock::time_point t0) {
 absl::Status ValidateQuery(const Scene& scene, Point2 start, Point2 goal,
                            const PlanOptions& options, absl::string_view scene_prefix) {
   if (options.theta_slices < kMinThetaSlices || options.theta_slices > kMaxThetaSlices) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "options.theta_slices: ", options.theta_slices, " is outside [", kMinThetaSlices,
-        ", ", kMaxThetaSlices, "]"));
+    return absl::InvalidArgumentError(
+        absl::StrCat("options.theta_slices: ", options.theta_slices, " is outside [",
+                     kMinThetaSlices, ", ", kMaxThetaSlices, "]"));
   }
   if (!std::isfinite(options.robot_radius) || options.robot_radius < 0.0) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "options.robot_radius: must be a finite number >= 0, got ", options.robot_radius));
+    return absl::InvalidArgumentError(
+        absl::StrCat("options.robot_radius: must be a finite number >= 0, got ",
+                     options.robot_radius));
   }
   if (options.path_samples == 1 || options.path_samples > kMaxPathSamples) {
-    return absl::InvalidArgumentError(absl::StrCat("options.path_samples: ",
-                                                   options.path_samples,
-                                                   " is neither 0 nor in [2, ",
-                                                   kMaxPathSamples, "]"));
+    return absl::InvalidArgumentError(
+        absl::StrCat("options.path_samples: ", options.path_samples,
+                     " is neither 0 nor in [2, ", kMaxPathSamples, "]"));
   }
   if (absl::Status s =
           ValidateEndpoint(scene, start, "start", options.robot_radius, scene_prefix);
@@ -78,7 +78,8 @@ absl::StatusOr<PlanResult> Plan(const Scene& scene, Point2 start, Point2 goal,
   result.stats.map_seconds = SecondsSince(t0);
 
   t0 = std::chrono::steady_clock::now();
-  const std::vector<CpsPoint> ranked = RankCandidates(result.cps, options.objective, edges);
+  const std::vector<CpsPoint> ranked =
+      RankCandidates(result.cps, options.objective, edges);
   const double required = RequiredClearance(options.robot_radius, frame.r_star());
   for (const CpsPoint& c : ranked) {
     if (absl::Status s = stop.Check(); !s.ok()) return s;

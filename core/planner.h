@@ -34,8 +34,8 @@ namespace parapath {
 struct PlanOptions {
   uint32_t theta_slices = 360;  // REQUIRES: kMinThetaSlices..kMaxThetaSlices.
   Objective objective = Objective::kShortest;
-  double robot_radius = 0.0;    // World units, >= 0.
-  uint32_t path_samples = 0;    // Points of the curve to return; 0 for none.
+  double robot_radius = 0.0;  // World units, >= 0.
+  uint32_t path_samples = 0;  // Points of the curve to return; 0 for none.
 };
 
 inline constexpr uint32_t kMinThetaSlices = 4;
@@ -81,8 +81,9 @@ struct PlanResult {
                                          absl::string_view scene_prefix = "scene.");
 
 // `pool` may be null (plan on the calling thread).
-[[nodiscard]] absl::StatusOr<PlanResult> Plan(const Scene& scene, Point2 start, Point2 goal,
-                                              const PlanOptions& options, ThreadPool* pool,
+[[nodiscard]] absl::StatusOr<PlanResult> Plan(const Scene& scene, Point2 start,
+                                              Point2 goal, const PlanOptions& options,
+                                              ThreadPool* pool,
                                               const StopToken& stop = StopToken());
 
 }  // namespace parapath

@@ -63,7 +63,7 @@ int SolveCubic(double a, double b, double c, double d, double roots[3]) {
   const double q = c / a;
   const double r = d / a;
   const double p3 = p / 3.0;
-  const double big_p = q - p * p3;                          // y^3 + P y + Q = 0
+  const double big_p = q - p * p3;  // y^3 + P y + Q = 0
   const double big_q = 2.0 * p3 * p3 * p3 - p3 * q + r;
   const double half_q = 0.5 * big_q;
   const double third_p = big_p / 3.0;
@@ -75,8 +75,9 @@ int SolveCubic(double a, double b, double c, double d, double roots[3]) {
   const double err_p = 4.0 * kEps * (std::abs(q) + std::abs(p * p3));
   const double err_q =
       4.0 * kEps * (std::abs(2.0 * p3 * p3 * p3) + std::abs(p3 * q) + std::abs(r));
-  const double disc_tol = 4.0 * (std::abs(half_q) * err_q + third_p * third_p * err_p) +
-                          4.0 * kEps * (half_q * half_q + std::abs(third_p * third_p * third_p));
+  const double disc_tol =
+      4.0 * (std::abs(half_q) * err_q + third_p * third_p * err_p) +
+      4.0 * kEps * (half_q * half_q + std::abs(third_p * third_p * third_p));
   int n = 0;
   if (disc > disc_tol) {
     // One real root; choose the cube root without cancellation.

@@ -45,9 +45,7 @@ Point2 QuadraticBezier::Derivative(double s) const {
   return (2.0 * (1.0 - s)) * (p1_ - p0_) + (2.0 * s) * (p2_ - p1_);
 }
 
-Point2 QuadraticBezier::SecondDerivative() const {
-  return 2.0 * (p0_ - 2.0 * p1_ + p2_);
-}
+Point2 QuadraticBezier::SecondDerivative() const { return 2.0 * (p0_ - 2.0 * p1_ + p2_); }
 
 double QuadraticBezier::ArcLength() const {
   const PowerForm f = ToPowerForm(p0_, p1_, p2_);
@@ -171,8 +169,9 @@ double QuadraticBezier::DistanceToSegment(const Segment2& seg) const {
   // The least distance sits at a segment end against the curve, a curve end
   // against the segment, or where the curve's tangent is parallel to the
   // segment: (B + 2 M s) x D = 0, linear in s.
-  double best = std::min({DistanceToPoint(seg.a), DistanceToPoint(seg.b),
-                          PointSegmentDistance(p0_, seg), PointSegmentDistance(p2_, seg)});
+  double best =
+      std::min({DistanceToPoint(seg.a), DistanceToPoint(seg.b),
+                PointSegmentDistance(p0_, seg), PointSegmentDistance(p2_, seg)});
   const PowerForm f = ToPowerForm(p0_, p1_, p2_);
   const Point2 d = seg.b - seg.a;
   const double den = 2.0 * Cross(f.m, d);

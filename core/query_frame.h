@@ -31,8 +31,8 @@ class QueryFrame {
   [[nodiscard]] Point2 start() const { return start_; }
   [[nodiscard]] Point2 goal() const { return goal_; }
   [[nodiscard]] Point2 center() const { return 0.5 * (start_ + goal_); }
-  [[nodiscard]] double length() const { return length_; }     // |L|
-  [[nodiscard]] double r_star() const { return r_star_; }     // R* (eq. 3)
+  [[nodiscard]] double length() const { return length_; }  // |L|
+  [[nodiscard]] double r_star() const { return r_star_; }  // R* (eq. 3)
   // |Q_max - C| / |L| = 2 R* / |L|: the length of d(theta) in the frame.
   [[nodiscard]] double k() const { return 2.0 * r_star_ / length_; }
 

@@ -11,9 +11,9 @@ namespace {
 absl::Status CheckPoints(const std::vector<Point2>& points, absl::string_view path,
                          size_t min_points, bool closed, const SceneLimits& limits) {
   if (points.size() < min_points) {
-    return absl::InvalidArgumentError(
-        absl::StrCat(path, ".points: has ", points.size(),
-                     points.size() == 1 ? " point" : " points", ", fewer than ", min_points));
+    return absl::InvalidArgumentError(absl::StrCat(
+        path, ".points: has ", points.size(), points.size() == 1 ? " point" : " points",
+        ", fewer than ", min_points));
   }
   for (size_t i = 0; i < points.size(); ++i) {
     const Point2 p = points[i];
@@ -23,8 +23,9 @@ absl::Status CheckPoints(const std::vector<Point2>& points, absl::string_view pa
     }
     if (std::abs(p.x) > limits.max_abs_coordinate ||
         std::abs(p.y) > limits.max_abs_coordinate) {
-      return absl::InvalidArgumentError(absl::StrCat(
-          path, ".points[", i, "]: coordinate magnitude exceeds ", limits.max_abs_coordinate));
+      return absl::InvalidArgumentError(absl::StrCat(path, ".points[", i,
+                                                     "]: coordinate magnitude exceeds ",
+                                                     limits.max_abs_coordinate));
     }
   }
   for (size_t i = 1; i < points.size(); ++i) {
@@ -48,7 +49,8 @@ std::string Join(absl::string_view field, absl::string_view sub) {
 
 }  // namespace
 
-absl::Status ValidateScene(const Polygon2& workspace, const std::vector<Polygon2>& obstacles,
+absl::Status ValidateScene(const Polygon2& workspace,
+                           const std::vector<Polygon2>& obstacles,
                            const std::vector<Polyline2>& walls, const SceneLimits& limits,
                            absl::string_view field) {
   // Size first, so that an absurd scene is refused before any O(n) work.
@@ -71,20 +73,21 @@ absl::Status ValidateScene(const Polygon2& workspace, const std::vector<Polygon2
         ws, ".points: edges ", e1, " and ", e2, " intersect (self-intersecting ring)"));
   }
   if (SignedArea(workspace) == 0.0) {
-    return absl::InvalidArgumentError(absl::StrCat(ws, ".points: the ring has zero area"));
+    return absl::InvalidArgumentError(
+        absl::StrCat(ws, ".points: the ring has zero area"));
   }
   for (size_t i = 0; i < obstacles.size(); ++i) {
-    if (absl::Status s = CheckPoints(obstacles[i].points,
-                                     Join(field, absl::StrCat("obstacles[", i, "]")), 3, true,
-                                     limits);
+    if (absl::Status s =
+            CheckPoints(obstacles[i].points,
+                        Join(field, absl::StrCat("obstacles[", i, "]")), 3, true, limits);
         !s.ok()) {
       return s;
     }
   }
   for (size_t i = 0; i < walls.size(); ++i) {
-    if (absl::Status s = CheckPoints(walls[i].points,
-                                     Join(field, absl::StrCat("walls[", i, "]")), 2, false,
-                                     limits);
+    if (absl::Status s =
+            CheckPoints(walls[i].points, Join(field, absl::StrCat("walls[", i, "]")), 2,
+                        false, limits);
         !s.ok()) {
       return s;
     }
@@ -135,8 +138,8 @@ absl::Status ValidateEndpoint(const Scene& scene, Point2 p, absl::string_view fi
   size_t best_edge = 0;
   for (size_t i = 0; i < e.num_edges(); ++i) {
     if (PointOnSegment(p, e.edge(i))) {
-      return absl::InvalidArgumentError(absl::StrCat(
-          field, ": lies on an edge of ", scene_prefix, EdgeOwner(scene, i)));
+      return absl::InvalidArgumentError(absl::StrCat(field, ": lies on an edge of ",
+                                                     scene_prefix, EdgeOwner(scene, i)));
     }
     const double d = PointSegmentDistance(p, e.edge(i));
     if (d < best) {

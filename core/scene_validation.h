@@ -16,18 +16,18 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
-#include "absl/strings/string_view.h"
 #include <vector>
 
 #include "absl/status/status.h"
+#include "absl/strings/string_view.h"
 #include "core/geometry.h"
 #include "core/scene.h"
 
 namespace parapath {
 
 struct SceneLimits {
-  size_t max_edges = 2'000'000;        // Over it: RESOURCE_EXHAUSTED.
-  double max_abs_coordinate = 1e15;    // Larger magnitudes: INVALID_ARGUMENT.
+  size_t max_edges = 2'000'000;      // Over it: RESOURCE_EXHAUSTED.
+  double max_abs_coordinate = 1e15;  // Larger magnitudes: INVALID_ARGUMENT.
 };
 
 // Checks the raw geometry of a scene:

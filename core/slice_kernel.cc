@@ -158,9 +158,9 @@ Interval EdgeBlockedInterval(Point2 a, Point2 b, const SliceParams& p) {
   if (p.kind != SliceKind::kRegular) return DegenerateEdgeInterval(a, b, p);
   const double s0 = a.x - a.y * p.cot;
   const double s1 = b.x - b.y * p.cot;
-  return FToRho(EdgeBlockedF({a.x, a.y, s0, VertexF(s0, a.y)},
-                             {b.x, b.y, s1, VertexF(s1, b.y)}, p),
-                p.g);
+  return FToRho(
+      EdgeBlockedF({a.x, a.y, s0, VertexF(s0, a.y)}, {b.x, b.y, s1, VertexF(s1, b.y)}, p),
+      p.g);
 }
 
 IntervalSet MapSlice(const EdgeArrays& e, const SliceParams& p, SliceScratch* scratch) {
@@ -194,8 +194,8 @@ IntervalSet MapSlice(const EdgeArrays& e, const SliceParams& p, SliceScratch* sc
     const double ya = e.y[a];
     const double yb = e.y[b];
     if (upper ? (ya < 0.0 && yb < 0.0) : (ya > 0.0 && yb > 0.0)) continue;
-    blocked.Add(FToRho(
-        EdgeBlockedF({e.x[a], ya, s[a], f[a]}, {e.x[b], yb, s[b], f[b]}, p), p.g));
+    blocked.Add(
+        FToRho(EdgeBlockedF({e.x[a], ya, s[a], f[a]}, {e.x[b], yb, s[b], f[b]}, p), p.g));
   }
   return blocked.ClearSet();
 }

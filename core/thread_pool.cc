@@ -76,7 +76,8 @@ void ThreadPool::ParallelFor(size_t n, size_t chunk,
   chunk = std::max<size_t>(chunk, 1);
   const size_t num_chunks = n / chunk + (n % chunk != 0);  // No overflow for huge chunks.
   if (workers_.empty() || num_chunks == 1) {
-    for (size_t begin = 0; begin < n; begin += chunk) body(begin, std::min(n, begin + chunk));
+    for (size_t begin = 0; begin < n; begin += chunk)
+      body(begin, std::min(n, begin + chunk));
     return;
   }
   auto state = std::make_shared<LoopState>();

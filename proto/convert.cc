@@ -70,7 +70,8 @@ absl::StatusOr<Scene> SceneFromProto(const v1::Scene& scene, const SceneLimits& 
   walls.reserve(scene.walls_size());
   for (const v1::Polyline2& w : scene.walls())
     walls.push_back({PointsFromProto(w.points())});
-  if (absl::Status s = ValidateScene(workspace, obstacles, walls, limits, "scene"); !s.ok()) {
+  if (absl::Status s = ValidateScene(workspace, obstacles, walls, limits, "scene");
+      !s.ok()) {
     return s;
   }
   return Scene::Build(std::move(workspace), std::move(obstacles), std::move(walls));

@@ -49,7 +49,8 @@ std::unique_ptr<BenchScene> LoadRandomPolygons() {
       std::string(PARAPATH_SHARED_SCENES) + "/ompl/RandomPolygons.request.json";
   v1::PlanRequest request;
   if (absl::Status s = ReadJsonFile(path, &request); !s.ok()) {
-    std::fprintf(stderr, "skipping RandomPolygons: %s\n", std::string(s.message()).c_str());
+    std::fprintf(stderr, "skipping RandomPolygons: %s\n",
+                 std::string(s.message()).c_str());
     return nullptr;
   }
   absl::StatusOr<PlanQuery> q = InlinePlanQueryFromProto(request);

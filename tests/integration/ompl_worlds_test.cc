@@ -66,8 +66,8 @@ TEST(OmplWorlds, EveryFoundPathIsVerifiedFree) {
       SCOPED_TRACE(i);
       PlanOptions options;
       options.theta_slices = 360;
-      absl::StatusOr<Endpoints> q =
-          QueryFromProto(queries.queries(i), *scene, options, "queries[" + std::to_string(i) + "]");
+      absl::StatusOr<Endpoints> q = QueryFromProto(queries.queries(i), *scene, options,
+                                                   "queries[" + std::to_string(i) + "]");
       ASSERT_TRUE(q.ok()) << q.status();
       absl::StatusOr<PlanResult> r = Plan(*scene, q->start, q->goal, options, &pool);
       ASSERT_TRUE(r.ok()) << r.status();
@@ -90,7 +90,8 @@ TEST(OmplWorlds, EveryFoundPathIsVerifiedFree) {
     found_total += found;
     queries_total += queries.queries_size();
   }
-  std::printf("all worlds: FOUND %d / %d queries at N = 360\n", found_total, queries_total);
+  std::printf("all worlds: FOUND %d / %d queries at N = 360\n", found_total,
+              queries_total);
   EXPECT_EQ(queries_total, 160);
 }
 

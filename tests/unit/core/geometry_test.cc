@@ -298,8 +298,8 @@ TEST(SignedArea, TranslatedSquaresNearTheOrigin) {
   }
 }
 
-// Regression (once a bug in core/geometry.cc, SignedArea): the shoelace sum of Cross(p_j, p_i) uses
-// absolute coordinates, so far from the origin it cancels catastrophically.
+// Regression (once a bug in core/geometry.cc, SignedArea): the shoelace sum of Cross(p_j,
+// p_i) uses absolute coordinates, so far from the origin it cancels catastrophically.
 // Minimal repro: the unit square at (1e8, 1e8), i.e. {(1e8, 1e8),
 // (1e8 + 1, 1e8), (1e8 + 1, 1e8 + 1), (1e8, 1e8 + 1)}, has SignedArea 0 (should
 // be 1), and at (1e12, 1e12) it is -1.3e8 (wrong sign). ValidateScene then

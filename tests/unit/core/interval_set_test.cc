@@ -274,11 +274,20 @@ TEST(ClearSetBuilder, MatchesUnionAndComplementOnRandomMixes) {
       double a = u(rng);
       double b = a + 0.02 * std::abs(u(rng));
       switch (kind(rng)) {
-        case 0: b = kInf; break;
-        case 1: a = -kInf; break;
-        case 2: std::swap(a, b); break;  // Empty.
-        case 3: if (!all.empty()) a = all.back().lo; break;  // A tie.
-        default: break;
+        case 0:
+          b = kInf;
+          break;
+        case 1:
+          a = -kInf;
+          break;
+        case 2:
+          std::swap(a, b);
+          break;  // Empty.
+        case 3:
+          if (!all.empty()) a = all.back().lo;
+          break;  // A tie.
+        default:
+          break;
       }
       all.push_back({a, b});
     }

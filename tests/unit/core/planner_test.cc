@@ -97,9 +97,10 @@ TEST(Planner, ShortestIsNoLongerThanAnySampledClearPoint) {
     for (const Interval& iv : s.clear.intervals()) {
       for (int j = 1; j < 20; ++j) {
         const double rho = iv.lo + iv.length() * j / 20.0;
-        best = std::min(best, QuadraticBezier(frame.start(), frame.ControlPoint(s.theta, rho),
-                                              frame.goal())
-                                  .ArcLength());
+        best = std::min(
+            best,
+            QuadraticBezier(frame.start(), frame.ControlPoint(s.theta, rho), frame.goal())
+                .ArcLength());
       }
     }
   }
@@ -235,7 +236,8 @@ TEST(Planner, RefusesBadQueriesNamingTheField) {
 TEST(Planner, StopsOnAPassedDeadline) {
   const StopToken stop =
       StopToken::WithDeadline(std::chrono::steady_clock::now() - std::chrono::seconds(1));
-  absl::StatusOr<PlanResult> r = Plan(TwoBoxes(), {1, 5}, {9, 5}, PlanOptions(), nullptr, stop);
+  absl::StatusOr<PlanResult> r =
+      Plan(TwoBoxes(), {1, 5}, {9, 5}, PlanOptions(), nullptr, stop);
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.status().code(), absl::StatusCode::kDeadlineExceeded);
 }
@@ -244,7 +246,8 @@ TEST(Planner, StopsWhenCancelled) {
   std::atomic<bool> cancelled{true};
   const StopToken stop(StopToken::Clock::time_point::max(), &cancelled);
   ThreadPool pool(2);
-  absl::StatusOr<PlanResult> r = Plan(TwoBoxes(), {1, 5}, {9, 5}, PlanOptions(), &pool, stop);
+  absl::StatusOr<PlanResult> r =
+      Plan(TwoBoxes(), {1, 5}, {9, 5}, PlanOptions(), &pool, stop);
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.status().code(), absl::StatusCode::kCancelled);
 }

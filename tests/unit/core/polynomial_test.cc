@@ -224,8 +224,8 @@ TEST(SolveCubic, DoubleRootCubicKeepsItsSimpleRootAndReturnsOnlyRoots) {
   }
 }
 
-// Regression (once a bug in core/polynomial.cc, SolveCubic): the double root of a cubic with exact
-// coefficients is lost in about a third of these cases. Minimal repro:
+// Regression (once a bug in core/polynomial.cc, SolveCubic): the double root of a cubic
+// with exact coefficients is lost in about a third of these cases. Minimal repro:
 // SolveCubic(1, -4, 5, -2) = (x - 1)^2 (x - 2) returns only {2}. p / 3 is
 // not exact, so the discriminant (Q/2)^2 + (P/3)^3, exactly 0, comes out as
 // +1.6e-17 and the one-real-root branch runs. The discriminant needs a
@@ -326,17 +326,15 @@ TEST(SolveCubic, WidelySpreadRootsUpTo1e7) {
   }
 }
 
-// Regression (once a bug in core/polynomial.cc, SolveCubic): with one root much larger than the
-// others (spread >= ~1e8), the trigonometric form loses the moderate roots
-// (acos near +-1 amplifies rounding by 1 / sqrt(eps), times the root scale)
-// and the three Newton steps of PolishCubicRoot are not enough to recover
-// them. Minimal repro: the roots of (x - 0.1)(x - 0.2)(x - 1e9), i.e.
-// SolveCubic(1, -1000000000.3, 300000000.02, -20000000), come back as
-// 0.1499997 and 0.1500002 (errors of 0.05), though each is conditioned to
-// ~1e-16. Also
-// (x - 1e-8)(x - 1)(x - 1e8) gives -4e-9 and 1.000000014. Newton iterated to
-// convergence (or deflation by the large root) fixes it. In DistanceToPoint
-// such cubics arise only for points near the evolute of a nearly straight
+// Regression (once a bug in core/polynomial.cc, SolveCubic): with one root much larger
+// than the others (spread >= ~1e8), the trigonometric form loses the moderate roots (acos
+// near +-1 amplifies rounding by 1 / sqrt(eps), times the root scale) and the three
+// Newton steps of PolishCubicRoot are not enough to recover them. Minimal repro: the
+// roots of (x - 0.1)(x - 0.2)(x - 1e9), i.e. SolveCubic(1, -1000000000.3, 300000000.02,
+// -20000000), come back as 0.1499997 and 0.1500002 (errors of 0.05), though each is
+// conditioned to ~1e-16. Also (x - 1e-8)(x - 1)(x - 1e8) gives -4e-9 and 1.000000014.
+// Newton iterated to convergence (or deflation by the large root) fixes it. In
+// DistanceToPoint such cubics arise only for points near the evolute of a nearly straight
 // curve, where the distance is flat, so no distance error was observed.
 // Fixed in core; kept as a regression test.
 TEST(SolveCubic, WidelySpreadRootsBeyond1e8) {

@@ -476,9 +476,9 @@ TEST(QuadraticBezier, MaxCurvatureOfStraightCurveIsZero) {
   EXPECT_EQ(QuadraticBezier({1, 1}, {1, 1}, {1, 1}).MaxCurvature(), 0.0);
 }
 
-// Regression (once a bug in core/quadratic_bezier.cc, MaxCurvature): a straight curve whose control
-// point coincides with an end point (zero speed at that end, but no reversal:
-// the curve is the plain segment P0P2 and Curvature(s) is 0 everywhere) gives
+// Regression (once a bug in core/quadratic_bezier.cc, MaxCurvature): a straight curve
+// whose control point coincides with an end point (zero speed at that end, but no
+// reversal: the curve is the plain segment P0P2 and Curvature(s) is 0 everywhere) gives
 // +inf, against the header's "0 for a straight curve". The speed is exactly 0
 // at s* = 0 (or 1), |R' x R''| is 0, and the `mm == 0.0` condition sends it to
 // +inf. The planner can return such a curve: in the theta = pi slice,
@@ -491,8 +491,8 @@ TEST(QuadraticBezier, MaxCurvatureOfStraightCurveWithZeroSpeedEndIsZero) {
   EXPECT_EQ(QuadraticBezier({-3, 2}, {-3, 2}, {5, 2}).Curvature(0.5), 0.0);
 }
 
-// Regression (once a bug in core/quadratic_bezier.cc, MaxCurvature): the header promises +inf for a
-// cusp. A collinear control point outside the chord makes the curve run past
+// Regression (once a bug in core/quadratic_bezier.cc, MaxCurvature): the header promises
+// +inf for a cusp. A collinear control point outside the chord makes the curve run past
 // an end and reverse (R'(s*) = 0 with s* inside (0, 1)), but the computed
 // speed at s* is a rounding residue (~1e-16) in most cases, and then
 // 0 / tiny^3 = 0 is returned; only when the residue happens to be exactly 0

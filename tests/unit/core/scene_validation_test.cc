@@ -193,8 +193,8 @@ TEST(ValidateScene, CoordinateLimitIsInclusive) {
   EXPECT_TRUE(Validate(big).ok()) << Validate(big);
 }
 
-// Regression (once a bug in core/geometry.cc, SignedArea; seen here through ValidateScene): a
-// small valid workspace far from the origin is rejected with
+// Regression (once a bug in core/geometry.cc, SignedArea; seen here through
+// ValidateScene): a small valid workspace far from the origin is rejected with
 // "workspace.points: the ring has zero area" because SignedArea cancels
 // catastrophically on absolute coordinates. Minimal repro: ValidateScene on
 // the unit square {(1e8, 1e8), (1e8 + 1, 1e8), (1e8 + 1, 1e8 + 1),

@@ -54,8 +54,8 @@ TEST(ThreadPool, ParallelForVisitsEveryIndexExactlyOnce) {
   }
 }
 
-// Regression (once a bug in core/thread_pool.cc, ParallelFor): `(n + chunk - 1) / chunk` wraps
-// around for a chunk near SIZE_MAX (a natural way to say "one chunk"), giving
+// Regression (once a bug in core/thread_pool.cc, ParallelFor): `(n + chunk - 1) / chunk`
+// wraps around for a chunk near SIZE_MAX (a natural way to say "one chunk"), giving
 // num_chunks = 0: on a pool with workers the body is never called and
 // ParallelFor returns at once. Minimal repro: ThreadPool pool(2);
 // pool.ParallelFor(10, SIZE_MAX, body) calls body 0 times (a pool of 1 takes
