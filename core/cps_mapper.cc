@@ -22,7 +22,9 @@ absl::StatusOr<Cps> CpsMapper::Map(const EdgeArrays& edges, const QueryFrame& fr
       stopped.store(true, std::memory_order_relaxed);
       return;
     }
-    SliceScratch scratch;
+    // One scratch per thread, kept between calls: its buffers grow to the
+    // largest scene seen and are not reallocated (or page-faulted) per chunk.
+    thread_local SliceScratch scratch;
     for (size_t i = begin; i < end; ++i) {
       const SliceParams p = SliceParams::ForIndex(static_cast<uint32_t>(i), n, k);
       slices[i].theta = p.theta;

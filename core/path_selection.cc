@@ -13,8 +13,7 @@ namespace parapath {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
-// Intervals refined by golden-section search for kSafest and kCpsCenter.
-constexpr size_t kRefined = 8;
+
 constexpr int kGoldenIterations = 40;
 
 bool Offered(const CpsSlice& s) { return s.theta != 0.0 && s.theta != kPi; }
@@ -57,12 +56,6 @@ double GoldenMax(const std::function<double(double)>& f, double a, double b,
   return x2;
 }
 
-void SortBest(std::vector<CpsPoint>* c) {
-  std::stable_sort(c->begin(), c->end(), [](const CpsPoint& a, const CpsPoint& b) {
-    return a.score > b.score;
-  });
-}
-
 struct IntervalRef {
   double theta;
   Interval iv;
@@ -79,7 +72,7 @@ std::vector<IntervalRef> OfferedIntervals(const Cps& cps) {
   return out;
 }
 
-// Scores each interval at its middle, keeps the best kRefined, refines them by
+// Scores each interval at its middle, keeps the best kRefinedIntervals, refines them by
 // golden-section search of `score` over the interval's inner part.
 std::vector<CpsPoint> ScoreAndRefine(const std::vector<IntervalRef>& intervals,
                                      const std::function<double(double, double)>& score) {
@@ -93,7 +86,7 @@ std::vector<CpsPoint> ScoreAndRefine(const std::vector<IntervalRef>& intervals,
   }
   std::stable_sort(order.begin(), order.end(),
                    [&](size_t a, size_t b) { return mids[a].score > mids[b].score; });
-  for (size_t n = 0; n < std::min(kRefined, order.size()); ++n) {
+  for (size_t n = 0; n < std::min(kRefinedIntervals, order.size()); ++n) {
     const IntervalRef& r = intervals[order[n]];
     const double inset = Inset(r.iv);
     double value = 0.0;
@@ -153,38 +146,64 @@ class BlockedDistance {
 
 }  // namespace
 
-std::vector<CpsPoint> RankCandidates(const Cps& cps, Objective objective,
-                                     const EdgeArrays& edges) {
+bool CandidateRanking::Worse(const Entry& a, const Entry& b) {
+  if (a.point.score != b.point.score) return a.point.score < b.point.score;
+  if (a.point.theta != b.point.theta) return a.point.theta > b.point.theta;
+  return a.point.rho > b.point.rho;
+}
+
+void CandidateRanking::PushShortest(uint32_t slice, uint32_t interval) {
+  const CpsSlice& s = cps_.slices()[slice];
+  const std::vector<Interval>& ivs = s.clear.intervals();
+  for (; interval < ivs.size(); ++interval) {
+    const Interval& iv = ivs[interval];
+    if (iv.length() <= 0.0) continue;
+    if (cps_.straight_clear() && iv.lo == 0.0) continue;  // ST itself is shorter.
+    const double rho = iv.lo + Inset(iv);
+    const double length = CurveAt(cps_.frame(), s.theta, rho).ArcLength();
+    heap_.push_back({{s.theta, rho, -length}, slice, interval});
+    std::push_heap(heap_.begin(), heap_.end(), Worse);
+    return;
+  }
+}
+
+CandidateRanking::CandidateRanking(const Cps& cps, Objective objective,
+                                   const EdgeArrays& edges)
+    : cps_(cps), objective_(objective) {
   const QueryFrame& frame = cps.frame();
   const bool straight = cps.straight_clear();
-  const std::vector<IntervalRef> intervals = OfferedIntervals(cps);
-  std::vector<CpsPoint> out;
-  switch (objective) {
-    case Objective::kShortest: {
-      if (straight) out.push_back({0.0, 0.0, -frame.length()});
-      for (const IntervalRef& r : intervals) {
-        if (straight && r.iv.lo == 0.0) continue;  // The straight segment is shorter.
-        const double rho = r.iv.lo + Inset(r.iv);
-        out.push_back({r.theta, rho, -CurveAt(frame, r.theta, rho).ArcLength()});
-      }
-      break;
+  if (objective == Objective::kShortest) {
+    if (straight) heap_.push_back({{0.0, 0.0, -frame.length()}, 0, 0});
+    for (uint32_t k = 0; k < cps.theta_slices(); ++k) {
+      if (Offered(cps.slices()[k])) PushShortest(k, 0);
     }
-    case Objective::kWidestRange: {
-      for (const IntervalRef& r : intervals) {
-        out.push_back({r.theta, r.iv.mid(), r.iv.length()});
-      }
-      break;
+    std::make_heap(heap_.begin(), heap_.end(), Worse);
+    return;
+  }
+  std::vector<IntervalRef> intervals = OfferedIntervals(cps);
+  std::vector<CpsPoint> points;
+  if (objective == Objective::kWidestRange) {
+    for (const IntervalRef& r : intervals) {
+      points.push_back({r.theta, r.iv.mid(), r.iv.length()});
     }
-    case Objective::kSafest: {
+  } else {
+    // Only the widest intervals are scored exactly: scoring costs O(edges) or
+    // O(slices) a point.
+    if (intervals.size() > kScoredIntervals) {
+      std::stable_sort(intervals.begin(), intervals.end(),
+                       [](const IntervalRef& a, const IntervalRef& b) {
+                         return a.iv.length() > b.iv.length();
+                       });
+      intervals.resize(kScoredIntervals);
+    }
+    if (objective == Objective::kSafest) {
       auto clearance = [&](double theta, double rho) {
         const CurveCheck c = CheckCurve(CurveAt(frame, theta, rho), edges);
         return c.collides ? 0.0 : c.clearance;
       };
-      out = ScoreAndRefine(intervals, clearance);
-      if (straight) out.push_back({0.0, 0.0, clearance(0.0, 0.0)});
-      break;
-    }
-    case Objective::kCpsCenter: {
+      points = ScoreAndRefine(intervals, clearance);
+      if (straight) points.push_back({0.0, 0.0, clearance(0.0, 0.0)});
+    } else {
       const BlockedDistance distance(cps);
       // Slice index of each theta, for the distance functor.
       auto index_of = [&](double theta) {
@@ -192,15 +211,30 @@ std::vector<CpsPoint> RankCandidates(const Cps& cps, Objective objective,
                    std::lround(theta / (2.0 * kPi) * cps.theta_slices())) %
                cps.theta_slices();
       };
-      out = ScoreAndRefine(intervals, [&](double theta, double rho) {
+      points = ScoreAndRefine(intervals, [&](double theta, double rho) {
         return distance(index_of(theta), rho);
       });
-      if (straight) out.push_back({0.0, 0.0, distance(0, 0.0)});
-      break;
+      if (straight) points.push_back({0.0, 0.0, distance(0, 0.0)});
     }
   }
-  SortBest(&out);
-  return out;
+  heap_.reserve(points.size());
+  for (const CpsPoint& p : points) heap_.push_back({p, 0, 0});
+  std::make_heap(heap_.begin(), heap_.end(), Worse);
+}
+
+bool CandidateRanking::Next(CpsPoint* out) {
+  if (heap_.empty()) return false;
+  std::pop_heap(heap_.begin(), heap_.end(), Worse);
+  const Entry best = heap_.back();
+  heap_.pop_back();
+  *out = best.point;
+  // The popped slice's next interval is its next candidate (not for ST itself,
+  // which has rho = 0 and no successor).
+  if (objective_ == Objective::kShortest &&
+      !(best.point.rho == 0.0 && best.point.theta == 0.0)) {
+    PushShortest(best.slice, best.interval + 1);
+  }
+  return true;
 }
 
 }  // namespace parapath

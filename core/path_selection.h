@@ -4,9 +4,9 @@
 //   kShortest    least exact arc length. Length grows with rho on every slice
 //                (it is convex in rho with its minimum at rho = 0), so each clear
 //                interval's candidate sits just inside its lower end.
-//   kSafest      largest exact clearance: every clear interval is scored at its
-//                middle, and the best intervals are refined by golden-section
-//                search in rho.
+//   kSafest      largest exact clearance: clear intervals are scored at their
+//                middles, and the best are refined by golden-section search in
+//                rho.
 //   kCpsCenter   the paper's largest inscribed circle of the clear area, in
 //                the control-point plane (units of |Q_max - C|): the distance
 //                from a candidate to the nearest blocked rho of any slice, or to
@@ -44,11 +44,40 @@ struct CpsPoint {
 // fraction of the rho range, and never more than a quarter of the interval.
 inline constexpr double kEndInset = 1e-5;
 
-// Ranked candidates of the clear area, best first. `edges` are the world
-// edges the clearance of kSafest is measured against. Empty when the CPS is
-// full.
-[[nodiscard]] std::vector<CpsPoint> RankCandidates(const Cps& cps, Objective objective,
-                                                   const EdgeArrays& edges);
+// Scored points of the clear area, best first (higher score; ties go to the
+// lower theta, then the lower rho), produced on demand:
+//  - kShortest merges the slices lazily (length grows with rho along a slice),
+//    so the first candidate costs one arc length per slice, and each further
+//    one a single arc length;
+//  - kWidestRange orders every clear interval by width;
+//  - kSafest and kCpsCenter score the midpoints of the kScoredIntervals
+//    widest intervals (all of them in most scenes) and refine the best
+//    kRefinedIntervals by golden-section search.
+// `edges` (the world edges kSafest measures clearance against) and `cps` must
+// outlive the ranking. Not thread-safe; cheap to make one per plan.
+class CandidateRanking {
+ public:
+  CandidateRanking(const Cps& cps, Objective objective, const EdgeArrays& edges);
+
+  // The next best candidate; false when there is none left.
+  [[nodiscard]] bool Next(CpsPoint* out);
+
+ private:
+  struct Entry {
+    CpsPoint point;
+    uint32_t slice = 0;  // kShortest: the slice and interval it came from.
+    uint32_t interval = 0;
+  };
+  static bool Worse(const Entry& a, const Entry& b);
+  void PushShortest(uint32_t slice, uint32_t interval);
+
+  const Cps& cps_;
+  Objective objective_;
+  std::vector<Entry> heap_;  // Max-heap under Worse.
+};
+
+inline constexpr size_t kScoredIntervals = 1024;
+inline constexpr size_t kRefinedIntervals = 8;
 
 }  // namespace parapath
 

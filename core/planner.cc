@@ -78,10 +78,10 @@ absl::StatusOr<PlanResult> Plan(const Scene& scene, Point2 start, Point2 goal,
   result.stats.map_seconds = SecondsSince(t0);
 
   t0 = std::chrono::steady_clock::now();
-  const std::vector<CpsPoint> ranked =
-      RankCandidates(result.cps, options.objective, edges);
+  CandidateRanking ranking(result.cps, options.objective, edges);
   const double required = RequiredClearance(options.robot_radius, frame.r_star());
-  for (const CpsPoint& c : ranked) {
+  CpsPoint c;
+  while (ranking.Next(&c)) {
     if (absl::Status s = stop.Check(); !s.ok()) return s;
     ++result.stats.candidates_checked;
     const QuadraticBezier curve(start, frame.ControlPoint(c.theta, c.rho), goal);
