@@ -73,3 +73,10 @@ target_include_directories(parapath_convert PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(parapath_convert
   PUBLIC parapath_proto parapath_core absl::status absl::statusor absl::strings
   PRIVATE parapath_warnings)
+
+# The gRPC service: messages plus the generated stubs (parapath_grpc).
+find_package(gRPC CONFIG REQUIRED)
+parapath_generate_cpp(service_srcs service_hdrs PROTOS parapath/v1/planner.proto GRPC)
+add_library(parapath_grpc ${service_srcs} ${service_hdrs})
+target_include_directories(parapath_grpc SYSTEM PUBLIC ${PARAPATH_PROTO_GEN_DIR})
+target_link_libraries(parapath_grpc PUBLIC parapath_proto gRPC::grpc++)

@@ -12,6 +12,14 @@ lint:
     # value is SHORTEST (the default objective), not OBJECTIVE_UNSPECIFIED.
     - ENUM_VALUE_PREFIX
     - ENUM_ZERO_VALUE_SUFFIX
+    # The service is parapath.v1.Planner and its unary calls take the fixed
+    # PlanRequest and PlanResponse messages (design.md section 3), shared by
+    # PlanPath, ComputeCps, StreamCps and PlanBatch, so that one request file
+    # serves every call.
+    - SERVICE_SUFFIX
+    - RPC_REQUEST_STANDARD_NAME
+    - RPC_RESPONSE_STANDARD_NAME
+    - RPC_REQUEST_RESPONSE_UNIQUE
 breaking:
   use:
     - FILE

@@ -11,6 +11,7 @@ PACKAGES=(
   libeigen3-dev libspdlog-dev libfmt-dev libcli11-dev
   libgtest-dev libgmock-dev googletest libbenchmark-dev
   python3-grpcio python3-protobuf
+  libssl-dev libcivetweb-dev
 )
 
 missing=()

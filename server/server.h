@@ -1,0 +1,82 @@
+// The Parapath gRPC server: the parapath.v1.Planner service, health
+// (grpc.health.v1), server reflection, limits, logging and metrics, over one
+// mapper thread pool that lives as long as the server.
+//
+// Used by parapath_server's main and, in-process on port 0, by the
+// integration tests.
+//
+// Thread-safe: Shutdown may be called from any thread (a signal-waiting
+// thread in main), once.
+
+#ifndef PARAPATH_SERVER_SERVER_H_
+#define PARAPATH_SERVER_SERVER_H_
+
+#include <chrono>
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "absl/status/statusor.h"
+
+namespace parapath {
+
+struct ServerConfig {
+  // Where gRPC listens, "HOST:PORT"; port 0 picks a free port (see port()).
+  std::string listen = "0.0.0.0:50051";
+  // Mapper pool threads (slices of one call map in parallel on it).
+  int threads = 0;  // 0: all hardware threads.
+  // Calls planned at once; more wait in a queue (see max_concurrent_calls).
+  int call_threads = 0;  // 0: twice the hardware threads.
+
+  // Limits. Going past one is RESOURCE_EXHAUSTED (or INVALID_ARGUMENT for a
+  // value outside what the API allows), with a message naming the limit.
+  size_t max_edges = 200'000;             // Edges of one scene.
+  uint32_t max_slices = 36'000;           // options.theta_slices.
+  size_t max_message_bytes = 64 << 20;    // Largest request message.
+  int max_concurrent_calls = 256;         // Calls accepted and not finished.
+  size_t max_batch_queries = 100'000;     // Queries of one PlanBatch.
+  size_t scene_store_bytes = 256 << 20;   // LRU budget of stored scenes.
+
+  // Off when empty, else "HOST:PORT" of the Prometheus text endpoint
+  // (GET /metrics).
+  std::string metrics_listen;
+
+  // How long Shutdown waits for calls in flight before cancelling them.
+  std::chrono::milliseconds shutdown_grace{10'000};
+};
+
+class PlannerServer {
+ public:
+  // Builds and starts the server; fails when it cannot listen (UNAVAILABLE)
+  // or the config is invalid (INVALID_ARGUMENT).
+  [[nodiscard]] static absl::StatusOr<std::unique_ptr<PlannerServer>> Start(
+      const ServerConfig& config);
+  ~PlannerServer();  // Shuts down (if not done yet) and waits.
+
+  PlannerServer(const PlannerServer&) = delete;
+  PlannerServer& operator=(const PlannerServer&) = delete;
+
+  // The bound gRPC port (the real one when config.listen asked for port 0).
+  [[nodiscard]] int port() const;
+  // The bound metrics port, or 0 when metrics are off.
+  [[nodiscard]] int metrics_port() const;
+
+  // Health turns NOT_SERVING, new calls are refused with UNAVAILABLE, calls
+  // in flight get up to config.shutdown_grace to finish, then are cancelled.
+  // Returns when the server has stopped. Idempotent.
+  void Shutdown();
+
+  // Blocks until Shutdown has completed.
+  void Wait();
+
+  class Impl;
+
+ private:
+  explicit PlannerServer(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace parapath
+
+#endif  // PARAPATH_SERVER_SERVER_H_
