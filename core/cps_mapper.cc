@@ -30,6 +30,7 @@ absl::StatusOr<Cps> CpsMapper::Map(const EdgeArrays& edges, const QueryFrame& fr
       slices[i].theta = p.theta;
       slices[i].clear = MapSlice(local, p, &scratch);
     }
+    if (options.on_slices) options.on_slices(slices.data(), begin, end);
   };
   if (pool_ != nullptr) {
     pool_->ParallelFor(n, options.slices_per_chunk, map_range);

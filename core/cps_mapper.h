@@ -9,7 +9,9 @@
 #ifndef PARAPATH_CORE_CPS_MAPPER_H_
 #define PARAPATH_CORE_CPS_MAPPER_H_
 
+#include <cstddef>
 #include <cstdint>
+#include <functional>
 
 #include "absl/status/statusor.h"
 #include "core/cps.h"
@@ -25,6 +27,11 @@ struct CpsMapperOptions {
   // Slices per task on the pool; small enough to balance, large enough to
   // amortise the hand-off and keep a chunk's slices together in cache.
   uint32_t slices_per_chunk = 8;
+  // Called, when set, from the mapping threads as each chunk of slices
+  // [begin, end) is done, with the whole slice array (only [begin, end) is
+  // final). Calls for different chunks may overlap and come in any order;
+  // the callee must be thread-safe and quick.
+  std::function<void(const CpsSlice* slices, size_t begin, size_t end)> on_slices;
 };
 
 class CpsMapper {

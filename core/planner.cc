@@ -54,26 +54,36 @@ absl::Status ValidateQuery(const Scene& scene, Point2 start, Point2 goal,
   return absl::OkStatus();
 }
 
+absl::StatusOr<Cps> MapQuery(
+    const Scene& scene, Point2 start, Point2 goal, const PlanOptions& options,
+    ThreadPool* pool, const StopToken& stop,
+    std::function<void(const CpsSlice* slices, size_t begin, size_t end)> on_slices) {
+  if (absl::Status s = ValidateQuery(scene, start, goal, options); !s.ok()) return s;
+  const QueryFrame frame = QueryFrame::Create(start, goal, scene.workspace());
+  CpsMapperOptions mapper_options;
+  mapper_options.theta_slices = options.theta_slices;
+  mapper_options.on_slices = std::move(on_slices);
+  if (options.robot_radius > 0.0) {
+    return CpsMapper(pool).Map(GrowEdges(scene.edges(), options.robot_radius), frame,
+                               mapper_options, stop);
+  }
+  return CpsMapper(pool).Map(scene.edges(), frame, mapper_options, stop);
+}
+
 absl::StatusOr<PlanResult> Plan(const Scene& scene, Point2 start, Point2 goal,
                                 const PlanOptions& options, ThreadPool* pool,
                                 const StopToken& stop) {
-  if (absl::Status s = ValidateQuery(scene, start, goal, options); !s.ok()) return s;
-  const QueryFrame frame = QueryFrame::Create(start, goal, scene.workspace());
-  const EdgeArrays& edges = scene.edges();
-
   auto t0 = std::chrono::steady_clock::now();
-  const bool grow = options.robot_radius > 0.0;
-  const EdgeArrays grown = grow ? GrowEdges(edges, options.robot_radius) : EdgeArrays();
-  const EdgeArrays& mapped = grow ? grown : edges;
-  CpsMapperOptions mapper_options;
-  mapper_options.theta_slices = options.theta_slices;
-  absl::StatusOr<Cps> cps = CpsMapper(pool).Map(mapped, frame, mapper_options, stop);
+  absl::StatusOr<Cps> cps = MapQuery(scene, start, goal, options, pool, stop);
   if (!cps.ok()) return cps.status();
-
+  const EdgeArrays& edges = scene.edges();
   PlanResult result{PlanStatus::kNoParabolicPath, std::nullopt, *std::move(cps), {}};
+  const QueryFrame& frame = result.cps.frame();
   result.stats.theta_slices = options.theta_slices;
   result.stats.scene_edges = edges.num_edges();
-  result.stats.kernel_edges = mapped.num_edges();
+  result.stats.kernel_edges = options.robot_radius > 0.0
+                                  ? kGrownEdgesPerEdge * edges.num_edges()
+                                  : edges.num_edges();
   result.stats.clear_fraction = result.cps.ClearFraction();
   result.stats.map_seconds = SecondsSince(t0);
 

@@ -16,7 +16,9 @@
 #ifndef PARAPATH_CORE_PLANNER_H_
 #define PARAPATH_CORE_PLANNER_H_
 
+#include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <vector>
 
@@ -79,6 +81,13 @@ struct PlanResult {
 [[nodiscard]] absl::Status ValidateQuery(const Scene& scene, Point2 start, Point2 goal,
                                          const PlanOptions& options,
                                          absl::string_view scene_prefix = "scene.");
+
+// Steps 1-3 of Plan alone: validates the query, grows the edges by the robot
+// radius and maps the CPS. `on_slices` as in CpsMapperOptions (may be empty).
+[[nodiscard]] absl::StatusOr<Cps> MapQuery(
+    const Scene& scene, Point2 start, Point2 goal, const PlanOptions& options,
+    ThreadPool* pool, const StopToken& stop = StopToken(),
+    std::function<void(const CpsSlice* slices, size_t begin, size_t end)> on_slices = {});
 
 // `pool` may be null (plan on the calling thread).
 [[nodiscard]] absl::StatusOr<PlanResult> Plan(const Scene& scene, Point2 start,

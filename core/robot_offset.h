@@ -16,7 +16,10 @@
 
 namespace parapath {
 
-// The octagon boundaries of every edge grown by r (8 edges per input edge).
+inline constexpr size_t kGrownEdgesPerEdge = 8;
+
+// The octagon boundaries of every edge grown by r (kGrownEdgesPerEdge edges
+// per input edge).
 // REQUIRES: r > 0, no zero-length edges.
 [[nodiscard]] EdgeArrays GrowEdges(const EdgeArrays& edges, double r);
 

@@ -70,6 +70,18 @@ void ThreadPool::WorkerLoop() {
   }
 }
 
+void ThreadPool::Schedule(std::function<void()> task) {
+  if (workers_.empty()) {
+    task();
+    return;
+  }
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    queue_.push_back(std::move(task));
+  }
+  cv_.notify_one();
+}
+
 void ThreadPool::ParallelFor(size_t n, size_t chunk,
                              const std::function<void(size_t, size_t)>& body) {
   if (n == 0) return;

@@ -39,7 +39,12 @@ class ThreadPool {
   void ParallelFor(size_t n, size_t chunk,
                    const std::function<void(size_t begin, size_t end)>& body);
 
-  // Loops waiting for a worker (queued helper tasks not yet started).
+  // Runs `task` on a worker thread, after the tasks queued before it; with no
+  // workers (num_threads <= 1) it runs on the caller, before Schedule returns.
+  // Every scheduled task runs before the destructor returns.
+  void Schedule(std::function<void()> task);
+
+  // Tasks waiting for a worker (scheduled tasks and loop helpers not started).
   [[nodiscard]] size_t QueueDepth() const;
 
   // The number of hardware threads, at least 1.

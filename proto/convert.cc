@@ -311,25 +311,34 @@ v1::PlanStats ToProto(const PlanStats& stats) {
   return out;
 }
 
-v1::CpsGrid ToProto(const Cps& cps, uint32_t raster_rho_cells) {
+v1::CpsSlice ToProto(const CpsSlice& slice) {
+  v1::CpsSlice s;
+  s.set_theta(slice.theta);
+  s.mutable_clear()->Reserve(static_cast<int>(slice.clear.size()));
+  for (const Interval& iv : slice.clear.intervals()) {
+    v1::Interval* i = s.add_clear();
+    i->set_lo(iv.lo);
+    i->set_hi(iv.hi);
+  }
+  return s;
+}
+
+v1::CpsGrid FrameToProto(const Cps& cps) {
   v1::CpsGrid out;
   out.set_theta_slices(cps.theta_slices());
-  out.mutable_slices()->Reserve(static_cast<int>(cps.slices().size()));
-  for (const CpsSlice& slice : cps.slices()) {
-    v1::CpsSlice* s = out.add_slices();
-    s->set_theta(slice.theta);
-    for (const Interval& iv : slice.clear.intervals()) {
-      v1::Interval* i = s->add_clear();
-      i->set_lo(iv.lo);
-      i->set_hi(iv.hi);
-    }
-  }
   const QueryFrame& frame = cps.frame();
   *out.mutable_start() = ToProto(frame.start());
   *out.mutable_goal() = ToProto(frame.goal());
   *out.mutable_center() = ToProto(frame.center());
   out.set_max_control_distance(2.0 * frame.r_star());
   out.set_straight_clear(cps.straight_clear());
+  return out;
+}
+
+v1::CpsGrid ToProto(const Cps& cps, uint32_t raster_rho_cells) {
+  v1::CpsGrid out = FrameToProto(cps);
+  out.mutable_slices()->Reserve(static_cast<int>(cps.slices().size()));
+  for (const CpsSlice& slice : cps.slices()) *out.add_slices() = ToProto(slice);
   if (raster_rho_cells > 0) {
     const CpsRaster raster = cps.Raster(raster_rho_cells);
     out.set_rho_cells(raster.rho_cells);

@@ -134,6 +134,13 @@ struct Endpoints {
 [[nodiscard]] v1::Path ToProto(const PlannedPath& path);
 [[nodiscard]] v1::PlanStats ToProto(const PlanStats& stats);
 
+// One slice: theta and its clear intervals.
+[[nodiscard]] v1::CpsSlice ToProto(const CpsSlice& slice);
+
+// The CPS's frame alone (theta_slices, start, goal, centre, 2 R*,
+// straight_clear), without slices or raster.
+[[nodiscard]] v1::CpsGrid FrameToProto(const Cps& cps);
+
 // The CPS with its frame (start, goal, centre, 2 R*). With raster_rho_cells >
 // 0 it also carries Cps::Raster(raster_rho_cells).
 // REQUIRES: raster_rho_cells <= kMaxCpsRasterRhoCells.

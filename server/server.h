@@ -42,7 +42,10 @@ struct ServerConfig {
   // (GET /metrics).
   std::string metrics_listen;
 
-  // How long Shutdown waits for calls in flight before cancelling them.
+  // How long Shutdown keeps serving after health turns NOT_SERVING, so that
+  // load balancers polling health stop sending new calls first.
+  std::chrono::milliseconds drain_delay{0};
+  // How long Shutdown then waits for calls in flight before cancelling them.
   std::chrono::milliseconds shutdown_grace{10'000};
 };
 
@@ -62,8 +65,9 @@ class PlannerServer {
   // The bound metrics port, or 0 when metrics are off.
   [[nodiscard]] int metrics_port() const;
 
-  // Health turns NOT_SERVING, new calls are refused with UNAVAILABLE, calls
-  // in flight get up to config.shutdown_grace to finish, then are cancelled.
+  // Health turns NOT_SERVING; after config.drain_delay new calls are refused
+  // with UNAVAILABLE, and calls in flight get up to config.shutdown_grace to
+  // finish, then are cancelled.
   // Returns when the server has stopped. Idempotent.
   void Shutdown();
 

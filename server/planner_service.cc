@@ -1,0 +1,486 @@
+#include "server/planner_service.h"
+
+#include <chrono>
+#include <condition_variable>
+#include <deque>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <utility>
+#include <vector>
+
+#include "absl/strings/str_cat.h"
+#include "core/planner.h"
+#include "spdlog/spdlog.h"
+
+namespace parapath {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+grpc::Status ToGrpc(const absl::Status& s) {
+  if (s.ok()) return grpc::Status::OK;
+  return grpc::Status(static_cast<grpc::StatusCode>(s.code()), std::string(s.message()));
+}
+
+// The call's deadline on the steady clock (max when it has none).
+Clock::time_point SteadyDeadline(const grpc::CallbackServerContext* context) {
+  const std::chrono::system_clock::time_point d = context->deadline();
+  if (d == std::chrono::system_clock::time_point::max()) return Clock::time_point::max();
+  const auto left = d - std::chrono::system_clock::now();
+  if (left > std::chrono::hours(24 * 365)) return Clock::time_point::max();
+  return Clock::now() + std::chrono::duration_cast<Clock::duration>(left);
+}
+
+std::string RequestIdOf(const grpc::CallbackServerContext* context) {
+  static std::atomic<uint64_t> next{1};
+  const auto& metadata = context->client_metadata();
+  if (auto it = metadata.find("x-request-id"); it != metadata.end()) {
+    return std::string(it->second.data(), std::min<size_t>(it->second.size(), 128));
+  }
+  return absl::StrCat("srv-", next.fetch_add(1, std::memory_order_relaxed));
+}
+
+// What every call has: its record, its stop token, and the time it started.
+class CallBase {
+ public:
+  CallBase(PlannerService* service, grpc::CallbackServerContext* context,
+           const char* method)
+      : service_(service), deadline_(SteadyDeadline(context)), start_(Clock::now()) {
+    record_.method = method;
+    record_.request_id = RequestIdOf(context);
+  }
+
+  [[nodiscard]] StopToken stop() const { return StopToken(deadline_, &cancelled_); }
+  // Counts the call against max_concurrent_calls; false when over it.
+  [[nodiscard]] bool Admit() {
+    admitted_ = service_->Admit();
+    return admitted_;
+  }
+  void Cancel() { cancelled_.store(true, std::memory_order_relaxed); }
+  [[nodiscard]] bool cancelled() const {
+    return cancelled_.load(std::memory_order_relaxed);
+  }
+  PlannerService::CallRecord& record() { return record_; }
+
+ protected:
+  // Logs and records the call; releases its admission when it had one.
+  void Account(const absl::Status& status) {
+    const double seconds = std::chrono::duration<double>(Clock::now() - start_).count();
+    service_->Release(record_, status, seconds, admitted_);
+  }
+
+  PlannerService* const service_;
+
+ private:
+  const Clock::time_point deadline_;
+  const Clock::time_point start_;
+  mutable std::atomic<bool> cancelled_{false};
+  bool admitted_ = false;
+  PlannerService::CallRecord record_;
+};
+
+// A unary call: admission, then `work` on the call pool, then Finish.
+class UnaryCall final : public grpc::ServerUnaryReactor, public CallBase {
+ public:
+  using CallBase::CallBase;
+
+  void Run(std::function<absl::Status(UnaryCall*)> work) {
+    if (!Admit()) {
+      Complete(Busy(service_->config()));
+      return;
+    }
+    service_->call_pool()->Schedule([this, work = std::move(work)] {
+      absl::Status s = stop().Check();  // The deadline may pass in the queue.
+      if (s.ok()) s = work(this);
+      Complete(s);
+    });
+  }
+
+  static absl::Status Busy(const ServerConfig& config) {
+    return absl::ResourceExhaustedError(
+        absl::StrCat("server busy: ", config.max_concurrent_calls,
+                     " calls in flight, the limit (--max-concurrent-calls)"));
+  }
+
+  void OnCancel() override { Cancel(); }
+  void OnDone() override { delete this; }
+
+ private:
+  void Complete(const absl::Status& s) {
+    Account(s);
+    Finish(ToGrpc(s));
+  }
+};
+
+// A server-streaming call. Messages are queued by producers on any thread and
+// written one at a time; Finish comes after the last write.
+template <typename Message>
+class StreamCall : public grpc::ServerWriteReactor<Message>, public CallBase {
+ public:
+  using CallBase::CallBase;
+
+  void OnCancel() override {
+    Cancel();
+    std::lock_guard<std::mutex> lock(mu_);
+    space_.notify_all();
+  }
+  void OnDone() override { delete this; }
+
+  void OnWriteDone(bool ok) override {
+    std::unique_lock<std::mutex> lock(mu_);
+    writing_ = false;
+    if (!ok) Cancel();  // The client is gone: stop producing.
+    space_.notify_all();
+    Pump(&lock);
+  }
+
+ protected:
+  // Queues `m`; blocks while more than kMaxQueued messages wait, unless the
+  // call is cancelled. Returns false when cancelled.
+  bool Push(Message m, bool block) {
+    std::unique_lock<std::mutex> lock(mu_);
+    if (block) {
+      space_.wait(lock, [&] { return queue_.size() < kMaxQueued || cancelled(); });
+    }
+    if (cancelled()) return false;
+    queue_.push_back(std::move(m));
+    Pump(&lock);
+    return true;
+  }
+
+  // The producer is done: finish once every queued message is written (or at
+  // once, dropping them, on an error).
+  void Close(const absl::Status& status) {
+    std::unique_lock<std::mutex> lock(mu_);
+    closed_ = true;
+    status_ = status;
+    if (!status.ok()) queue_.clear();
+    Pump(&lock);
+  }
+
+ private:
+  static constexpr size_t kMaxQueued = 16;
+
+  // Starts the next write, or Finish when closed and drained. Calls into gRPC
+  // outside the lock.
+  void Pump(std::unique_lock<std::mutex>* lock) {
+    if (writing_ || finished_) return;
+    if (!queue_.empty()) {
+      writing_ = true;
+      current_ = std::move(queue_.front());
+      queue_.pop_front();
+      space_.notify_all();
+      lock->unlock();
+      this->StartWrite(&current_);
+      return;
+    }
+    if (!closed_) return;
+    finished_ = true;
+    const absl::Status status = status_;
+    lock->unlock();
+    Account(status);
+    this->Finish(ToGrpc(status));
+  }
+
+  std::mutex mu_;
+  std::condition_variable space_;
+  std::deque<Message> queue_;  // GUARDED_BY(mu_)
+  Message current_;            // GUARDED_BY(mu_): the message being written.
+  bool writing_ = false;       // GUARDED_BY(mu_)
+  bool closed_ = false;        // GUARDED_BY(mu_)
+  bool finished_ = false;      // GUARDED_BY(mu_)
+  absl::Status status_;        // GUARDED_BY(mu_)
+};
+
+// StreamCps: slices are streamed in order as the mapper finishes them.
+class CpsStreamCall final : public StreamCall<v1::CpsChunk> {
+ public:
+  CpsStreamCall(PlannerService* service, grpc::CallbackServerContext* context,
+                const v1::PlanRequest* request)
+      : StreamCall(service, context, "StreamCps"), request_(request) {}
+
+  void Start() {
+    if (!Admit()) {
+      Close(UnaryCall::Busy(service_->config()));
+      return;
+    }
+    service_->call_pool()->Schedule([this] { Close(Produce()); });
+  }
+
+ private:
+  absl::Status Produce() {
+    if (absl::Status s = stop().Check(); !s.ok()) return s;
+    absl::StatusOr<PlanQuery> q = service_->ResolveQuery(*request_, &record());
+    if (!q.ok()) return q.status();
+    const uint32_t n = q->options.plan.theta_slices;
+    done_.assign(n, false);
+    absl::StatusOr<Cps> cps =
+        MapQuery(*q->scene, q->start, q->goal, q->options.plan, service_->mapper_pool(),
+                 stop(), [this, n](const CpsSlice* slices, size_t begin, size_t end) {
+                   OnSlices(slices, begin, end, n);
+                 });
+    if (!cps.ok()) return cps.status();
+    // The last chunk: the rest of the CpsGrid, no slices.
+    v1::CpsChunk last;
+    last.set_theta_slices(n);
+    last.set_first_slice(n);
+    last.set_slices_done(n);
+    *last.mutable_frame() = FrameToProto(*cps);
+    if (q->options.cps_raster_rho_cells > 0) {
+      const v1::CpsGrid with_raster = ToProto(*cps, q->options.cps_raster_rho_cells);
+      last.mutable_frame()->set_rho_cells(with_raster.rho_cells());
+      last.mutable_frame()->set_raster(with_raster.raster());
+    }
+    if (!Push(std::move(last), /*block=*/false)) return stop().Check();
+    return absl::OkStatus();
+  }
+
+  // From mapping threads: marks [begin, end) done and queues every slice that
+  // is now done and follows the ones already queued.
+  void OnSlices(const CpsSlice* slices, size_t begin, size_t end, uint32_t n) {
+    v1::CpsChunk chunk;
+    {
+      std::lock_guard<std::mutex> lock(order_mu_);
+      for (size_t i = begin; i < end; ++i) done_[i] = true;
+      if (next_ >= n || !done_[next_]) return;
+      chunk.set_theta_slices(n);
+      chunk.set_first_slice(static_cast<uint32_t>(next_));
+      while (next_ < n && done_[next_]) *chunk.add_slices() = ToProto(slices[next_++]);
+      chunk.set_slices_done(static_cast<uint32_t>(next_));
+      // Queue under order_mu_ so that chunks are queued in slice order.
+      Push(std::move(chunk), /*block=*/false);
+    }
+  }
+
+  const v1::PlanRequest* const request_;
+  std::mutex order_mu_;
+  std::vector<bool> done_;  // GUARDED_BY(order_mu_)
+  size_t next_ = 0;         // GUARDED_BY(order_mu_): first slice not yet queued.
+};
+
+// PlanBatch: one PlanResponse per query, in input order.
+class BatchCall final : public StreamCall<v1::PlanResponse> {
+ public:
+  BatchCall(PlannerService* service, grpc::CallbackServerContext* context,
+            const v1::PlanBatchRequest* request)
+      : StreamCall(service, context, "PlanBatch"), request_(request) {}
+
+  void Start() {
+    if (!Admit()) {
+      Close(UnaryCall::Busy(service_->config()));
+      return;
+    }
+    service_->call_pool()->Schedule([this] { Close(Produce()); });
+  }
+
+ private:
+  absl::Status Produce() {
+    if (absl::Status s = stop().Check(); !s.ok()) return s;
+    const int count = request_->queries_size();
+    record().queries = static_cast<size_t>(count);
+    if (static_cast<size_t>(count) > service_->config().max_batch_queries) {
+      return absl::ResourceExhaustedError(
+          absl::StrCat("queries: ", count, " queries, over this server's limit of ",
+                       service_->config().max_batch_queries, " (--max-batch-queries)"));
+    }
+    absl::StatusOr<RequestOptions> options = OptionsFromProto(request_->options());
+    if (!options.ok()) return options.status();
+    if (options->plan.theta_slices > service_->config().max_slices) {
+      return absl::ResourceExhaustedError(
+          absl::StrCat("options.theta_slices: ", options->plan.theta_slices,
+                       " is over this server's limit of ", service_->config().max_slices,
+                       " (--max-slices)"));
+    }
+    absl::StatusOr<std::shared_ptr<const Scene>> scene =
+        service_->ResolveScene(*request_);
+    if (!scene.ok()) return scene.status();
+    record().edges = (*scene)->num_edges();
+    record().slices = options->plan.theta_slices;
+    for (int i = 0; i < count; ++i) {
+      if (absl::Status s = stop().Check(); !s.ok()) return s;
+      v1::PlanResponse response;
+      absl::Status query_status = PlanOne(**scene, *options, i, &response);
+      if (IsStop(query_status)) return query_status;
+      if (!query_status.ok()) {
+        response.Clear();
+        response.mutable_error()->set_code(static_cast<int>(query_status.code()));
+        response.mutable_error()->set_message(std::string(query_status.message()));
+      }
+      response.set_index(static_cast<uint32_t>(i));
+      if (!Push(std::move(response), /*block=*/true)) return stop().Check();
+    }
+    return absl::OkStatus();
+  }
+
+  absl::Status PlanOne(const Scene& scene, const RequestOptions& options, int i,
+                       v1::PlanResponse* response) {
+    absl::StatusOr<Endpoints> q = QueryFromProto(
+        request_->queries(i), scene, options.plan, absl::StrCat("queries[", i, "]"));
+    if (!q.ok()) return q.status();
+    absl::StatusOr<PlanResult> r =
+        Plan(scene, q->start, q->goal, options.plan, service_->mapper_pool(), stop());
+    if (!r.ok()) return r.status();
+    *response = ToProto(*r, options);
+    return absl::OkStatus();
+  }
+
+  static bool IsStop(const absl::Status& s) {
+    return s.code() == absl::StatusCode::kCancelled ||
+           s.code() == absl::StatusCode::kDeadlineExceeded;
+  }
+
+  const v1::PlanBatchRequest* const request_;
+};
+
+}  // namespace
+
+PlannerService::PlannerService(const ServerConfig& config, ThreadPool* mapper_pool,
+                               ThreadPool* call_pool, SceneStore* store, Metrics* metrics)
+    : config_(config),
+      mapper_pool_(mapper_pool),
+      call_pool_(call_pool),
+      store_(store),
+      metrics_(metrics) {}
+
+bool PlannerService::Admit() {
+  if (inflight_.fetch_add(1, std::memory_order_relaxed) >= config_.max_concurrent_calls) {
+    inflight_.fetch_sub(1, std::memory_order_relaxed);
+    return false;
+  }
+  return true;
+}
+
+void PlannerService::Release(const CallRecord& record, const absl::Status& status,
+                             double seconds, bool admitted) {
+  if (admitted) inflight_.fetch_sub(1, std::memory_order_relaxed);
+  const std::string code = absl::StatusCodeToString(status.code());
+  metrics_->RecordCall(record.method, code, seconds);
+  spdlog::info("{} id={} edges={} slices={} queries={} status={} ms={:.3f}{}{}",
+               record.method, record.request_id, record.edges, record.slices,
+               record.queries, code, seconds * 1e3,
+               status.ok() ? "" : " error=", std::string(status.message()));
+}
+
+absl::StatusOr<PlanQuery> PlannerService::ResolveQuery(const v1::PlanRequest& request,
+                                                       CallRecord* record) {
+  SceneLimits limits;
+  limits.max_edges = config_.max_edges;
+  absl::StatusOr<PlanQuery> q = PlanQueryFromProto(request, limits);
+  if (!q.ok()) return q.status();
+  record->slices = q->options.plan.theta_slices;
+  if (q->options.plan.theta_slices > config_.max_slices) {
+    return absl::ResourceExhaustedError(absl::StrCat(
+        "options.theta_slices: ", q->options.plan.theta_slices,
+        " is over this server's limit of ", config_.max_slices, " (--max-slices)"));
+  }
+  if (q->scene == nullptr) {
+    std::shared_ptr<const Scene> scene = store_->Get(q->scene_id);
+    if (scene == nullptr) {
+      return absl::NotFoundError(absl::StrCat(
+          "scene_id: no scene \"", q->scene_id,
+          "\" is stored on this server (never stored here, or evicted); store it "
+          "with PutScene or send it inline"));
+    }
+    if (absl::Status s = AttachScene(std::move(scene), &*q); !s.ok()) return s;
+  }
+  record->edges = q->scene->num_edges();
+  return q;
+}
+
+absl::StatusOr<std::shared_ptr<const Scene>> PlannerService::ResolveScene(
+    const v1::PlanBatchRequest& request) {
+  switch (request.scene_source_case()) {
+    case v1::PlanBatchRequest::kScene: {
+      SceneLimits limits;
+      limits.max_edges = config_.max_edges;
+      absl::StatusOr<Scene> scene = SceneFromProto(request.scene(), limits);
+      if (!scene.ok()) return scene.status();
+      return std::make_shared<const Scene>(*std::move(scene));
+    }
+    case v1::PlanBatchRequest::kSceneId: {
+      std::shared_ptr<const Scene> scene = store_->Get(request.scene_id());
+      if (scene == nullptr) {
+        return absl::NotFoundError(absl::StrCat(
+            "scene_id: no scene \"", request.scene_id(),
+            "\" is stored on this server (never stored here, or evicted); store it "
+            "with PutScene or send it inline"));
+      }
+      return scene;
+    }
+    case v1::PlanBatchRequest::SCENE_SOURCE_NOT_SET:
+      break;
+  }
+  return absl::InvalidArgumentError("scene: a batch needs a scene or a scene_id");
+}
+
+grpc::ServerUnaryReactor* PlannerService::PlanPath(grpc::CallbackServerContext* context,
+                                                   const v1::PlanRequest* request,
+                                                   v1::PlanResponse* response) {
+  auto* call = new UnaryCall(this, context, "PlanPath");
+  call->Run([this, request, response](UnaryCall* c) -> absl::Status {
+    absl::StatusOr<PlanQuery> q = ResolveQuery(*request, &c->record());
+    if (!q.ok()) return q.status();
+    absl::StatusOr<PlanResult> r =
+        Plan(*q->scene, q->start, q->goal, q->options.plan, mapper_pool_, c->stop());
+    if (!r.ok()) return r.status();
+    *response = ToProto(*r, q->options);
+    return absl::OkStatus();
+  });
+  return call;
+}
+
+grpc::ServerUnaryReactor* PlannerService::ComputeCps(grpc::CallbackServerContext* context,
+                                                     const v1::PlanRequest* request,
+                                                     v1::CpsGrid* response) {
+  auto* call = new UnaryCall(this, context, "ComputeCps");
+  call->Run([this, request, response](UnaryCall* c) -> absl::Status {
+    absl::StatusOr<PlanQuery> q = ResolveQuery(*request, &c->record());
+    if (!q.ok()) return q.status();
+    absl::StatusOr<Cps> cps =
+        MapQuery(*q->scene, q->start, q->goal, q->options.plan, mapper_pool_, c->stop());
+    if (!cps.ok()) return cps.status();
+    *response = ToProto(*cps, q->options.cps_raster_rho_cells);
+    return absl::OkStatus();
+  });
+  return call;
+}
+
+grpc::ServerWriteReactor<v1::CpsChunk>* PlannerService::StreamCps(
+    grpc::CallbackServerContext* context, const v1::PlanRequest* request) {
+  auto* call = new CpsStreamCall(this, context, request);
+  call->Start();
+  return call;
+}
+
+grpc::ServerUnaryReactor* PlannerService::PutScene(grpc::CallbackServerContext* context,
+                                                   const v1::PutSceneRequest* request,
+                                                   v1::PutSceneResponse* response) {
+  auto* call = new UnaryCall(this, context, "PutScene");
+  call->Run([this, request, response](UnaryCall* c) -> absl::Status {
+    SceneLimits limits;
+    limits.max_edges = config_.max_edges;
+    absl::StatusOr<Scene> scene = SceneFromProto(request->scene(), limits);
+    if (!scene.ok()) return scene.status();
+    c->record().edges = scene->num_edges();
+    auto stored = std::make_shared<const Scene>(*std::move(scene));
+    std::string id = SceneId(request->scene());
+    const size_t bytes = stored->ByteSize() + id.size();
+    const size_t edges = stored->num_edges();
+    if (absl::Status s = store_->Put(id, std::move(stored)); !s.ok()) return s;
+    response->set_scene_id(std::move(id));
+    response->set_edges(static_cast<uint32_t>(edges));
+    response->set_stored_bytes(bytes);
+    return absl::OkStatus();
+  });
+  return call;
+}
+
+grpc::ServerWriteReactor<v1::PlanResponse>* PlannerService::PlanBatch(
+    grpc::CallbackServerContext* context, const v1::PlanBatchRequest* request) {
+  auto* call = new BatchCall(this, context, request);
+  call->Start();
+  return call;
+}
+
+}  // namespace parapath

@@ -1,0 +1,93 @@
+// The parapath.v1.Planner service on gRPC's callback API.
+//
+// Each call is admitted against max_concurrent_calls (RESOURCE_EXHAUSTED
+// beyond it), then its work runs on the call pool (calls wait in its queue,
+// never rejected for want of a thread) and maps slices on the mapper pool that
+// every call shares. The call's deadline and cancellation reach the mapper as
+// a StopToken, so a call stops promptly and no work goes on after the caller
+// is gone. Every call ends with one log line and one metrics record.
+//
+// The service only adapts: it converts with proto/convert.h, calls core, and
+// converts back.
+//
+// Thread-safe; gRPC calls the handlers from many threads. The pools, store and
+// metrics must outlive the service.
+
+#ifndef PARAPATH_SERVER_PLANNER_SERVICE_H_
+#define PARAPATH_SERVER_PLANNER_SERVICE_H_
+
+#include <atomic>
+#include <cstdint>
+#include <string>
+
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
+#include "core/thread_pool.h"
+#include "grpcpp/grpcpp.h"
+#include "parapath/v1/planner.grpc.pb.h"
+#include "proto/convert.h"
+#include "server/metrics.h"
+#include "server/scene_store.h"
+#include "server/server.h"
+
+namespace parapath {
+
+class PlannerService final : public v1::Planner::CallbackService {
+ public:
+  PlannerService(const ServerConfig& config, ThreadPool* mapper_pool,
+                 ThreadPool* call_pool, SceneStore* store, Metrics* metrics);
+
+  grpc::ServerUnaryReactor* PlanPath(grpc::CallbackServerContext* context,
+                                     const v1::PlanRequest* request,
+                                     v1::PlanResponse* response) override;
+  grpc::ServerUnaryReactor* ComputeCps(grpc::CallbackServerContext* context,
+                                       const v1::PlanRequest* request,
+                                       v1::CpsGrid* response) override;
+  grpc::ServerWriteReactor<v1::CpsChunk>* StreamCps(
+      grpc::CallbackServerContext* context, const v1::PlanRequest* request) override;
+  grpc::ServerUnaryReactor* PutScene(grpc::CallbackServerContext* context,
+                                     const v1::PutSceneRequest* request,
+                                     v1::PutSceneResponse* response) override;
+  grpc::ServerWriteReactor<v1::PlanResponse>* PlanBatch(
+      grpc::CallbackServerContext* context, const v1::PlanBatchRequest* request) override;
+
+  // Calls admitted and not finished.
+  [[nodiscard]] int inflight() const { return inflight_.load(std::memory_order_relaxed); }
+
+  // What a call did, for its log line and metrics.
+  struct CallRecord {
+    const char* method = "";
+    std::string request_id;
+    size_t edges = 0;
+    uint32_t slices = 0;
+    size_t queries = 0;
+  };
+
+  // Internal: used by the per-call reactors.
+  [[nodiscard]] bool Admit();
+  // Logs and records a finished call; `admitted` when Admit() had let it in.
+  void Release(const CallRecord& record, const absl::Status& status, double seconds,
+               bool admitted);
+  [[nodiscard]] absl::StatusOr<PlanQuery> ResolveQuery(const v1::PlanRequest& request,
+                                                       CallRecord* record);
+  [[nodiscard]] absl::StatusOr<std::shared_ptr<const Scene>> ResolveScene(
+      const v1::PlanBatchRequest& request);
+  [[nodiscard]] const ServerConfig& config() const { return config_; }
+  [[nodiscard]] ThreadPool* mapper_pool() const { return mapper_pool_; }
+  [[nodiscard]] ThreadPool* call_pool() const { return call_pool_; }
+  [[nodiscard]] SceneStore* store() const { return store_; }
+
+ private:
+  // Constant after construction.
+  const ServerConfig config_;
+  ThreadPool* const mapper_pool_;
+  ThreadPool* const call_pool_;
+  SceneStore* const store_;
+  Metrics* const metrics_;
+
+  std::atomic<int> inflight_{0};
+};
+
+}  // namespace parapath
+
+#endif  // PARAPATH_SERVER_PLANNER_SERVICE_H_
