@@ -1,3 +1,18 @@
+# parapath_client_lib: the C++ client of the parapath.v1.Planner service
+# (client/planner_client.h), with its scene-id cache.
+find_package(gRPC CONFIG REQUIRED)
+find_package(OpenSSL REQUIRED)  # SHA-256 of scenes for the scene-id cache.
+
+add_library(parapath_client_lib
+  planner_client.cc
+  scene_id_cache.cc
+)
+target_include_directories(parapath_client_lib PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(parapath_client_lib
+  PUBLIC parapath_grpc parapath_convert gRPC::grpc++ absl::status absl::statusor
+         absl::synchronization absl::flat_hash_map
+  PRIVATE OpenSSL::Crypto absl::strings parapath_warnings)
+
 # The `parapath` CLI (design.md section 3). Subcommands run over a
 # PlannerBackend (client/cli/planner_backend.h); the embedded backend plans
 # in-process, and a server-backed one can slot in behind the same commands.

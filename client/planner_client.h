@@ -1,0 +1,153 @@
+// PlannerClient: a C++ client of the parapath.v1.Planner gRPC service
+// (proto/parapath/v1/planner.proto), one method per rpc, every result an
+// absl::Status or absl::StatusOr carrying the call's gRPC code and message
+// (StatusFromGrpc). FOUND and NO_PARABOLIC_PATH are answers (OK), not errors.
+//
+// Scenes (design.md section 2): a PlanRequest or PlanBatchRequest with an
+// inline scene is sent by id. The client uploads the scene once with
+// PutScene, remembers the id in a SceneIdCache keyed by the scene's bytes, and
+// sends scene_id instead of the scene from then on. When the server answers
+// NOT_FOUND (a replica behind a load balancer that never saw the scene, or a
+// scene its store evicted), the client uploads the scene again and retries
+// the call once by id; if that is NOT_FOUND too (a balancer that sent the
+// upload and the call to different replicas), it sends the call once more
+// with the scene inline, which every replica can answer. A scene the server
+// will not store (PutScene RESOURCE_EXHAUSTED) is sent inline. Streaming calls are
+// retried only when nothing has been delivered to the callback yet. Requests
+// that already carry a scene_id are sent as they are, and
+// ClientOptions::scenes_by_id = false sends inline scenes inline.
+//
+// Thread-safe: one PlannerClient may be shared by many threads; calls run
+// concurrently over one channel. Two threads sending the same new scene at
+// once may both upload it, which is harmless (PutScene is idempotent).
+
+#ifndef PARAPATH_CLIENT_PLANNER_CLIENT_H_
+#define PARAPATH_CLIENT_PLANNER_CLIENT_H_
+
+#include <chrono>
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
+#include "client/scene_id_cache.h"
+#include "grpcpp/channel.h"
+#include "grpcpp/client_context.h"
+#include "grpcpp/security/credentials.h"
+#include "grpcpp/support/status.h"
+#include "parapath/v1/cps.pb.h"
+#include "parapath/v1/plan.pb.h"
+#include "parapath/v1/planner.grpc.pb.h"
+#include "parapath/v1/planner.pb.h"
+#include "parapath/v1/queries.pb.h"
+#include "parapath/v1/scene.pb.h"
+
+namespace parapath {
+
+// The absl::Status with the same code and message as `status` (Abseil's codes
+// are gRPC's one to one; a code outside them becomes UNKNOWN).
+[[nodiscard]] absl::Status StatusFromGrpc(const grpc::Status& status);
+
+struct ClientOptions {
+  // How the channel authenticates; nullptr means insecure (plaintext), the
+  // only mode the server has for now. For TLS, pass grpc::SslCredentials(...).
+  std::shared_ptr<grpc::ChannelCredentials> credentials;
+  // Deadline of each rpc attempt (a PutScene or a retry gets its own), from
+  // when it starts; for a stream it covers the whole stream. Zero: none.
+  std::chrono::milliseconds deadline{60'000};
+  // Largest message the channel sends or receives, bytes; 0: no limit. A
+  // CpsGrid with a raster can reach tens of MiB.
+  int max_message_bytes = 256 << 20;
+  // Send inline scenes by id (PutScene once, then scene_id); false sends them
+  // inline on every call.
+  bool scenes_by_id = true;
+  // Where scene ids are remembered. Clients given the same cache share it;
+  // nullptr gives the client a cache of its own.
+  std::shared_ptr<SceneIdCache> scene_cache;
+};
+
+class PlannerClient {
+ public:
+  using ChunkCallback = std::function<void(const v1::CpsChunk& chunk)>;
+  using ResponseCallback = std::function<void(const v1::PlanResponse& response)>;
+
+  // A channel to `target` ("HOST:PORT", or any gRPC target URI) with
+  // options.credentials and options.max_message_bytes. Connecting is lazy:
+  // an unreachable server shows as UNAVAILABLE from the first call.
+  explicit PlannerClient(const std::string& target, ClientOptions options = {});
+  // Over an existing channel (e.g. one with interceptors); the options'
+  // credentials and max_message_bytes are not used.
+  // REQUIRES: channel != nullptr.
+  PlannerClient(std::shared_ptr<grpc::Channel> channel, ClientOptions options);
+
+  PlannerClient(const PlannerClient&) = delete;
+  PlannerClient& operator=(const PlannerClient&) = delete;
+
+  // Plans one query: the PlanResponse (FOUND or NO_PARABOLIC_PATH).
+  [[nodiscard]] absl::StatusOr<v1::PlanResponse> PlanPath(const v1::PlanRequest& request);
+
+  // The query's whole CPS (with a raster when options.cps_raster_rho_cells > 0).
+  [[nodiscard]] absl::StatusOr<v1::CpsGrid> ComputeCps(const v1::PlanRequest& request);
+
+  // The query's CPS, streamed: `on_chunk` (may be empty) sees every chunk in
+  // slice order as it arrives (CpsChunk.slices_done / theta_slices is the
+  // progress), and the chunks' slices and frame (the rest of the CpsGrid,
+  // raster included, in whichever chunk carries it) are assembled into the
+  // CpsGrid that is returned, the same as ComputeCps's. A chunk out of order,
+  // or a stream that ends early or without a frame, is INTERNAL.
+  [[nodiscard]] absl::StatusOr<v1::CpsGrid> StreamCps(const v1::PlanRequest& request,
+                                                      const ChunkCallback& on_chunk = {});
+
+  // Stores `scene` on the server and returns its content-addressed id
+  // ("sha256:..."), remembering it in the scene cache.
+  [[nodiscard]] absl::StatusOr<std::string> PutScene(const v1::Scene& scene);
+
+  // Plans `queries` against `scene` with `options`; `on_response` sees one
+  // PlanResponse per query, in input order, each with its index, and with
+  // `error` set for a query the server refused (the others still run). A
+  // non-OK return is the stream's status (e.g. a bad scene or bad options,
+  // before any response).
+  [[nodiscard]] absl::Status PlanBatch(const v1::Scene& scene,
+                                       const v1::QuerySet& queries,
+                                       const v1::PlanOptions& options,
+                                       const ResponseCallback& on_response);
+  // The same for a request built by the caller (scene inline or by id).
+  [[nodiscard]] absl::Status PlanBatch(const v1::PlanBatchRequest& request,
+                                       const ResponseCallback& on_response);
+
+  [[nodiscard]] const std::shared_ptr<SceneIdCache>& scene_cache() const {
+    return scene_cache_;
+  }
+
+ private:
+  // One attempt of a call with a given request; the status says how it ended.
+  template <typename Request>
+  using Attempt = std::function<grpc::Status(const Request& request)>;
+
+  // Runs `attempt` with `request`, its inline scene replaced by a stored id
+  // when options_.scenes_by_id (uploading first and re-uploading on NOT_FOUND,
+  // see the file comment). `delivered` says whether the last attempt already
+  // gave the caller data (no retry then); empty means never.
+  template <typename Request>
+  [[nodiscard]] absl::Status CallWithScene(const Request& request,
+                                           const Attempt<Request>& attempt,
+                                           const std::function<bool()>& delivered);
+
+  // PutScene, and remember the id under `key`.
+  [[nodiscard]] absl::StatusOr<std::string> Upload(const v1::Scene& scene,
+                                                   const SceneIdCache::Key& key);
+
+  // A fresh context with the per-call deadline.
+  void Prepare(grpc::ClientContext* context) const;
+
+  // Constant after construction.
+  const ClientOptions options_;
+  const std::shared_ptr<grpc::Channel> channel_;
+  const std::unique_ptr<v1::Planner::Stub> stub_;    // Thread-safe.
+  const std::shared_ptr<SceneIdCache> scene_cache_;  // Thread-safe.
+};
+
+}  // namespace parapath
+
+#endif  // PARAPATH_CLIENT_PLANNER_CLIENT_H_
