@@ -1,5 +1,6 @@
 #include "core/cps_mapper.h"
 
+#include <algorithm>
 #include <atomic>
 #include <vector>
 
@@ -32,12 +33,14 @@ absl::StatusOr<Cps> CpsMapper::Map(const EdgeArrays& edges, const QueryFrame& fr
     }
     if (options.on_slices) options.on_slices(slices.data(), begin, end);
   };
+  const size_t chunk =
+      options.slices_per_chunk > 0
+          ? options.slices_per_chunk
+          : std::max<size_t>(1, kEdgeSlicesPerChunk / std::max<size_t>(1, edges.num_edges()));
   if (pool_ != nullptr) {
-    pool_->ParallelFor(n, options.slices_per_chunk, map_range);
+    pool_->ParallelFor(n, chunk, map_range);
   } else {
-    for (size_t b = 0; b < n; b += options.slices_per_chunk) {
-      map_range(b, std::min<size_t>(n, b + options.slices_per_chunk));
-    }
+    for (size_t b = 0; b < n; b += chunk) map_range(b, std::min<size_t>(n, b + chunk));
   }
   if (stopped.load()) {
     absl::Status s = stop.Check();

@@ -24,15 +24,20 @@ namespace parapath {
 
 struct CpsMapperOptions {
   uint32_t theta_slices = 360;
-  // Slices per task on the pool; small enough to balance, large enough to
-  // amortise the hand-off and keep a chunk's slices together in cache.
-  uint32_t slices_per_chunk = 8;
+  // Slices per task on the pool; small enough to balance and to notice a stop
+  // soon, large enough to amortise the hand-off. 0 picks about
+  // kEdgeSlicesPerChunk edge-slices per chunk (one chunk, on the calling
+  // thread, for a small scene).
+  uint32_t slices_per_chunk = 0;
   // Called, when set, from the mapping threads as each chunk of slices
   // [begin, end) is done, with the whole slice array (only [begin, end) is
   // final). Calls for different chunks may overlap and come in any order;
   // the callee must be thread-safe and quick.
   std::function<void(const CpsSlice* slices, size_t begin, size_t end)> on_slices;
 };
+
+// Work per chunk when CpsMapperOptions::slices_per_chunk is 0: about 0.1 ms.
+inline constexpr size_t kEdgeSlicesPerChunk = 16384;
 
 class CpsMapper {
  public:
