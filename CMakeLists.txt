@@ -33,6 +33,7 @@ target_compile_options(parapath_warnings INTERFACE -Wall -Wextra -Wpedantic -Wsh
 
 add_subdirectory(core)
 add_subdirectory(proto)
+add_subdirectory(server)
 add_subdirectory(client)
 
 if(PARAPATH_BUILD_TESTS)

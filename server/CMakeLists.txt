@@ -30,14 +30,13 @@ add_library(parapath_metrics
 )
 target_include_directories(parapath_metrics PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(parapath_metrics
-  PUBLIC absl::status absl::statusor absl::strings absl::synchronization
+  PUBLIC absl::status absl::statusor absl::strings Threads::Threads
   PRIVATE civetweb::civetweb parapath_warnings)
 
-# --- parapath_server_lib and parapath_server (the server engineer's) --------
-# Add here:
+# --- parapath_server_lib and parapath_server --------------------------------
 #   parapath_server_lib: the Planner service, health, reflection, limits and
-#     config (server.cc, ...), linking parapath_core, parapath_convert,
-#     gRPC::grpc++, gRPC::grpc++_reflection, spdlog and parapath_metrics;
+#     config (server.cc, ...) over parapath_core, parapath_convert, gRPC,
+#     spdlog and parapath_metrics;
 #   parapath_server: the executable (main.cc) linking parapath_server_lib.
 
 find_package(gRPC CONFIG REQUIRED)
