@@ -12,6 +12,7 @@
 #include <chrono>
 #include <cstdint>
 #include <cstring>
+#include <mutex>
 #include <thread>
 #include <utility>
 
@@ -85,7 +86,14 @@ void SendResponse(mg_connection* conn, int status, absl::string_view body,
   mg_response_header_add(conn, "Content-Length", length.c_str(), -1);
   mg_response_header_add(conn, "Cache-Control", "no-store", -1);
   if (allow != nullptr) mg_response_header_add(conn, "Allow", allow, -1);
-  mg_response_header_send(conn);
+  {
+    // civetweb 1.15 formats the Date header with gmtime(), whose result
+    // buffer is shared by the whole process: one header send at a time
+    // (ThreadSanitizer saw two scrapes race there).
+    static std::mutex gmtime_mu;
+    std::lock_guard<std::mutex> lock(gmtime_mu);
+    mg_response_header_send(conn);
+  }
   if (!head && !body.empty()) mg_write(conn, body.data(), body.size());
 }
 
