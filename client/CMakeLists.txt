@@ -2,6 +2,7 @@
 # (client/planner_client.h), with its scene-id cache.
 find_package(gRPC CONFIG REQUIRED)
 find_package(OpenSSL REQUIRED)  # SHA-256 of scenes for the scene-id cache.
+find_package(CLI11 CONFIG REQUIRED)
 
 add_library(parapath_client_lib
   planner_client.cc
@@ -14,17 +15,18 @@ target_link_libraries(parapath_client_lib
   PRIVATE OpenSSL::Crypto absl::strings parapath_warnings)
 
 # The `parapath` CLI (design.md section 3). Subcommands run over a
-# PlannerBackend (client/cli/planner_backend.h); the embedded backend plans
-# in-process, and a server-backed one can slot in behind the same commands.
-find_package(CLI11 CONFIG REQUIRED)
-
+# PlannerBackend (client/cli/planner_backend.h): the embedded backend plans
+# in-process, the server backend (--server) calls a parapath_server through
+# parapath_client_lib.
 add_library(parapath_cli_lib
   cli/commands.cc
   cli/embedded_backend.cc
+  cli/planner_backend.cc
+  cli/server_backend.cc
 )
 target_include_directories(parapath_cli_lib PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(parapath_cli_lib
-  PUBLIC parapath_convert parapath_core parapath_proto
+  PUBLIC parapath_client_lib parapath_convert parapath_core parapath_proto
   PRIVATE parapath_warnings)
 
 add_executable(parapath cli/main.cc)

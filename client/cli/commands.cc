@@ -1,5 +1,8 @@
 #include "client/cli/commands.h"
 
+#include <algorithm>
+#include <cstdint>
+#include <string>
 #include <utility>
 
 #include "absl/status/statusor.h"
@@ -58,6 +61,39 @@ std::string ErrorLine(size_t index, const absl::Status& status) {
                       ",\"message\":", JsonQuote(status.message()), "}}");
 }
 
+// "mapping [#####.....] 180/360 slices", redrawn in place on a terminal.
+class ProgressBar {
+ public:
+  explicit ProgressBar(std::ostream& err) : err_(err) {}
+
+  void Draw(uint32_t done, uint32_t total) {
+    if (total == 0) return;
+    done = std::min(done, total);
+    const auto filled = static_cast<int>(uint64_t{done} * kWidth / total);
+    // Redraw when the bar grows, and once at the end.
+    if (drawn_ && (done == done_ || (filled == filled_ && done != total))) return;
+    filled_ = filled;
+    done_ = done;
+    drawn_ = true;
+    err_ << "\rmapping [" << std::string(static_cast<size_t>(filled), '#')
+         << std::string(static_cast<size_t>(kWidth - filled), '.') << "] " << done << '/'
+         << total << " slices" << std::flush;
+  }
+
+  // Ends the bar's line, if one was drawn.
+  void End() {
+    if (drawn_) err_ << '\n' << std::flush;
+    drawn_ = false;
+  }
+
+ private:
+  static constexpr int kWidth = 30;
+  std::ostream& err_;
+  bool drawn_ = false;
+  int filled_ = 0;
+  uint32_t done_ = 0;
+};
+
 // Orders exit codes by how bad they are: bad input before other errors.
 int Worse(int a, int b) {
   auto rank = [](int code) {
@@ -91,13 +127,19 @@ int RunPlan(PlannerBackend& backend, const std::string& request_path,
 }
 
 int RunCps(PlannerBackend& backend, const std::string& request_path,
-           const RequestOverrides& overrides, std::ostream& out, std::ostream& err) {
+           const RequestOverrides& overrides, std::ostream& out, std::ostream& err,
+           bool draw_progress) {
   absl::StatusOr<v1::PlanRequest> request = ReadRequest(request_path, overrides);
   if (!request.ok()) return Fail(err, "", request.status());
-  request->mutable_options()->set_include_cps(true);
-  absl::StatusOr<v1::PlanResponse> response = backend.Plan(*request);
-  if (!response.ok()) return Fail(err, request_path, response.status());
-  return Print(response->cps(), JsonStyle::kPretty, out, err);
+  ProgressBar bar(err);
+  PlannerBackend::Progress progress;
+  if (draw_progress) {
+    progress = [&bar](uint32_t done, uint32_t total) { bar.Draw(done, total); };
+  }
+  absl::StatusOr<v1::CpsGrid> grid = backend.ComputeCps(*request, progress);
+  bar.End();
+  if (!grid.ok()) return Fail(err, request_path, grid.status());
+  return Print(*grid, JsonStyle::kPretty, out, err);
 }
 
 int RunBatch(PlannerBackend& backend, const std::string& scene_path,
@@ -124,9 +166,13 @@ int RunBatch(PlannerBackend& backend, const std::string& scene_path,
         out.flush();
       });
   if (!batch.ok()) {
-    // Name the file a scene problem comes from; option problems come from flags.
-    const bool from_scene = absl::StartsWith(batch.message(), "scene.");
-    return Fail(err, from_scene ? scene_path : "flags", batch);
+    // Name the file a scene problem comes from; option problems come from
+    // flags; anything else (e.g. an unreachable server) names itself.
+    const absl::string_view where =
+        absl::StartsWith(batch.message(), "scene.")     ? absl::string_view(scene_path)
+        : absl::StartsWith(batch.message(), "options.") ? "flags"
+                                                        : "";
+    return Fail(err, where, batch);
   }
   return exit_code;
 }

@@ -54,11 +54,13 @@ struct RequestOverrides {
                           const RequestOverrides& overrides, std::ostream& out,
                           std::ostream& err);
 
-// `parapath cps REQUEST.json`: plans with include_cps set and prints the
-// response's CpsGrid, pretty.
+// `parapath cps REQUEST.json`: maps the request's CPS (backend.ComputeCps)
+// and prints the CpsGrid, pretty. With `draw_progress` (for a terminal), a
+// progress bar "mapping [#####.....] 180/360 slices" is redrawn on `err` as
+// the backend reports slices, and ended with a newline.
 [[nodiscard]] int RunCps(PlannerBackend& backend, const std::string& request_path,
                          const RequestOverrides& overrides, std::ostream& out,
-                         std::ostream& err);
+                         std::ostream& err, bool draw_progress = false);
 
 // `parapath batch SCENE.json QUERIES.json`: a Scene and a QuerySet, planned
 // with `options` (from flags); prints one compact JSON line per query.

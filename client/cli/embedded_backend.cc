@@ -1,5 +1,6 @@
 #include "client/cli/embedded_backend.h"
 
+#include <cstdint>
 #include <utility>
 
 #include "absl/strings/str_cat.h"
@@ -45,7 +46,9 @@ absl::Status EmbeddedBackend::PlanBatch(const v1::Scene& scene,
                         absl::StrCat("queries[", i, "]: ", result.status().message())));
       continue;
     }
-    sink(index, ToProto(*result, *core_options));
+    v1::PlanResponse response = ToProto(*result, *core_options);
+    response.set_index(static_cast<uint32_t>(i));  // As in a PlanBatch stream.
+    sink(index, response);
   }
   return absl::OkStatus();
 }

@@ -4,8 +4,12 @@
 //   parapath cps   REQUEST.json               prints the CpsGrid JSON
 //   parapath batch SCENE.json QUERIES.json    one PlanResponse JSON a line
 //
-// The planner runs in-process (embedded mode) on a pool of --threads threads.
-// Exit codes and error output: client/cli/commands.h.
+// The planner runs in-process (embedded mode) on a pool of --threads threads,
+// or, with --server HOST:PORT, on a parapath_server reached over gRPC
+// (client/cli/server_backend.h); the output is the same either way, apart
+// from PlanStats timings. Exit codes and error output: client/cli/commands.h.
+
+#include <unistd.h>
 
 #include <cstdint>
 #include <exception>
@@ -16,6 +20,7 @@
 #include "CLI/CLI.hpp"
 #include "client/cli/commands.h"
 #include "client/cli/embedded_backend.h"
+#include "client/cli/server_backend.h"
 #include "core/thread_pool.h"
 #include "parapath/v1/plan.pb.h"
 
@@ -24,7 +29,8 @@ namespace {
 
 constexpr char kFooter[] =
     "Exit codes: 0 answered (FOUND or NO_PARABOLIC_PATH), 2 bad input (the message\n"
-    "names the field, e.g. scene.obstacles[0].points), 1 other errors.\n"
+    "names the field, e.g. scene.obstacles[0].points), 1 other errors (e.g. a\n"
+    "--server that cannot be reached).\n"
     "batch: line i answers queries[i]; a query that fails prints\n"
     "{\"index\": i, \"error\": {\"code\": ..., \"message\": ...}} on its line and to\n"
     "stderr, and the others still run.";
@@ -38,6 +44,9 @@ int Main(int argc, char** argv) {
 
   int threads = ThreadPool::HardwareThreads();
   uint32_t slices = 0;
+  std::string server;
+  app.add_option("--server", server,
+                 "Plan on the parapath_server at HOST:PORT instead of in-process");
   app.add_option("--threads", threads, "Threads of the embedded planner's pool")
       ->check(CLI::Range(1, 1024))
       ->capture_default_str();
@@ -91,9 +100,12 @@ int Main(int argc, char** argv) {
     return code == 0 ? kExitOk : kExitBadInput;
   }
 
-  // The embedded planner; a server-backed PlannerBackend slots in here.
-  const std::unique_ptr<PlannerBackend> backend =
-      std::make_unique<EmbeddedBackend>(threads);
+  std::unique_ptr<PlannerBackend> backend;
+  if (server.empty()) {
+    backend = std::make_unique<EmbeddedBackend>(threads);
+  } else {
+    backend = std::make_unique<ServerBackend>(server);
+  }
   RequestOverrides overrides;
   if (slices_flag->count() > 0) overrides.theta_slices = slices;
   if (rho_cells_flag->count() > 0) overrides.cps_raster_rho_cells = rho_cells;
@@ -102,7 +114,8 @@ int Main(int argc, char** argv) {
     return RunPlan(*backend, request_path, overrides, std::cout, std::cerr);
   }
   if (cps->parsed()) {
-    return RunCps(*backend, request_path, overrides, std::cout, std::cerr);
+    const bool draw_progress = ::isatty(STDERR_FILENO) == 1;
+    return RunCps(*backend, request_path, overrides, std::cout, std::cerr, draw_progress);
   }
 
   v1::PlanOptions options;

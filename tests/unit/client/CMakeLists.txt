@@ -8,3 +8,4 @@ target_include_directories(parapath_fake_planner PUBLIC ${PROJECT_SOURCE_DIR})
 
 parapath_test(scene_id_cache_test.cc LIBS parapath_client_lib parapath_convert)
 parapath_test(planner_client_test.cc LIBS parapath_client_lib parapath_fake_planner)
+parapath_test(server_backend_test.cc LIBS parapath_cli_lib parapath_fake_planner)

@@ -1,0 +1,16 @@
+#include "client/cli/planner_backend.h"
+
+#include <utility>
+
+namespace parapath::cli {
+
+absl::StatusOr<v1::CpsGrid> PlannerBackend::ComputeCps(const v1::PlanRequest& request,
+                                                       const Progress& progress) {
+  v1::PlanRequest with_cps = request;
+  with_cps.mutable_options()->set_include_cps(true);
+  absl::StatusOr<v1::PlanResponse> response = Plan(with_cps);
+  if (!response.ok()) return response.status();
+  return std::move(*response->mutable_cps());
+}
+
+}  // namespace parapath::cli

@@ -1,0 +1,57 @@
+// A PlannerBackend that sends every request to a parapath_server over gRPC,
+// through PlannerClient: the CLI's `--server HOST:PORT` mode. It answers as
+// EmbeddedBackend does (the same responses apart from PlanStats timings, the
+// same statuses), and a server that cannot be reached is UNAVAILABLE
+// "cannot reach server at HOST:PORT: ...".
+//
+// Scenes are uploaded once (PutScene) and referred to by id; a PlanRequest
+// with a scene_id is sent as it is. ComputeCps streams the CPS (StreamCps)
+// and reports progress as the chunks arrive. PlanBatch checks that answers
+// come in input order; if the stream breaks (or goes out of order) after some
+// answers, every query left gets the error on its own line, as
+// "queries[i]: ...", so that no query is dropped.
+//
+// Thread-safe: Plan, ComputeCps and PlanBatch may be called from several
+// threads at once.
+
+#ifndef PARAPATH_CLIENT_CLI_SERVER_BACKEND_H_
+#define PARAPATH_CLIENT_CLI_SERVER_BACKEND_H_
+
+#include <string>
+
+#include "client/cli/planner_backend.h"
+#include "client/planner_client.h"
+
+namespace parapath::cli {
+
+class ServerBackend final : public PlannerBackend {
+ public:
+  // The CLI's client options: no deadline (as in embedded mode, a big batch
+  // takes as long as it takes), scenes by id.
+  [[nodiscard]] static ClientOptions DefaultOptions();
+
+  // A client of the server at `target` ("HOST:PORT"); connects lazily.
+  explicit ServerBackend(const std::string& target,
+                         ClientOptions options = DefaultOptions());
+
+  [[nodiscard]] absl::StatusOr<v1::PlanResponse> Plan(
+      const v1::PlanRequest& request) override;
+  [[nodiscard]] absl::StatusOr<v1::CpsGrid> ComputeCps(const v1::PlanRequest& request,
+                                                       const Progress& progress) override;
+  [[nodiscard]] absl::Status PlanBatch(const v1::Scene& scene,
+                                       const v1::QuerySet& queries,
+                                       const v1::PlanOptions& options,
+                                       const BatchSink& sink) override;
+
+ private:
+  // `status`, with UNAVAILABLE explained as "cannot reach server at ...".
+  [[nodiscard]] absl::Status Explain(const absl::Status& status) const;
+
+  // Constant after construction.
+  const std::string target_;
+  PlannerClient client_;  // Thread-safe.
+};
+
+}  // namespace parapath::cli
+
+#endif  // PARAPATH_CLIENT_CLI_SERVER_BACKEND_H_
