@@ -1,13 +1,21 @@
-// Runs the real `parapath` binary (embedded mode) and checks what it prints
-// and how it exits.
+// Runs the real `parapath` binary and checks what it prints and how it exits:
+// in embedded mode, and with --server against a real parapath_server
+// subprocess, whose output must be the embedded mode's apart from PlanStats
+// timings.
 
+#include <fcntl.h>
+#include <pty.h>
+#include <signal.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <initializer_list>
+#include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -16,6 +24,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "absl/strings/str_split.h"
+#include "absl/strings/strip.h"
 #include "google/protobuf/util/message_differencer.h"
 #include "gtest/gtest.h"
 #include "parapath/v1/cps.pb.h"
@@ -25,6 +34,9 @@
 
 #ifndef PARAPATH_CLI
 #error "PARAPATH_CLI must name the parapath binary"
+#endif
+#ifndef PARAPATH_SERVER
+#error "PARAPATH_SERVER must name the parapath_server binary"
 #endif
 
 namespace parapath {
@@ -405,6 +417,341 @@ TEST(CliErrors, HelpExitsWithZero) {
   const CliRun run = RunCli({"--help"});
   EXPECT_EQ(run.exit_code, 0);
   EXPECT_TRUE(absl::StrContains(run.out, "batch")) << run.out;
+}
+
+// ---- --server: the same commands against a parapath_server subprocess ---------
+
+// parapath_server --listen 127.0.0.1:0 as a child process; the port is read
+// from its "parapath_server listening on HOST:PORT" line. SIGTERM at the end.
+class ServerProcess {
+ public:
+  ServerProcess() {
+    int out[2];
+    if (pipe(out) != 0) return;
+    pid_ = fork();
+    if (pid_ == 0) {
+      dup2(out[1], STDOUT_FILENO);
+      close(out[0]);
+      close(out[1]);
+      execl(PARAPATH_SERVER, PARAPATH_SERVER, "--listen", "127.0.0.1:0", "--threads", "2",
+            "--log-level", "warn", static_cast<char*>(nullptr));
+      _exit(127);
+    }
+    close(out[1]);
+    if (pid_ < 0) {
+      close(out[0]);
+      return;
+    }
+    out_ = out[0];  // Kept open while the server runs: it may print more.
+    // The first line, however long the server takes to bind.
+    std::string line;
+    char c = 0;
+    while (read(out_, &c, 1) == 1 && c != '\n') line += c;
+    constexpr absl::string_view kPrefix = "parapath_server listening on ";
+    absl::string_view address = line;
+    if (absl::ConsumePrefix(&address, kPrefix)) {
+      target_ = std::string(address);
+      port_ = std::atoi(std::string(address.substr(address.rfind(':') + 1)).c_str());
+    }
+    first_line_ = line;
+  }
+
+  ~ServerProcess() {
+    if (pid_ <= 0) return;
+    kill(pid_, SIGTERM);
+    int status = 0;
+    waitpid(pid_, &status, 0);
+    if (out_ >= 0) close(out_);
+  }
+
+  ServerProcess(const ServerProcess&) = delete;
+  ServerProcess& operator=(const ServerProcess&) = delete;
+
+  // "127.0.0.1:PORT"; empty when the server did not start.
+  [[nodiscard]] const std::string& target() const { return target_; }
+  [[nodiscard]] int port() const { return port_; }
+  [[nodiscard]] const std::string& first_line() const { return first_line_; }
+
+ private:
+  pid_t pid_ = -1;
+  int out_ = -1;  // The read end of the server's stdout.
+  std::string target_;
+  int port_ = 0;
+  std::string first_line_;
+};
+
+// The output with the PlanStats timings (which differ from run to run) zeroed,
+// in the pretty and the compact form alike.
+std::string WithoutTimings(const std::string& text) {
+  static const std::regex kTiming(R"re("(map|select)_seconds":\s*[-+0-9.eE]+)re");
+  return std::regex_replace(text, kTiming, "\"$1_seconds\":0");
+}
+
+// Every *.request.json of the examples and of the shared OMPL worlds.
+std::vector<std::string> RequestFiles() {
+  std::vector<std::string> files;
+  for (const std::string& dir : {absl::StrCat(PARAPATH_SOURCE_DIR, "/examples"),
+                                 absl::StrCat(PARAPATH_SHARED_SCENES, "/ompl")}) {
+    if (!fs::is_directory(dir)) continue;
+    for (const auto& entry : fs::directory_iterator(dir)) {
+      if (absl::EndsWith(entry.path().filename().string(), ".request.json")) {
+        files.push_back(entry.path().string());
+      }
+    }
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+class CliServer : public testing::Test {
+ protected:
+  static void SetUpTestSuite() { server_ = new ServerProcess(); }
+  static void TearDownTestSuite() {
+    delete server_;
+    server_ = nullptr;
+  }
+
+  void SetUp() override {
+    ASSERT_FALSE(server_->target().empty())
+        << "parapath_server did not start; its first line: " << server_->first_line();
+  }
+
+  // `args` with --server appended.
+  static CliRun RunServer(std::vector<std::string> args) {
+    args.push_back("--server");
+    args.push_back(server_->target());
+    return RunCli(args);
+  }
+
+  // Runs `args` embedded and with --server; both must exit and print the same,
+  // timings aside.
+  static void ExpectSameAsEmbedded(const std::vector<std::string>& args) {
+    SCOPED_TRACE(absl::StrJoin(args, " "));
+    const CliRun embedded = RunCli(args);
+    const CliRun served = RunServer(args);
+    EXPECT_EQ(served.exit_code, embedded.exit_code) << served.err;
+    EXPECT_EQ(WithoutTimings(served.out), WithoutTimings(embedded.out));
+    EXPECT_EQ(served.err, embedded.err);
+  }
+
+  static ServerProcess* server_;
+};
+
+ServerProcess* CliServer::server_ = nullptr;
+
+TEST_F(CliServer, PlanPrintsWhatEmbeddedPrints) {
+  const std::vector<std::string> files = RequestFiles();
+  ASSERT_GE(files.size(), 5u);
+  if (!fs::is_directory(absl::StrCat(PARAPATH_SHARED_SCENES, "/ompl"))) {
+    std::cerr << "note: shared OMPL scenes not found; examples only\n";
+  }
+  for (const std::string& file : files) {
+    ExpectSameAsEmbedded({"plan", file});
+  }
+  ExpectSameAsEmbedded({"plan", Example("walls.request.json"), "--slices", "90"});
+}
+
+TEST_F(CliServer, CpsPrintsWhatEmbeddedPrints) {
+  for (const std::string& file : RequestFiles()) {
+    ExpectSameAsEmbedded({"cps", file});
+  }
+  // With a raster, which comes in the stream's last chunk.
+  ExpectSameAsEmbedded(
+      {"cps", Example("two_boxes.request.json"), "--slices", "48", "--rho-cells", "10"});
+}
+
+TEST_F(CliServer, BatchPrintsWhatEmbeddedPrints) {
+  // Each example as a one-scene batch of its own query and its reverse.
+  for (const std::string& file : RequestFiles()) {
+    if (!absl::StartsWith(file, absl::StrCat(PARAPATH_SOURCE_DIR, "/examples"))) continue;
+    SCOPED_TRACE(file);
+    v1::PlanRequest request;
+    ASSERT_TRUE(ReadJsonFile(file, &request).ok());
+    v1::QuerySet queries;
+    v1::Query* forth = queries.add_queries();
+    *forth->mutable_start() = request.start();
+    *forth->mutable_goal() = request.goal();
+    v1::Query* back = queries.add_queries();
+    *back->mutable_start() = request.goal();
+    *back->mutable_goal() = request.start();
+    const std::string stem = fs::path(file).stem().stem().string();
+    const std::string scene_path =
+        WriteTemp(stem + ".scene.json", *ToJson(request.scene(), JsonStyle::kCompact));
+    const std::string queries_path =
+        WriteTemp(stem + ".queries.json", *ToJson(queries, JsonStyle::kCompact));
+    ExpectSameAsEmbedded({"batch", scene_path, queries_path});
+  }
+}
+
+TEST_F(CliServer, BatchOfEveryOmplWorldPrintsWhatEmbeddedPrints) {
+  const std::string dir = absl::StrCat(PARAPATH_SHARED_SCENES, "/ompl");
+  if (!fs::is_directory(dir))
+    GTEST_SKIP() << "shared OMPL scenes not found under " << dir;
+  int worlds = 0;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    const std::string name = entry.path().filename().string();
+    if (!absl::EndsWith(name, ".scene.json")) continue;
+    const std::string stem(absl::StripSuffix(name, ".scene.json"));
+    const std::string queries = absl::StrCat(dir, "/", stem, ".queries.json");
+    if (!fs::exists(queries)) continue;
+    ++worlds;
+    ExpectSameAsEmbedded({"batch", entry.path().string(), queries});
+    ExpectSameAsEmbedded({"batch", entry.path().string(), queries, "--objective",
+                          "SAFEST", "--robot-radius", "0.1", "--slices", "72",
+                          "--path-samples", "3", "--include-cps"});
+  }
+  EXPECT_GE(worlds, 1);
+}
+
+TEST_F(CliServer, BatchReportsABadQueryOnItsOwnLine) {
+  const std::string scene = WriteTemp("square.scene.json", kSquareScene);
+  const std::string queries = WriteTemp("mixed.queries.json", R"({"queries": [
+      {"start": {"x": 1, "y": 1}, "goal": {"x": 9, "y": 1}},
+      {"start": {"x": 5, "y": 5}, "goal": {"x": 9, "y": 1}},
+      {"start": {"x": 1, "y": 9}, "goal": {"x": 9, "y": 9}},
+      {"start": {"x": 1, "y": 9}, "goal": {"x": 1, "y": 9}}]})");
+  ExpectSameAsEmbedded({"batch", scene, queries});
+  const CliRun run = RunServer({"batch", scene, queries});
+  EXPECT_EQ(run.exit_code, 2);
+  const std::vector<std::string> lines = Lines(run.out);
+  ASSERT_EQ(lines.size(), 4u) << run.out;
+  EXPECT_TRUE(absl::StrContains(lines[1], "queries[1].start: inside scene.obstacles[0]"))
+      << lines[1];
+  EXPECT_TRUE(absl::StartsWith(lines[3], R"({"index":3,"error":)")) << lines[3];
+}
+
+TEST_F(CliServer, BadInputReadsAsInEmbeddedMode) {
+  const std::string workspace =
+      R"("workspace": {"points": [{"x": 0, "y": 0}, {"x": 10, "y": 0}, {"x": 10, "y": 10}]})";
+  const std::vector<std::string> requests = {
+      absl::StrCat(R"({"scene": {)", workspace,
+                   R"(, "obstacles": [{"points": [{"x": 1, "y": 1}, {"x": 2, "y": 2}]}]},
+                       "start": {"x": 5, "y": 1}, "goal": {"x": 8, "y": 2}})"),
+      absl::StrCat(R"({"scene": {)", workspace,
+                   R"(}, "start": {"x": -5, "y": 1}, "goal": {"x": 8, "y": 2}})"),
+      absl::StrCat(R"({"scene": {)", workspace,
+                   R"(}, "start": {"x": 5, "y": 1}, "goal": {"x": 8, "y": 2},
+                       "options": {"theta_slices": 2}})"),
+      absl::StrCat(R"({"scene": {)", workspace,
+                   R"(}, "start": {"x": 5, "y": 1}, "goal": {"x": 5, "y": 1}})"),
+      absl::StrCat(R"({"start": {"x": 5, "y": 1}, "goal": {"x": 8, "y": 2}})"),
+      R"({"scene": {}, "strat": {"x": 1}})",
+      "{{",
+  };
+  for (size_t i = 0; i < requests.size(); ++i) {
+    const std::string path =
+        WriteTemp(absl::StrCat("bad", i, ".request.json"), requests[i]);
+    for (const char* command : {"plan", "cps"}) {
+      ExpectSameAsEmbedded({command, path});
+      EXPECT_EQ(RunServer({command, path}).exit_code, 2);
+    }
+  }
+  const std::string bad_scene =
+      WriteTemp("bad.scene.json",
+                R"({"workspace": {"points": [{"x": 0, "y": 0}, {"x": 1, "y": 0}]}})");
+  const std::string queries = WriteTemp(
+      "one.queries.json",
+      R"({"queries": [{"start": {"x": 1, "y": 1}, "goal": {"x": 2, "y": 2}}]})");
+  ExpectSameAsEmbedded({"batch", bad_scene, queries});
+  const std::string scene = WriteTemp("square.scene.json", kSquareScene);
+  ExpectSameAsEmbedded({"batch", scene, queries, "--slices", "3"});
+}
+
+TEST_F(CliServer, SendsAStoredSceneIdToTheServer) {
+  // Embedded mode refuses a scene_id; the server looks it up (and knows none).
+  const std::string path =
+      WriteTemp("scene_id.request.json",
+                R"({"scene_id": "sha256:0123", "start": {"x": 1}, "goal": {"x": 2}})");
+  const CliRun run = RunServer({"plan", path});
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_TRUE(run.out.empty()) << run.out;
+  EXPECT_TRUE(absl::StrContains(run.err, "scene_id: no scene \"sha256:0123\""))
+      << run.err;
+  EXPECT_TRUE(absl::StrContains(run.err, "[NOT_FOUND]")) << run.err;
+}
+
+TEST_F(CliServer, ServerFlagGoesBeforeOrAfterTheSubcommand) {
+  const CliRun after = RunServer({"plan", Example("two_boxes.request.json")});
+  const CliRun before =
+      RunCli({"--server", server_->target(), "plan", Example("two_boxes.request.json")});
+  ASSERT_EQ(after.exit_code, 0) << after.err;
+  ASSERT_EQ(before.exit_code, 0) << before.err;
+  EXPECT_EQ(WithoutTimings(before.out), WithoutTimings(after.out));
+}
+
+TEST_F(CliServer, DrawsNoProgressWhenStderrIsNotATerminal) {
+  const CliRun run = RunServer({"cps", Example("two_boxes.request.json")});
+  ASSERT_EQ(run.exit_code, 0);
+  EXPECT_TRUE(run.err.empty()) << run.err;
+}
+
+TEST_F(CliServer, DrawsProgressOnATerminal) {
+  const std::string out_path =
+      absl::StrCat(testing::TempDir(), "cli_test_tty_", ::getpid(), ".out");
+  const std::string request = Example("two_boxes.request.json");
+  const std::string target = server_->target();
+  int master = -1;
+  const pid_t pid = forkpty(&master, nullptr, nullptr, nullptr);
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {  // stdout to a file, stderr on the terminal.
+    const int fd = open(out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    dup2(fd, STDOUT_FILENO);
+    close(fd);
+    execl(PARAPATH_CLI, PARAPATH_CLI, "cps", request.c_str(), "--slices", "3600",
+          "--server", target.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  std::string terminal;
+  char buffer[4096];
+  for (;;) {
+    const ssize_t n = read(master, buffer, sizeof(buffer));
+    if (n <= 0) break;  // EIO once the child has gone.
+    terminal.append(buffer, static_cast<size_t>(n));
+  }
+  close(master);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 0) << terminal;
+  EXPECT_TRUE(absl::StrContains(terminal, "\rmapping [")) << terminal;
+  EXPECT_TRUE(absl::StrContains(
+      terminal, "mapping [##############################] 3600/3600 slices"))
+      << terminal;
+
+  // The grid on stdout is the embedded mode's.
+  const CliRun embedded =
+      RunCli({"cps", Example("two_boxes.request.json"), "--slices", "3600"});
+  EXPECT_EQ(ReadAll(out_path), embedded.out);
+  fs::remove(out_path);
+}
+
+TEST(CliServerErrors, UnreachableServerExitsWithOne) {
+  // A port nothing listens on: bind one, then close it.
+  std::string target;
+  {
+    ServerProcess probe;
+    ASSERT_FALSE(probe.target().empty()) << probe.first_line();
+    target = probe.target();
+  }
+  for (
+      const std::vector<std::string>& args :
+      {std::vector<std::string>{"plan", Example("two_boxes.request.json")},
+       {"cps", Example("two_boxes.request.json")},
+       {"batch", WriteTemp("square.scene.json", kSquareScene),
+        WriteTemp(
+            "one.queries.json",
+            R"({"queries": [{"start": {"x": 1, "y": 1}, "goal": {"x": 9, "y": 1}}]})")}}) {
+    SCOPED_TRACE(args[0]);
+    std::vector<std::string> with_server = args;
+    with_server.push_back("--server");
+    with_server.push_back(target);
+    const CliRun run = RunCli(with_server);
+    EXPECT_EQ(run.exit_code, 1);
+    EXPECT_TRUE(run.out.empty()) << run.out;
+    EXPECT_TRUE(absl::StrContains(run.err, "cannot reach server at " + target))
+        << run.err;
+    EXPECT_TRUE(absl::StrContains(run.err, "[UNAVAILABLE]")) << run.err;
+  }
 }
 
 }  // namespace
