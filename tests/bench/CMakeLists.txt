@@ -8,3 +8,18 @@ target_compile_definitions(kernel_benchmark PRIVATE
   PARAPATH_SHARED_SCENES="${PARAPATH_SHARED_SCENES}")
 set_target_properties(kernel_benchmark PROPERTIES
   RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+
+# parapath_loadgen: closed-loop PlanPath load against parapath_server (which it
+# starts itself unless given --target).
+find_package(gRPC CONFIG REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+add_executable(parapath_loadgen load_generator.cc)
+target_link_libraries(parapath_loadgen PRIVATE parapath_grpc parapath_convert
+                      gRPC::grpc++ CLI11::CLI11 absl::status absl::strings
+                      parapath_warnings)
+target_compile_definitions(parapath_loadgen PRIVATE
+  PARAPATH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  PARAPATH_SERVER_BINARY="$<TARGET_FILE:parapath_server>")
+add_dependencies(parapath_loadgen parapath_server)
+set_target_properties(parapath_loadgen PROPERTIES
+  RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
