@@ -109,30 +109,22 @@ absl::Status PlannerClient::CallWithScene(const Request& request,
     if (uploaded.ok()) scene_id = *std::move(uploaded);
     return uploaded.ok();
   };
-  auto send_inline = [&] { return StatusFromGrpc(attempt(request)); };
   auto retryable = [&](const grpc::Status& status) {
     return status.error_code() == grpc::StatusCode::NOT_FOUND &&
            !(delivered && delivered());
   };
-  // After a failed upload: a scene the server will not store
-  // (RESOURCE_EXHAUSTED, too big for its store) may still be planned inline,
-  // or the server says which limit it is over; other errors are final.
-  auto refused = [&] {
-    return upload_status.code() == absl::StatusCode::kResourceExhausted ? send_inline()
-                                                                        : upload_status;
-  };
 
-  if (!scene_id.has_value() && !upload()) return refused();
+  if (!scene_id.has_value() && !upload()) return upload_status;
   grpc::Status status = attempt(WithSceneId(request, *scene_id));
   if (!retryable(status)) return StatusFromGrpc(status);
 
   // This server does not have the scene (any more): store it again, retry.
-  if (!upload()) return refused();
+  if (!upload()) return upload_status;
   status = attempt(WithSceneId(request, *scene_id));
   if (!retryable(status)) return StatusFromGrpc(status);
 
   // The upload and the call reached different replicas: send the scene along.
-  return send_inline();
+  return StatusFromGrpc(attempt(request));
 }
 
 absl::StatusOr<v1::PlanResponse> PlannerClient::PlanPath(const v1::PlanRequest& request) {

@@ -11,8 +11,9 @@
 // scene its store evicted), the client uploads the scene again and retries
 // the call once by id; if that is NOT_FOUND too (a balancer that sent the
 // upload and the call to different replicas), it sends the call once more
-// with the scene inline, which every replica can answer. A scene the server
-// will not store (PutScene RESOURCE_EXHAUSTED) is sent inline. Streaming calls are
+// with the scene inline, which every replica can answer. A failed upload
+// (e.g. INVALID_ARGUMENT naming a "scene." field, or RESOURCE_EXHAUSTED for a
+// scene over a server limit) is the call's status. Streaming calls are
 // retried only when nothing has been delivered to the callback yet. Requests
 // that already carry a scene_id are sent as they are, and
 // ClientOptions::scenes_by_id = false sends inline scenes inline.

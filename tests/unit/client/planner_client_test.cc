@@ -210,13 +210,15 @@ TEST(PlannerClient, SendsTheSceneInlineWhenUploadsDoNotStick) {
   EXPECT_EQ(counts.inline_scene, 1);  // Then inline.
 }
 
-TEST(PlannerClient, SendsInlineASceneTheStoreRefuses) {
+TEST(PlannerClient, ReportsASceneTheStoreRefuses) {
   FakePlanner server;
   server.set_put_error(grpc::Status(grpc::StatusCode::RESOURCE_EXHAUSTED,
-                                    "scene: 300 MiB, over the store's budget"));
+                                    "scene: has 211604 edges, over the limit of 200000"));
   PlannerClient client(server.target());
-  EXPECT_TRUE(client.PlanPath(Request(Square(10), 1)).ok());
-  EXPECT_EQ(server.counts().inline_scene, 1);
+  const absl::Status status = client.PlanPath(Request(Square(10), 1)).status();
+  EXPECT_EQ(status.code(), absl::StatusCode::kResourceExhausted);
+  EXPECT_EQ(status.message(), "scene: has 211604 edges, over the limit of 200000");
+  EXPECT_EQ(server.counts().by_id + server.counts().inline_scene, 0);  // Not sent again.
   EXPECT_EQ(client.scene_cache()->size(), 0u);
 }
 
