@@ -137,6 +137,15 @@ absl::StatusOr<RequestOptions> OptionsFromProto(const v1::PlanOptions& options) 
   return out;
 }
 
+absl::Status ValidateSceneId(absl::string_view scene_id) {
+  if (scene_id.empty()) return absl::InvalidArgumentError("scene_id: empty");
+  if (scene_id.size() > kMaxSceneIdBytes) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "scene_id: ", scene_id.size(), " bytes long, over the limit of ", kMaxSceneIdBytes));
+  }
+  return absl::OkStatus();
+}
+
 absl::StatusOr<PlanQuery> PlanQueryFromProto(const v1::PlanRequest& request,
                                              const SceneLimits& limits) {
   PlanQuery query;
@@ -148,14 +157,7 @@ absl::StatusOr<PlanQuery> PlanQueryFromProto(const v1::PlanRequest& request,
       break;
     }
     case v1::PlanRequest::kSceneId:
-      if (request.scene_id().empty()) {
-        return absl::InvalidArgumentError("scene_id: empty");
-      }
-      if (request.scene_id().size() > kMaxSceneIdBytes) {
-        return absl::InvalidArgumentError(
-            absl::StrCat("scene_id: ", request.scene_id().size(),
-                         " bytes long, over the limit of ", kMaxSceneIdBytes));
-      }
+      if (absl::Status s = ValidateSceneId(request.scene_id()); !s.ok()) return s;
       query.scene_id = request.scene_id();
       break;
     case v1::PlanRequest::SCENE_SOURCE_NOT_SET:

@@ -94,6 +94,9 @@ struct Endpoints {
 [[nodiscard]] absl::StatusOr<RequestOptions> OptionsFromProto(
     const v1::PlanOptions& options);
 
+// A scene_id as a request carries it: non-empty, at most kMaxSceneIdBytes.
+[[nodiscard]] absl::Status ValidateSceneId(absl::string_view scene_id);
+
 // Converts a whole request: the scene (or its id), options, start and goal,
 // and, for an inline scene, the endpoints against the scene (core
 // ValidateQuery with "scene." names). A request with neither scene nor

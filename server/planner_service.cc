@@ -399,6 +399,7 @@ absl::StatusOr<std::shared_ptr<const Scene>> PlannerService::ResolveScene(
       return std::make_shared<const Scene>(*std::move(scene));
     }
     case v1::PlanBatchRequest::kSceneId: {
+      if (absl::Status s = ValidateSceneId(request.scene_id()); !s.ok()) return s;
       std::shared_ptr<const Scene> scene = store_->Get(request.scene_id());
       if (scene == nullptr) {
         return absl::NotFoundError(absl::StrCat(
