@@ -12,3 +12,34 @@ parapath_test(client_test.cc LIBS parapath_client_lib parapath_server_lib)
 
 # OMPL's planar worlds from ../shared/scenes/ompl (skipped when absent).
 parapath_test(ompl_worlds_test.cc LIBS parapath_convert parapath_core)
+
+# --- The gRPC server: in-process (service_test) and as a process --------------
+# Client stubs of grpc.health.v1.Health and grpc.reflection.v1alpha from
+# grpc-proto, outside the source tree, so protoc runs by hand (include root
+# /usr/share/grpc-proto, as in server/).
+find_package(gRPC CONFIG REQUIRED)
+set(PARAPATH_GRPC_PROTO_ROOT /usr/share/grpc-proto)
+set(PARAPATH_TEST_GEN_DIR ${CMAKE_CURRENT_BINARY_DIR}/gen)
+
+# Health: only the service stubs; the messages are server/'s
+# parapath_health_proto, linked whole everywhere as parapath_server_lib does
+# (one library may not be linked with two different features).
+add_custom_command(
+  OUTPUT ${PARAPATH_TEST_GEN_DIR}/grpc/health/v1/health.grpc.pb.cc
+         ${PARAPATH_TEST_GEN_DIR}/grpc/health/v1/health.grpc.pb.h
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${PARAPATH_TEST_GEN_DIR}
+  COMMAND protobuf::protoc -I ${PARAPATH_GRPC_PROTO_ROOT} --grpc_out=${PARAPATH_TEST_GEN_DIR}
+          --plugin=protoc-gen-grpc=$<TARGET_FILE:gRPC::grpc_cpp_plugin>
+          ${PARAPATH_GRPC_PROTO_ROOT}/grpc/health/v1/health.proto
+  DEPENDS ${PARAPATH_GRPC_PROTO_ROOT}/grpc/health/v1/health.proto gRPC::grpc_cpp_plugin
+  COMMENT "protoc --grpc_out grpc/health/v1/health.proto"
+  VERBATIM)
+add_library(parapath_test_health_grpc ${PARAPATH_TEST_GEN_DIR}/grpc/health/v1/health.grpc.pb.cc)
+target_include_directories(parapath_test_health_grpc SYSTEM PUBLIC ${PARAPATH_TEST_GEN_DIR})
+target_link_libraries(parapath_test_health_grpc PUBLIC gRPC::grpc++
+                      "$<LINK_LIBRARY:WHOLE_ARCHIVE,parapath_health_proto>")
+
+# PlannerServer in-process on 127.0.0.1:0 with the generated Planner stub.
+parapath_test(service_test.cc
+  LIBS parapath_server_lib parapath_grpc parapath_convert parapath_core
+       parapath_test_health_grpc)
