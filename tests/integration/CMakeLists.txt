@@ -39,7 +39,36 @@ target_include_directories(parapath_test_health_grpc SYSTEM PUBLIC ${PARAPATH_TE
 target_link_libraries(parapath_test_health_grpc PUBLIC gRPC::grpc++
                       "$<LINK_LIBRARY:WHOLE_ARCHIVE,parapath_health_proto>")
 
+# Reflection: messages and stubs. Only for a binary that does not link
+# libgrpc++_reflection (it holds the same generated code: duplicate
+# registration aborts at start-up), so not with parapath_server_lib.
+set(PARAPATH_REFLECTION_GEN ${PARAPATH_TEST_GEN_DIR}/grpc/reflection/v1alpha/reflection)
+add_custom_command(
+  OUTPUT ${PARAPATH_REFLECTION_GEN}.pb.cc ${PARAPATH_REFLECTION_GEN}.pb.h
+         ${PARAPATH_REFLECTION_GEN}.grpc.pb.cc ${PARAPATH_REFLECTION_GEN}.grpc.pb.h
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${PARAPATH_TEST_GEN_DIR}
+  COMMAND protobuf::protoc -I ${PARAPATH_GRPC_PROTO_ROOT} --cpp_out=${PARAPATH_TEST_GEN_DIR}
+          --grpc_out=${PARAPATH_TEST_GEN_DIR}
+          --plugin=protoc-gen-grpc=$<TARGET_FILE:gRPC::grpc_cpp_plugin>
+          ${PARAPATH_GRPC_PROTO_ROOT}/grpc/reflection/v1alpha/reflection.proto
+  DEPENDS ${PARAPATH_GRPC_PROTO_ROOT}/grpc/reflection/v1alpha/reflection.proto
+          gRPC::grpc_cpp_plugin
+  COMMENT "protoc grpc/reflection/v1alpha/reflection.proto"
+  VERBATIM)
+add_library(parapath_test_reflection_grpc ${PARAPATH_REFLECTION_GEN}.pb.cc
+            ${PARAPATH_REFLECTION_GEN}.grpc.pb.cc)
+target_include_directories(parapath_test_reflection_grpc SYSTEM PUBLIC ${PARAPATH_TEST_GEN_DIR})
+target_link_libraries(parapath_test_reflection_grpc PUBLIC gRPC::grpc++ protobuf::libprotobuf)
+
 # PlannerServer in-process on 127.0.0.1:0 with the generated Planner stub.
 parapath_test(service_test.cc
   LIBS parapath_server_lib parapath_grpc parapath_convert parapath_core
        parapath_test_health_grpc)
+
+# The parapath_server binary as a child process: reflection, signals, drain.
+parapath_test(server_process_test.cc
+  LIBS parapath_grpc parapath_convert parapath_core parapath_test_health_grpc
+       parapath_test_reflection_grpc)
+target_compile_definitions(server_process_test PRIVATE
+  PARAPATH_SERVER="$<TARGET_FILE:parapath_server>")
+add_dependencies(server_process_test parapath_server)
