@@ -1017,9 +1017,6 @@ struct BadInput {
   const char* name;
   std::function<void(v1::PlanRequest*)> spoil;
   const char* field;  // The message starts with it.
-  // Also sent as a PlanBatch. Not for a bad scene_id: PlanBatch does not check
-  // it (PlanBatchValidatesSceneIdLikePlanPath).
-  bool batch = true;
 };
 
 std::vector<BadInput> BadInputs() {
@@ -1058,11 +1055,10 @@ std::vector<BadInput> BadInputs() {
        },
        "scene.walls[0]"},
       {"missing scene", [](v1::PlanRequest* r) { r->clear_scene(); }, "scene"},
-      {"empty scene_id", [](v1::PlanRequest* r) { r->set_scene_id(""); }, "scene_id",
-       /*batch=*/false},
+      {"empty scene_id", [](v1::PlanRequest* r) { r->set_scene_id(""); }, "scene_id"},
       {"scene_id of 257 bytes",
        [](v1::PlanRequest* r) { r->set_scene_id("sha256:" + std::string(250, 'a')); },
-       "scene_id", /*batch=*/false},
+       "scene_id"},
       {"theta_slices 3",
        [](v1::PlanRequest* r) { r->mutable_options()->set_theta_slices(3); },
        "options.theta_slices"},
@@ -1112,7 +1108,6 @@ TEST_F(PlannerServiceTest, BadInputsAreInvalidArgumentNamingTheField) {
     expect_invalid("StreamCps", StreamCps(request, &chunks));
     EXPECT_TRUE(chunks.empty());
 
-    if (!bad.batch) continue;
     // In a batch, a bad start or goal is that query's error; anything else
     // refuses the whole call.
     v1::PlanBatchRequest batch;
@@ -1143,16 +1138,12 @@ TEST_F(PlannerServiceTest, BadInputsAreInvalidArgumentNamingTheField) {
   ExpectHealthy();
 }
 
-// SERVER PROBLEM (reported; disabled so that the suite is green): PlanBatch
-// does not check PlanBatchRequest.scene_id as PlanPath checks
-// PlanRequest.scene_id (proto/convert.cc: empty, or over kMaxSceneIdBytes, is
-// INVALID_ARGUMENT). BatchCall goes straight to the store
-// (PlannerService::ResolveScene), so an empty id is NOT_FOUND, and an id of
-// any length is echoed whole in the NOT_FOUND message (and the log line): at
-// 20 kB the status no longer fits the client's metadata limit, and the client
-// sees RESOURCE_EXHAUSTED "received initial metadata size exceeds limit"
-// instead of the server's answer.
-TEST_F(PlannerServiceTest, DISABLED_PlanBatchValidatesSceneIdLikePlanPath) {
+// PlanBatchRequest.scene_id is checked as PlanRequest.scene_id is, with the
+// same message: before ee41ef8 an empty id was NOT_FOUND, and an id of any
+// length was echoed whole in the NOT_FOUND message, so that at 20 kB the
+// client saw RESOURCE_EXHAUSTED "received initial metadata size exceeds
+// limit" instead of the server's answer.
+TEST_F(PlannerServiceTest, PlanBatchValidatesSceneIdLikePlanPath) {
   ASSERT_NO_FATAL_FAILURE(StartServer());
   for (const size_t length : {size_t{0}, kMaxSceneIdBytes + 1, size_t{20'000}}) {
     SCOPED_TRACE(absl::StrCat("scene_id of ", length, " bytes"));
