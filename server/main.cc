@@ -17,6 +17,7 @@
 
 #include "CLI/CLI.hpp"
 #include "server/server.h"
+#include "spdlog/sinks/stdout_color_sinks.h"
 #include "spdlog/spdlog.h"
 
 int main(int argc, char** argv) {
@@ -69,6 +70,8 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   config.shutdown_grace = std::chrono::milliseconds(grace_ms);
   config.drain_delay = std::chrono::milliseconds(drain_ms);
+  // Logs go to stderr; stdout carries only the "listening on" lines.
+  spdlog::set_default_logger(spdlog::stderr_color_mt("parapath_server"));
   spdlog::set_level(spdlog::level::from_str(log_level));
 
   // Block the stop signals before gRPC starts its threads, so that only

@@ -52,10 +52,11 @@ class CallBase {
   }
 
   [[nodiscard]] StopToken stop() const { return StopToken(deadline_, &cancelled_); }
-  // Counts the call against max_concurrent_calls; false when over it.
-  [[nodiscard]] bool Admit() {
-    admitted_ = service_->Admit();
-    return admitted_;
+  // Counts the call against max_concurrent_calls: OK, or why it is refused.
+  [[nodiscard]] absl::Status Admit() {
+    absl::Status s = service_->Admit();
+    admitted_ = s.ok();
+    return s;
   }
   void Cancel() { cancelled_.store(true, std::memory_order_relaxed); }
   [[nodiscard]] bool cancelled() const {
@@ -86,8 +87,8 @@ class UnaryCall final : public grpc::ServerUnaryReactor, public CallBase {
   using CallBase::CallBase;
 
   void Run(std::function<absl::Status(UnaryCall*)> work) {
-    if (!Admit()) {
-      Complete(Busy(service_->config()));
+    if (absl::Status s = Admit(); !s.ok()) {
+      Complete(s);
       return;
     }
     service_->call_pool()->Schedule([this, work = std::move(work)] {
@@ -95,12 +96,6 @@ class UnaryCall final : public grpc::ServerUnaryReactor, public CallBase {
       if (s.ok()) s = work(this);
       Complete(s);
     });
-  }
-
-  static absl::Status Busy(const ServerConfig& config) {
-    return absl::ResourceExhaustedError(
-        absl::StrCat("server busy: ", config.max_concurrent_calls,
-                     " calls in flight, the limit (--max-concurrent-calls)"));
   }
 
   void OnCancel() override { Cancel(); }
@@ -201,8 +196,8 @@ class CpsStreamCall final : public StreamCall<v1::CpsChunk> {
       : StreamCall(service, context, "StreamCps"), request_(request) {}
 
   void Start() {
-    if (!Admit()) {
-      Close(UnaryCall::Busy(service_->config()));
+    if (absl::Status s = Admit(); !s.ok()) {
+      Close(s);
       return;
     }
     service_->call_pool()->Schedule([this] { Close(Produce()); });
@@ -267,8 +262,8 @@ class BatchCall final : public StreamCall<v1::PlanResponse> {
       : StreamCall(service, context, "PlanBatch"), request_(request) {}
 
   void Start() {
-    if (!Admit()) {
-      Close(UnaryCall::Busy(service_->config()));
+    if (absl::Status s = Admit(); !s.ok()) {
+      Close(s);
       return;
     }
     service_->call_pool()->Schedule([this] { Close(Produce()); });
@@ -343,13 +338,21 @@ PlannerService::PlannerService(const ServerConfig& config, ThreadPool* mapper_po
       store_(store),
       metrics_(metrics) {}
 
-bool PlannerService::Admit() {
-  if (inflight_.fetch_add(1, std::memory_order_relaxed) >= config_.max_concurrent_calls) {
-    inflight_.fetch_sub(1, std::memory_order_relaxed);
-    return false;
+absl::Status PlannerService::Admit() {
+  if (draining_.load(std::memory_order_acquire)) {
+    return absl::UnavailableError(
+        "the server is shutting down; retry on another replica");
   }
-  return true;
+  if (inflight_.fetch_add(1, std::memory_order_acq_rel) >= config_.max_concurrent_calls) {
+    inflight_.fetch_sub(1, std::memory_order_relaxed);
+    return absl::ResourceExhaustedError(
+        absl::StrCat("server busy: ", config_.max_concurrent_calls,
+                     " calls in flight, the limit (--max-concurrent-calls)"));
+  }
+  return absl::OkStatus();
 }
+
+void PlannerService::BeginDrain() { draining_.store(true, std::memory_order_release); }
 
 void PlannerService::Release(const CallRecord& record, const absl::Status& status,
                              double seconds, bool admitted) {

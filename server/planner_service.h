@@ -63,8 +63,13 @@ class PlannerService final : public v1::Planner::CallbackService {
     size_t queries = 0;
   };
 
-  // Internal: used by the per-call reactors.
-  [[nodiscard]] bool Admit();
+  // From now on, new calls are refused with UNAVAILABLE; calls in flight go
+  // on. For a drain: then wait for inflight() to reach 0.
+  void BeginDrain();
+
+  // Internal: used by the per-call reactors. Admits a call, or says why not
+  // (UNAVAILABLE while draining, RESOURCE_EXHAUSTED over the limit).
+  [[nodiscard]] absl::Status Admit();
   // Logs and records a finished call; `admitted` when Admit() had let it in.
   void Release(const CallRecord& record, const absl::Status& status, double seconds,
                bool admitted);
@@ -86,6 +91,7 @@ class PlannerService final : public v1::Planner::CallbackService {
   Metrics* const metrics_;
 
   std::atomic<int> inflight_{0};
+  std::atomic<bool> draining_{false};
 };
 
 }  // namespace parapath

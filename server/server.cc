@@ -79,9 +79,18 @@ class PlannerServer::Impl {
       server_->GetHealthCheckService()->SetServingStatus(kServiceName, false);
       server_->GetHealthCheckService()->SetServingStatus(false);
       std::this_thread::sleep_for(config_.drain_delay);
-      // New calls are refused (UNAVAILABLE); calls in flight may finish until
-      // the deadline, then gRPC cancels them, which stops their mapping.
-      server_->Shutdown(std::chrono::system_clock::now() + config_.shutdown_grace);
+      // Refuse new calls ourselves (UNAVAILABLE, which clients retry) and let
+      // the calls in flight finish within the grace; only then shut gRPC
+      // down, at once, so that idle connections cannot hold the exit up.
+      service_.BeginDrain();
+      const auto give_up = std::chrono::steady_clock::now() + config_.shutdown_grace;
+      while (service_.inflight() > 0 && std::chrono::steady_clock::now() < give_up) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+      }
+      if (service_.inflight() > 0) {
+        spdlog::warn("grace over: cancelling {} calls in flight", service_.inflight());
+      }
+      server_->Shutdown(std::chrono::system_clock::now());
       metrics_http_.reset();
       {
         std::lock_guard<std::mutex> lock(mu_);

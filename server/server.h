@@ -31,12 +31,12 @@ struct ServerConfig {
 
   // Limits. Going past one is RESOURCE_EXHAUSTED (or INVALID_ARGUMENT for a
   // value outside what the API allows), with a message naming the limit.
-  size_t max_edges = 200'000;             // Edges of one scene.
-  uint32_t max_slices = 36'000;           // options.theta_slices.
-  size_t max_message_bytes = 64 << 20;    // Largest request message.
-  int max_concurrent_calls = 256;         // Calls accepted and not finished.
-  size_t max_batch_queries = 100'000;     // Queries of one PlanBatch.
-  size_t scene_store_bytes = 256 << 20;   // LRU budget of stored scenes.
+  size_t max_edges = 200'000;            // Edges of one scene.
+  uint32_t max_slices = 36'000;          // options.theta_slices.
+  size_t max_message_bytes = 64 << 20;   // Largest request message.
+  int max_concurrent_calls = 256;        // Calls accepted and not finished.
+  size_t max_batch_queries = 100'000;    // Queries of one PlanBatch.
+  size_t scene_store_bytes = 256 << 20;  // LRU budget of stored scenes.
 
   // Off when empty, else "HOST:PORT" of the Prometheus text endpoint
   // (GET /metrics).
@@ -67,7 +67,7 @@ class PlannerServer {
 
   // Health turns NOT_SERVING; after config.drain_delay new calls are refused
   // with UNAVAILABLE, and calls in flight get up to config.shutdown_grace to
-  // finish, then are cancelled.
+  // finish; then gRPC stops at once, cancelling any call still running.
   // Returns when the server has stopped. Idempotent.
   void Shutdown();
 
