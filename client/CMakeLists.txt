@@ -31,3 +31,5 @@ target_link_libraries(parapath_cli_lib
 
 add_executable(parapath cli/main.cc)
 target_link_libraries(parapath PRIVATE parapath_cli_lib CLI11::CLI11 parapath_warnings)
+
+add_subdirectory(python)  # parapath_python_stubs: build/python/ for client/python/
