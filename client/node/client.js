@@ -1,0 +1,232 @@
+#!/usr/bin/env node
+// A sample Node.js client of the parapath.v1.Planner gRPC service.
+//
+//   node client/node/client.js --server HOST:PORT plan REQUEST.json   prints the PlanResponse
+//   node client/node/client.js --server HOST:PORT health [--service NAME]
+//
+// Install its two packages first (pinned in package.json and package-lock.json):
+// `npm ci` in client/node/, which scripts/install-node-deps.sh does. There is
+// no code generation: @grpc/proto-loader reads the protos at start-up from
+// <repo>/proto (so the files are "parapath/v1/<name>.proto", as in C++ and
+// Python) and /usr/share/grpc-proto (grpc/health/v1/health.proto); set
+// PARAPATH_GRPC_PROTO to use another grpc-proto folder.
+//
+// Output and exit codes follow the C++ `parapath` CLI: JSON with the proto
+// field names (keepCase; enums as names, 64-bit integers as strings, unset
+// message fields as null); exit 0 when answered (FOUND and NO_PARABOLIC_PATH
+// alike), 2 for bad input (INVALID_ARGUMENT, OUT_OF_RANGE, RESOURCE_EXHAUSTED,
+// a file that is not JSON or names an unknown field), 1 otherwise. A health status other than SERVING
+// exits 1.
+//
+// As a module: readRequest(), plan(), checkHealth().
+
+'use strict';
+
+const fs = require('fs');
+const path = require('path');
+const grpc = require('@grpc/grpc-js');
+const protoLoader = require('@grpc/proto-loader');
+
+const REPO_ROOT = path.resolve(__dirname, '..', '..');
+const PROTO_ROOT = path.join(REPO_ROOT, 'proto');
+const GRPC_PROTO_ROOT = process.env.PARAPATH_GRPC_PROTO || '/usr/share/grpc-proto';
+
+const EXIT_OK = 0;
+const EXIT_ERROR = 1;
+const EXIT_BAD_INPUT = 2;
+const BAD_INPUT_CODES = new Set([
+  grpc.status.INVALID_ARGUMENT,
+  grpc.status.OUT_OF_RANGE,
+  grpc.status.RESOURCE_EXHAUSTED,
+]);
+
+// The same options for every file: proto field names, and values as the
+// protobuf JSON mapping prints them.
+const LOADER_OPTIONS = {
+  keepCase: true,
+  longs: String,
+  enums: String,
+  defaults: true,
+  oneofs: true,
+  includeDirs: [PROTO_ROOT, GRPC_PROTO_ROOT],
+};
+
+// Input problems (exit 2), as opposed to I/O and transport errors.
+const definitions = new Map();
+
+// The package definition of a .proto file under the include dirs, loaded once.
+function definitionOf(file) {
+  if (!definitions.has(file)) definitions.set(file, protoLoader.loadSync(file, LOADER_OPTIONS));
+  return definitions.get(file);
+}
+
+// The client constructor of parapath.v1.Planner.
+function loadPlanner() {
+  return grpc.loadPackageDefinition(definitionOf('parapath/v1/planner.proto')).parapath.v1.Planner;
+}
+
+// The PlanRequest in a JSON file, with proto field names (toProtoNames).
+// Throws InputError for a file that is not JSON or has an unknown field.
+function readRequest(file) {
+  const text = fs.readFileSync(file, 'utf8');
+  let json;
+  try {
+    json = JSON.parse(text);
+  } catch (e) {
+    throw new InputError(`${file}: not JSON: ${e.message}`);
+  }
+  try {
+    return toProtoNames(definitionOf('parapath/v1/planner.proto'), 'parapath.v1.PlanRequest', json, '');
+  } catch (e) {
+    if (e instanceof InputError) e.message = `${file}: ${e.message}`;
+    throw e;
+  }
+}
+
+// The client constructor of grpc.health.v1.Health.
+function loadHealth() {
+  return grpc.loadPackageDefinition(definitionOf('grpc/health/v1/health.proto')).grpc.health.v1.Health;
+}
+
+function deadline(timeoutSeconds) {
+  return new Date(Date.now() + timeoutSeconds * 1000);
+}
+
+// Calls Planner.PlanPath with a request object (proto or lowerCamelCase field
+// names, as the JSON files have them); resolves to the PlanResponse object.
+function plan(address, request, timeoutSeconds = 30) {
+  const Planner = loadPlanner();
+  const client = new Planner(address, grpc.credentials.createInsecure());
+  return new Promise((resolve, reject) => {
+    client.PlanPath(request, { deadline: deadline(timeoutSeconds) }, (err, response) => {
+      client.close();
+      if (err) reject(err);
+      else resolve(response);
+    });
+  });
+}
+
+// Calls grpc.health.v1.Health.Check; resolves to the status name, e.g. "SERVING".
+function checkHealth(address, service = '', timeoutSeconds = 30) {
+  const Health = loadHealth();
+  const client = new Health(address, grpc.credentials.createInsecure());
+  return new Promise((resolve, reject) => {
+    client.Check({ service }, { deadline: deadline(timeoutSeconds) }, (err, response) => {
+      client.close();
+      if (err) reject(err);
+      else resolve(response.status);
+    });
+  });
+}
+
+// With keepCase, protobuf.js knows a field only by its proto name and drops
+// any other key silently. The protobuf JSON mapping also accepts the
+// lowerCamelCase names (design.md section 3: read JSON accepts both forms), so
+// this turns a request read from JSON into proto names, walking the message
+// types of the package definition, and rejects keys that are no field, as the
+// C++ CLI does ("options.objectiv: no field of parapath.v1.PlanOptions").
+function toProtoNames(definition, typeName, value, where) {
+  if (value === null || typeof value !== 'object' || Array.isArray(value)) return value;
+  const type = definition[typeName].type;
+  const scope = typeName.slice(0, typeName.lastIndexOf('.') + 1);
+  const out = {};
+  for (const [key, v] of Object.entries(value)) {
+    const field = type.field.find((f) => f.name === key || camelCase(f.name) === key);
+    const at = where ? `${where}.${key}` : key;
+    if (!field) throw new InputError(`${at}: no field of ${typeName}`);
+    let convert = (x) => x;
+    if (field.type === 'TYPE_MESSAGE') {
+      const name = field.typeName.replace(/^\./, '');
+      const sub = definition[name] ? name : scope + name;
+      convert = (x, i) => toProtoNames(definition, sub, x, i === undefined ? at : `${at}[${i}]`);
+    }
+    out[field.name] = Array.isArray(v) ? v.map(convert) : convert(v);
+  }
+  return out;
+}
+
+function camelCase(name) {
+  return name.replace(/_([a-z0-9])/g, (_, c) => c.toUpperCase());
+}
+
+class InputError extends Error {}
+
+const USAGE = `usage: client.js --server HOST:PORT [--timeout SECONDS] COMMAND
+
+commands:
+  plan REQUEST.json        plan one request; print the PlanResponse JSON
+  health [--service NAME]  print the health status (default service "": the server)
+`;
+
+function parseArgs(argv) {
+  const args = { server: null, timeout: 30, service: '', positional: [] };
+  for (let i = 0; i < argv.length; ++i) {
+    const a = argv[i];
+    const value = () => {
+      if (i + 1 >= argv.length) throw new Error(`${a} needs a value`);
+      return argv[++i];
+    };
+    if (a === '--server') args.server = value();
+    else if (a === '--timeout') args.timeout = Number(value());
+    else if (a === '--service') args.service = value();
+    else if (a === '-h' || a === '--help') args.help = true;
+    else if (a.startsWith('-')) throw new Error(`unknown flag ${a}`);
+    else args.positional.push(a);
+  }
+  if (args.help) return args;
+  if (!args.server) throw new Error('--server HOST:PORT is required');
+  if (!(args.timeout > 0)) throw new Error('--timeout must be a positive number');
+  const [command, ...rest] = args.positional;
+  if (command === 'plan' && rest.length === 1) args.request = rest[0];
+  else if (!(command === 'health' && rest.length === 0)) throw new Error('expected plan REQUEST.json or health');
+  args.command = command;
+  return args;
+}
+
+async function main(argv) {
+  let args;
+  try {
+    args = parseArgs(argv);
+  } catch (e) {
+    process.stderr.write(`client.js: ${e.message}\n${USAGE}`);
+    return EXIT_BAD_INPUT;
+  }
+  if (args.help) {
+    process.stdout.write(USAGE);
+    return EXIT_OK;
+  }
+  try {
+    if (args.command === 'plan') {
+      let request;
+      try {
+        request = readRequest(args.request);
+      } catch (e) {
+        if (e instanceof InputError) {
+          process.stderr.write(`client.js: ${e.message}\n`);
+          return EXIT_BAD_INPUT;
+        }
+        process.stderr.write(`client.js: ${args.request}: ${e.message}\n`);
+        return EXIT_ERROR;
+      }
+      const response = await plan(args.server, request, args.timeout);
+      process.stdout.write(JSON.stringify(response, null, 1) + '\n');
+      return EXIT_OK;
+    }
+    const status = await checkHealth(args.server, args.service, args.timeout);
+    process.stdout.write(status + '\n');
+    return status === 'SERVING' ? EXIT_OK : EXIT_ERROR;
+  } catch (e) {
+    if (e.code === undefined) throw e;
+    const name = Object.keys(grpc.status).find((k) => grpc.status[k] === e.code) || e.code;
+    process.stderr.write(`client.js: ${args.command} on ${args.server}: ${name}: ${e.details}\n`);
+    return BAD_INPUT_CODES.has(e.code) ? EXIT_BAD_INPUT : EXIT_ERROR;
+  }
+}
+
+module.exports = { loadPlanner, loadHealth, readRequest, plan, checkHealth, LOADER_OPTIONS };
+
+if (require.main === module) {
+  main(process.argv.slice(2)).then((code) => {
+    process.exitCode = code;
+  });
+}
