@@ -13,6 +13,11 @@ PACKAGES=(
   python3-grpcio python3-protobuf
   libssl-dev libcivetweb-dev
 )
+# Node.js and npm for the sample Node client and buf (scripts/install-node-deps.sh):
+# whatever `node` and `npm` are on PATH (e.g. a newer Node from elsewhere) are
+# used; Debian's packages are installed only when none is found.
+command -v node >/dev/null || PACKAGES+=(nodejs)
+command -v npm >/dev/null || PACKAGES+=(npm)
 
 missing=()
 for p in "${PACKAGES[@]}"; do
