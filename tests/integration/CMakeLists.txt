@@ -72,3 +72,20 @@ parapath_test(server_process_test.cc
 target_compile_definitions(server_process_test PRIVATE
   PARAPATH_SERVER="$<TARGET_FILE:parapath_server>")
 add_dependencies(server_process_test parapath_server)
+
+# The sample clients (client/python, client/node, buf curl from tools/buf)
+# against a parapath_server child on port 0: the same paths as the embedded
+# CLI, and reflection. One CTest test per client; each skips (exit 77) with a
+# message when its tool is missing (scripts/install-node-deps.sh installs the
+# npm packages).
+find_program(PARAPATH_NODE_EXECUTABLE NAMES node nodejs)
+foreach(client python node buf)
+  add_test(NAME polyglot_${client}_test
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/polyglot_test.py
+            --client ${client} --cli $<TARGET_FILE:parapath>
+            --server-bin $<TARGET_FILE:parapath_server>
+            --stubs "${PARAPATH_PYTHON_STUBS_DIR}" --repo ${PROJECT_SOURCE_DIR}
+            --node "${PARAPATH_NODE_EXECUTABLE}"
+            --buf ${PROJECT_SOURCE_DIR}/tools/buf/node_modules/.bin/buf)
+  set_tests_properties(polyglot_${client}_test PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 60)
+endforeach()
