@@ -14,6 +14,12 @@ target_link_libraries(parapath_client_lib
          absl::synchronization absl::flat_hash_map
   PRIVATE OpenSSL::Crypto absl::strings parapath_warnings)
 
+# parapath_render: draws a query's scene, path and CPS as SVG
+# (client/render/svg_render.h), from the parapath.v1 messages alone.
+add_library(parapath_render render/svg_render.cc)
+target_include_directories(parapath_render PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(parapath_render PUBLIC parapath_proto PRIVATE parapath_warnings)
+
 # The `parapath` CLI (design.md section 3). Subcommands run over a
 # PlannerBackend (client/cli/planner_backend.h): the embedded backend plans
 # in-process, the server backend (--server) calls a parapath_server through
