@@ -33,7 +33,7 @@ add_library(parapath_cli_lib
 target_include_directories(parapath_cli_lib PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(parapath_cli_lib
   PUBLIC parapath_client_lib parapath_convert parapath_core parapath_proto
-  PRIVATE parapath_warnings)
+  PRIVATE parapath_render parapath_warnings)
 
 add_executable(parapath cli/main.cc)
 target_link_libraries(parapath PRIVATE parapath_cli_lib CLI11::CLI11 parapath_warnings)

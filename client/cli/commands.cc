@@ -1,13 +1,18 @@
 #include "client/cli/commands.h"
 
 #include <algorithm>
+#include <cerrno>
 #include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <string>
 #include <utility>
 
 #include "absl/status/statusor.h"
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
+#include "client/render/svg_render.h"
 #include "google/protobuf/struct.pb.h"
 #include "parapath/v1/queries.pb.h"
 #include "parapath/v1/scene.pb.h"
@@ -94,6 +99,28 @@ class ProgressBar {
   uint32_t done_ = 0;
 };
 
+// Writes `text` to the file at `path`, replacing it.
+absl::Status WriteFile(const std::string& path, const std::string& text) {
+  std::ofstream file(path, std::ios::binary | std::ios::trunc);
+  if (file) file << text;
+  if (file) file.close();
+  if (!file) {
+    return absl::UnavailableError(
+        absl::StrCat("cannot write the file: ", std::strerror(errno)));
+  }
+  return absl::OkStatus();
+}
+
+// The drawing's options: its title names the subcommand and the request file.
+render::SvgOptions SvgOptionsFor(absl::string_view command,
+                                 const std::string& request_path, const SvgOutput& svg) {
+  render::SvgOptions options;
+  options.title = absl::StrCat("parapath ", command, " ",
+                               std::filesystem::path(request_path).filename().string());
+  options.bundle = svg.bundle;
+  return options;
+}
+
 // Orders exit codes by how bad they are: bad input before other errors.
 int Worse(int a, int b) {
   auto rank = [](int code) {
@@ -118,17 +145,30 @@ int ExitCodeFor(const absl::Status& status) {
 }
 
 int RunPlan(PlannerBackend& backend, const std::string& request_path,
-            const RequestOverrides& overrides, std::ostream& out, std::ostream& err) {
+            const RequestOverrides& overrides, std::ostream& out, std::ostream& err,
+            const SvgOutput& svg) {
   absl::StatusOr<v1::PlanRequest> request = ReadRequest(request_path, overrides);
   if (!request.ok()) return Fail(err, "", request.status());
-  absl::StatusOr<v1::PlanResponse> response = backend.Plan(*request);
+  const bool draw = !svg.path.empty();
+  const bool user_cps = request->options().include_cps();
+  v1::PlanRequest sent = *request;
+  if (draw) sent.mutable_options()->set_include_cps(true);
+  absl::StatusOr<v1::PlanResponse> response = backend.Plan(sent);
   if (!response.ok()) return Fail(err, request_path, response.status());
+  if (draw) {
+    const std::string drawing = render::RenderPlanSvg(
+        *request, *response, SvgOptionsFor("plan", request_path, svg));
+    if (absl::Status s = WriteFile(svg.path, drawing); !s.ok()) {
+      return Fail(err, svg.path, s);
+    }
+    if (!user_cps) response->clear_cps();
+  }
   return Print(*response, JsonStyle::kPretty, out, err);
 }
 
 int RunCps(PlannerBackend& backend, const std::string& request_path,
            const RequestOverrides& overrides, std::ostream& out, std::ostream& err,
-           bool draw_progress) {
+           bool draw_progress, const SvgOutput& svg) {
   absl::StatusOr<v1::PlanRequest> request = ReadRequest(request_path, overrides);
   if (!request.ok()) return Fail(err, "", request.status());
   ProgressBar bar(err);
@@ -139,6 +179,13 @@ int RunCps(PlannerBackend& backend, const std::string& request_path,
   absl::StatusOr<v1::CpsGrid> grid = backend.ComputeCps(*request, progress);
   bar.End();
   if (!grid.ok()) return Fail(err, request_path, grid.status());
+  if (!svg.path.empty()) {
+    const std::string drawing =
+        render::RenderCpsSvg(*request, *grid, SvgOptionsFor("cps", request_path, svg));
+    if (absl::Status s = WriteFile(svg.path, drawing); !s.ok()) {
+      return Fail(err, svg.path, s);
+    }
+  }
   return Print(*grid, JsonStyle::kPretty, out, err);
 }
 

@@ -49,18 +49,33 @@ struct RequestOverrides {
   std::optional<uint32_t> cps_raster_rho_cells;  // cps --rho-cells
 };
 
+// Where to draw the answer as SVG (plan/cps --svg; client/render/svg_render.h).
+struct SvgOutput {
+  std::string path;     // --svg OUT.svg; empty: no drawing.
+  bool bundle = false;  // plan --svg-bundle: the bundle of the path's theta.
+};
+
 // `parapath plan REQUEST.json`: prints the PlanResponse, pretty.
+//
+// With svg.path set, the request goes to the backend with
+// options.include_cps set, so that the drawing has the CPS even when the
+// answer is NO_PARABOLIC_PATH; the printed JSON is still what the request's
+// own options ask for (no cps unless options.include_cps was set). The SVG is
+// written before anything is printed: a file that cannot be written is
+// exit code 1 with nothing on `out`.
 [[nodiscard]] int RunPlan(PlannerBackend& backend, const std::string& request_path,
                           const RequestOverrides& overrides, std::ostream& out,
-                          std::ostream& err);
+                          std::ostream& err, const SvgOutput& svg = {});
 
 // `parapath cps REQUEST.json`: maps the request's CPS (backend.ComputeCps)
 // and prints the CpsGrid, pretty. With `draw_progress` (for a terminal), a
 // progress bar "mapping [#####.....] 180/360 slices" is redrawn on `err` as
-// the backend reports slices, and ended with a newline.
+// the backend reports slices, and ended with a newline. With svg.path set,
+// the grid is also drawn there (before printing, as for plan).
 [[nodiscard]] int RunCps(PlannerBackend& backend, const std::string& request_path,
                          const RequestOverrides& overrides, std::ostream& out,
-                         std::ostream& err, bool draw_progress = false);
+                         std::ostream& err, bool draw_progress = false,
+                         const SvgOutput& svg = {});
 
 // `parapath batch SCENE.json QUERIES.json`: a Scene and a QuerySet, planned
 // with `options` (from flags); prints one compact JSON line per query.

@@ -1,13 +1,17 @@
 // `parapath`: plans collision-free parabolic paths (design.md section 3).
 //
-//   parapath plan  REQUEST.json               prints the PlanResponse JSON
-//   parapath cps   REQUEST.json               prints the CpsGrid JSON
+//   parapath plan  REQUEST.json [--svg OUT.svg [--svg-bundle]]
+//                                             prints the PlanResponse JSON
+//   parapath cps   REQUEST.json [--svg OUT.svg]
+//                                             prints the CpsGrid JSON
 //   parapath batch SCENE.json QUERIES.json    one PlanResponse JSON a line
 //
 // The planner runs in-process (embedded mode) on a pool of --threads threads,
 // or, with --server HOST:PORT, on a parapath_server reached over gRPC
 // (client/cli/server_backend.h); the output is the same either way, apart
 // from PlanStats timings. Exit codes and error output: client/cli/commands.h.
+// --svg draws the answer (scene, path, CPS) from the response messages
+// (client/render/svg_render.h), so it draws the same in both modes.
 
 #include <unistd.h>
 
@@ -60,6 +64,14 @@ int Main(int argc, char** argv) {
   plan->add_option("REQUEST", request_path, "PlanRequest JSON file")
       ->required()
       ->check(CLI::ExistingFile);
+  SvgOutput svg;
+  CLI::Option* plan_svg = plan->add_option(
+      "--svg", svg.path,
+      "Also draw the scene, path and CPS to this SVG file (the CPS is fetched for "
+      "the drawing; the printed JSON is unchanged)");
+  plan->add_flag("--svg-bundle", svg.bundle,
+                 "In the SVG, also draw the bundle of parabolas of the path's theta")
+      ->needs(plan_svg);
 
   uint32_t rho_cells = 0;
   CLI::App* cps = app.add_subcommand("cps", "Map one request's CPS; print the CpsGrid");
@@ -69,6 +81,7 @@ int Main(int argc, char** argv) {
   CLI::Option* rho_cells_flag = cps->add_option(
       "--rho-cells", rho_cells,
       "Add a raster with this many rho cells a slice (options.cps_raster_rho_cells)");
+  cps->add_option("--svg", svg.path, "Also draw the scene and CPS to this SVG file");
 
   std::string scene_path;
   std::string queries_path;
@@ -111,11 +124,12 @@ int Main(int argc, char** argv) {
   if (rho_cells_flag->count() > 0) overrides.cps_raster_rho_cells = rho_cells;
 
   if (plan->parsed()) {
-    return RunPlan(*backend, request_path, overrides, std::cout, std::cerr);
+    return RunPlan(*backend, request_path, overrides, std::cout, std::cerr, svg);
   }
   if (cps->parsed()) {
     const bool draw_progress = ::isatty(STDERR_FILENO) == 1;
-    return RunCps(*backend, request_path, overrides, std::cout, std::cerr, draw_progress);
+    return RunCps(*backend, request_path, overrides, std::cout, std::cerr, draw_progress,
+                  svg);
   }
 
   v1::PlanOptions options;
