@@ -12,6 +12,7 @@ PACKAGES=(
   libgtest-dev libgmock-dev googletest libbenchmark-dev
   python3-grpcio python3-protobuf
   libssl-dev libcivetweb-dev
+  libexpat1-dev  # tests/unit/render parse the SVG drawings as XML
 )
 # Node.js and npm for the sample Node client and buf (scripts/install-node-deps.sh):
 # whatever `node` and `npm` are on PATH (e.g. a newer Node from elsewhere) are
