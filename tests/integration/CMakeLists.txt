@@ -2,7 +2,7 @@
 
 # The `parapath` CLI in embedded mode and, with --server, against a
 # parapath_server subprocess.
-parapath_test(cli_test.cc LIBS parapath_convert)
+parapath_test(cli_test.cc LIBS parapath_convert parapath_test_svg_dom)
 target_compile_definitions(cli_test PRIVATE PARAPATH_CLI="$<TARGET_FILE:parapath>"
                            PARAPATH_SERVER="$<TARGET_FILE:parapath_server>")
 add_dependencies(cli_test parapath parapath_server)

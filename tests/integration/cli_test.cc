@@ -15,6 +15,7 @@
 #include <filesystem>
 #include <fstream>
 #include <initializer_list>
+#include <optional>
 #include <regex>
 #include <sstream>
 #include <string>
@@ -31,6 +32,7 @@
 #include "parapath/v1/plan.pb.h"
 #include "parapath/v1/queries.pb.h"
 #include "proto/json.h"
+#include "tests/unit/render/svg_dom.h"
 
 #ifndef PARAPATH_CLI
 #error "PARAPATH_CLI must name the parapath binary"
@@ -751,6 +753,157 @@ TEST(CliServerErrors, UnreachableServerExitsWithOne) {
     EXPECT_TRUE(absl::StrContains(run.err, "cannot reach server at " + target))
         << run.err;
     EXPECT_TRUE(absl::StrContains(run.err, "[UNAVAILABLE]")) << run.err;
+  }
+}
+
+// --- --svg: the drawing (client/render/svg_render.h) -------------------------
+
+// The SVG file at `path`, parsed; fails the test when it is not well-formed.
+testing_svg::Document ReadSvg(const std::string& path) {
+  testing_svg::Document doc = testing_svg::ParseXml(ReadAll(path));
+  EXPECT_NE(doc.root, nullptr) << path << ": " << doc.error;
+  return doc;
+}
+
+std::string SvgPath(const std::string& name) {
+  const std::string path =
+      absl::StrCat(testing::TempDir(), "cli_test_", ::getpid(), "_", name);
+  fs::remove(path);
+  return path;
+}
+
+TEST(CliSvg, PlanWritesAnSvgThatParses) {
+  const std::string svg = SvgPath("two_boxes.svg");
+  const CliRun run = RunCli({"plan", Example("two_boxes.request.json"), "--svg", svg});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const testing_svg::Document doc = ReadSvg(svg);
+  ASSERT_NE(doc.root, nullptr);
+  EXPECT_EQ(doc.root->name, "svg");
+  for (const char* id :
+       {"panel-workspace", "panel-cps-polar", "panel-cps-chart", "legend", "path-curve",
+        "q-marker-workspace", "q-marker-polar", "q-marker-chart"}) {
+    EXPECT_NE(doc.root->FindById(id), nullptr) << id;
+  }
+  // Q where the printed path's control point maps.
+  v1::PlanResponse response;
+  ASSERT_TRUE(ParseJson(run.out, "stdout", &response).ok()) << run.out;
+  ASSERT_EQ(response.status(), v1::FOUND);
+  const testing_svg::Element* panel = doc.root->FindById("panel-workspace");
+  const std::optional<testing_svg::Point> q = testing_svg::ParseTranslate(
+      doc.root->FindById("q-marker-workspace")->Attr("transform").value_or(""));
+  ASSERT_TRUE(q.has_value());
+  EXPECT_NEAR(q->x,
+              panel->Number("data-origin-x") +
+                  panel->Number("data-scale") * response.path().control().x(),
+              0.006);
+  EXPECT_NEAR(q->y,
+              panel->Number("data-origin-y") -
+                  panel->Number("data-scale") * response.path().control().y(),
+              0.006);
+  // The printed JSON is what the request asked for: no cps, as without --svg.
+  EXPECT_FALSE(response.has_cps());
+  const CliRun plain = RunCli({"plan", Example("two_boxes.request.json")});
+  v1::PlanResponse plain_response;
+  ASSERT_TRUE(ParseJson(plain.out, "stdout", &plain_response).ok());
+  EXPECT_TRUE(SameIgnoringTimings(response, plain_response));
+  fs::remove(svg);
+}
+
+TEST(CliSvg, PrintsTheCpsWhenTheRequestAsksForIt) {
+  const std::string svg = SvgPath("hexagon.svg");
+  // hexagon_workspace.request.json sets options.include_cps.
+  const CliRun run =
+      RunCli({"plan", Example("hexagon_workspace.request.json"), "--svg", svg});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  v1::PlanResponse response;
+  ASSERT_TRUE(ParseJson(run.out, "stdout", &response).ok());
+  EXPECT_EQ(response.cps().slices_size(), 720);
+  const testing_svg::Document doc = ReadSvg(svg);
+  ASSERT_NE(doc.root, nullptr);
+  EXPECT_EQ(doc.root->FindById("panel-cps-chart")->Number("data-theta-slices"), 720);
+  fs::remove(svg);
+}
+
+TEST(CliSvg, ABlockedPlanStillDrawsTheWholeCps) {
+  const std::string svg = SvgPath("blocked.svg");
+  const CliRun run = RunCli({"plan", Example("blocked.request.json"), "--svg", svg});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  v1::PlanResponse response;
+  ASSERT_TRUE(ParseJson(run.out, "stdout", &response).ok());
+  EXPECT_EQ(response.status(), v1::NO_PARABOLIC_PATH);
+  EXPECT_FALSE(response.has_cps());
+  const testing_svg::Document doc = ReadSvg(svg);
+  ASSERT_NE(doc.root, nullptr);
+  EXPECT_EQ(doc.root->FindById("panel-cps-chart")->Number("data-theta-slices"), 360);
+  EXPECT_NE(doc.root->FindById("cps-polar-blocked"), nullptr);
+  EXPECT_NE(doc.root->FindById("cps-chart-blocked"), nullptr);
+  EXPECT_EQ(doc.root->FindById("q-marker-polar"), nullptr);
+  fs::remove(svg);
+}
+
+TEST(CliSvg, CpsWritesAnSvgAndPrintsTheSameGrid) {
+  const std::string svg = SvgPath("cps.svg");
+  const CliRun run =
+      RunCli({"cps", Example("walls.request.json"), "--slices", "90", "--svg", svg});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const testing_svg::Document doc = ReadSvg(svg);
+  ASSERT_NE(doc.root, nullptr);
+  EXPECT_EQ(doc.root->FindById("panel-cps-chart")->Number("data-theta-slices"), 90);
+  EXPECT_EQ(doc.root->FindById("path-curve"), nullptr);
+  EXPECT_EQ(run.out,
+            RunCli({"cps", Example("walls.request.json"), "--slices", "90"}).out);
+  fs::remove(svg);
+}
+
+TEST(CliSvg, BundleDrawsTheBundleAndNeedsSvg) {
+  const std::string svg = SvgPath("bundle.svg");
+  const CliRun run =
+      RunCli({"plan", Example("two_boxes.request.json"), "--svg", svg, "--svg-bundle"});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const testing_svg::Document doc = ReadSvg(svg);
+  ASSERT_NE(doc.root, nullptr);
+  EXPECT_NE(doc.root->FindById("bundle"), nullptr);
+  fs::remove(svg);
+
+  const CliRun alone =
+      RunCli({"plan", Example("two_boxes.request.json"), "--svg-bundle"});
+  EXPECT_EQ(alone.exit_code, 2);
+  EXPECT_TRUE(alone.out.empty()) << alone.out;
+}
+
+TEST(CliSvg, AnUnwritableSvgExitsWithOneAndPrintsNothing) {
+  const std::string svg = testing::TempDir() + "no/such/folder/out.svg";
+  for (const char* command : {"plan", "cps"}) {
+    SCOPED_TRACE(command);
+    const CliRun run = RunCli({command, Example("two_boxes.request.json"), "--svg", svg});
+    EXPECT_EQ(run.exit_code, 1);
+    EXPECT_TRUE(run.out.empty()) << run.out;
+    EXPECT_TRUE(absl::StrContains(run.err, svg)) << run.err;
+  }
+}
+
+// The drawing comes from the response messages: --server draws the same file.
+TEST_F(CliServer, SvgIsTheEmbeddedModesSvg) {
+  for (const std::vector<std::string>& args :
+       {std::vector<std::string>{"plan", Example("two_boxes.request.json"),
+                                 "--svg-bundle"},
+        {"plan", Example("blocked.request.json")},
+        {"cps", Example("hexagon_workspace.request.json")}}) {
+    SCOPED_TRACE(absl::StrJoin(args, " "));
+    const std::string embedded_svg = SvgPath("embedded.svg");
+    const std::string served_svg = SvgPath("served.svg");
+    std::vector<std::string> embedded = args;
+    embedded.insert(embedded.end(), {"--svg", embedded_svg});
+    std::vector<std::string> served = args;
+    served.insert(served.end(), {"--svg", served_svg});
+    ASSERT_EQ(RunCli(embedded).exit_code, 0);
+    const CliRun run = RunServer(served);
+    ASSERT_EQ(run.exit_code, 0) << run.err;
+    const std::string drawing = ReadAll(served_svg);
+    EXPECT_FALSE(drawing.empty());
+    EXPECT_EQ(drawing, ReadAll(embedded_svg));
+    fs::remove(embedded_svg);
+    fs::remove(served_svg);
   }
 }
 
