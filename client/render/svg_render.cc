@@ -1087,12 +1087,16 @@ void Legend(SvgWriter& svg, const Drawing& dr) {
       {line(kWallStroke, "1.5", ""), "wall"},
       {[&svg](Vec p) { StartMarker(svg, "legend-start", p); }, "start S"},
       {[&svg](Vec p) { GoalMarker(svg, "legend-goal", p); }, "goal T"},
-      {line(kPathStroke, "3", ""), "parabola R(s)"},
-      {line(kTriangleStroke, "1.2", "6 4"), "control triangle S–Q–T"},
-      {[&svg](Vec p) { QMarker(svg, "legend-q", p); }, "control point Q"},
   };
-  if (dr.options.bundle && dr.path != nullptr) {
-    entries.emplace_back(line(kBundleStroke, "1", ""), "bundle of θ, ρ = 0.1…1");
+  // The path's entries only when there is a path to draw.
+  if (dr.path != nullptr) {
+    entries.emplace_back(line(kPathStroke, "3", ""), "parabola R(s)");
+    entries.emplace_back(line(kTriangleStroke, "1.2", "6 4"), "control triangle S–Q–T");
+    entries.emplace_back([&svg](Vec p) { QMarker(svg, "legend-q", p); },
+                         "control point Q");
+    if (dr.options.bundle) {
+      entries.emplace_back(line(kBundleStroke, "1", ""), "bundle of θ, ρ = 0.1…1");
+    }
   }
   entries.emplace_back(rect(kBlockedFill, kBlockedFill), "CPS blocked (obstacle images)");
   entries.emplace_back(rect(kClearFill, kFrameStroke), "CPS clear");

@@ -634,6 +634,10 @@ TEST(SvgRender, NoParabolicPathStillDrawsTheWholeCps) {
   EXPECT_NE(root.FindById("start-marker"), nullptr);
   EXPECT_NE(root.FindById("goal-marker"), nullptr);
   EXPECT_NE(root.AllText().find("NO_PARABOLIC_PATH"), std::string::npos);
+  // The legend lists nothing that is not drawn.
+  const std::string legend = root.FindById("legend")->AllText();
+  EXPECT_EQ(legend.find("control point Q"), std::string::npos) << legend;
+  EXPECT_EQ(legend.find("parabola"), std::string::npos) << legend;
   // Both CPS panels, fully blocked.
   const ChartMap chart = ReadChartMap(root);
   EXPECT_EQ(chart.slices, 360);
