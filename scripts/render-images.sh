@@ -1,0 +1,80 @@
+#!/usr/bin/env bash
+# Regenerates the pictures in docs/images/: `parapath plan|cps --svg` draws each
+# answer (client/render/svg_render.h) and headless chromium screenshots the SVG.
+#
+#   two_boxes.png           plan examples/two_boxes.request.json --svg-bundle
+#   hexagon_workspace.png   plan examples/hexagon_workspace.request.json
+#   random_polygons_cps.png cps  RandomPolygons.request.json (the world's own
+#                           start and goal: no parabola, a full CPS)
+#   random_polygons_path.png plan of RandomPolygons.queries.json's query
+#                           $RANDOM_POLYGONS_QUERY (default 1), FOUND
+#
+# Needs a built parapath ($BUILD_DIR, default build/; scripts/build.sh),
+# chromium on PATH (Debian: apt-get install chromium) and python3. The
+# RandomPolygons pictures need ../shared/scenes/ompl ($PARAPATH_SHARED_SCENES)
+# and are skipped with a note without it; its files are read in place, never
+# copied into the repository. Not part of scripts/test.sh.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+BUILD_DIR=${BUILD_DIR:-build}
+PARAPATH="$BUILD_DIR/parapath"
+CHROMIUM=${CHROMIUM:-chromium}
+SCENES="${PARAPATH_SHARED_SCENES:-../shared/scenes}/ompl"
+QUERY=${RANDOM_POLYGONS_QUERY:-1}
+OUT=docs/images
+
+if [ ! -x "$PARAPATH" ]; then
+  echo "render-images: $PARAPATH not found; run scripts/build.sh first" >&2
+  exit 1
+fi
+if ! command -v "$CHROMIUM" >/dev/null; then
+  echo "render-images: $CHROMIUM not found (apt-get install chromium)" >&2
+  exit 1
+fi
+
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+mkdir -p "$OUT"
+
+# shoot SVG PNG: a screenshot of the whole drawing, at its own width and height.
+shoot() {
+  local svg=$1 png=$2 size
+  size=$(sed -n 's/^<svg [^>]*width="\([0-9.]*\)" height="\([0-9.]*\)".*/\1,\2/p' "$svg")
+  timeout 120 "$CHROMIUM" --headless --no-sandbox --disable-gpu --disable-quic \
+    --no-first-run --disable-background-networking --disable-component-update \
+    --disable-sync --hide-scrollbars --user-data-dir="$(mktemp -d -p "$tmp")" \
+    --screenshot="$png" --window-size="${size:-1000,1050}" \
+    "file://$(realpath "$svg")" >/dev/null 2>&1
+  [ -s "$png" ] || { echo "render-images: chromium wrote no $png" >&2; exit 1; }
+  echo "render-images: $png ($(stat -c %s "$svg") bytes of SVG)"
+}
+
+# draw NAME parapath-arguments...: NAME.svg in $tmp, then docs/images/NAME.png.
+draw() {
+  local name=$1
+  shift
+  "$PARAPATH" "$@" --svg "$tmp/$name.svg" >/dev/null
+  shoot "$tmp/$name.svg" "$OUT/$name.png"
+}
+
+draw two_boxes plan examples/two_boxes.request.json --svg-bundle
+draw hexagon_workspace plan examples/hexagon_workspace.request.json
+
+if [ -d "$SCENES" ]; then
+  draw random_polygons_cps cps "$SCENES/RandomPolygons.request.json"
+  # A request of the world's scene and one of its random free query pairs.
+  python3 - "$SCENES" "$QUERY" "$tmp/RandomPolygons.query$QUERY.request.json" <<'EOF'
+import json, sys
+scenes, index, out = sys.argv[1], int(sys.argv[2]), sys.argv[3]
+with open(f"{scenes}/RandomPolygons.scene.json") as f:
+    scene = json.load(f)
+with open(f"{scenes}/RandomPolygons.queries.json") as f:
+    query = json.load(f)["queries"][index]
+with open(out, "w") as f:
+    json.dump({"scene": scene, "start": query["start"], "goal": query["goal"]}, f)
+EOF
+  draw random_polygons_path plan "$tmp/RandomPolygons.query$QUERY.request.json"
+else
+  echo "render-images: $SCENES not found; RandomPolygons pictures skipped" >&2
+fi
