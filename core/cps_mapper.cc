@@ -2,11 +2,49 @@
 
 #include <algorithm>
 #include <atomic>
+#include <memory>
+#include <mutex>
+#include <utility>
 #include <vector>
 
 #include "core/slice_kernel.h"
 
 namespace parapath {
+namespace {
+
+// theta_k, sin and cos of every slice of an n-slice CPS, as
+// SliceParams::ForIndex computes them.
+struct SliceTrig {
+  double theta;
+  double sin;
+  double cos;
+};
+
+// The trigonometry of n slices depends on n alone, so it is computed once per
+// n and shared by every query (a few n kept; thread-safe).
+std::shared_ptr<const std::vector<SliceTrig>> TrigTable(uint32_t n) {
+  static std::mutex mu;
+  static std::vector<std::pair<uint32_t, std::shared_ptr<const std::vector<SliceTrig>>>>
+      cache;  // GUARDED_BY(mu): most recently used first.
+  std::lock_guard<std::mutex> lock(mu);
+  for (size_t i = 0; i < cache.size(); ++i) {
+    if (cache[i].first == n) {
+      std::rotate(cache.begin(), cache.begin() + static_cast<long>(i),
+                  cache.begin() + static_cast<long>(i) + 1);
+      return cache.front().second;
+    }
+  }
+  auto table = std::make_shared<std::vector<SliceTrig>>(n);
+  for (uint32_t i = 0; i < n; ++i) {
+    const SliceParams p = SliceParams::ForIndex(i, n, 1.0);
+    (*table)[i] = {p.theta, p.sin, p.cos};
+  }
+  cache.insert(cache.begin(), {n, table});
+  if (cache.size() > 8) cache.pop_back();
+  return table;
+}
+
+}  // namespace
 
 absl::StatusOr<Cps> CpsMapper::Map(const EdgeArrays& edges, const QueryFrame& frame,
                                    const CpsMapperOptions& options,
@@ -14,6 +52,7 @@ absl::StatusOr<Cps> CpsMapper::Map(const EdgeArrays& edges, const QueryFrame& fr
   const uint32_t n = options.theta_slices;
   const EdgeArrays local = frame.ToFrame(edges);
   const double k = frame.k();
+  const std::shared_ptr<const std::vector<SliceTrig>> trig = TrigTable(n);
   std::vector<CpsSlice> slices(n);
   std::atomic<bool> stopped{false};
 
@@ -27,7 +66,8 @@ absl::StatusOr<Cps> CpsMapper::Map(const EdgeArrays& edges, const QueryFrame& fr
     // largest scene seen and are not reallocated (or page-faulted) per chunk.
     thread_local SliceScratch scratch;
     for (size_t i = begin; i < end; ++i) {
-      const SliceParams p = SliceParams::ForIndex(static_cast<uint32_t>(i), n, k);
+      const SliceTrig& t = (*trig)[i];
+      const SliceParams p = SliceParams::FromTrig(t.theta, t.sin, t.cos, k);
       slices[i].theta = p.theta;
       slices[i].clear = MapSlice(local, p, &scratch);
     }
@@ -36,7 +76,8 @@ absl::StatusOr<Cps> CpsMapper::Map(const EdgeArrays& edges, const QueryFrame& fr
   const size_t chunk =
       options.slices_per_chunk > 0
           ? options.slices_per_chunk
-          : std::max<size_t>(1, kEdgeSlicesPerChunk / std::max<size_t>(1, edges.num_edges()));
+          : std::max<size_t>(
+                1, kEdgeSlicesPerChunk / std::max<size_t>(1, edges.num_edges()));
   if (pool_ != nullptr) {
     pool_->ParallelFor(n, chunk, map_range);
   } else {

@@ -132,6 +132,11 @@ SliceParams SliceParams::ForIndex(uint32_t index, uint32_t n, double k) {
 }
 
 SliceParams SliceParams::ForTheta(double theta, double k) {
+  if (theta == 0.0 || theta == std::numbers::pi) return FromTrig(theta, 0.0, 0.0, k);
+  return FromTrig(theta, std::sin(theta), std::cos(theta), k);
+}
+
+SliceParams SliceParams::FromTrig(double theta, double sin, double cos, double k) {
   SliceParams p;
   p.theta = theta;
   p.k = k;
@@ -140,8 +145,8 @@ SliceParams SliceParams::ForTheta(double theta, double k) {
   } else if (theta == std::numbers::pi) {
     p.kind = SliceKind::kTowardStart;
   } else {
-    p.sin = std::sin(theta);
-    p.cos = std::cos(theta);
+    p.sin = sin;
+    p.cos = cos;
     if (std::abs(p.sin) < 1e-150) {
       // Within 1e-150 of 0 or pi the exact degenerate answer is the answer
       // to far below rounding, and 1 / sin would overflow.

@@ -70,6 +70,10 @@ struct SliceParams {
   // The same for an arbitrary theta in [0, 2 pi): exactly 0 and pi, and within
   // |sin theta| < 1e-150 of them, are the degenerate slices.
   [[nodiscard]] static SliceParams ForTheta(double theta, double k);
+  // ForTheta with sin(theta) and cos(theta) given (e.g. from a table); the
+  // same result, bit for bit, when they are std::sin and std::cos of theta.
+  [[nodiscard]] static SliceParams FromTrig(double theta, double sin, double cos,
+                                            double k);
 };
 
 // The rho-interval blocked by the edge a-b (normalised frame) in slice p,

@@ -77,4 +77,5 @@ target_link_libraries(parapath_server_lib PRIVATE
 
 add_executable(parapath_server main.cc)
 target_link_libraries(parapath_server PRIVATE parapath_server_lib CLI11::CLI11 spdlog::spdlog
+                      absl::synchronization
                       parapath_warnings)

@@ -16,6 +16,7 @@
 #include <string>
 
 #include "CLI/CLI.hpp"
+#include "absl/synchronization/mutex.h"
 #include "server/server.h"
 #include "spdlog/sinks/stdout_color_sinks.h"
 #include "spdlog/spdlog.h"
@@ -68,6 +69,9 @@ int main(int argc, char** argv) {
           CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}))
       ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
+  // Debian's Abseil checks every mutex acquisition for lock-order cycles, a
+  // debugging aid that costs about 3% of a small call.
+  absl::SetMutexDeadlockDetectionMode(absl::OnDeadlockCycle::kIgnore);
   config.shutdown_grace = std::chrono::milliseconds(grace_ms);
   config.drain_delay = std::chrono::milliseconds(drain_ms);
   // Logs go to stderr; stdout carries only the "listening on" lines.

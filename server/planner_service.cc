@@ -68,7 +68,13 @@ class CallBase {
   // Logs and records the call; releases its admission when it had one.
   void Account(const absl::Status& status) {
     const double seconds = std::chrono::duration<double>(Clock::now() - start_).count();
-    service_->Release(record_, status, seconds, admitted_);
+    service_->Record(record_, status, seconds);
+  }
+
+  // From OnDone, once gRPC has sent the status: only then may a drain that
+  // waits for the calls in flight stop gRPC without cancelling this one.
+  void Leave() {
+    if (admitted_) service_->Leave();
   }
 
   PlannerService* const service_;
@@ -99,7 +105,10 @@ class UnaryCall final : public grpc::ServerUnaryReactor, public CallBase {
   }
 
   void OnCancel() override { Cancel(); }
-  void OnDone() override { delete this; }
+  void OnDone() override {
+    Leave();
+    delete this;
+  }
 
  private:
   void Complete(const absl::Status& s) {
@@ -120,7 +129,10 @@ class StreamCall : public grpc::ServerWriteReactor<Message>, public CallBase {
     std::lock_guard<std::mutex> lock(mu_);
     space_.notify_all();
   }
-  void OnDone() override { delete this; }
+  void OnDone() override {
+    Leave();
+    delete this;
+  }
 
   void OnWriteDone(bool ok) override {
     std::unique_lock<std::mutex> lock(mu_);
@@ -354,9 +366,10 @@ absl::Status PlannerService::Admit() {
 
 void PlannerService::BeginDrain() { draining_.store(true, std::memory_order_release); }
 
-void PlannerService::Release(const CallRecord& record, const absl::Status& status,
-                             double seconds, bool admitted) {
-  if (admitted) inflight_.fetch_sub(1, std::memory_order_relaxed);
+void PlannerService::Leave() { inflight_.fetch_sub(1, std::memory_order_acq_rel); }
+
+void PlannerService::Record(const CallRecord& record, const absl::Status& status,
+                            double seconds) {
   const std::string code = absl::StatusCodeToString(status.code());
   metrics_->RecordCall(record.method, code, seconds);
   spdlog::info("{} id={} edges={} slices={} queries={} status={} ms={:.3f}{}{}",

@@ -51,7 +51,7 @@ class PlannerService final : public v1::Planner::CallbackService {
   grpc::ServerWriteReactor<v1::PlanResponse>* PlanBatch(
       grpc::CallbackServerContext* context, const v1::PlanBatchRequest* request) override;
 
-  // Calls admitted and not finished.
+  // Calls admitted and not done (their status not yet sent).
   [[nodiscard]] int inflight() const { return inflight_.load(std::memory_order_relaxed); }
 
   // What a call did, for its log line and metrics.
@@ -70,9 +70,10 @@ class PlannerService final : public v1::Planner::CallbackService {
   // Internal: used by the per-call reactors. Admits a call, or says why not
   // (UNAVAILABLE while draining, RESOURCE_EXHAUSTED over the limit).
   [[nodiscard]] absl::Status Admit();
-  // Logs and records a finished call; `admitted` when Admit() had let it in.
-  void Release(const CallRecord& record, const absl::Status& status, double seconds,
-               bool admitted);
+  // An admitted call is done: gRPC has sent its status.
+  void Leave();
+  // Logs and records a finished call.
+  void Record(const CallRecord& record, const absl::Status& status, double seconds);
   [[nodiscard]] absl::StatusOr<PlanQuery> ResolveQuery(const v1::PlanRequest& request,
                                                        CallRecord* record);
   [[nodiscard]] absl::StatusOr<std::shared_ptr<const Scene>> ResolveScene(
