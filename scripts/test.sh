@@ -11,5 +11,15 @@ git ls-files '*.h' '*.cc' | xargs clang-format --dry-run -Werror
 echo "== clang-tidy core/"
 git ls-files 'core/*.cc' | xargs -P"$(nproc)" -n1 clang-tidy -p "$BUILD_DIR" --quiet \
   --warnings-as-errors='*'
+echo "== buf lint proto/"
+if [ -x tools/buf/node_modules/.bin/buf ] && command -v node >/dev/null; then
+  # (buf 1.76 always warns that the DEFAULT category is now called STANDARD.)
+  if ! lint=$(cd proto && ../tools/buf/node_modules/.bin/buf lint 2>&1); then
+    echo "$lint"
+    exit 1
+  fi
+else
+  echo "skipped: buf (tools/buf, installed by scripts/install-node-deps.sh) or node is missing"
+fi
 echo "== ctest"
 ctest --test-dir "$BUILD_DIR" --output-on-failure -j"$(nproc)"
