@@ -19,9 +19,9 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kTwoPi = 2.0 * kPi;
 
-// Decimals of written coordinates: markers, curves and the scene to 0.01 px;
-// the CPS, which is most of a big file, to 0.1 px (its shapes are merged at
-// that resolution, see Quantize).
+// Decimals of written coordinates: markers, curves, the scene and the
+// outlines of panel b to 0.01 px; the chart to 0.1 px. Both CPS panels round
+// rho to 0.1 px before they merge slices (see Quantize).
 constexpr int kFine = 2;
 constexpr int kCoarse = 1;
 constexpr double kCoarseSteps = 10.0;  // 10^kCoarse
@@ -671,31 +671,79 @@ void NoCps(SvgWriter& svg, const Box& frame) {
 
 // ---- Panel b: the control-point plane --------------------------------------
 
-// Runs of consecutive slices with equal quantized states, cyclic: calls
-// emit(first, count, state) with first in [0, N) and count >= 1, covering
-// every slice once. A run may wrap past N - 1 to 0.
-void CyclicRuns(const std::vector<Quantized>& states,
-                const std::function<void(int, int, const Quantized&)>& emit) {
-  const int n = static_cast<int>(states.size());
-  if (n == 0) return;
+using Range = std::pair<int64_t, int64_t>;
+
+// A blocked band of the CPS across consecutive columns (slices): ranges[i] is
+// its range in column first + i. Consecutive ranges overlap, and each is the
+// only range of its column that overlaps the next one, so a band is one
+// simple staircase polygon and the outlines of two bands never overlap. A
+// panel draws each band as one subpath: no edges inside the blocked area, so
+// no anti-aliasing seams however thin the slices.
+struct Band {
   int first = 0;
-  for (int k = 1; k < n; ++k) {
-    if (states[static_cast<size_t>(k)] != states[static_cast<size_t>(k - 1)]) {
-      first = k;
-      break;
+  std::vector<Range> ranges;
+  [[nodiscard]] int end() const { return first + static_cast<int>(ranges.size()); }
+};
+
+std::vector<Band> TraceBands(const std::vector<const Quantized*>& columns) {
+  std::vector<Band> done;
+  std::vector<Band> open;  // Alive at the previous column, sorted by range.
+  for (size_t c = 0; c < columns.size(); ++c) {
+    const Quantized& cur = *columns[c];
+    // Overlaps of the open bands' last ranges with this column's ranges, by a
+    // sweep (both lists are sorted and disjoint).
+    std::vector<int> band_hits(open.size(), 0);
+    std::vector<size_t> band_partner(open.size(), 0);
+    std::vector<int> range_hits(cur.size(), 0);
+    for (size_t i = 0, j = 0; i < open.size() && j < cur.size();) {
+      const Range& a = open[i].ranges.back();
+      const Range& b = cur[j];
+      if (a.first < b.second && b.first < a.second) {
+        ++band_hits[i];
+        band_partner[i] = j;
+        ++range_hits[j];
+      }
+      if (a.second < b.second) {
+        ++i;
+      } else {
+        ++j;
+      }
     }
-  }
-  int k = 0;
-  while (k < n) {
-    const int start = (first + k) % n;
-    int count = 1;
-    while (k + count < n && states[static_cast<size_t>((first + k + count) % n)] ==
-                                states[static_cast<size_t>(start)]) {
-      ++count;
+    std::vector<int> continues(cur.size(), -1);
+    for (size_t i = 0; i < open.size(); ++i) {
+      if (band_hits[i] == 1 && range_hits[band_partner[i]] == 1) {
+        continues[band_partner[i]] = static_cast<int>(i);
+      } else {
+        done.push_back(std::move(open[i]));
+      }
     }
-    emit(start, count, states[static_cast<size_t>(start)]);
-    k += count;
+    std::vector<Band> next;
+    next.reserve(cur.size());
+    for (size_t j = 0; j < cur.size(); ++j) {
+      if (continues[j] >= 0) {
+        next.push_back(std::move(open[static_cast<size_t>(continues[j])]));
+        next.back().ranges.push_back(cur[j]);
+      } else {
+        next.push_back(Band{static_cast<int>(c), {cur[j]}});
+      }
+    }
+    open = std::move(next);
   }
+  for (Band& b : open) done.push_back(std::move(b));
+  return done;
+}
+
+// The ends of `neighbour`'s ranges strictly inside (lo, hi), ascending. Where
+// a band starts or ends, its edge along the column boundary passes through
+// them, so that it shares every vertex with the neighbouring bands' edges on
+// that boundary and they cancel exactly in the one path.
+std::vector<int64_t> Breaks(const Quantized& neighbour, int64_t lo, int64_t hi) {
+  std::vector<int64_t> out;
+  for (const auto& [a, b] : neighbour) {
+    if (a > lo && a < hi) out.push_back(a);
+    if (b > lo && b < hi) out.push_back(b);
+  }
+  return out;
 }
 
 void PanelPolar(SvgWriter& svg, const Drawing& dr) {
@@ -734,77 +782,93 @@ void PanelPolar(SvgWriter& svg, const Drawing& dr) {
 
   // Slice k: the wedge of world angles within pi / N of l_angle + theta_k.
   // Boundary b (between slices b - 1 and b) is at l_angle + 2 pi (b - 1/2) / N,
-  // computed from b mod N so that a wedge and its neighbour share the points.
+  // computed from b mod N so that the two sides of a boundary share points.
   const int n = grid.slices_size();
   const double steps = radius * kCoarseSteps;
   std::vector<Quantized> states;
   states.reserve(static_cast<size_t>(n));
   for (const v1::CpsSlice& s : grid.slices()) states.push_back(Quantize(s, steps));
   const auto boundary_angle = [&](int b) {
-    return g.l_angle + kTwoPi * (static_cast<double>(b % n) - 0.5) / n;
+    return g.l_angle + kTwoPi * (static_cast<double>(((b % n) + n) % n) - 0.5) / n;
   };
-  // Radii (in steps) of `neighbour`'s range ends strictly inside (lo, hi),
-  // ascending. A wedge's radial edge passes through them, so that it and the
-  // neighbour's edge on the same ray share every vertex and cancel exactly in
-  // the one path: no anti-aliasing seams between wedges.
-  const auto breaks = [](const Quantized& neighbour, int64_t lo, int64_t hi) {
-    std::vector<int64_t> radii;
-    for (const auto& [a, b] : neighbour) {
-      if (a > lo && a < hi) radii.push_back(a);
-      if (b > lo && b < hi) radii.push_back(b);
+  // Bands traced from a slice where the number of ranges changes, if any, so
+  // that few bands are cut where the trace starts.
+  int start = 0;
+  for (int k = 1; k < n; ++k) {
+    if (states[static_cast<size_t>(k)].size() !=
+        states[static_cast<size_t>(k - 1)].size()) {
+      start = k;
+      break;
     }
-    return radii;
+  }
+  std::vector<const Quantized*> columns;
+  columns.reserve(static_cast<size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    columns.push_back(&states[static_cast<size_t>((start + i) % n)]);
+  }
+  const auto state_of = [&](int b) -> const Quantized& {
+    return states[static_cast<size_t>(((b % n) + n) % n)];
   };
-  const Quantized none;
-  PathData blocked(kCoarse);
-  CyclicRuns(states, [&](int first, int count, const Quantized& state) {
-    if (state.empty()) return;
-    const Quantized& left = states[static_cast<size_t>((first + n - 1) % n)];
-    const Quantized& right = states[static_cast<size_t>((first + count) % n)];
-    // Pieces of at most a quarter turn, so no arc is ambiguous.
-    const double span = kTwoPi * count / n;
+  const auto r_of = [](int64_t q) { return static_cast<double>(q) / kCoarseSteps; };
+  // Vertices to 0.01 px, though radii merge at 0.1 px: at thousands of
+  // slices a slice is a fraction of a pixel wide near C.
+  PathData blocked(kFine);
+  // Along the circle of radius q from boundary b0 to b1 (either way), in
+  // pieces of at most a quarter turn so that no arc is ambiguous; a piece
+  // whose chord is within 0.05 px of it is the chord. Increasing world angle
+  // runs counter-clockwise on the screen (the picture is not mirrored): SVG's
+  // sweep-flag 0.
+  const auto arc_run = [&](int64_t q, int b0, int b1) {
+    if (q == 0 || b0 == b1) return;  // Radius 0: the point C.
+    const double r = r_of(q);
+    const bool reverse = b1 < b0;
+    const double span = kTwoPi * std::abs(b1 - b0) / n;
     const int pieces = std::max(1, static_cast<int>(std::ceil(span / (kPi / 2) - 1e-9)));
-    const double a_first = g.l_angle + kTwoPi * (first - 0.5) / n;
-    std::vector<double> angles;
-    angles.push_back(boundary_angle(first));
-    for (int i = 1; i < pieces; ++i) angles.push_back(a_first + span * i / pieces);
-    angles.push_back(boundary_angle(first + count));
-    const double piece_span = span / pieces;
-    const auto r_of = [](int64_t q) { return static_cast<double>(q) / kCoarseSteps; };
-    for (const auto& [lo, hi] : state) {
-      for (int i = 0; i < pieces; ++i) {
-        const double a0 = angles[static_cast<size_t>(i)];
-        const double a1 = angles[static_cast<size_t>(i + 1)];
-        // An arc whose chord is within 0.05 px of it is drawn as the chord.
-        const auto arc_to = [&](int64_t q, bool sweep, Vec p) {
-          if (r_of(q) * (1 - std::cos(piece_span / 2)) < 0.05) {
-            blocked.LineTo(p);
-          } else {
-            blocked.ArcTo(r_of(q), false, sweep, p);
-          }
-        };
-        // Out along the ray at a0, round the outer arc, in along a1, back
-        // round the inner arc (none when lo is 0: the wedge's tip is C).
-        // Increasing world angle runs counter-clockwise on the screen (the
-        // picture is not mirrored): SVG's sweep-flag 0.
-        blocked.MoveTo(at(r_of(lo), a0));
-        for (int64_t q : breaks(i == 0 ? left : none, lo, hi)) {
-          blocked.LineTo(at(r_of(q), a0));
-        }
-        blocked.LineTo(at(r_of(hi), a0));
-        arc_to(hi, false, at(r_of(hi), a1));
-        std::vector<int64_t> down = breaks(i == pieces - 1 ? right : none, lo, hi);
-        for (auto q = down.rbegin(); q != down.rend(); ++q) {
-          blocked.LineTo(at(r_of(*q), a1));
-        }
-        if (lo != 0) {
-          blocked.LineTo(at(r_of(lo), a1));
-          arc_to(lo, true, at(r_of(lo), a0));
-        }
-        blocked.Close();
+    const double a0 = g.l_angle + kTwoPi * (b0 - 0.5) / n;
+    for (int i = 1; i <= pieces; ++i) {
+      const Vec p = i == pieces ? at(r, boundary_angle(b1))
+                                : at(r, a0 + (reverse ? -span : span) * i / pieces);
+      if (r * (1 - std::cos(span / pieces / 2)) < 0.05) {
+        blocked.LineTo(p);
+      } else {
+        blocked.ArcTo(r, false, reverse, p);
       }
     }
-  });
+  };
+  // Each band: out along its first boundary, round its outer staircase, in
+  // along its last boundary, back round its inner staircase.
+  for (const Band& band : TraceBands(columns)) {
+    const auto lo = [&band](int i) { return band.ranges[static_cast<size_t>(i)].first; };
+    const auto hi = [&band](int i) { return band.ranges[static_cast<size_t>(i)].second; };
+    const int m = static_cast<int>(band.ranges.size());
+    const int b_first = start + band.first;  // Boundaries, not reduced mod N.
+    const int b_end = start + band.end();
+    blocked.MoveTo(at(r_of(lo(0)), boundary_angle(b_first)));
+    for (int64_t q : Breaks(state_of(b_first - 1), lo(0), hi(0))) {
+      blocked.LineTo(at(r_of(q), boundary_angle(b_first)));
+    }
+    blocked.LineTo(at(r_of(hi(0)), boundary_angle(b_first)));
+    for (int i = 0; i < m;) {
+      int j = i;
+      while (j + 1 < m && hi(j + 1) == hi(i)) ++j;
+      arc_run(hi(i), b_first + i, b_first + j + 1);
+      if (j + 1 < m) blocked.LineTo(at(r_of(hi(j + 1)), boundary_angle(b_first + j + 1)));
+      i = j + 1;
+    }
+    const std::vector<int64_t> down = Breaks(state_of(b_end), lo(m - 1), hi(m - 1));
+    for (auto q = down.rbegin(); q != down.rend(); ++q) {
+      blocked.LineTo(at(r_of(*q), boundary_angle(b_end)));
+    }
+    blocked.LineTo(at(r_of(lo(m - 1)), boundary_angle(b_end)));
+    for (int i = m - 1; i >= 0;) {
+      int j = i;
+      while (j - 1 >= 0 && lo(j - 1) == lo(i)) --j;
+      arc_run(lo(i), b_first + i + 1, b_first + j);
+      if (j - 1 >= 0) blocked.LineTo(at(r_of(lo(j - 1)), boundary_angle(b_first + j)));
+      i = j - 1;
+    }
+    blocked.Close();
+  }
   if (!blocked.empty()) {
     svg.Empty(
         "path",
@@ -926,7 +990,8 @@ void PanelChart(SvgWriter& svg, const Drawing& dr) {
                      {"height", Px(frame.h)},
                      {"fill", kClearFill}});
   // Columns, in slice units: slice k covers [k - 1/2, k + 1/2]; slice 0's left
-  // half wraps to [N - 1/2, N]. Runs of equal columns merge.
+  // half wraps to [N - 1/2, N]. Blocked ranges are traced into bands across
+  // the columns, so equal columns merge.
   const double steps = frame.h * kCoarseSteps;
   std::vector<Quantized> states;
   states.reserve(static_cast<size_t>(n));
@@ -942,30 +1007,56 @@ void PanelChart(SvgWriter& svg, const Drawing& dr) {
     for (int k = 1; k < n; ++k) columns.push_back({k, k - 0.5, k + 0.5});
     columns.push_back({0, n - 0.5, static_cast<double>(n)});
   }
+  std::vector<const Quantized*> column_states;
+  for (const Column& c : columns) {
+    column_states.push_back(&states[static_cast<size_t>(c.slice)]);
+  }
   const auto x_of = [&](double slice_units) { return x0 + slice_units / n * frame.w; };
+  const auto y_of = [&](int64_t q) { return y0 - static_cast<double>(q) / kCoarseSteps; };
+  const Quantized none;
+  const auto state_of = [&](int c) -> const Quantized& {
+    return c < 0 || c >= static_cast<int>(columns.size())
+               ? none
+               : *column_states[static_cast<size_t>(c)];
+  };
   PathData blocked(kCoarse);
-  for (size_t i = 0; i < columns.size();) {
-    const Quantized& state = states[static_cast<size_t>(columns[i].slice)];
-    size_t j = i + 1;
-    while (j < columns.size() && states[static_cast<size_t>(columns[j].slice)] == state) {
-      ++j;
+  // Each band: up its left edge, right along its top, down its right edge,
+  // left along its bottom.
+  for (const Band& band : TraceBands(column_states)) {
+    const auto lo = [&band](int i) { return band.ranges[static_cast<size_t>(i)].first; };
+    const auto hi = [&band](int i) { return band.ranges[static_cast<size_t>(i)].second; };
+    const auto col = [&](int i) -> const Column& {
+      return columns[static_cast<size_t>(band.first + i)];
+    };
+    const int m = static_cast<int>(band.ranges.size());
+    blocked.MoveTo({x_of(col(0).lo), y_of(lo(0))});
+    for (int64_t q : Breaks(state_of(band.first - 1), lo(0), hi(0))) {
+      blocked.VerticalTo(y_of(q));
     }
-    const double xa = x_of(columns[i].lo);
-    const double xb = x_of(columns[j - 1].hi);
-    for (const auto& [lo, hi] : state) {
-      blocked.MoveTo({xa, y0 - hi / kCoarseSteps});
-      blocked.HorizontalTo(xb);
-      blocked.VerticalTo(y0 - lo / kCoarseSteps);
-      blocked.HorizontalTo(xa);
-      blocked.Close();
+    blocked.VerticalTo(y_of(hi(0)));
+    for (int i = 0; i < m;) {
+      int j = i;
+      while (j + 1 < m && hi(j + 1) == hi(i)) ++j;
+      blocked.HorizontalTo(x_of(col(j).hi));
+      if (j + 1 < m) blocked.VerticalTo(y_of(hi(j + 1)));
+      i = j + 1;
     }
-    i = j;
+    const std::vector<int64_t> down = Breaks(state_of(band.end()), lo(m - 1), hi(m - 1));
+    for (auto q = down.rbegin(); q != down.rend(); ++q) blocked.VerticalTo(y_of(*q));
+    blocked.VerticalTo(y_of(lo(m - 1)));
+    for (int i = m - 1; i >= 0;) {
+      int j = i;
+      while (j - 1 >= 0 && lo(j - 1) == lo(i)) --j;
+      blocked.HorizontalTo(x_of(col(j).lo));
+      if (j - 1 >= 0) blocked.VerticalTo(y_of(lo(j - 1)));
+      i = j - 1;
+    }
+    blocked.Close();
   }
   if (!blocked.empty()) {
-    svg.Empty("path", {{"id", "cps-chart-blocked"},
-                       {"d", blocked.str()},
-                       {"fill", kBlockedFill},
-                       {"shape-rendering", "crispEdges"}});
+    svg.Empty(
+        "path",
+        {{"id", "cps-chart-blocked"}, {"d", blocked.str()}, {"fill", kBlockedFill}});
   }
   svg.Empty("rect", {{"x", Px(frame.x)},
                      {"y", Px(frame.y)},

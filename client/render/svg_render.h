@@ -25,14 +25,16 @@
 //      upwards. Q is marked at (theta, rho).
 //
 // Coordinates are SVG pixels with y pointing down, so world y is flipped.
-// Numbers are rounded: markers and scene geometry to 0.01 px, the CPS to
-// 0.1 px. Slices whose blocked rho-ranges are equal at that resolution are
-// merged into one shape, and each colour of the CPS is one <path> of many
-// subpaths (which also keeps anti-aliasing seams out of the wedges), so a
-// scene of thousands of edges at thousands of slices stays a file a browser
-// opens at once: OMPL's RandomPolygons world (1,166 walls) draws in 40 to
-// 370 KB at N = 360 to 3,600; 3,600 slices that all differ, four blocked
-// ranges each, with 1,200 walls, in 1.3 MB.
+// Numbers are rounded: markers, scene geometry and panel b to 0.01 px, the
+// chart to 0.1 px. Both CPS panels round rho to 0.1 px and trace the blocked
+// ranges across consecutive slices into bands: one closed staircase outline
+// a band, so equal slices merge and nothing is drawn inside the blocked area
+// (no anti-aliasing seams however thin the slices), and each colour is one
+// <path> of many subpaths. A scene of thousands of edges at thousands of
+// slices stays a file a browser opens at once: OMPL's RandomPolygons world
+// (1,166 walls, 32 KB of them) draws in 40 to 131 KB at N = 360 to 3,600;
+// 3,600 slices that all differ, four blocked ranges each, with 1,200 walls,
+// in 350 KB.
 //
 // The file has no external references (no links, images or scripts; fonts
 // by generic family only) and is well-formed XML. Elements a reader or test
@@ -48,8 +50,8 @@
 //   path#cps-polar-blocked, circle#cps-polar-rim, path#cps-polar-l-line
 //   g#panel-cps-chart   data-x0, data-y0 (theta = 0, rho = 0), data-width
 //                       (2 pi), data-height (rho = 1), data-theta-slices (N)
-//   path#cps-chart-blocked: one rectangle subpath "M x0 y0 H x1 V y1 H x0 Z" a
-//                       run of merged columns and blocked rho-range
+//   path#cps-chart-blocked: one closed subpath a band, "M x y" then H and V
+//                       only
 //   g#legend
 //
 // Pure functions; thread-safe.

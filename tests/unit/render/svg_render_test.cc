@@ -8,6 +8,7 @@
 #include "client/render/svg_render.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <functional>
 #include <iostream>
@@ -484,29 +485,29 @@ ChartMap ReadChartMap(const Element& root) {
           static_cast<int>(panel->Number("data-theta-slices"))};
 }
 
-struct Rect {
-  double x0, x1, y0, y1;
-};
-
-// The chart's blocked rectangles ("M x y H x V y H x Z" each).
-std::vector<Rect> ChartRects(const Element& root) {
-  std::vector<Rect> rects;
-  for (const std::vector<Point>& sub : Subpaths(PathOf(root, "cps-chart-blocked"))) {
-    EXPECT_EQ(sub.size(), 4u);
-    if (sub.size() != 4) continue;
-    rects.push_back({std::min(sub[0].x, sub[1].x), std::max(sub[0].x, sub[1].x),
-                     std::min(sub[0].y, sub[2].y), std::max(sub[0].y, sub[2].y)});
-  }
-  return rects;
+// The chart's blocked outlines, closed polygons.
+std::vector<std::vector<Point>> ChartOutlines(const Element& root) {
+  return Subpaths(PathOf(root, "cps-chart-blocked"));
 }
 
-// Blocked rho-ranges drawn at x, merged.
-Intervals BlockedAt(const std::vector<Rect>& rects, const ChartMap& chart, double x) {
+// Blocked rho-ranges drawn at x: where the vertical line at x crosses the
+// outlines, merged.
+Intervals BlockedAt(const std::vector<std::vector<Point>>& outlines,
+                    const ChartMap& chart, double x) {
   Intervals out;
-  for (const Rect& r : rects) {
-    if (r.x0 < x && x < r.x1) {
-      out.emplace_back((chart.y0 - r.y1) / chart.height,
-                       (chart.y0 - r.y0) / chart.height);
+  for (const std::vector<Point>& poly : outlines) {
+    std::vector<double> ys;
+    for (size_t i = 0; i < poly.size(); ++i) {
+      const Point& a = poly[i];
+      const Point& b = poly[(i + 1) % poly.size()];
+      if ((a.x < x) != (b.x < x))
+        ys.push_back(a.y + (b.y - a.y) * (x - a.x) / (b.x - a.x));
+    }
+    std::sort(ys.begin(), ys.end());
+    EXPECT_EQ(ys.size() % 2, 0u);
+    for (size_t i = 0; i + 1 < ys.size(); i += 2) {
+      out.emplace_back((chart.y0 - ys[i + 1]) / chart.height,
+                       (chart.y0 - ys[i]) / chart.height);
     }
   }
   std::sort(out.begin(), out.end());
@@ -519,6 +520,18 @@ Intervals BlockedAt(const std::vector<Rect>& rects, const ChartMap& chart, doubl
     }
   }
   return merged;
+}
+
+// The bounding box of an outline: {min x, max x, min y, max y}.
+std::array<double, 4> Bounds(const std::vector<Point>& poly) {
+  std::array<double, 4> b = {poly[0].x, poly[0].x, poly[0].y, poly[0].y};
+  for (const Point& p : poly) {
+    b[0] = std::min(b[0], p.x);
+    b[1] = std::max(b[1], p.x);
+    b[2] = std::min(b[2], p.y);
+    b[3] = std::max(b[3], p.y);
+  }
+  return b;
 }
 
 // The complement of `clear` in [0, 1].
@@ -556,16 +569,17 @@ TEST(SvgRender, ChartDrawsEverySliceInItsColumn) {
   EXPECT_EQ(chart.slices, kN);
   ASSERT_GT(chart.width, 0);
   ASSERT_GT(chart.height, 0);
-  const std::vector<Rect> rects = ChartRects(*doc.root);
+  const std::vector<std::vector<Point>> outlines = ChartOutlines(*doc.root);
+  ASSERT_FALSE(outlines.empty());
   const double column = chart.width / kN;
-  // Every edge is on a half-column: slice k spans [k - 1/2, k + 1/2].
-  for (const Rect& r : rects) {
-    for (double x : {r.x0, r.x1}) {
-      const double units = (x - chart.x0) / column * 2;
-      EXPECT_NEAR(units, std::round(units), 0.051 / column * 2) << x;
+  // Every vertex is on a half-column: slice k spans [k - 1/2, k + 1/2].
+  for (const std::vector<Point>& poly : outlines) {
+    for (const Point& p : poly) {
+      const double units = (p.x - chart.x0) / column * 2;
+      EXPECT_NEAR(units, std::round(units), 0.051 / column * 2) << p.x;
+      EXPECT_GE(p.x, chart.x0 - 0.05);
+      EXPECT_LE(p.x, chart.x0 + chart.width + 0.05);
     }
-    EXPECT_GE(r.x0, chart.x0 - 0.05);
-    EXPECT_LE(r.x1, chart.x0 + chart.width + 0.05);
   }
   // Rho is rounded to 0.1 px.
   const double tolerance = 0.06 / chart.height;
@@ -575,7 +589,7 @@ TEST(SvgRender, ChartDrawsEverySliceInItsColumn) {
     std::vector<double> xs = {chart.x0 + k * column};
     if (k == 0) xs = {chart.x0 + 0.25 * column, chart.x0 + chart.width - 0.25 * column};
     for (double x : xs) {
-      const Intervals got = BlockedAt(rects, chart, x);
+      const Intervals got = BlockedAt(outlines, chart, x);
       ASSERT_EQ(got.size(), want.size());
       for (size_t i = 0; i < got.size(); ++i) {
         EXPECT_NEAR(got[i].first, want[i].first, tolerance);
@@ -606,14 +620,15 @@ TEST(SvgRender, MergesRunsOfEqualSlices) {
   ASSERT_NE(doc.root, nullptr);
   // One rectangle a blocked range across the whole chart.
   const ChartMap chart = ReadChartMap(*doc.root);
-  const std::vector<Rect> rects = ChartRects(*doc.root);
-  ASSERT_EQ(rects.size(), 2u);
-  for (const Rect& r : rects) {
-    EXPECT_NEAR(r.x0, chart.x0, 0.05);
-    EXPECT_NEAR(r.x1, chart.x0 + chart.width, 0.05);
+  const std::vector<std::vector<Point>> outlines = ChartOutlines(*doc.root);
+  ASSERT_EQ(outlines.size(), 2u);
+  for (const std::vector<Point>& poly : outlines) {
+    EXPECT_LE(poly.size(), 5u);
+    EXPECT_NEAR(Bounds(poly)[0], chart.x0, 0.05);
+    EXPECT_NEAR(Bounds(poly)[1], chart.x0 + chart.width, 0.05);
   }
-  // In the plane: an annulus piece a quarter turn for each of the two ranges.
-  EXPECT_EQ(Subpaths(PathOf(*doc.root, "cps-polar-blocked")).size(), 8u);
+  // In the plane: one annulus a range.
+  EXPECT_EQ(Subpaths(PathOf(*doc.root, "cps-polar-blocked")).size(), 2u);
   EXPECT_LT(svg.size(), 30000u);
 }
 
@@ -641,22 +656,27 @@ TEST(SvgRender, NoParabolicPathStillDrawsTheWholeCps) {
   // Both CPS panels, fully blocked.
   const ChartMap chart = ReadChartMap(root);
   EXPECT_EQ(chart.slices, 360);
-  const std::vector<Rect> rects = ChartRects(root);
-  ASSERT_EQ(rects.size(), 1u);
-  EXPECT_NEAR(rects[0].x0, chart.x0, 0.05);
-  EXPECT_NEAR(rects[0].x1, chart.x0 + chart.width, 0.05);
-  EXPECT_NEAR(rects[0].y0, chart.y0 - chart.height, 0.05);
-  EXPECT_NEAR(rects[0].y1, chart.y0, 0.05);
-  const std::vector<std::vector<Point>> wedges =
+  const std::vector<std::vector<Point>> outlines = ChartOutlines(root);
+  ASSERT_EQ(outlines.size(), 1u);
+  const std::array<double, 4> box = Bounds(outlines[0]);
+  EXPECT_NEAR(box[0], chart.x0, 0.05);
+  EXPECT_NEAR(box[1], chart.x0 + chart.width, 0.05);
+  EXPECT_NEAR(box[2], chart.y0 - chart.height, 0.05);
+  EXPECT_NEAR(box[3], chart.y0, 0.05);
+  // The whole disk: from C to the rim, round it, back to C.
+  const std::vector<std::vector<Point>> disk =
       Subpaths(PathOf(root, "cps-polar-blocked"));
-  EXPECT_EQ(wedges.size(), 4u);  // The whole disk, a quarter turn a piece.
+  ASSERT_EQ(disk.size(), 1u);
   const PolarMap polar = ReadPolarMap(root, response.cps());
-  for (const std::vector<Point>& w : wedges) {
-    EXPECT_NEAR(w[0].x, polar.center.x, 0.05);  // Each from C ...
-    EXPECT_NEAR(w[0].y, polar.center.y, 0.05);
-    EXPECT_NEAR(std::hypot(w[1].x - polar.center.x, w[1].y - polar.center.y),
-                polar.radius, 0.05);  // ... to the rim.
+  ASSERT_GE(disk[0].size(), 6u);
+  EXPECT_NEAR(disk[0][0].x, polar.center.x, 0.05);
+  EXPECT_NEAR(disk[0][0].y, polar.center.y, 0.05);
+  for (size_t i = 1; i + 1 < disk[0].size(); ++i) {
+    EXPECT_NEAR(std::hypot(disk[0][i].x - polar.center.x, disk[0][i].y - polar.center.y),
+                polar.radius, 0.05);
   }
+  EXPECT_NEAR(disk[0].back().x, polar.center.x, 0.05);
+  EXPECT_NEAR(disk[0].back().y, polar.center.y, 0.05);
 }
 
 TEST(SvgRender, WithoutACpsTheCpsPanelsSaySo) {
@@ -794,7 +814,7 @@ TEST(SvgRender, ABigSceneStaysSmall) {
   EXPECT_EQ(Subpaths(PathOf(*doc.root, "walls")).size(), 1200u);
   // One element a colour, not one a slice.
   EXPECT_LT(doc.root->FindAll("path").size(), 60u);
-  EXPECT_LT(svg.size(), size_t{4} << 20) << svg.size();
+  EXPECT_LT(svg.size(), size_t{1} << 20) << svg.size();
   std::cout << "note: " << kN << " slices x 4 blocked ranges, 1200 walls: " << svg.size()
             << " bytes\n";
 }
