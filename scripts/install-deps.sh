@@ -2,23 +2,37 @@
 # Installs the Debian packages Parapath needs to build, test and run.
 # Idempotent: packages already present are left alone, and apt runs only when
 # something is missing.
+#
+#   scripts/install-deps.sh               everything: build, tests, format, lint, Node
+#   scripts/install-deps.sh --build-only  only what compiling parapath and
+#                                         parapath_server needs with
+#                                         -DPARAPATH_BUILD_TESTS=OFF
+#                                         -DPARAPATH_BUILD_BENCHMARKS=OFF
+#                                         (docker/Dockerfile's builder stage)
 set -euo pipefail
 
+# Compiling the binaries.
 PACKAGES=(
-  cmake pkg-config g++ make clang-format clang-tidy
+  cmake pkg-config g++ make
   libgrpc++-dev libgrpc-dev protobuf-compiler-grpc libprotobuf-dev protobuf-compiler
   grpc-proto libabsl-dev
   libeigen3-dev libspdlog-dev libfmt-dev libcli11-dev
-  libgtest-dev libgmock-dev googletest libbenchmark-dev
-  python3-grpcio python3-protobuf
   libssl-dev libcivetweb-dev
-  libexpat1-dev  # tests/unit/render parse the SVG drawings as XML
 )
-# Node.js and npm for the sample Node client and buf (scripts/install-node-deps.sh):
-# whatever `node` and `npm` are on PATH (e.g. a newer Node from elsewhere) are
-# used; Debian's packages are installed only when none is found.
-command -v node >/dev/null || PACKAGES+=(nodejs)
-command -v npm >/dev/null || PACKAGES+=(npm)
+if [ "${1:-}" != "--build-only" ]; then
+  # Tests, benchmarks, the format check, clang-tidy and the sample clients.
+  PACKAGES+=(
+    clang-format clang-tidy
+    libgtest-dev libgmock-dev googletest libbenchmark-dev
+    python3-grpcio python3-protobuf
+    libexpat1-dev  # tests/unit/render parse the SVG drawings as XML
+  )
+  # Node.js and npm for the sample Node client and buf (scripts/install-node-deps.sh):
+  # whatever `node` and `npm` are on PATH (e.g. a newer Node from elsewhere) are
+  # used; Debian's packages are installed only when none is found.
+  command -v node >/dev/null || PACKAGES+=(nodejs)
+  command -v npm >/dev/null || PACKAGES+=(npm)
+fi
 
 missing=()
 for p in "${PACKAGES[@]}"; do
