@@ -17,14 +17,11 @@ namespace {
 
 std::shared_ptr<grpc::Channel> MakeChannel(const std::string& target,
                                            const ClientOptions& options) {
-  grpc::ChannelArguments args;
-  const int max_bytes = options.max_message_bytes > 0 ? options.max_message_bytes : -1;
-  args.SetMaxReceiveMessageSize(max_bytes);
-  args.SetMaxSendMessageSize(max_bytes);
   std::shared_ptr<grpc::ChannelCredentials> credentials =
       options.credentials != nullptr ? options.credentials
                                      : grpc::InsecureChannelCredentials();
-  return grpc::CreateCustomChannel(target, credentials, args);
+  return grpc::CreateCustomChannel(target, credentials,
+                                   MakePlannerChannelArguments(options));
 }
 
 // The request with its inline scene replaced by `scene_id`, everything else
@@ -48,6 +45,18 @@ v1::PlanBatchRequest WithSceneId(const v1::PlanBatchRequest& request,
 }
 
 }  // namespace
+
+grpc::ChannelArguments MakePlannerChannelArguments(const ClientOptions& options) {
+  grpc::ChannelArguments args;
+  const int max_bytes = options.max_message_bytes > 0 ? options.max_message_bytes : -1;
+  args.SetMaxReceiveMessageSize(max_bytes);
+  args.SetMaxSendMessageSize(max_bytes);
+  if (!options.service_config.empty()) {
+    // The default service config; gRPC retries are on by default (1.51).
+    args.SetServiceConfigJSON(options.service_config);
+  }
+  return args;
+}
 
 absl::Status StatusFromGrpc(const grpc::Status& status) {
   if (status.ok()) return absl::OkStatus();

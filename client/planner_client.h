@@ -18,6 +18,15 @@
 // that already carry a scene_id are sent as they are, and
 // ClientOptions::scenes_by_id = false sends inline scenes inline.
 //
+// Retries (design.md section 2, scaling out): the channel's service config
+// (ClientOptions::service_config, kRetryServiceConfig unless set otherwise)
+// makes gRPC itself retry every parapath.v1.Planner call that ends UNAVAILABLE
+// (a replica that died or is draining, or a load balancer's 502/503/504), up
+// to 5 attempts with exponential backoff from 50 ms to 1 s. Every Planner rpc
+// is idempotent, so a retried call is safe. gRPC does not retry a call once
+// response data has arrived (a stream half delivered), nor one whose request
+// is over the channel's per-call retry buffer (256 KiB by default).
+//
 // Thread-safe: one PlannerClient may be shared by many threads; calls run
 // concurrently over one channel. Two threads sending the same new scene at
 // once may both upload it, which is harmless (PutScene is idempotent).
@@ -36,6 +45,7 @@
 #include "grpcpp/channel.h"
 #include "grpcpp/client_context.h"
 #include "grpcpp/security/credentials.h"
+#include "grpcpp/support/channel_arguments.h"
 #include "grpcpp/support/status.h"
 #include "parapath/v1/cps.pb.h"
 #include "parapath/v1/plan.pb.h"
@@ -50,6 +60,15 @@ namespace parapath {
 // are gRPC's one to one; a code outside them becomes UNKNOWN).
 [[nodiscard]] absl::Status StatusFromGrpc(const grpc::Status& status);
 
+// The default service config of PlannerClient's channels: every
+// parapath.v1.Planner method retries UNAVAILABLE, 5 attempts, backoff 0.05 s
+// doubling up to 1 s. The sample clients (client/python, client/node) use the
+// same JSON.
+inline constexpr char kRetryServiceConfig[] =
+    R"({"methodConfig":[{"name":[{"service":"parapath.v1.Planner"}],)"
+    R"("retryPolicy":{"maxAttempts":5,"initialBackoff":"0.05s","maxBackoff":"1s",)"
+    R"("backoffMultiplier":2,"retryableStatusCodes":["UNAVAILABLE"]}}]})";
+
 struct ClientOptions {
   // How the channel authenticates; nullptr means insecure (plaintext), the
   // only mode the server has for now. For TLS, pass grpc::SslCredentials(...).
@@ -60,6 +79,9 @@ struct ClientOptions {
   // Largest message the channel sends or receives, bytes; 0: no limit. A
   // CpsGrid with a raster can reach tens of MiB.
   int max_message_bytes = 256 << 20;
+  // The channel's default service config (JSON), e.g. its retry policy; empty
+  // means none (no retries).
+  std::string service_config = kRetryServiceConfig;
   // Send inline scenes by id (PutScene once, then scene_id); false sends them
   // inline on every call.
   bool scenes_by_id = true;
@@ -68,17 +90,25 @@ struct ClientOptions {
   std::shared_ptr<SceneIdCache> scene_cache;
 };
 
+// The channel arguments PlannerClient(target, options) creates its channel
+// with: message size limits and the service config.
+[[nodiscard]] grpc::ChannelArguments MakePlannerChannelArguments(
+    const ClientOptions& options);
+
 class PlannerClient {
  public:
   using ChunkCallback = std::function<void(const v1::CpsChunk& chunk)>;
   using ResponseCallback = std::function<void(const v1::PlanResponse& response)>;
 
-  // A channel to `target` ("HOST:PORT", or any gRPC target URI) with
-  // options.credentials and options.max_message_bytes. Connecting is lazy:
-  // an unreachable server shows as UNAVAILABLE from the first call.
+  // A channel to `target` ("HOST:PORT", or any gRPC target URI, e.g.
+  // "dns:///parapath-headless:50051" with a round_robin service config) with
+  // options.credentials, options.max_message_bytes and
+  // options.service_config. Connecting is lazy: an unreachable server shows
+  // as UNAVAILABLE from the first call (after the retries).
   explicit PlannerClient(const std::string& target, ClientOptions options = {});
   // Over an existing channel (e.g. one with interceptors); the options'
-  // credentials and max_message_bytes are not used.
+  // credentials, max_message_bytes and service_config are not used (give the
+  // channel MakePlannerChannelArguments(options) for the same behaviour).
   // REQUIRES: channel != nullptr.
   PlannerClient(std::shared_ptr<grpc::Channel> channel, ClientOptions options);
 
