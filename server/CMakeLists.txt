@@ -79,3 +79,21 @@ add_executable(parapath_server main.cc)
 target_link_libraries(parapath_server PRIVATE parapath_server_lib CLI11::CLI11 spdlog::spdlog
                       absl::synchronization
                       parapath_warnings)
+
+# parapath_health_probe: one grpc.health.v1 Check, exit 0 when SERVING (the
+# container image's HEALTHCHECK; server/health_probe.cc). The service stubs
+# are generated here; the messages are parapath_health_proto's.
+add_custom_command(
+  OUTPUT ${HEALTH_GEN_DIR}/grpc/health/v1/health.grpc.pb.cc
+         ${HEALTH_GEN_DIR}/grpc/health/v1/health.grpc.pb.h
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${HEALTH_GEN_DIR}
+  COMMAND protobuf::protoc -I ${HEALTH_PROTO_ROOT} --grpc_out=${HEALTH_GEN_DIR}
+          --plugin=protoc-gen-grpc=$<TARGET_FILE:gRPC::grpc_cpp_plugin>
+          ${HEALTH_PROTO_ROOT}/grpc/health/v1/health.proto
+  DEPENDS ${HEALTH_PROTO_ROOT}/grpc/health/v1/health.proto gRPC::grpc_cpp_plugin
+  COMMENT "protoc --grpc_out grpc/health/v1/health.proto (server/)"
+  VERBATIM)
+add_executable(parapath_health_probe health_probe.cc
+               ${HEALTH_GEN_DIR}/grpc/health/v1/health.grpc.pb.cc)
+target_link_libraries(parapath_health_probe PRIVATE parapath_health_proto gRPC::grpc++
+                      CLI11::CLI11 parapath_warnings)
