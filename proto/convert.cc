@@ -140,8 +140,9 @@ absl::StatusOr<RequestOptions> OptionsFromProto(const v1::PlanOptions& options) 
 absl::Status ValidateSceneId(absl::string_view scene_id) {
   if (scene_id.empty()) return absl::InvalidArgumentError("scene_id: empty");
   if (scene_id.size() > kMaxSceneIdBytes) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "scene_id: ", scene_id.size(), " bytes long, over the limit of ", kMaxSceneIdBytes));
+    return absl::InvalidArgumentError(absl::StrCat("scene_id: ", scene_id.size(),
+                                                   " bytes long, over the limit of ",
+                                                   kMaxSceneIdBytes));
   }
   return absl::OkStatus();
 }
