@@ -89,3 +89,19 @@ foreach(client python node buf)
             --buf ${PROJECT_SOURCE_DIR}/tools/buf/node_modules/.bin/buf)
   set_tests_properties(polyglot_${client}_test PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 60)
 endforeach()
+
+# PlannerClient's retry policy (kRetryServiceConfig) against a server whose
+# Planner answers UNAVAILABLE to its first calls.
+parapath_test(client_retry_test.cc LIBS parapath_client_lib)
+
+# Scale-out: three parapath_server processes behind Debian's nginx (a child
+# process with docker/nginx.conf), 2,000 PlanPath calls through PlannerClient
+# with one replica SIGKILLed midway: no call may fail. Skips without nginx
+# (scripts/install-test-deps.sh installs it). About 5-10 s.
+parapath_test(scale_out_test.cc
+  LIBS parapath_client_lib parapath_convert parapath_test_health_grpc)
+target_compile_definitions(scale_out_test PRIVATE
+  PARAPATH_SERVER="$<TARGET_FILE:parapath_server>")
+add_dependencies(scale_out_test parapath_server)
+set_tests_properties(scale_out_test PROPERTIES
+  TIMEOUT 120 LABELS "scale_out" SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
