@@ -18,6 +18,12 @@
 // a file that is not JSON or names an unknown field), 1 otherwise. A health status other than SERVING
 // exits 1.
 //
+// Channels carry SERVICE_CONFIG (CHANNEL_OPTIONS): grpc-js retries every
+// parapath.v1.Planner call that ends UNAVAILABLE (a replica behind a load
+// balancer that died or is draining) up to 5 attempts with backoff from
+// 0.05 s to 1 s, the same policy as the C++ client library's
+// kRetryServiceConfig. All Planner calls are idempotent.
+//
 // As a module: readRequest(), plan(), checkHealth().
 
 'use strict';
@@ -39,6 +45,24 @@ const BAD_INPUT_CODES = new Set([
   grpc.status.OUT_OF_RANGE,
   grpc.status.RESOURCE_EXHAUSTED,
 ]);
+
+// The channels' service config: retry UNAVAILABLE on every Planner method.
+const SERVICE_CONFIG = {
+  methodConfig: [{
+    name: [{ service: 'parapath.v1.Planner' }],
+    retryPolicy: {
+      maxAttempts: 5,
+      initialBackoff: '0.05s',
+      maxBackoff: '1s',
+      backoffMultiplier: 2,
+      retryableStatusCodes: ['UNAVAILABLE'],
+    },
+  }],
+};
+const CHANNEL_OPTIONS = {
+  'grpc.service_config': JSON.stringify(SERVICE_CONFIG),
+  'grpc.enable_retries': 1,
+};
 
 // The same options for every file: proto field names, and values as the
 // protobuf JSON mapping prints them.
@@ -96,7 +120,7 @@ function deadline(timeoutSeconds) {
 // names, as the JSON files have them); resolves to the PlanResponse object.
 function plan(address, request, timeoutSeconds = 30) {
   const Planner = loadPlanner();
-  const client = new Planner(address, grpc.credentials.createInsecure());
+  const client = new Planner(address, grpc.credentials.createInsecure(), CHANNEL_OPTIONS);
   return new Promise((resolve, reject) => {
     client.PlanPath(request, { deadline: deadline(timeoutSeconds) }, (err, response) => {
       client.close();
@@ -109,7 +133,7 @@ function plan(address, request, timeoutSeconds = 30) {
 // Calls grpc.health.v1.Health.Check; resolves to the status name, e.g. "SERVING".
 function checkHealth(address, service = '', timeoutSeconds = 30) {
   const Health = loadHealth();
-  const client = new Health(address, grpc.credentials.createInsecure());
+  const client = new Health(address, grpc.credentials.createInsecure(), CHANNEL_OPTIONS);
   return new Promise((resolve, reject) => {
     client.Check({ service }, { deadline: deadline(timeoutSeconds) }, (err, response) => {
       client.close();
@@ -223,7 +247,10 @@ async function main(argv) {
   }
 }
 
-module.exports = { loadPlanner, loadHealth, readRequest, plan, checkHealth, LOADER_OPTIONS };
+module.exports = {
+  loadPlanner, loadHealth, readRequest, plan, checkHealth, LOADER_OPTIONS, SERVICE_CONFIG,
+  CHANNEL_OPTIONS,
+};
 
 if (require.main === module) {
   main(process.argv.slice(2)).then((code) => {

@@ -18,7 +18,12 @@ grpc, so that they do not shadow the grpc package itself. The stubs folder is
 --stubs DIR, else $PARAPATH_PYTHON_STUBS, else <repo>/build/python.
 
 As a module: call load_stubs(folder) once, then plan(), check_health() and
-list_services() take a grpc.Channel. Output and exit codes follow the C++
+list_services() take a grpc.Channel; insecure_channel(address) makes one with
+SERVICE_CONFIG, which retries every parapath.v1.Planner call that ends
+UNAVAILABLE (a replica behind a load balancer that died or is draining) up to
+5 attempts with backoff from 0.05 s to 1 s, as the C++ client library does
+(client/planner_client.h, kRetryServiceConfig). All Planner calls are
+idempotent, so retrying them is safe. Output and exit codes follow the C++
 `parapath` CLI: JSON with the proto field names (primitive fields printed even
 when zero); exit 0 when answered (FOUND and NO_PARABOLIC_PATH alike), 2 for bad
 input (INVALID_ARGUMENT, OUT_OF_RANGE, RESOURCE_EXHAUSTED, a file that is not a
@@ -27,6 +32,7 @@ PlanRequest), 1 otherwise. A health status other than SERVING exits 1.
 
 import argparse
 import importlib
+import json
 import os
 import sys
 
@@ -44,6 +50,25 @@ _BAD_INPUT_CODES = (
     grpc.StatusCode.INVALID_ARGUMENT,
     grpc.StatusCode.OUT_OF_RANGE,
     grpc.StatusCode.RESOURCE_EXHAUSTED,
+)
+
+# The channels' service config: gRPC retries UNAVAILABLE on every Planner
+# method (the same JSON as the C++ client library's kRetryServiceConfig).
+SERVICE_CONFIG = {
+    "methodConfig": [{
+        "name": [{"service": "parapath.v1.Planner"}],
+        "retryPolicy": {
+            "maxAttempts": 5,
+            "initialBackoff": "0.05s",
+            "maxBackoff": "1s",
+            "backoffMultiplier": 2,
+            "retryableStatusCodes": ["UNAVAILABLE"],
+        },
+    }],
+}
+CHANNEL_OPTIONS = (
+    ("grpc.service_config", json.dumps(SERVICE_CONFIG)),
+    ("grpc.enable_retries", 1),
 )
 
 # The generated modules, filled by load_stubs().
@@ -84,6 +109,12 @@ def load_stubs(stubs_dir=None):
     reflection_pb2 = importlib.import_module("grpc_std.reflection.v1alpha.reflection_pb2")
     reflection_pb2_grpc = importlib.import_module(
         "grpc_std.reflection.v1alpha.reflection_pb2_grpc")
+
+
+def insecure_channel(address):
+    """A plaintext channel to address ("HOST:PORT" or a gRPC target such as
+    "dns:///parapath-headless:50051") with CHANNEL_OPTIONS (the retry policy)."""
+    return grpc.insecure_channel(address, options=CHANNEL_OPTIONS)
 
 
 def read_request(path):
@@ -158,7 +189,7 @@ def main(argv=None):
     except StubsNotFound as e:
         print(f"parapath_client: {e}", file=sys.stderr)
         return EXIT_ERROR
-    with grpc.insecure_channel(args.server) as channel:
+    with insecure_channel(args.server) as channel:
         try:
             if args.command == "plan":
                 try:
