@@ -68,8 +68,11 @@ absl::Status StatusFromGrpc(const grpc::Status& status) {
   return absl::Status(absl_code, status.error_message());
 }
 
+// `options` is copied, not moved: the two arguments may be evaluated in either
+// order, and a move first would hand MakeChannel moved-from credentials and
+// service config.
 PlannerClient::PlannerClient(const std::string& target, ClientOptions options)
-    : PlannerClient(MakeChannel(target, options), std::move(options)) {}
+    : PlannerClient(MakeChannel(target, options), options) {}
 
 PlannerClient::PlannerClient(std::shared_ptr<grpc::Channel> channel,
                              ClientOptions options)
