@@ -19,6 +19,35 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
+# Sanitizers for every target of the build, e.g. -DPARAPATH_SANITIZE=address,undefined
+# (build-asan) or -DPARAPATH_SANITIZE=thread (build-tsan); scripts/test-sanitizers.sh
+# uses both. Debian's gRPC, protobuf and Abseil libraries are not instrumented.
+set(PARAPATH_SANITIZE "" CACHE STRING
+    "Comma-separated -fsanitize= list for all targets (empty: none)")
+if(PARAPATH_SANITIZE)
+  if(PARAPATH_SANITIZE MATCHES "thread" AND PARAPATH_SANITIZE MATCHES "address")
+    message(FATAL_ERROR "PARAPATH_SANITIZE: thread cannot be combined with address")
+  endif()
+  add_compile_options(-fsanitize=${PARAPATH_SANITIZE} -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${PARAPATH_SANITIZE})
+  if(PARAPATH_SANITIZE MATCHES "undefined")
+    # Any undefined behaviour fails the test that hits it.
+    add_compile_options(-fno-sanitize-recover=undefined)
+  endif()
+endif()
+
+# libFuzzer (PARAPATH_BUILD_FUZZ, tests/fuzz/) needs clang. Every library is
+# built with coverage instrumentation so that the fuzzers see inside core/ and
+# proto/; only the fuzz targets link libFuzzer itself.
+if(PARAPATH_BUILD_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "PARAPATH_BUILD_FUZZ=ON needs clang (libFuzzer), but the C++ "
+            "compiler is ${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER}. Configure a "
+            "fresh build dir with -DCMAKE_CXX_COMPILER=clang++ (scripts/fuzz.sh does).")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 # Binaries land at build/parapath and build/parapath_server.
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
@@ -39,4 +68,11 @@ add_subdirectory(client)
 if(PARAPATH_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+# libFuzzer targets (clang only): tests/fuzz/, see docs/reliability.md and
+# scripts/fuzz.sh.
+if(PARAPATH_BUILD_FUZZ)
+  enable_testing()
+  add_subdirectory(tests/fuzz)
 endif()
