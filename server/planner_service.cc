@@ -65,14 +65,15 @@ class CallBase {
   PlannerService::CallRecord& record() { return record_; }
 
  protected:
-  // Logs and records the call; releases its admission when it had one.
+  // Just before Finish: logs and records the call, and frees its place under
+  // max_concurrent_calls.
   void Account(const absl::Status& status) {
     const double seconds = std::chrono::duration<double>(Clock::now() - start_).count();
-    service_->Record(record_, status, seconds);
+    service_->Record(record_, status, seconds, admitted_);
   }
 
   // From OnDone, once gRPC has sent the status: only then may a drain that
-  // waits for the calls in flight stop gRPC without cancelling this one.
+  // waits for unfinished calls stop gRPC without cancelling this one.
   void Leave() {
     if (admitted_) service_->Leave();
   }
@@ -361,15 +362,17 @@ absl::Status PlannerService::Admit() {
         absl::StrCat("server busy: ", config_.max_concurrent_calls,
                      " calls in flight, the limit (--max-concurrent-calls)"));
   }
+  unfinished_.fetch_add(1, std::memory_order_acq_rel);
   return absl::OkStatus();
 }
 
 void PlannerService::BeginDrain() { draining_.store(true, std::memory_order_release); }
 
-void PlannerService::Leave() { inflight_.fetch_sub(1, std::memory_order_acq_rel); }
+void PlannerService::Leave() { unfinished_.fetch_sub(1, std::memory_order_acq_rel); }
 
 void PlannerService::Record(const CallRecord& record, const absl::Status& status,
-                            double seconds) {
+                            double seconds, bool admitted) {
+  if (admitted) inflight_.fetch_sub(1, std::memory_order_acq_rel);
   const std::string code = absl::StatusCodeToString(status.code());
   metrics_->RecordCall(record.method, code, seconds);
   spdlog::info("{} id={} edges={} slices={} queries={} status={} ms={:.3f}{}{}",

@@ -51,8 +51,12 @@ class PlannerService final : public v1::Planner::CallbackService {
   grpc::ServerWriteReactor<v1::PlanResponse>* PlanBatch(
       grpc::CallbackServerContext* context, const v1::PlanBatchRequest* request) override;
 
-  // Calls admitted and not done (their status not yet sent).
+  // Calls admitted and not finished (counted against max_concurrent_calls).
   [[nodiscard]] int inflight() const { return inflight_.load(std::memory_order_relaxed); }
+  // Calls admitted whose status gRPC has not yet sent; a drain waits for 0.
+  [[nodiscard]] int unfinished() const {
+    return unfinished_.load(std::memory_order_acquire);
+  }
 
   // What a call did, for its log line and metrics.
   struct CallRecord {
@@ -64,7 +68,7 @@ class PlannerService final : public v1::Planner::CallbackService {
   };
 
   // From now on, new calls are refused with UNAVAILABLE; calls in flight go
-  // on. For a drain: then wait for inflight() to reach 0.
+  // on. For a drain: then wait for unfinished() to reach 0.
   void BeginDrain();
 
   // Internal: used by the per-call reactors. Admits a call, or says why not
@@ -72,8 +76,9 @@ class PlannerService final : public v1::Planner::CallbackService {
   [[nodiscard]] absl::Status Admit();
   // An admitted call is done: gRPC has sent its status.
   void Leave();
-  // Logs and records a finished call.
-  void Record(const CallRecord& record, const absl::Status& status, double seconds);
+  // Logs and records a finished call; frees its place when it was `admitted`.
+  void Record(const CallRecord& record, const absl::Status& status, double seconds,
+              bool admitted);
   [[nodiscard]] absl::StatusOr<PlanQuery> ResolveQuery(const v1::PlanRequest& request,
                                                        CallRecord* record);
   [[nodiscard]] absl::StatusOr<std::shared_ptr<const Scene>> ResolveScene(
@@ -92,6 +97,7 @@ class PlannerService final : public v1::Planner::CallbackService {
   Metrics* const metrics_;
 
   std::atomic<int> inflight_{0};
+  std::atomic<int> unfinished_{0};
   std::atomic<bool> draining_{false};
 };
 

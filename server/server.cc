@@ -84,11 +84,11 @@ class PlannerServer::Impl {
       // down, at once, so that idle connections cannot hold the exit up.
       service_.BeginDrain();
       const auto give_up = std::chrono::steady_clock::now() + config_.shutdown_grace;
-      while (service_.inflight() > 0 && std::chrono::steady_clock::now() < give_up) {
+      while (service_.unfinished() > 0 && std::chrono::steady_clock::now() < give_up) {
         std::this_thread::sleep_for(std::chrono::milliseconds(5));
       }
-      if (service_.inflight() > 0) {
-        spdlog::warn("grace over: cancelling {} calls in flight", service_.inflight());
+      if (service_.unfinished() > 0) {
+        spdlog::warn("grace over: cancelling {} calls in flight", service_.unfinished());
       }
       server_->Shutdown(std::chrono::system_clock::now());
       metrics_http_.reset();

@@ -1183,6 +1183,11 @@ TEST_F(PlannerServiceTest, MetricsCountCallsAndExposeTheGauges) {
   v1::PutSceneResponse stored;
   ASSERT_TRUE(PutScene(EmptyRoomRequest().scene(), &stored).ok());
 
+  // A call leaves parapath_calls_in_flight in gRPC's OnDone, just after its
+  // client has the answer: wait for the last one.
+  EXPECT_TRUE(
+      WaitFor([&] { return MetricValue(Scrape(), "parapath_calls_in_flight") == 0.0; },
+              std::chrono::seconds(2)));
   const std::string text = Scrape();
   EXPECT_EQ(MetricValue(text, R"(parapath_calls_total{method="PlanPath",code="OK"})"),
             3.0)
