@@ -55,7 +55,9 @@ status=0
   -max_total_time="$seconds" -print_final_stats=1 -timeout=25 -rss_limit_mb=2048 \
   -artifact_prefix="$dir/artifacts/$name/" "$@" >"$log" 2>&1 || status=$?
 grep -E '^(stat::|SUMMARY|artifact_prefix|Test unit written)|check failed|ERROR:' "$log" || true
-echo "corpus: $(find "$dir/corpus/$name" -type f | wc -l) files," \
-  "$(du -sk "$dir/corpus/$name" | cut -f1) KiB; artifacts:" \
-  "$(find "$dir/artifacts/$name" -type f | wc -l); exit status $status"
+# libFuzzer's last status line: coverage, features and the in-memory corpus.
+grep -E '^#[0-9]+' "$log" | tail -1 || true
+echo "corpus dir: $(find "$dir/corpus/$name" -type f | wc -l) files," \
+  "$(find "$dir/corpus/$name" -type f -printf '%s\n' | awk '{s += $1} END {print s + 0}')" \
+  "bytes; artifacts: $(find "$dir/artifacts/$name" -type f | wc -l); exit status $status"
 exit "$status"

@@ -18,6 +18,7 @@ PACKAGES=(
   grpc-proto libabsl-dev
   libeigen3-dev libspdlog-dev libfmt-dev libcli11-dev
   libssl-dev libcivetweb-dev
+  ccache  # docker/Dockerfile's builder compiles through it (a build cache mount)
 )
 if [ "${1:-}" != "--build-only" ]; then
   # Tests, benchmarks, the format check, clang-tidy and the sample clients.

@@ -2,9 +2,15 @@
 # Installs, builds and runs the whole test suite: unit, reference (brute force),
 # integration tests, the format check and clang-tidy on core/. Tests that need ../shared/scenes
 # skip with a message when it is absent.
+# The test-only tools (podman, runc, debootstrap, nginx) come from
+# scripts/install-test-deps.sh: the scale-out test runs nginx, and the
+# container test (CTest label "container") builds and runs docker/Dockerfile's
+# image with podman; it takes minutes when the sources changed since its last
+# build (seconds otherwise). Without root or podman it skips.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/build.sh
+scripts/install-test-deps.sh
 BUILD_DIR=${BUILD_DIR:-build}
 echo "== clang-format check"
 git ls-files '*.h' '*.cc' | xargs clang-format --dry-run -Werror

@@ -25,6 +25,7 @@ endfunction()
 add_subdirectory(unit)
 add_subdirectory(reference)
 add_subdirectory(integration)
+add_subdirectory(container)  # podman: the image of docker/Dockerfile
 if(PARAPATH_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
