@@ -2,19 +2,25 @@
 add_library(parapath_core
   cps.cc
   geometry.cc
+  geometry3.cc
   cps_mapper.cc
   interval_set.cc
   path_selection.cc
   path_verifier.cc
+  path_verifier3.cc
+  plane_cut.cc
   planner.cc
+  planner3.cc
   polynomial.cc
   quadratic_bezier.cc
   query_frame.cc
   robot_offset.cc
   scene.cc
+  scene3.cc
   scene_validation.cc
   slice_kernel.cc
   thread_pool.cc
+  triangle_bvh.cc
 )
 target_include_directories(parapath_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(parapath_core

@@ -20,6 +20,12 @@ QueryFrame QueryFrame::Create(Point2 start, Point2 goal, const Polygon2& workspa
   return f;
 }
 
+QueryFrame QueryFrame::WithRStar(Point2 start, Point2 goal, double r_star) {
+  QueryFrame f = Create(start, goal, Polygon2{});
+  f.r_star_ = r_star;
+  return f;
+}
+
 Point2 QueryFrame::Direction(double theta) const {
   const Point2 l = goal_ - start_;
   const double scale = 2.0 * r_star_ / length_;

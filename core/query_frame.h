@@ -27,6 +27,10 @@ class QueryFrame {
   // REQUIRES: start != goal, workspace has at least one vertex.
   [[nodiscard]] static QueryFrame Create(Point2 start, Point2 goal,
                                          const Polygon2& workspace);
+  // The same with R* given (3D planning: the farthest corner of the 3D
+  // workspace from C, shared by every cutting plane). REQUIRES: start != goal,
+  // r_star > 0.
+  [[nodiscard]] static QueryFrame WithRStar(Point2 start, Point2 goal, double r_star);
 
   [[nodiscard]] Point2 start() const { return start_; }
   [[nodiscard]] Point2 goal() const { return goal_; }
