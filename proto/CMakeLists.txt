@@ -60,6 +60,8 @@ set(PARAPATH_MESSAGE_PROTOS
   parapath/v1/cps.proto
   parapath/v1/plan.proto
   parapath/v1/queries.proto
+  parapath/v1/scene3.proto
+  parapath/v1/plan3.proto
 )
 parapath_generate_cpp(message_srcs message_hdrs PROTOS ${PARAPATH_MESSAGE_PROTOS})
 
@@ -68,7 +70,7 @@ add_library(parapath_proto ${message_srcs} ${message_hdrs})
 target_include_directories(parapath_proto SYSTEM PUBLIC ${PARAPATH_PROTO_GEN_DIR})
 target_link_libraries(parapath_proto PUBLIC protobuf::libprotobuf)
 
-add_library(parapath_convert convert.cc json.cc)
+add_library(parapath_convert convert.cc convert3.cc json.cc)
 target_include_directories(parapath_convert PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(parapath_convert
   PUBLIC parapath_proto parapath_core absl::status absl::statusor absl::strings

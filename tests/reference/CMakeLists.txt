@@ -12,3 +12,8 @@ parapath_test(paper_formulas_test.cc LIBS parapath_reference parapath_core)
 parapath_test(metamorphic_test.cc LIBS parapath_reference parapath_core)
 parapath_test(determinism_test.cc LIBS parapath_reference parapath_core)
 parapath_test(degenerate_geometry_test.cc LIBS parapath_reference parapath_core)
+
+# 3D: phi-plane slicing against a brute-force 3D reference (brute_force3d.h).
+add_library(parapath_reference3 STATIC brute_force3d.cc)
+target_link_libraries(parapath_reference3 PUBLIC parapath_core PRIVATE parapath_warnings)
+parapath_test(planner3_agreement_test.cc LIBS parapath_reference3 parapath_core parapath_convert)
