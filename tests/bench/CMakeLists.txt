@@ -23,3 +23,12 @@ target_compile_definitions(parapath_loadgen PRIVATE
 add_dependencies(parapath_loadgen parapath_server)
 set_target_properties(parapath_loadgen PROPERTIES
   RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+
+# ompl3d_worlds: 3D planning on every shared 3D world, FOUND counts checked by
+# the brute-force 3D reference, and mapping time per query.
+add_executable(ompl3d_worlds worlds3d_benchmark.cc ../reference/brute_force3d.cc)
+target_link_libraries(ompl3d_worlds PRIVATE parapath_core parapath_convert parapath_warnings)
+target_compile_definitions(ompl3d_worlds PRIVATE
+  PARAPATH_SHARED_SCENES="${PARAPATH_SHARED_SCENES}")
+set_target_properties(ompl3d_worlds PROPERTIES
+  RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)

@@ -1,0 +1,151 @@
+// ompl3d_worlds: 3D planning by phi-plane slicing on every shared 3D world
+// (../shared/scenes/ompl3d): for each world, its own request and its 30
+// random query pairs at the default resolution (36 phi-slices x 360
+// theta-slices, SHORTEST), it prints the FOUND count, checks every FOUND path
+// again with the independent brute-force reference (tests/reference/
+// brute_force3d.h: a 4096-chord polyline against every triangle, and the
+// sampled clearance against the reported one), and prints the mapping time
+// per query (cutting + mapping, wall clock) and the BVH's culling.
+//
+//   build/tests/ompl3d_worlds [--threads N] [--phi-slices M] [--theta-slices N]
+//                             [--dir DIR]
+//
+// Exits 1 when a FOUND path fails the independent check; prints numbers and
+// asserts no time.
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "core/planner3.h"
+#include "core/scene3.h"
+#include "core/thread_pool.h"
+#include "proto/convert3.h"
+#include "proto/json.h"
+#include "tests/reference/brute_force3d.h"
+
+namespace {
+
+using parapath::Point3;
+
+Point3 P(const parapath::v1::Point3& p) { return {p.x(), p.y(), p.z()}; }
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int threads = 2;
+  uint32_t phi = parapath::kDefaultPhiSlices;
+  uint32_t theta = 360;
+  std::string dir = std::string(PARAPATH_SHARED_SCENES) + "/ompl3d";
+  for (int i = 1; i + 1 < argc; i += 2) {
+    if (std::strcmp(argv[i], "--threads") == 0) threads = std::atoi(argv[i + 1]);
+    if (std::strcmp(argv[i], "--phi-slices") == 0) phi = std::atoi(argv[i + 1]);
+    if (std::strcmp(argv[i], "--theta-slices") == 0) theta = std::atoi(argv[i + 1]);
+    if (std::strcmp(argv[i], "--dir") == 0) dir = argv[i + 1];
+  }
+  if (!std::filesystem::is_directory(dir)) {
+    std::printf("ompl3d_worlds: %s is absent; nothing to do\n", dir.c_str());
+    return 0;
+  }
+  parapath::ThreadPool pool(threads);
+  std::printf("threads %d, phi_slices %u, theta_slices %u, objective SHORTEST\n", threads,
+              phi, theta);
+  std::printf("%-10s %9s %8s %7s %8s %9s %9s %9s %9s %11s %10s\n", "world", "triangles",
+              "prep_ms", "queries", "found", "verified", "map_ms", "map_ms", "map_ms",
+              "visited/pl", "cut/plane");
+  std::printf("%-10s %9s %8s %7s %8s %9s %9s %9s %9s %11s %10s\n", "", "", "", "", "", "",
+              "mean", "median", "max", "", "");
+  bool all_verified = true;
+  for (const char* world :
+       {"Easy", "cubicles", "Home", "Abstract", "alpha_1.0", "bugtrap", "Apartment"}) {
+    parapath::v1::Scene3 scene_proto;
+    parapath::v1::QuerySet3 queries;
+    parapath::v1::PlanRequest3 own;
+    if (!parapath::ReadJsonFile(dir + "/" + world + ".scene.json", &scene_proto).ok() ||
+        !parapath::ReadJsonFile(dir + "/" + world + ".queries.json", &queries).ok() ||
+        !parapath::ReadJsonFile(dir + "/" + world + ".request.json", &own).ok()) {
+      std::printf("%-10s cannot read its files\n", world);
+      all_verified = false;
+      continue;
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    absl::StatusOr<parapath::Scene3> scene = parapath::Scene3FromProto(scene_proto);
+    const double prep_ms =
+        1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (!scene.ok()) {
+      std::printf("%-10s %s\n", world, std::string(scene.status().message()).c_str());
+      all_verified = false;
+      continue;
+    }
+    parapath::reference::World3 ref;
+    ref.box_center = scene->workspace().center;
+    ref.box_axis = scene->workspace().axis;
+    ref.box_half = scene->workspace().half;
+    for (const parapath::v1::Mesh3& m : scene_proto.meshes()) {
+      for (int i = 0; i + 2 < m.triangles_size(); i += 3) {
+        ref.triangles.push_back({P(m.vertices(static_cast<int>(m.triangles(i)))),
+                                 P(m.vertices(static_cast<int>(m.triangles(i + 1)))),
+                                 P(m.vertices(static_cast<int>(m.triangles(i + 2))))});
+      }
+    }
+    std::vector<std::pair<Point3, Point3>> pairs;
+    for (const auto& q : queries.queries()) pairs.push_back({P(q.start()), P(q.goal())});
+    int found = 0;
+    int verified = 0;
+    bool own_found = false;
+    std::vector<double> map_ms;
+    double visited = 0.0;
+    double cut = 0.0;
+    parapath::PlanOptions3 options;
+    options.phi_slices = phi;
+    options.theta_slices = theta;
+    // The world's own request first (reported separately), then the queries.
+    pairs.insert(pairs.begin(), {P(own.start()), P(own.goal())});
+    for (size_t i = 0; i < pairs.size(); ++i) {
+      absl::StatusOr<parapath::Plan3Result> r =
+          parapath::Plan3(*scene, pairs[i].first, pairs[i].second, options, &pool);
+      if (!r.ok()) {
+        std::printf("%-10s query %zu: %s\n", world, i,
+                    std::string(r.status().message()).c_str());
+        continue;
+      }
+      if (i > 0) map_ms.push_back(1e3 * r->stats.map_seconds);
+      visited += static_cast<double>(r->stats.triangles_visited) / phi;
+      cut += static_cast<double>(r->stats.triangles_cut) / phi;
+      if (r->status != parapath::PlanStatus3::kFound) continue;
+      const parapath::PlannedPath3& p = *r->path;
+      const bool free = !parapath::reference::RefTouches(ref, {p.start, p.control, p.goal}, 4096);
+      const double sampled =
+          parapath::reference::RefSampledClearance(ref, {p.start, p.control, p.goal}, 400);
+      const bool ok = free && p.clearance > 0.0 && p.clearance <= sampled + 1e-9;
+      if (!ok) {
+        std::printf("%-10s query %zu: FOUND path FAILS the reference (touches %d, clearance "
+                    "%.6g, sampled %.6g)\n",
+                    world, i, !free, p.clearance, sampled);
+        all_verified = false;
+      }
+      if (i == 0) {
+        own_found = ok;
+      } else {
+        ++found;
+        verified += ok;
+      }
+    }
+    std::sort(map_ms.begin(), map_ms.end());
+    double mean = 0.0;
+    for (double m : map_ms) mean += m;
+    mean /= std::max<size_t>(1, map_ms.size());
+    std::printf("%-10s %9zu %8.1f %7zu %8d %9d %9.1f %9.1f %9.1f %11.0f %10.0f   own request: %s\n",
+                world, scene->num_triangles(), prep_ms, map_ms.size(), found, verified, mean,
+                map_ms.empty() ? 0.0 : map_ms[map_ms.size() / 2],
+                map_ms.empty() ? 0.0 : map_ms.back(), visited / pairs.size(),
+                cut / pairs.size(), own_found ? "FOUND" : "NO_PARABOLIC_PATH");
+    std::fflush(stdout);
+  }
+  return all_verified ? 0 : 1;
+}
