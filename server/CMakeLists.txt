@@ -64,6 +64,7 @@ target_link_libraries(parapath_health_proto PUBLIC protobuf::libprotobuf)
 add_library(parapath_server_lib
   planner_service.cc
   scene_store.cc
+  scene3_store.cc
   server.cc
 )
 target_include_directories(parapath_server_lib PUBLIC ${PROJECT_SOURCE_DIR})

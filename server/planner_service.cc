@@ -11,6 +11,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "core/planner.h"
+#include "core/planner3.h"
 #include "spdlog/spdlog.h"
 
 namespace parapath {
@@ -341,6 +342,78 @@ class BatchCall final : public StreamCall<v1::PlanResponse> {
   const v1::PlanBatchRequest* const request_;
 };
 
+
+// PlanBatch3: one PlanResponse3 per 3D query, in input order.
+class Batch3Call final : public StreamCall<v1::PlanResponse3> {
+ public:
+  Batch3Call(PlannerService* service, grpc::CallbackServerContext* context,
+             const v1::PlanBatch3Request* request)
+      : StreamCall(service, context, "PlanBatch3"), request_(request) {}
+
+  void Start() {
+    if (absl::Status s = Admit(); !s.ok()) {
+      Close(s);
+      return;
+    }
+    service_->call_pool()->Schedule([this] { Close(Produce()); });
+  }
+
+ private:
+  absl::Status Produce() {
+    if (absl::Status s = stop().Check(); !s.ok()) return s;
+    const int count = request_->queries_size();
+    record().queries = static_cast<size_t>(count);
+    if (static_cast<size_t>(count) > service_->config().max_batch_queries) {
+      return absl::ResourceExhaustedError(
+          absl::StrCat("queries: ", count, " queries, over this server's limit of ",
+                       service_->config().max_batch_queries, " (--max-batch-queries)"));
+    }
+    absl::StatusOr<RequestOptions3> options = OptionsFromProto(request_->options());
+    if (!options.ok()) return options.status();
+    if (options->plan.theta_slices > service_->config().max_slices) {
+      return absl::ResourceExhaustedError(
+          absl::StrCat("options.theta_slices: ", options->plan.theta_slices,
+                       " is over this server's limit of ", service_->config().max_slices,
+                       " (--max-slices)"));
+    }
+    absl::StatusOr<std::shared_ptr<const Scene3>> scene = service_->ResolveScene3(*request_);
+    if (!scene.ok()) return scene.status();
+    record().edges = (*scene)->num_triangles();
+    record().slices = options->plan.theta_slices * options->plan.phi_slices;
+    for (int i = 0; i < count; ++i) {
+      if (absl::Status s = stop().Check(); !s.ok()) return s;
+      v1::PlanResponse3 response;
+      absl::Status query_status = PlanOne(**scene, *options, i, &response);
+      if (query_status.code() == absl::StatusCode::kCancelled ||
+          query_status.code() == absl::StatusCode::kDeadlineExceeded) {
+        return query_status;
+      }
+      if (!query_status.ok()) {
+        response.Clear();
+        response.mutable_error()->set_code(static_cast<int>(query_status.code()));
+        response.mutable_error()->set_message(std::string(query_status.message()));
+      }
+      response.set_index(static_cast<uint32_t>(i));
+      if (!Push(std::move(response), /*block=*/true)) return stop().Check();
+    }
+    return absl::OkStatus();
+  }
+
+  absl::Status PlanOne(const Scene3& scene, const RequestOptions3& options, int i,
+                       v1::PlanResponse3* response) {
+    absl::StatusOr<Endpoints3> q = Query3FromProto(request_->queries(i), scene, options.plan,
+                                                   absl::StrCat("queries[", i, "]"));
+    if (!q.ok()) return q.status();
+    absl::StatusOr<Plan3Result> r =
+        Plan3(scene, q->start, q->goal, options.plan, service_->mapper_pool(), stop());
+    if (!r.ok()) return r.status();
+    *response = ToProto(*r, options);
+    return absl::OkStatus();
+  }
+
+  const v1::PlanBatch3Request* const request_;
+};
+
 }  // namespace
 
 PlannerService::PlannerService(const ServerConfig& config, ThreadPool* mapper_pool,
@@ -349,7 +422,8 @@ PlannerService::PlannerService(const ServerConfig& config, ThreadPool* mapper_po
       mapper_pool_(mapper_pool),
       call_pool_(call_pool),
       store_(store),
-      metrics_(metrics) {}
+      metrics_(metrics),
+      store3_(config.scene_store_bytes) {}
 
 absl::Status PlannerService::Admit() {
   if (draining_.load(std::memory_order_acquire)) {
@@ -499,6 +573,123 @@ grpc::ServerUnaryReactor* PlannerService::PutScene(grpc::CallbackServerContext* 
 grpc::ServerWriteReactor<v1::PlanResponse>* PlannerService::PlanBatch(
     grpc::CallbackServerContext* context, const v1::PlanBatchRequest* request) {
   auto* call = new BatchCall(this, context, request);
+  call->Start();
+  return call;
+}
+
+// ---- 3D ----
+
+absl::StatusOr<PlanQuery3> PlannerService::ResolveQuery3(const v1::PlanRequest3& request,
+                                                         CallRecord* record) {
+  Scene3Limits limits;
+  limits.max_triangles = config_.max_edges;
+  absl::StatusOr<PlanQuery3> q = PlanQuery3FromProto(request, limits);
+  if (!q.ok()) return q.status();
+  record->slices = q->options.plan.theta_slices * q->options.plan.phi_slices;
+  if (q->options.plan.theta_slices > config_.max_slices) {
+    return absl::ResourceExhaustedError(absl::StrCat(
+        "options.theta_slices: ", q->options.plan.theta_slices,
+        " is over this server's limit of ", config_.max_slices, " (--max-slices)"));
+  }
+  if (q->scene == nullptr) {
+    std::shared_ptr<const Scene3> scene = store3_.Get(q->scene_id);
+    if (scene == nullptr) {
+      return absl::NotFoundError(absl::StrCat(
+          "scene_id: no 3D scene \"", q->scene_id,
+          "\" is stored on this server (never stored here, or evicted); store it "
+          "with PutScene3 or send it inline"));
+    }
+    if (absl::Status s = AttachScene3(std::move(scene), &*q); !s.ok()) return s;
+  }
+  record->edges = q->scene->num_triangles();
+  return q;
+}
+
+absl::StatusOr<std::shared_ptr<const Scene3>> PlannerService::ResolveScene3(
+    const v1::PlanBatch3Request& request) {
+  switch (request.scene_source_case()) {
+    case v1::PlanBatch3Request::kScene: {
+      Scene3Limits limits;
+      limits.max_triangles = config_.max_edges;
+      absl::StatusOr<Scene3> scene = Scene3FromProto(request.scene(), limits);
+      if (!scene.ok()) return scene.status();
+      return std::make_shared<const Scene3>(*std::move(scene));
+    }
+    case v1::PlanBatch3Request::kSceneId: {
+      if (absl::Status s = ValidateSceneId(request.scene_id()); !s.ok()) return s;
+      std::shared_ptr<const Scene3> scene = store3_.Get(request.scene_id());
+      if (scene == nullptr) {
+        return absl::NotFoundError(absl::StrCat(
+            "scene_id: no 3D scene \"", request.scene_id(),
+            "\" is stored on this server (never stored here, or evicted); store it "
+            "with PutScene3 or send it inline"));
+      }
+      return scene;
+    }
+    case v1::PlanBatch3Request::SCENE_SOURCE_NOT_SET:
+      break;
+  }
+  return absl::InvalidArgumentError("scene: a batch needs a scene or a scene_id");
+}
+
+grpc::ServerUnaryReactor* PlannerService::PlanPath3(grpc::CallbackServerContext* context,
+                                                    const v1::PlanRequest3* request,
+                                                    v1::PlanResponse3* response) {
+  auto* call = new UnaryCall(this, context, "PlanPath3");
+  call->Run([this, request, response](UnaryCall* c) -> absl::Status {
+    absl::StatusOr<PlanQuery3> q = ResolveQuery3(*request, &c->record());
+    if (!q.ok()) return q.status();
+    absl::StatusOr<Plan3Result> r =
+        Plan3(*q->scene, q->start, q->goal, q->options.plan, mapper_pool_, c->stop());
+    if (!r.ok()) return r.status();
+    *response = ToProto(*r, q->options);
+    return absl::OkStatus();
+  });
+  return call;
+}
+
+grpc::ServerUnaryReactor* PlannerService::ComputeCps3(grpc::CallbackServerContext* context,
+                                                      const v1::PlanRequest3* request,
+                                                      v1::Cps3Grid* response) {
+  auto* call = new UnaryCall(this, context, "ComputeCps3");
+  call->Run([this, request, response](UnaryCall* c) -> absl::Status {
+    absl::StatusOr<PlanQuery3> q = ResolveQuery3(*request, &c->record());
+    if (!q.ok()) return q.status();
+    absl::StatusOr<Cps3> cps =
+        MapQuery3(*q->scene, q->start, q->goal, q->options.plan, mapper_pool_, c->stop());
+    if (!cps.ok()) return cps.status();
+    *response = ToProto(*cps);
+    return absl::OkStatus();
+  });
+  return call;
+}
+
+grpc::ServerUnaryReactor* PlannerService::PutScene3(grpc::CallbackServerContext* context,
+                                                    const v1::PutScene3Request* request,
+                                                    v1::PutScene3Response* response) {
+  auto* call = new UnaryCall(this, context, "PutScene3");
+  call->Run([this, request, response](UnaryCall* c) -> absl::Status {
+    Scene3Limits limits;
+    limits.max_triangles = config_.max_edges;
+    absl::StatusOr<Scene3> scene = Scene3FromProto(request->scene(), limits);
+    if (!scene.ok()) return scene.status();
+    c->record().edges = scene->num_triangles();
+    auto stored = std::make_shared<const Scene3>(*std::move(scene));
+    std::string id = Scene3Id(request->scene());
+    const size_t bytes = stored->ByteSize() + id.size();
+    const size_t triangles = stored->num_triangles();
+    if (absl::Status s = store3_.Put(id, std::move(stored)); !s.ok()) return s;
+    response->set_scene_id(std::move(id));
+    response->set_triangles(static_cast<uint32_t>(triangles));
+    response->set_stored_bytes(bytes);
+    return absl::OkStatus();
+  });
+  return call;
+}
+
+grpc::ServerWriteReactor<v1::PlanResponse3>* PlannerService::PlanBatch3(
+    grpc::CallbackServerContext* context, const v1::PlanBatch3Request* request) {
+  auto* call = new Batch3Call(this, context, request);
   call->Start();
   return call;
 }

@@ -26,7 +26,9 @@
 #include "grpcpp/grpcpp.h"
 #include "parapath/v1/planner.grpc.pb.h"
 #include "proto/convert.h"
+#include "proto/convert3.h"
 #include "server/metrics.h"
+#include "server/scene3_store.h"
 #include "server/scene_store.h"
 #include "server/server.h"
 
@@ -50,6 +52,22 @@ class PlannerService final : public v1::Planner::CallbackService {
                                      v1::PutSceneResponse* response) override;
   grpc::ServerWriteReactor<v1::PlanResponse>* PlanBatch(
       grpc::CallbackServerContext* context, const v1::PlanBatchRequest* request) override;
+
+  // 3D calls (plan3.proto), with the same admission, stop token, logging and
+  // metrics. Stored 3D scenes live in their own store with the same byte
+  // budget (--scene-store-bytes); --max-edges also bounds a 3D scene's
+  // triangles and --max-slices its theta_slices.
+  grpc::ServerUnaryReactor* PlanPath3(grpc::CallbackServerContext* context,
+                                      const v1::PlanRequest3* request,
+                                      v1::PlanResponse3* response) override;
+  grpc::ServerUnaryReactor* ComputeCps3(grpc::CallbackServerContext* context,
+                                        const v1::PlanRequest3* request,
+                                        v1::Cps3Grid* response) override;
+  grpc::ServerUnaryReactor* PutScene3(grpc::CallbackServerContext* context,
+                                      const v1::PutScene3Request* request,
+                                      v1::PutScene3Response* response) override;
+  grpc::ServerWriteReactor<v1::PlanResponse3>* PlanBatch3(
+      grpc::CallbackServerContext* context, const v1::PlanBatch3Request* request) override;
 
   // Calls admitted and not finished (counted against max_concurrent_calls).
   [[nodiscard]] int inflight() const { return inflight_.load(std::memory_order_relaxed); }
@@ -83,6 +101,10 @@ class PlannerService final : public v1::Planner::CallbackService {
                                                        CallRecord* record);
   [[nodiscard]] absl::StatusOr<std::shared_ptr<const Scene>> ResolveScene(
       const v1::PlanBatchRequest& request);
+  [[nodiscard]] absl::StatusOr<PlanQuery3> ResolveQuery3(const v1::PlanRequest3& request,
+                                                         CallRecord* record);
+  [[nodiscard]] absl::StatusOr<std::shared_ptr<const Scene3>> ResolveScene3(
+      const v1::PlanBatch3Request& request);
   [[nodiscard]] const ServerConfig& config() const { return config_; }
   [[nodiscard]] ThreadPool* mapper_pool() const { return mapper_pool_; }
   [[nodiscard]] ThreadPool* call_pool() const { return call_pool_; }
@@ -95,6 +117,7 @@ class PlannerService final : public v1::Planner::CallbackService {
   ThreadPool* const call_pool_;
   SceneStore* const store_;
   Metrics* const metrics_;
+  Scene3Store store3_;  // Thread-safe itself.
 
   std::atomic<int> inflight_{0};
   std::atomic<int> unfinished_{0};

@@ -65,6 +65,11 @@ parapath_test(service_test.cc
   LIBS parapath_server_lib parapath_grpc parapath_convert parapath_core
        parapath_test_health_grpc)
 
+# The 3D calls on an in-process server.
+parapath_test(service3_test.cc
+  LIBS parapath_server_lib parapath_grpc parapath_convert parapath_core
+       parapath_test_health_grpc)
+
 # The parapath_server binary as a child process: reflection, signals, drain.
 parapath_test(server_process_test.cc
   LIBS parapath_grpc parapath_convert parapath_core parapath_test_health_grpc
