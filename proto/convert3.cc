@@ -253,6 +253,12 @@ v1::Cps3Grid ToProto(const Cps3& cps) {
     *plane->mutable_grid() = ToProto(p.cps);
     for (const Point2& q : p.workspace.points) *plane->add_workspace_section() = ToProto(q);
     plane->set_triangles_cut(Saturate32(p.triangles_cut));
+    for (size_t e = p.workspace.points.size(); e < p.edges.num_edges(); ++e) {
+      const Segment2 seg = p.edges.edge(e);
+      v1::Polyline2* chain = plane->add_cut();
+      *chain->add_points() = ToProto(seg.a);
+      *chain->add_points() = ToProto(seg.b);
+    }
   }
   return out;
 }

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs the pinned npm packages of the sample Node client (client/node:
 # @grpc/grpc-js, @grpc/proto-loader) and of the buf CLI (tools/buf:
-# @bufbuild/buf) with `npm ci`, from their package-lock.json files.
+# @bufbuild/buf) and of the 3D viewer (tools/viewer: three, inlined into the
+# CLI's `plan --html` page at build time) with `npm ci`, from their package-lock.json files.
 # Idempotent: a folder is installed again only when its node_modules is missing
 # or stale (package.json, package-lock.json or the Node.js version changed since
 # the last install, recorded in node_modules/.parapath-stamp).
@@ -17,7 +18,7 @@ if ! command -v node >/dev/null || ! command -v npm >/dev/null; then
   exit 0
 fi
 
-for dir in client/node tools/buf; do
+for dir in client/node tools/buf tools/viewer; do
   stamp="$dir/node_modules/.parapath-stamp"
   want="$(cd "$dir" && cat package.json package-lock.json | sha256sum | cut -d' ' -f1) node $(node --version)"
   if [ -f "$stamp" ] && [ "$(cat "$stamp")" = "$want" ]; then

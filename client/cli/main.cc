@@ -6,6 +6,10 @@
 //                                             prints the CpsGrid JSON
 //   parapath batch SCENE.json QUERIES.json    one PlanResponse JSON a line
 //
+// 3D files (PlanRequest3; Scene3 and QuerySet3) are recognised by content and
+// planned by phi-plane slicing (client/cli/commands3.h), with --phi-slices,
+// and plan --html OUT.html for the three.js viewer.
+//
 // The planner runs in-process (embedded mode) on a pool of --threads threads,
 // or, with --server HOST:PORT, on a parapath_server reached over gRPC
 // (client/cli/server_backend.h); the output is the same either way, apart
@@ -23,6 +27,7 @@
 
 #include "CLI/CLI.hpp"
 #include "client/cli/commands.h"
+#include "client/cli/commands3.h"
 #include "client/cli/embedded_backend.h"
 #include "client/cli/server_backend.h"
 #include "core/thread_pool.h"
@@ -59,6 +64,12 @@ int Main(int argc, char** argv) {
                      "Theta-slices of the CPS; overrides options.theta_slices "
                      "(0 means 360)");
 
+  uint32_t phi_slices = 0;
+  CLI::Option* phi_flag = app.add_option(
+      "--phi-slices", phi_slices,
+      "3D files: phi-slices (cutting planes); overrides options.phi_slices (0 means 36)");
+  std::string html_path;
+
   std::string request_path;
   CLI::App* plan = app.add_subcommand("plan", "Plan one request; print the PlanResponse");
   plan->add_option("REQUEST", request_path, "PlanRequest JSON file")
@@ -69,6 +80,8 @@ int Main(int argc, char** argv) {
       "--svg", svg.path,
       "Also draw the scene, path and CPS to this SVG file (the CPS is fetched for "
       "the drawing; the printed JSON is unchanged)");
+  plan->add_option("--html", html_path,
+                   "3D requests: also write a self-contained three.js viewer page");
   plan->add_flag("--svg-bundle", svg.bundle,
                  "In the SVG, also draw the bundle of parabolas of the path's theta")
       ->needs(plan_svg);
@@ -111,6 +124,39 @@ int Main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
     return code == 0 ? kExitOk : kExitBadInput;
+  }
+
+  // 3D files (PlanRequest3, Scene3), recognised by content.
+  Request3Overrides overrides3;
+  if (slices_flag->count() > 0) overrides3.theta_slices = slices;
+  if (phi_flag->count() > 0) overrides3.phi_slices = phi_slices;
+  const bool is3d = (plan->parsed() || cps->parsed()) ? IsPlanRequest3File(request_path)
+                                                      : IsScene3File(scene_path);
+  if (is3d) {
+    std::unique_ptr<Planner3Backend> backend3 =
+        server.empty() ? MakeEmbedded3Backend(threads) : MakeServer3Backend(server);
+    if (plan->parsed()) {
+      return RunPlan3(*backend3, request_path, overrides3, std::cout, std::cerr,
+                      {svg.path, html_path});
+    }
+    if (cps->parsed()) return RunCps3(*backend3, request_path, overrides3, std::cout, std::cerr);
+    v1::PlanOptions3 options3;
+    v1::Objective objective3 = v1::SHORTEST;
+    if (!v1::Objective_Parse(objective, &objective3)) {
+      std::cerr << "parapath: --objective: unknown value " << objective << '\n';
+      return kExitBadInput;
+    }
+    options3.set_objective(objective3);
+    options3.set_robot_radius(robot_radius);
+    options3.set_include_cps(include_cps);
+    options3.set_path_samples(path_samples);
+    if (overrides3.theta_slices.has_value()) options3.set_theta_slices(*overrides3.theta_slices);
+    if (overrides3.phi_slices.has_value()) options3.set_phi_slices(*overrides3.phi_slices);
+    return RunBatch3(*backend3, scene_path, queries_path, options3, std::cout, std::cerr);
+  }
+  if (!html_path.empty()) {
+    std::cerr << "parapath: --html: only for 3D requests\n";
+    return kExitBadInput;
   }
 
   std::unique_ptr<PlannerBackend> backend;

@@ -1,0 +1,146 @@
+#include "client/cli/planner3_backend.h"
+
+#include <utility>
+
+#include "absl/strings/str_cat.h"
+#include "core/planner3.h"
+#include "grpcpp/grpcpp.h"
+#include "proto/convert3.h"
+
+namespace parapath::cli {
+namespace {
+
+class Embedded3Backend final : public Planner3Backend {
+ public:
+  explicit Embedded3Backend(int threads) : pool_(threads) {}
+
+  absl::StatusOr<v1::PlanResponse3> Plan(const v1::PlanRequest3& request) override {
+    absl::StatusOr<PlanQuery3> q = InlinePlanQuery3FromProto(request);
+    if (!q.ok()) return q.status();
+    absl::StatusOr<Plan3Result> r = Plan3(*q->scene, q->start, q->goal, q->options.plan, &pool_);
+    if (!r.ok()) return r.status();
+    return ToProto(*r, q->options);
+  }
+
+  absl::StatusOr<v1::Cps3Grid> ComputeCps(const v1::PlanRequest3& request) override {
+    absl::StatusOr<PlanQuery3> q = InlinePlanQuery3FromProto(request);
+    if (!q.ok()) return q.status();
+    absl::StatusOr<Cps3> cps = MapQuery3(*q->scene, q->start, q->goal, q->options.plan, &pool_);
+    if (!cps.ok()) return cps.status();
+    return ToProto(*cps);
+  }
+
+  absl::Status PlanBatch(const v1::PlanBatch3Request& request, const BatchSink& sink) override {
+    if (request.scene_source_case() != v1::PlanBatch3Request::kScene) {
+      return absl::InvalidArgumentError("scene: the embedded planner needs the scene inline");
+    }
+    absl::StatusOr<Scene3> scene = Scene3FromProto(request.scene());
+    if (!scene.ok()) return scene.status();
+    absl::StatusOr<RequestOptions3> options = OptionsFromProto(request.options());
+    if (!options.ok()) return options.status();
+    for (int i = 0; i < request.queries_size(); ++i) {
+      absl::StatusOr<Endpoints3> q = Query3FromProto(request.queries(i), *scene, options->plan,
+                                                     absl::StrCat("queries[", i, "]"));
+      if (!q.ok()) {
+        sink(static_cast<size_t>(i), q.status());
+        continue;
+      }
+      absl::StatusOr<Plan3Result> r = Plan3(*scene, q->start, q->goal, options->plan, &pool_);
+      if (!r.ok()) {
+        sink(static_cast<size_t>(i), r.status());
+        continue;
+      }
+      v1::PlanResponse3 response = ToProto(*r, *options);
+      response.set_index(static_cast<uint32_t>(i));
+      sink(static_cast<size_t>(i), response);
+    }
+    return absl::OkStatus();
+  }
+
+ private:
+  ThreadPool pool_;
+};
+
+absl::Status FromGrpc(const grpc::Status& s, const std::string& target) {
+  if (s.ok()) return absl::OkStatus();
+  const auto code = static_cast<absl::StatusCode>(s.error_code());
+  if (code == absl::StatusCode::kUnavailable) {
+    return absl::UnavailableError(
+        absl::StrCat("cannot reach server at ", target, ": ", s.error_message()));
+  }
+  return absl::Status(code, s.error_message());
+}
+
+class Server3Backend final : public Planner3Backend {
+ public:
+  explicit Server3Backend(std::string target)
+      : target_(std::move(target)), stub_(v1::Planner::NewStub(Channel(target_))) {}
+
+  absl::StatusOr<v1::PlanResponse3> Plan(const v1::PlanRequest3& request) override {
+    grpc::ClientContext context;
+    v1::PlanResponse3 response;
+    if (absl::Status s = FromGrpc(stub_->PlanPath3(&context, request, &response), target_);
+        !s.ok()) {
+      return s;
+    }
+    return response;
+  }
+
+  absl::StatusOr<v1::Cps3Grid> ComputeCps(const v1::PlanRequest3& request) override {
+    grpc::ClientContext context;
+    v1::Cps3Grid response;
+    if (absl::Status s = FromGrpc(stub_->ComputeCps3(&context, request, &response), target_);
+        !s.ok()) {
+      return s;
+    }
+    return response;
+  }
+
+  absl::Status PlanBatch(const v1::PlanBatch3Request& request, const BatchSink& sink) override {
+    grpc::ClientContext context;
+    auto reader = stub_->PlanBatch3(&context, request);
+    v1::PlanResponse3 response;
+    int next = 0;
+    while (reader->Read(&response)) {
+      const size_t index = response.index();
+      if (response.has_error()) {
+        sink(index, absl::Status(static_cast<absl::StatusCode>(response.error().code()),
+                                 response.error().message()));
+      } else {
+        sink(index, response);
+      }
+      ++next;
+    }
+    absl::Status s = FromGrpc(reader->Finish(), target_);
+    if (!s.ok() && next == 0) return s;
+    for (int i = next; i < request.queries_size(); ++i) {
+      sink(static_cast<size_t>(i),
+           absl::Status(s.ok() ? absl::StatusCode::kInternal : s.code(),
+                        absl::StrCat("queries[", i, "]: no answer: ", s.message())));
+    }
+    return absl::OkStatus();
+  }
+
+ private:
+  static std::shared_ptr<grpc::Channel> Channel(const std::string& target) {
+    grpc::ChannelArguments args;
+    args.SetMaxReceiveMessageSize(-1);
+    args.SetMaxSendMessageSize(-1);
+    return grpc::CreateCustomChannel(target, grpc::InsecureChannelCredentials(), args);
+  }
+
+  const std::string target_;
+  std::unique_ptr<v1::Planner::Stub> stub_;
+};
+
+}  // namespace
+
+std::unique_ptr<Planner3Backend> MakeEmbedded3Backend(int threads) {
+  return std::make_unique<Embedded3Backend>(threads);
+}
+
+std::unique_ptr<Planner3Backend> MakeServer3Backend(const std::string& target) {
+  return std::make_unique<Server3Backend>(target);
+}
+
+}  // namespace parapath::cli

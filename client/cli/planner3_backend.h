@@ -1,0 +1,45 @@
+// What answers the CLI's subcommands for 3D files: PlanPath3, ComputeCps3 and
+// PlanBatch3 in parapath.v1 messages, in-process (Embedded3Backend) or on a
+// parapath_server (Server3Backend, a plain gRPC stub). Statuses are the
+// service's, messages starting with the field path.
+//
+// Thread-compatible: one call at a time per backend.
+
+#ifndef PARAPATH_CLIENT_CLI_PLANNER3_BACKEND_H_
+#define PARAPATH_CLIENT_CLI_PLANNER3_BACKEND_H_
+
+#include <cstddef>
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
+#include "core/thread_pool.h"
+#include "parapath/v1/plan3.pb.h"
+#include "parapath/v1/planner.grpc.pb.h"
+
+namespace parapath::cli {
+
+class Planner3Backend {
+ public:
+  using BatchSink =
+      std::function<void(size_t index, const absl::StatusOr<v1::PlanResponse3>& response)>;
+  virtual ~Planner3Backend() = default;
+  [[nodiscard]] virtual absl::StatusOr<v1::PlanResponse3> Plan(
+      const v1::PlanRequest3& request) = 0;
+  [[nodiscard]] virtual absl::StatusOr<v1::Cps3Grid> ComputeCps(
+      const v1::PlanRequest3& request) = 0;
+  // A non-OK return: the whole batch failed and `sink` was not called.
+  [[nodiscard]] virtual absl::Status PlanBatch(const v1::PlanBatch3Request& request,
+                                               const BatchSink& sink) = 0;
+};
+
+// Plans in-process on its own pool of `threads` threads.
+[[nodiscard]] std::unique_ptr<Planner3Backend> MakeEmbedded3Backend(int threads);
+// Calls the parapath_server at `target` ("HOST:PORT"), no deadline.
+[[nodiscard]] std::unique_ptr<Planner3Backend> MakeServer3Backend(const std::string& target);
+
+}  // namespace parapath::cli
+
+#endif  // PARAPATH_CLIENT_CLI_PLANNER3_BACKEND_H_
