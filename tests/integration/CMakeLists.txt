@@ -110,3 +110,8 @@ target_compile_definitions(scale_out_test PRIVATE
 add_dependencies(scale_out_test parapath_server)
 set_tests_properties(scale_out_test PROPERTIES
   TIMEOUT 120 LABELS "scale_out" SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
+
+# The `parapath` CLI on 3D files, and its three.js viewer in headless Chromium.
+parapath_test(cli3_test.cc LIBS parapath_convert)
+target_compile_definitions(cli3_test PRIVATE PARAPATH_CLI="$<TARGET_FILE:parapath>")
+add_dependencies(cli3_test parapath)
