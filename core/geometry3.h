@@ -17,8 +17,12 @@ struct Point3 {
   double y = 0.0;
   double z = 0.0;
 
-  friend Point3 operator+(Point3 a, Point3 b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
-  friend Point3 operator-(Point3 a, Point3 b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+  friend Point3 operator+(Point3 a, Point3 b) {
+    return {a.x + b.x, a.y + b.y, a.z + b.z};
+  }
+  friend Point3 operator-(Point3 a, Point3 b) {
+    return {a.x - b.x, a.y - b.y, a.z - b.z};
+  }
   friend Point3 operator*(double k, Point3 a) { return {k * a.x, k * a.y, k * a.z}; }
   friend bool operator==(Point3 a, Point3 b) {
     return a.x == b.x && a.y == b.y && a.z == b.z;

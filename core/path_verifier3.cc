@@ -61,12 +61,13 @@ double CurveTriangleDistance(const Bezier3& curve, const Triangle3& t) {
     StationaryOfSquaredNorm(Offset(curve, a), s, &n);  // Corner a.
     if (Dot(edge, edge) > 0.0) {
       const VecQuad w = Offset(curve, a);
-      StationaryOfSquaredNorm({Cross(w.w0, edge), Cross(w.w1, edge), Cross(w.w2, edge)}, s,
-                              &n);
+      StationaryOfSquaredNorm({Cross(w.w0, edge), Cross(w.w1, edge), Cross(w.w2, edge)},
+                              s, &n);
     }
   }
   double best = std::numeric_limits<double>::infinity();
-  for (int i = 0; i < n; ++i) best = std::min(best, PointTriangleDistance(curve.Eval(s[i]), t));
+  for (int i = 0; i < n; ++i)
+    best = std::min(best, PointTriangleDistance(curve.Eval(s[i]), t));
   return best;
 }
 
@@ -108,7 +109,9 @@ CurveCheck3 CheckCurve3(const Bezier3& curve, const Scene3& scene) {
   hull.Extend(curve.p2);
   const std::vector<Triangle3>& tris = scene.triangles();
   scene.bvh().Visit(
-      [&](const Aabb3& box) { return !out.collides && AabbGap(box, hull) < out.clearance; },
+      [&](const Aabb3& box) {
+        return !out.collides && AabbGap(box, hull) < out.clearance;
+      },
       [&](uint32_t i) {
         if (out.collides || AabbGap(tris[i].Bounds(), hull) >= out.clearance) return;
         const double d = CurveTriangleDistance(curve, tris[i]);

@@ -51,7 +51,8 @@ std::vector<Point3> ClipToHalfSpace(const std::vector<Point3>& poly,
     const double fa = sign * plane.SignedDistance(a) - r;
     const double fb = sign * plane.SignedDistance(b) - r;
     if (fa <= 0.0) out.push_back(a);
-    if ((fa < 0.0 && fb > 0.0) || (fa > 0.0 && fb < 0.0)) out.push_back(Crossing(a, b, fa, fb));
+    if ((fa < 0.0 && fb > 0.0) || (fa > 0.0 && fb < 0.0))
+      out.push_back(Crossing(a, b, fa, fb));
   }
   return out;
 }
@@ -137,7 +138,8 @@ int CutTriangle(const Triangle3& t, const CuttingPlane& plane, Segment2 out[3]) 
     }
     return 3;
   }
-  if ((d[0] > 0.0 && d[1] > 0.0 && d[2] > 0.0) || (d[0] < 0.0 && d[1] < 0.0 && d[2] < 0.0)) {
+  if ((d[0] > 0.0 && d[1] > 0.0 && d[2] > 0.0) ||
+      (d[0] < 0.0 && d[1] < 0.0 && d[2] < 0.0)) {
     return 0;
   }
   // Points of the triangle on the plane: corners with d == 0 and crossings of

@@ -56,8 +56,9 @@ absl::Status ValidateQuery3(const Scene3& scene, Point3 start, Point3 goal,
                      kMinThetaSlices, ", ", kMaxThetaSlices, "]"));
   }
   if (options.phi_slices < 1 || options.phi_slices > kMaxPhiSlices) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "options.phi_slices: ", options.phi_slices, " is outside [1, ", kMaxPhiSlices, "]"));
+    return absl::InvalidArgumentError(
+        absl::StrCat("options.phi_slices: ", options.phi_slices, " is outside [1, ",
+                     kMaxPhiSlices, "]"));
   }
   if (static_cast<uint64_t>(options.phi_slices) * options.theta_slices > kMaxCps3Slices) {
     return absl::InvalidArgumentError(absl::StrCat(
@@ -114,7 +115,8 @@ absl::StatusOr<Cps3> MapQuery3(const Scene3& scene, Point3 start, Point3 goal,
   // its thread; with fewer, planes go one after another and each maps its
   // theta-slices on the pool. Either way every plane's CPS is the same
   // deterministic computation.
-  const bool planes_in_parallel = pool != nullptr && static_cast<int>(m) >= pool->num_threads();
+  const bool planes_in_parallel =
+      pool != nullptr && static_cast<int>(m) >= pool->num_threads();
   const CpsMapper mapper(planes_in_parallel ? nullptr : pool);
   std::atomic<bool> failed{false};
   std::vector<absl::Status> status(m);
@@ -190,8 +192,8 @@ absl::StatusOr<Plan3Result> Plan3(const Scene3& scene, Point3 start, Point3 goal
   };
   std::priority_queue<Head, std::vector<Head>, decltype(worse)> heads(worse);
   for (uint32_t j = 0; j < planes.size(); ++j) {
-    rankings.push_back(
-        std::make_unique<CandidateRanking>(planes[j].cps, options.objective, planes[j].edges));
+    rankings.push_back(std::make_unique<CandidateRanking>(
+        planes[j].cps, options.objective, planes[j].edges));
     CpsPoint c;
     if (rankings[j]->Next(&c)) heads.push({c, j});
   }
@@ -209,10 +211,9 @@ absl::StatusOr<Plan3Result> Plan3(const Scene3& scene, Point3 start, Point3 goal
     const PlaneCps& p = planes[h.plane];
     const Point2 q = p.cps.frame().ControlPoint(h.point.theta, h.point.rho);
     const Bezier3 curve{start, p.plane.FromPlane(q), goal};
-    const double residual =
-        std::max({std::abs(p.plane.SignedDistance(curve.p0)),
-                  std::abs(p.plane.SignedDistance(curve.p1)),
-                  std::abs(p.plane.SignedDistance(curve.p2))});
+    const double residual = std::max({std::abs(p.plane.SignedDistance(curve.p0)),
+                                      std::abs(p.plane.SignedDistance(curve.p1)),
+                                      std::abs(p.plane.SignedDistance(curve.p2))});
     if (!(residual <= plane_tolerance)) continue;
     const CurveCheck3 check = CheckCurve3(curve, scene);
     if (check.collides || check.clearance < required) continue;
@@ -234,7 +235,8 @@ absl::StatusOr<Plan3Result> Plan3(const Scene3& scene, Point3 start, Point3 goal
     if (options.path_samples >= 2) {
       path.samples.reserve(options.path_samples);
       for (uint32_t i = 0; i < options.path_samples; ++i) {
-        path.samples.push_back(curve.Eval(static_cast<double>(i) / (options.path_samples - 1)));
+        path.samples.push_back(
+            curve.Eval(static_cast<double>(i) / (options.path_samples - 1)));
       }
     }
     result.path = std::move(path);

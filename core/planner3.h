@@ -53,7 +53,7 @@ inline constexpr uint32_t kMaxPhiSlices = 3600;
 inline constexpr uint64_t kMaxCps3Slices = 4'000'000;
 
 struct PlanOptions3 {
-  uint32_t theta_slices = 360;  // REQUIRES: kMinThetaSlices..kMaxThetaSlices.
+  uint32_t theta_slices = 360;              // REQUIRES: kMinThetaSlices..kMaxThetaSlices.
   uint32_t phi_slices = kDefaultPhiSlices;  // REQUIRES: 1..kMaxPhiSlices.
   Objective objective = Objective::kShortest;
   double robot_radius = 0.0;  // World units, >= 0.
@@ -68,15 +68,15 @@ struct PlannedPath3 {
   Point3 control;
   Point3 goal;
   uint32_t phi_index = 0;
-  double phi = 0.0;            // Radians, in [0, pi).
-  double theta = 0.0;          // Radians, in the plane's coordinates.
-  double rho = 0.0;            // In [0, 1).
-  Point3 plane_normal;         // n(phi).
-  double length = 0.0;         // Exact arc length, world units.
-  double clearance = 0.0;      // Exact least 3D distance to any triangle or the
-                               // workspace boundary, world units.
-  double max_curvature = 0.0;  // 1 / world units.
-  double plane_residual = 0.0; // Largest |n . (P - C)| of the control points.
+  double phi = 0.0;             // Radians, in [0, pi).
+  double theta = 0.0;           // Radians, in the plane's coordinates.
+  double rho = 0.0;             // In [0, 1).
+  Point3 plane_normal;          // n(phi).
+  double length = 0.0;          // Exact arc length, world units.
+  double clearance = 0.0;       // Exact least 3D distance to any triangle or the
+                                // workspace boundary, world units.
+  double max_curvature = 0.0;   // 1 / world units.
+  double plane_residual = 0.0;  // Largest |n . (P - C)| of the control points.
   std::vector<Point3> samples;
 };
 

@@ -9,11 +9,14 @@
 namespace parapath {
 namespace {
 
-std::string PointText(Point3 p) { return absl::StrCat("(", p.x, ", ", p.y, ", ", p.z, ")"); }
+std::string PointText(Point3 p) {
+  return absl::StrCat("(", p.x, ", ", p.y, ", ", p.z, ")");
+}
 
 absl::Status CheckPoint(Point3 p, double max_abs, const std::string& field) {
   if (!IsFinite(p)) {
-    return absl::InvalidArgumentError(absl::StrCat(field, ": coordinates must be finite"));
+    return absl::InvalidArgumentError(
+        absl::StrCat(field, ": coordinates must be finite"));
   }
   if (std::abs(p.x) > max_abs || std::abs(p.y) > max_abs || std::abs(p.z) > max_abs) {
     return absl::InvalidArgumentError(
@@ -82,8 +85,10 @@ absl::Status ValidateScene3(const Aabb3& workspace, const std::vector<Mesh3>& me
   }
   for (size_t i = 0; i < boxes.size(); ++i) {
     const std::string bf = absl::StrCat(f, "boxes[", i, "]");
-    if (absl::Status s = CheckPoint(boxes[i].min, max_abs, bf + ".min"); !s.ok()) return s;
-    if (absl::Status s = CheckPoint(boxes[i].max, max_abs, bf + ".max"); !s.ok()) return s;
+    if (absl::Status s = CheckPoint(boxes[i].min, max_abs, bf + ".min"); !s.ok())
+      return s;
+    if (absl::Status s = CheckPoint(boxes[i].max, max_abs, bf + ".max"); !s.ok())
+      return s;
     if (!(boxes[i].min.x <= boxes[i].max.x && boxes[i].min.y <= boxes[i].max.y &&
           boxes[i].min.z <= boxes[i].max.z)) {
       return absl::InvalidArgumentError(
@@ -91,10 +96,9 @@ absl::Status ValidateScene3(const Aabb3& workspace, const std::vector<Mesh3>& me
     }
   }
   if (triangles > limits.max_triangles) {
-    return absl::ResourceExhaustedError(absl::StrCat(f.empty() ? "scene" : f.substr(0, f.size() - 1),
-                                                     ": ", triangles,
-                                                     " triangles exceed the limit of ",
-                                                     limits.max_triangles));
+    return absl::ResourceExhaustedError(
+        absl::StrCat(f.empty() ? "scene" : f.substr(0, f.size() - 1), ": ", triangles,
+                     " triangles exceed the limit of ", limits.max_triangles));
   }
   return absl::OkStatus();
 }
@@ -106,8 +110,9 @@ Scene3 Scene3::Build(const Aabb3& workspace, const std::vector<Mesh3>& meshes,
   for (size_t i = 0; i < meshes.size(); ++i) {
     const Mesh3& m = meshes[i];
     for (size_t j = 0; j + 2 < m.triangles.size(); j += 3) {
-      scene.triangles_.push_back({{m.vertices[m.triangles[j]], m.vertices[m.triangles[j + 1]],
-                                   m.vertices[m.triangles[j + 2]]}});
+      scene.triangles_.push_back(
+          {{m.vertices[m.triangles[j]], m.vertices[m.triangles[j + 1]],
+            m.vertices[m.triangles[j + 2]]}});
       scene.sources_.push_back({static_cast<int32_t>(i), static_cast<uint32_t>(j / 3)});
     }
   }
@@ -162,7 +167,8 @@ double NearestTriangleDistance(const Scene3& scene, Point3 p, size_t* nearest) {
 absl::Status ValidateEndpoint3(const Scene3& scene, Point3 p, absl::string_view field,
                                double robot_radius, absl::string_view scene_prefix) {
   if (!IsFinite(p)) {
-    return absl::InvalidArgumentError(absl::StrCat(field, ": coordinates must be finite"));
+    return absl::InvalidArgumentError(
+        absl::StrCat(field, ": coordinates must be finite"));
   }
   const double margin = scene.workspace().InsideMargin(p);
   if (!(margin > robot_radius)) {
@@ -175,10 +181,10 @@ absl::Status ValidateEndpoint3(const Scene3& scene, Point3 p, absl::string_view 
   }
   for (size_t i = 0; i < scene.boxes().size(); ++i) {
     const Aabb3& b = scene.boxes()[i];
-    if (p.x > b.min.x && p.x < b.max.x && p.y > b.min.y && p.y < b.max.y && p.z > b.min.z &&
-        p.z < b.max.z) {
-      return absl::InvalidArgumentError(
-          absl::StrCat(field, ": ", PointText(p), " is inside ", scene_prefix, "boxes[", i, "]"));
+    if (p.x > b.min.x && p.x < b.max.x && p.y > b.min.y && p.y < b.max.y &&
+        p.z > b.min.z && p.z < b.max.z) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          field, ": ", PointText(p), " is inside ", scene_prefix, "boxes[", i, "]"));
     }
   }
   size_t nearest = 0;

@@ -73,8 +73,8 @@ class Scene3 {
 
  private:
   struct Source {
-    int32_t mesh = -1;  // Mesh index, or -1 for a box.
-    uint32_t index = 0; // Triangle index in the mesh, or the box index.
+    int32_t mesh = -1;   // Mesh index, or -1 for a box.
+    uint32_t index = 0;  // Triangle index in the mesh, or the box index.
   };
 
   OrientedBox3 workspace_;
@@ -88,8 +88,8 @@ class Scene3 {
 // inside the workspace by more than robot_radius, outside every box, and more
 // than robot_radius (and more than 0) from every triangle. (Meshes are
 // triangle soups, not necessarily closed, so "inside a mesh" is not checked;
-// a point enclosed by a closed mesh simply has no path out.) `scene_prefix` is prepended to scene
-// field names in messages.
+// a point enclosed by a closed mesh simply has no path out.) `scene_prefix` is prepended
+// to scene field names in messages.
 [[nodiscard]] absl::Status ValidateEndpoint3(const Scene3& scene, Point3 p,
                                              absl::string_view field, double robot_radius,
                                              absl::string_view scene_prefix = "");

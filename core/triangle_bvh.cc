@@ -65,7 +65,7 @@ TriangleBvh TriangleBvh::Build(const std::vector<Triangle3>& triangles) {
   }
   bvh.order_.resize(n);
   std::iota(bvh.order_.begin(), bvh.order_.end(), 0u);
-  bvh.nodes_.reserve(2 * (n / kLeafSize + 1));
+  bvh.nodes_.reserve(2 * (size_t{n} / kLeafSize + 1));
   bvh.nodes_.emplace_back();
   Builder{boxes, centroids, bvh.order_, bvh.nodes_}.Build(0, 0, n);
   return bvh;

@@ -70,7 +70,8 @@ absl::StatusOr<Scene3> Scene3FromProto(const v1::Scene3& scene,
   std::vector<Aabb3> boxes;
   boxes.reserve(scene.boxes_size());
   for (const v1::Box3& b : scene.boxes()) boxes.push_back(BoxFromProto(b));
-  if (absl::Status s = ValidateScene3(workspace, meshes, boxes, limits, "scene."); !s.ok()) {
+  if (absl::Status s = ValidateScene3(workspace, meshes, boxes, limits, "scene.");
+      !s.ok()) {
     return s;
   }
   return Scene3::Build(workspace, meshes, boxes);
@@ -80,19 +81,21 @@ absl::StatusOr<RequestOptions3> OptionsFromProto(const v1::PlanOptions3& options
   RequestOptions3 out;
   out.plan.theta_slices =
       options.theta_slices() == 0 ? kDefaultThetaSlices : options.theta_slices();
-  if (out.plan.theta_slices < kMinThetaSlices || out.plan.theta_slices > kMaxThetaSlices) {
+  if (out.plan.theta_slices < kMinThetaSlices ||
+      out.plan.theta_slices > kMaxThetaSlices) {
     return absl::InvalidArgumentError(absl::StrCat(
         "options.theta_slices: ", out.plan.theta_slices, " is outside [", kMinThetaSlices,
         ", ", kMaxThetaSlices, "] (0 means ", kDefaultThetaSlices, ")"));
   }
-  out.plan.phi_slices = options.phi_slices() == 0 ? kDefaultPhiSlices : options.phi_slices();
+  out.plan.phi_slices =
+      options.phi_slices() == 0 ? kDefaultPhiSlices : options.phi_slices();
   if (out.plan.phi_slices > kMaxPhiSlices) {
-    return absl::InvalidArgumentError(absl::StrCat("options.phi_slices: ",
-                                                   out.plan.phi_slices, " is outside [1, ",
-                                                   kMaxPhiSlices, "] (0 means ",
-                                                   kDefaultPhiSlices, ")"));
+    return absl::InvalidArgumentError(
+        absl::StrCat("options.phi_slices: ", out.plan.phi_slices, " is outside [1, ",
+                     kMaxPhiSlices, "] (0 means ", kDefaultPhiSlices, ")"));
   }
-  if (static_cast<uint64_t>(out.plan.phi_slices) * out.plan.theta_slices > kMaxCps3Slices) {
+  if (static_cast<uint64_t>(out.plan.phi_slices) * out.plan.theta_slices >
+      kMaxCps3Slices) {
     return absl::ResourceExhaustedError(absl::StrCat(
         "options.phi_slices: ", out.plan.phi_slices, " x options.theta_slices ",
         out.plan.theta_slices, " exceeds the limit of ", kMaxCps3Slices, " slices"));
@@ -143,9 +146,9 @@ absl::StatusOr<PlanQuery3> PlanQuery3FromProto(const v1::PlanRequest3& request,
   if (!options.ok()) return options.status();
   query.options = *std::move(options);
   Endpoints3 endpoints;
-  if (absl::Status s = EndpointsFromProto(request.has_start() ? &request.start() : nullptr,
-                                          request.has_goal() ? &request.goal() : nullptr,
-                                          "", &endpoints);
+  if (absl::Status s = EndpointsFromProto(
+          request.has_start() ? &request.start() : nullptr,
+          request.has_goal() ? &request.goal() : nullptr, "", &endpoints);
       !s.ok()) {
     return s;
   }
@@ -185,9 +188,9 @@ absl::StatusOr<Endpoints3> Query3FromProto(const v1::Query3& query, const Scene3
                                            absl::string_view field) {
   const std::string prefix = absl::StrCat(field, ".");
   Endpoints3 out;
-  if (absl::Status s = EndpointsFromProto(query.has_start() ? &query.start() : nullptr,
-                                          query.has_goal() ? &query.goal() : nullptr,
-                                          prefix, &out);
+  if (absl::Status s =
+          EndpointsFromProto(query.has_start() ? &query.start() : nullptr,
+                             query.has_goal() ? &query.goal() : nullptr, prefix, &out);
       !s.ok()) {
     return s;
   }
@@ -251,7 +254,8 @@ v1::Cps3Grid ToProto(const Cps3& cps) {
     *plane->mutable_normal() = ToProto(p.plane.normal);
     *plane->mutable_v_axis() = ToProto(p.plane.v);
     *plane->mutable_grid() = ToProto(p.cps);
-    for (const Point2& q : p.workspace.points) *plane->add_workspace_section() = ToProto(q);
+    for (const Point2& q : p.workspace.points)
+      *plane->add_workspace_section() = ToProto(q);
     plane->set_triangles_cut(Saturate32(p.triangles_cut));
     for (size_t e = p.workspace.points.size(); e < p.edges.num_edges(); ++e) {
       const Segment2 seg = p.edges.edge(e);
@@ -265,7 +269,8 @@ v1::Cps3Grid ToProto(const Cps3& cps) {
 
 v1::PlanResponse3 ToProto(const Plan3Result& result, const RequestOptions3& options) {
   v1::PlanResponse3 out;
-  out.set_status(result.status == PlanStatus3::kFound ? v1::FOUND : v1::NO_PARABOLIC_PATH);
+  out.set_status(result.status == PlanStatus3::kFound ? v1::FOUND
+                                                      : v1::NO_PARABOLIC_PATH);
   if (result.status == PlanStatus3::kFound && result.path.has_value()) {
     *out.mutable_path() = ToProto(*result.path);
   }

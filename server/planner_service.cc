@@ -342,7 +342,6 @@ class BatchCall final : public StreamCall<v1::PlanResponse> {
   const v1::PlanBatchRequest* const request_;
 };
 
-
 // PlanBatch3: one PlanResponse3 per 3D query, in input order.
 class Batch3Call final : public StreamCall<v1::PlanResponse3> {
  public:
@@ -376,7 +375,8 @@ class Batch3Call final : public StreamCall<v1::PlanResponse3> {
                        " is over this server's limit of ", service_->config().max_slices,
                        " (--max-slices)"));
     }
-    absl::StatusOr<std::shared_ptr<const Scene3>> scene = service_->ResolveScene3(*request_);
+    absl::StatusOr<std::shared_ptr<const Scene3>> scene =
+        service_->ResolveScene3(*request_);
     if (!scene.ok()) return scene.status();
     record().edges = (*scene)->num_triangles();
     record().slices = options->plan.theta_slices * options->plan.phi_slices;
@@ -401,8 +401,8 @@ class Batch3Call final : public StreamCall<v1::PlanResponse3> {
 
   absl::Status PlanOne(const Scene3& scene, const RequestOptions3& options, int i,
                        v1::PlanResponse3* response) {
-    absl::StatusOr<Endpoints3> q = Query3FromProto(request_->queries(i), scene, options.plan,
-                                                   absl::StrCat("queries[", i, "]"));
+    absl::StatusOr<Endpoints3> q = Query3FromProto(
+        request_->queries(i), scene, options.plan, absl::StrCat("queries[", i, "]"));
     if (!q.ok()) return q.status();
     absl::StatusOr<Plan3Result> r =
         Plan3(scene, q->start, q->goal, options.plan, service_->mapper_pool(), stop());
@@ -648,9 +648,9 @@ grpc::ServerUnaryReactor* PlannerService::PlanPath3(grpc::CallbackServerContext*
   return call;
 }
 
-grpc::ServerUnaryReactor* PlannerService::ComputeCps3(grpc::CallbackServerContext* context,
-                                                      const v1::PlanRequest3* request,
-                                                      v1::Cps3Grid* response) {
+grpc::ServerUnaryReactor* PlannerService::ComputeCps3(
+    grpc::CallbackServerContext* context, const v1::PlanRequest3* request,
+    v1::Cps3Grid* response) {
   auto* call = new UnaryCall(this, context, "ComputeCps3");
   call->Run([this, request, response](UnaryCall* c) -> absl::Status {
     absl::StatusOr<PlanQuery3> q = ResolveQuery3(*request, &c->record());

@@ -67,7 +67,8 @@ class PlannerService final : public v1::Planner::CallbackService {
                                       const v1::PutScene3Request* request,
                                       v1::PutScene3Response* response) override;
   grpc::ServerWriteReactor<v1::PlanResponse3>* PlanBatch3(
-      grpc::CallbackServerContext* context, const v1::PlanBatch3Request* request) override;
+      grpc::CallbackServerContext* context,
+      const v1::PlanBatch3Request* request) override;
 
   // Calls admitted and not finished (counted against max_concurrent_calls).
   [[nodiscard]] int inflight() const { return inflight_.load(std::memory_order_relaxed); }

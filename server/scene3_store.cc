@@ -30,12 +30,13 @@ std::string Scene3Id(const v1::Scene3& scene) {
   return id;
 }
 
-absl::Status Scene3Store::Put(const std::string& id, std::shared_ptr<const Scene3> scene) {
+absl::Status Scene3Store::Put(const std::string& id,
+                              std::shared_ptr<const Scene3> scene) {
   const size_t size = scene->ByteSize() + id.size();
   if (size > max_bytes_) {
     return absl::ResourceExhaustedError(absl::StrCat(
-        "scene: needs ", size, " bytes, more than the scene store's limit of ", max_bytes_,
-        " (--scene-store-bytes)"));
+        "scene: needs ", size, " bytes, more than the scene store's limit of ",
+        max_bytes_, " (--scene-store-bytes)"));
   }
   std::lock_guard<std::mutex> lock(mu_);
   if (auto it = index_.find(id); it != index_.end()) {

@@ -31,7 +31,8 @@ class Scene3Store {
 
   // Stores `scene` under `id` unless it is there (then it becomes the most
   // recently used). RESOURCE_EXHAUSTED when it alone exceeds the budget.
-  [[nodiscard]] absl::Status Put(const std::string& id, std::shared_ptr<const Scene3> scene);
+  [[nodiscard]] absl::Status Put(const std::string& id,
+                                 std::shared_ptr<const Scene3> scene);
   // The scene under `id`, now the most recently used; null when unknown.
   [[nodiscard]] std::shared_ptr<const Scene3> Get(const std::string& id);
 

@@ -12,8 +12,8 @@
 #include "client/cli/commands.h"
 #include "client/render/svg_render3.h"
 #include "client/render/viewer3d.h"
-#include "parapath/v1/scene3.pb.h"
 #include "google/protobuf/struct.pb.h"
+#include "parapath/v1/scene3.pb.h"
 #include "proto/json.h"
 
 namespace parapath::cli {
@@ -39,7 +39,8 @@ absl::Status WriteFile(const std::string& path, const std::string& text) {
   if (file) file << text;
   if (file) file.close();
   if (!file) {
-    return absl::UnavailableError(absl::StrCat("cannot write the file: ", std::strerror(errno)));
+    return absl::UnavailableError(
+        absl::StrCat("cannot write the file: ", std::strerror(errno)));
   }
   return absl::OkStatus();
 }
@@ -87,8 +88,8 @@ int RunPlan3(Planner3Backend& backend, const std::string& request_path,
   if (draw) sent.mutable_options()->set_include_cps(true);
   absl::StatusOr<v1::PlanResponse3> response = backend.Plan(sent);
   if (!response.ok()) return Fail(err, request_path, response.status());
-  const std::string title =
-      absl::StrCat("parapath plan ", std::filesystem::path(request_path).filename().string());
+  const std::string title = absl::StrCat(
+      "parapath plan ", std::filesystem::path(request_path).filename().string());
   if (!pictures.svg_path.empty()) {
     render::SvgOptions options;
     options.title = title;
@@ -100,14 +101,14 @@ int RunPlan3(Planner3Backend& backend, const std::string& request_path,
   }
   if (!pictures.html_path.empty()) {
     if (ThreeJsSource().empty()) {
-      return Fail(err, "--html",
-                  absl::FailedPreconditionError(
-                      "this parapath was built without three.js (run "
-                      "scripts/install-node-deps.sh, then rebuild)"));
+      return Fail(
+          err, "--html",
+          absl::FailedPreconditionError("this parapath was built without three.js (run "
+                                        "scripts/install-node-deps.sh, then rebuild)"));
     }
-    if (absl::Status s = WriteFile(pictures.html_path,
-                                   render::RenderViewerHtml(*request, *response,
-                                                            ThreeJsSource(), title));
+    if (absl::Status s = WriteFile(
+            pictures.html_path,
+            render::RenderViewerHtml(*request, *response, ThreeJsSource(), title));
         !s.ok()) {
       return Fail(err, pictures.html_path, s);
     }
@@ -133,7 +134,8 @@ int RunBatch3(Planner3Backend& backend, const std::string& scene_path,
     return Fail(err, "", s);
   }
   v1::QuerySet3 queries;
-  if (absl::Status s = ReadJsonFile(queries_path, &queries); !s.ok()) return Fail(err, "", s);
+  if (absl::Status s = ReadJsonFile(queries_path, &queries); !s.ok())
+    return Fail(err, "", s);
   *request.mutable_queries() = queries.queries();
   *request.mutable_options() = options;
   int exit_code = kExitOk;
@@ -155,7 +157,8 @@ int RunBatch3(Planner3Backend& backend, const std::string& scene_path,
         out.flush();
       });
   if (!batch.ok()) {
-    return Fail(err, absl::StartsWith(batch.message(), "scene.") ? scene_path : "", batch);
+    return Fail(err, absl::StartsWith(batch.message(), "scene.") ? scene_path : "",
+                batch);
   }
   return exit_code;
 }

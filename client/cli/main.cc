@@ -139,7 +139,9 @@ int Main(int argc, char** argv) {
       return RunPlan3(*backend3, request_path, overrides3, std::cout, std::cerr,
                       {svg.path, html_path});
     }
-    if (cps->parsed()) return RunCps3(*backend3, request_path, overrides3, std::cout, std::cerr);
+    if (cps->parsed()) {
+      return RunCps3(*backend3, request_path, overrides3, std::cout, std::cerr);
+    }
     v1::PlanOptions3 options3;
     v1::Objective objective3 = v1::SHORTEST;
     if (!v1::Objective_Parse(objective, &objective3)) {
@@ -150,8 +152,12 @@ int Main(int argc, char** argv) {
     options3.set_robot_radius(robot_radius);
     options3.set_include_cps(include_cps);
     options3.set_path_samples(path_samples);
-    if (overrides3.theta_slices.has_value()) options3.set_theta_slices(*overrides3.theta_slices);
-    if (overrides3.phi_slices.has_value()) options3.set_phi_slices(*overrides3.phi_slices);
+    if (overrides3.theta_slices.has_value()) {
+      options3.set_theta_slices(*overrides3.theta_slices);
+    }
+    if (overrides3.phi_slices.has_value()) {
+      options3.set_phi_slices(*overrides3.phi_slices);
+    }
     return RunBatch3(*backend3, scene_path, queries_path, options3, std::cout, std::cerr);
   }
   if (!html_path.empty()) {

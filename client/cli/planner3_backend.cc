@@ -17,7 +17,8 @@ class Embedded3Backend final : public Planner3Backend {
   absl::StatusOr<v1::PlanResponse3> Plan(const v1::PlanRequest3& request) override {
     absl::StatusOr<PlanQuery3> q = InlinePlanQuery3FromProto(request);
     if (!q.ok()) return q.status();
-    absl::StatusOr<Plan3Result> r = Plan3(*q->scene, q->start, q->goal, q->options.plan, &pool_);
+    absl::StatusOr<Plan3Result> r =
+        Plan3(*q->scene, q->start, q->goal, q->options.plan, &pool_);
     if (!r.ok()) return r.status();
     return ToProto(*r, q->options);
   }
@@ -25,27 +26,31 @@ class Embedded3Backend final : public Planner3Backend {
   absl::StatusOr<v1::Cps3Grid> ComputeCps(const v1::PlanRequest3& request) override {
     absl::StatusOr<PlanQuery3> q = InlinePlanQuery3FromProto(request);
     if (!q.ok()) return q.status();
-    absl::StatusOr<Cps3> cps = MapQuery3(*q->scene, q->start, q->goal, q->options.plan, &pool_);
+    absl::StatusOr<Cps3> cps =
+        MapQuery3(*q->scene, q->start, q->goal, q->options.plan, &pool_);
     if (!cps.ok()) return cps.status();
     return ToProto(*cps);
   }
 
-  absl::Status PlanBatch(const v1::PlanBatch3Request& request, const BatchSink& sink) override {
+  absl::Status PlanBatch(const v1::PlanBatch3Request& request,
+                         const BatchSink& sink) override {
     if (request.scene_source_case() != v1::PlanBatch3Request::kScene) {
-      return absl::InvalidArgumentError("scene: the embedded planner needs the scene inline");
+      return absl::InvalidArgumentError(
+          "scene: the embedded planner needs the scene inline");
     }
     absl::StatusOr<Scene3> scene = Scene3FromProto(request.scene());
     if (!scene.ok()) return scene.status();
     absl::StatusOr<RequestOptions3> options = OptionsFromProto(request.options());
     if (!options.ok()) return options.status();
     for (int i = 0; i < request.queries_size(); ++i) {
-      absl::StatusOr<Endpoints3> q = Query3FromProto(request.queries(i), *scene, options->plan,
-                                                     absl::StrCat("queries[", i, "]"));
+      absl::StatusOr<Endpoints3> q = Query3FromProto(
+          request.queries(i), *scene, options->plan, absl::StrCat("queries[", i, "]"));
       if (!q.ok()) {
         sink(static_cast<size_t>(i), q.status());
         continue;
       }
-      absl::StatusOr<Plan3Result> r = Plan3(*scene, q->start, q->goal, options->plan, &pool_);
+      absl::StatusOr<Plan3Result> r =
+          Plan3(*scene, q->start, q->goal, options->plan, &pool_);
       if (!r.ok()) {
         sink(static_cast<size_t>(i), r.status());
         continue;
@@ -79,7 +84,8 @@ class Server3Backend final : public Planner3Backend {
   absl::StatusOr<v1::PlanResponse3> Plan(const v1::PlanRequest3& request) override {
     grpc::ClientContext context;
     v1::PlanResponse3 response;
-    if (absl::Status s = FromGrpc(stub_->PlanPath3(&context, request, &response), target_);
+    if (absl::Status s =
+            FromGrpc(stub_->PlanPath3(&context, request, &response), target_);
         !s.ok()) {
       return s;
     }
@@ -89,14 +95,16 @@ class Server3Backend final : public Planner3Backend {
   absl::StatusOr<v1::Cps3Grid> ComputeCps(const v1::PlanRequest3& request) override {
     grpc::ClientContext context;
     v1::Cps3Grid response;
-    if (absl::Status s = FromGrpc(stub_->ComputeCps3(&context, request, &response), target_);
+    if (absl::Status s =
+            FromGrpc(stub_->ComputeCps3(&context, request, &response), target_);
         !s.ok()) {
       return s;
     }
     return response;
   }
 
-  absl::Status PlanBatch(const v1::PlanBatch3Request& request, const BatchSink& sink) override {
+  absl::Status PlanBatch(const v1::PlanBatch3Request& request,
+                         const BatchSink& sink) override {
     grpc::ClientContext context;
     auto reader = stub_->PlanBatch3(&context, request);
     v1::PlanResponse3 response;

@@ -23,8 +23,8 @@ namespace parapath::cli {
 
 class Planner3Backend {
  public:
-  using BatchSink =
-      std::function<void(size_t index, const absl::StatusOr<v1::PlanResponse3>& response)>;
+  using BatchSink = std::function<void(
+      size_t index, const absl::StatusOr<v1::PlanResponse3>& response)>;
   virtual ~Planner3Backend() = default;
   [[nodiscard]] virtual absl::StatusOr<v1::PlanResponse3> Plan(
       const v1::PlanRequest3& request) = 0;
@@ -38,7 +38,8 @@ class Planner3Backend {
 // Plans in-process on its own pool of `threads` threads.
 [[nodiscard]] std::unique_ptr<Planner3Backend> MakeEmbedded3Backend(int threads);
 // Calls the parapath_server at `target` ("HOST:PORT"), no deadline.
-[[nodiscard]] std::unique_ptr<Planner3Backend> MakeServer3Backend(const std::string& target);
+[[nodiscard]] std::unique_ptr<Planner3Backend> MakeServer3Backend(
+    const std::string& target);
 
 }  // namespace parapath::cli
 

@@ -24,7 +24,8 @@ v1::Point2 P2(double x, double y) {
 }  // namespace
 
 std::string RenderPlane3Svg(const v1::PlanRequest3& request,
-                            const v1::PlanResponse3& response, const SvgOptions& options) {
+                            const v1::PlanResponse3& response,
+                            const SvgOptions& options) {
   const v1::Cps3Grid& cps = response.cps();
   if (cps.planes_size() == 0) return "<svg xmlns=\"http://www.w3.org/2000/svg\"/>\n";
   const bool found = response.status() == v1::FOUND;

@@ -134,8 +134,8 @@ constexpr char kScript[] = R"JS(
 }  // namespace
 
 std::string RenderViewerHtml(const v1::PlanRequest3& request,
-                             const v1::PlanResponse3& response, absl::string_view three_js,
-                             absl::string_view title) {
+                             const v1::PlanResponse3& response,
+                             absl::string_view three_js, absl::string_view title) {
   std::string data = "window.PARAPATH_DATA = {ws: [";
   const v1::Box3& ws = request.scene().workspace();
   absl::StrAppend(&data, ws.min().x(), ",", ws.min().y(), ",", ws.min().z(), ",",
@@ -155,7 +155,9 @@ std::string RenderViewerHtml(const v1::PlanRequest3& request,
                       (i & 2) ? b.max().y() : b.min().y(), ",",
                       (i & 4) ? b.max().z() : b.min().z(), ",");
     }
-    data += "], t: [0,2,6,0,6,4,1,3,7,1,7,5,0,1,5,0,5,4,2,3,7,2,7,6,0,1,3,0,3,2,4,5,7,4,7,6]},";
+    data +=
+        "], t: "
+        "[0,2,6,0,6,4,1,3,7,1,7,5,0,1,5,0,5,4,2,3,7,2,7,6,0,1,3,0,3,2,4,5,7,4,7,6]},";
   }
   data += "], start: [";
   AppendPoint(request.start(), &data);
@@ -186,7 +188,8 @@ std::string RenderViewerHtml(const v1::PlanRequest3& request,
   data += "};\n";
   return absl::StrCat(
       "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>", Escape(title),
-      "</title>\n<style>html,body{margin:0;height:100%;overflow:hidden;font:13px sans-serif}"
+      "</title>\n<style>html,body{margin:0;height:100%;overflow:hidden;font:13px "
+      "sans-serif}"
       "#label{position:absolute;left:10px;top:8px;background:#fffc;padding:4px 8px}"
       "</style></head><body>\n<div id=\"label\">",
       Escape(title), "<br>green start, red goal, orange path, blue cutting plane</div>\n",

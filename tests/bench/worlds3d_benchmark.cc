@@ -76,7 +76,8 @@ int main(int argc, char** argv) {
     const auto t0 = std::chrono::steady_clock::now();
     absl::StatusOr<parapath::Scene3> scene = parapath::Scene3FromProto(scene_proto);
     const double prep_ms =
-        1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        1e3 *
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (!scene.ok()) {
       std::printf("%-10s %s\n", world, std::string(scene.status().message()).c_str());
       all_verified = false;
@@ -119,14 +120,16 @@ int main(int argc, char** argv) {
       cut += static_cast<double>(r->stats.triangles_cut) / phi;
       if (r->status != parapath::PlanStatus3::kFound) continue;
       const parapath::PlannedPath3& p = *r->path;
-      const bool free = !parapath::reference::RefTouches(ref, {p.start, p.control, p.goal}, 4096);
-      const double sampled =
-          parapath::reference::RefSampledClearance(ref, {p.start, p.control, p.goal}, 400);
+      const bool free =
+          !parapath::reference::RefTouches(ref, {p.start, p.control, p.goal}, 4096);
+      const double sampled = parapath::reference::RefSampledClearance(
+          ref, {p.start, p.control, p.goal}, 400);
       const bool ok = free && p.clearance > 0.0 && p.clearance <= sampled + 1e-9;
       if (!ok) {
-        std::printf("%-10s query %zu: FOUND path FAILS the reference (touches %d, clearance "
-                    "%.6g, sampled %.6g)\n",
-                    world, i, !free, p.clearance, sampled);
+        std::printf(
+            "%-10s query %zu: FOUND path FAILS the reference (touches %d, clearance "
+            "%.6g, sampled %.6g)\n",
+            world, i, !free, p.clearance, sampled);
         all_verified = false;
       }
       if (i == 0) {
@@ -140,11 +143,13 @@ int main(int argc, char** argv) {
     double mean = 0.0;
     for (double m : map_ms) mean += m;
     mean /= std::max<size_t>(1, map_ms.size());
-    std::printf("%-10s %9zu %8.1f %7zu %8d %9d %9.1f %9.1f %9.1f %11.0f %10.0f   own request: %s\n",
-                world, scene->num_triangles(), prep_ms, map_ms.size(), found, verified, mean,
-                map_ms.empty() ? 0.0 : map_ms[map_ms.size() / 2],
-                map_ms.empty() ? 0.0 : map_ms.back(), visited / pairs.size(),
-                cut / pairs.size(), own_found ? "FOUND" : "NO_PARABOLIC_PATH");
+    std::printf(
+        "%-10s %9zu %8.1f %7zu %8d %9d %9.1f %9.1f %9.1f %11.0f %10.0f   own request: "
+        "%s\n",
+        world, scene->num_triangles(), prep_ms, map_ms.size(), found, verified, mean,
+        map_ms.empty() ? 0.0 : map_ms[map_ms.size() / 2],
+        map_ms.empty() ? 0.0 : map_ms.back(), visited / pairs.size(), cut / pairs.size(),
+        own_found ? "FOUND" : "NO_PARABOLIC_PATH");
     std::fflush(stdout);
   }
   return all_verified ? 0 : 1;

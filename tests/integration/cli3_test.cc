@@ -45,9 +45,10 @@ struct CliRun {
 // Runs `command` through the shell with stdout and stderr captured.
 CliRun Shell(const std::string& command) {
   static int counter = 0;
-  const std::string base = absl::StrCat(testing::TempDir(), "cli3_", ::getpid(), "_", counter++);
-  const int status = std::system(
-      absl::StrCat(command, " >", base, ".out 2>", base, ".err").c_str());
+  const std::string base =
+      absl::StrCat(testing::TempDir(), "cli3_", ::getpid(), "_", counter++);
+  const int status =
+      std::system(absl::StrCat(command, " >", base, ".out 2>", base, ".err").c_str());
   CliRun r;
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   r.out = ReadAll(base + ".out");
@@ -55,7 +56,9 @@ CliRun Shell(const std::string& command) {
   return r;
 }
 
-CliRun Cli(const std::string& args) { return Shell(absl::StrCat(PARAPATH_CLI, " ", args)); }
+CliRun Cli(const std::string& args) {
+  return Shell(absl::StrCat(PARAPATH_CLI, " ", args));
+}
 
 constexpr char kScene[] = R"({"workspace": {"min": {"x": 0, "y": 0, "z": 0},
   "max": {"x": 10, "y": 10, "z": 10}},
@@ -106,14 +109,14 @@ TEST_F(Cli3Test, CpsPrintsEveryPlane) {
 TEST_F(Cli3Test, BatchPrintsOneLineAQueryAndNamesABadOne) {
   const CliRun r = Cli(absl::StrCat("batch ", scene_, " ", queries_, " --phi-slices 6"));
   EXPECT_EQ(r.exit_code, 2) << r.err;  // queries[1] starts inside the box.
-  const std::vector<std::string> lines =
-      absl::StrSplit(r.out, '\n', absl::SkipEmpty());
+  const std::vector<std::string> lines = absl::StrSplit(r.out, '\n', absl::SkipEmpty());
   ASSERT_EQ(lines.size(), 3u) << r.out;
   v1::PlanResponse3 first;
   ASSERT_TRUE(ParseJson(lines[0], "line 0", &first).ok());
   EXPECT_EQ(first.status(), v1::FOUND);
   EXPECT_TRUE(absl::StrContains(lines[1], "queries[1].start")) << lines[1];
-  EXPECT_TRUE(absl::StrContains(r.err, "queries[1].start: (5, 5, 5) is inside scene.boxes[0]"))
+  EXPECT_TRUE(
+      absl::StrContains(r.err, "queries[1].start: (5, 5, 5) is inside scene.boxes[0]"))
       << r.err;
 }
 
@@ -124,15 +127,16 @@ TEST_F(Cli3Test, BadFieldIsExitCode2WithItsPath) {
                              "goal": {"x": 19, "y": 5, "z": 5}})"));
   const CliRun r = Cli(absl::StrCat("plan ", bad));
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_TRUE(absl::StrContains(r.err, "goal: (19, 5, 5) is not strictly inside scene.workspace"))
+  EXPECT_TRUE(
+      absl::StrContains(r.err, "goal: (19, 5, 5) is not strictly inside scene.workspace"))
       << r.err;
 }
 
 TEST_F(Cli3Test, SvgAndHtmlPictures) {
   const std::string svg = dir_ + "/cube.svg";
   const std::string html = dir_ + "/cube.html";
-  const CliRun r = Cli(absl::StrCat("plan ", request_, " --phi-slices 6 --svg ", svg, " --html ",
-                                 html));
+  const CliRun r = Cli(
+      absl::StrCat("plan ", request_, " --phi-slices 6 --svg ", svg, " --html ", html));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::string drawing = ReadAll(svg);
   EXPECT_TRUE(absl::StartsWith(drawing, "<svg") || absl::StrContains(drawing, "<svg "));
@@ -154,11 +158,13 @@ TEST_F(Cli3Test, SvgAndHtmlPictures) {
       "--no-first-run --disable-background-networking --disable-component-update "
       "--disable-sync --user-data-dir=",
       profile, " --window-size=900,600 --virtual-time-budget=5000 ");
-  const CliRun dom = Shell(absl::StrCat("timeout 120 ", flags, "--dump-dom file://", html));
+  const CliRun dom =
+      Shell(absl::StrCat("timeout 120 ", flags, "--dump-dom file://", html));
   ASSERT_EQ(dom.exit_code, 0) << dom.err;
   EXPECT_TRUE(absl::StrContains(dom.out, "(drawn)</title>")) << dom.out.substr(0, 300);
   const std::string png = dir_ + "/cube.png";
-  const CliRun shot = Shell(absl::StrCat("timeout 120 ", flags, "--screenshot=", png, " file://", html));
+  const CliRun shot =
+      Shell(absl::StrCat("timeout 120 ", flags, "--screenshot=", png, " file://", html));
   ASSERT_EQ(shot.exit_code, 0) << shot.err;
   const std::string image = ReadAll(png);
   ASSERT_GT(image.size(), 8u);

@@ -10,8 +10,8 @@
 
 #include "absl/strings/match.h"
 #include "core/planner3.h"
-#include "gtest/gtest.h"
 #include "grpcpp/grpcpp.h"
+#include "gtest/gtest.h"
 #include "parapath/v1/planner.grpc.pb.h"
 #include "proto/convert3.h"
 #include "server/server.h"
@@ -77,7 +77,8 @@ TEST_F(PlannerService3Test, PlanPath3MatchesTheInProcessPlanner) {
   ASSERT_EQ(response.status(), v1::FOUND);
   absl::StatusOr<PlanQuery3> q = InlinePlanQuery3FromProto(request);
   ASSERT_TRUE(q.ok());
-  absl::StatusOr<Plan3Result> local = Plan3(*q->scene, q->start, q->goal, q->options.plan, nullptr);
+  absl::StatusOr<Plan3Result> local =
+      Plan3(*q->scene, q->start, q->goal, q->options.plan, nullptr);
   ASSERT_TRUE(local.ok());
   EXPECT_EQ(response.path().control().x(), local->path->control.x);
   EXPECT_EQ(response.path().control().y(), local->path->control.y);
@@ -128,7 +129,8 @@ TEST_F(PlannerService3Test, StoredSceneWorksByIdAndInBatches) {
   ASSERT_EQ(out.size(), 4u);
   for (int i = 0; i < 3; ++i) EXPECT_EQ(out[i].status(), v1::FOUND) << i;
   EXPECT_EQ(out[3].index(), 3u);
-  EXPECT_TRUE(absl::StartsWith(out[3].error().message(), "queries[3].start")) << out[3].error().message();
+  EXPECT_TRUE(absl::StartsWith(out[3].error().message(), "queries[3].start"))
+      << out[3].error().message();
 }
 
 TEST_F(PlannerService3Test, ErrorsNameTheField) {
@@ -137,7 +139,8 @@ TEST_F(PlannerService3Test, ErrorsNameTheField) {
   v1::PlanResponse3 response;
   grpc::Status s = stub_->PlanPath3(Context().get(), request, &response);
   EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
-  EXPECT_TRUE(absl::StartsWith(s.error_message(), "scene.workspace")) << s.error_message();
+  EXPECT_TRUE(absl::StartsWith(s.error_message(), "scene.workspace"))
+      << s.error_message();
   request = CubeRequest();
   request.set_scene_id("sha256:unknown");
   s = stub_->PlanPath3(Context().get(), request, &response);

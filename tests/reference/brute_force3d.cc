@@ -15,7 +15,9 @@ V Sub(V a, V b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
 V Add(V a, V b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
 V Mul(double k, V a) { return {k * a.x, k * a.y, k * a.z}; }
 double Dt(V a, V b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-V Cr(V a, V b) { return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x}; }
+V Cr(V a, V b) {
+  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
 double Len(V a) { return std::sqrt(Dt(a, a)); }
 V Unit(V a) { return Mul(1.0 / Len(a), a); }
 Point3 P(V a) { return {a.x, a.y, a.z}; }
@@ -90,7 +92,8 @@ bool SegTri(V p, V q, V a, V b, V c) {
   const V n0 = Cr(Sub(b, a), Sub(c, a));
   if (Dt(n0, n0) == 0) {
     // A degenerate triangle is the segment its corners span.
-    return std::min({SegSegDist(p, q, a, b), SegSegDist(p, q, b, c), SegSegDist(p, q, c, a)}) == 0;
+    return std::min({SegSegDist(p, q, a, b), SegSegDist(p, q, b, c),
+                     SegSegDist(p, q, c, a)}) == 0;
   }
   const double dp = Orient(a, b, c, p);
   const double dq = Orient(a, b, c, q);
@@ -113,15 +116,16 @@ V Eval(const RefCurve& c, double s) {
 double BoxMargin(const World3& w, V p) {
   double m = std::numeric_limits<double>::infinity();
   for (int k = 0; k < 3; ++k) {
-    m = std::min(m, w.box_half[k] - std::abs(Dt(Sub(p, Of(w.box_center)), Of(w.box_axis[k]))));
+    m = std::min(
+        m, w.box_half[k] - std::abs(Dt(Sub(p, Of(w.box_center)), Of(w.box_axis[k]))));
   }
   return m;
 }
 
 }  // namespace
 
-Point3 RefControlPoint(const World3& w, Point3 start, Point3 goal, Point3 reference_normal,
-                       double phi, double theta, double rho) {
+Point3 RefControlPoint(const World3& w, Point3 start, Point3 goal,
+                       Point3 reference_normal, double phi, double theta, double rho) {
   const V s = Of(start), t = Of(goal);
   const V c = Mul(0.5, Add(s, t));
   const V u = Unit(Sub(t, s));
@@ -133,7 +137,8 @@ Point3 RefControlPoint(const World3& w, Point3 start, Point3 goal, Point3 refere
   for (int i = 0; i < 8; ++i) {
     V corner = Of(w.box_center);
     for (int k = 0; k < 3; ++k) {
-      corner = Add(corner, Mul(((i >> k) & 1) ? w.box_half[k] : -w.box_half[k], Of(w.box_axis[k])));
+      corner = Add(corner, Mul(((i >> k) & 1) ? w.box_half[k] : -w.box_half[k],
+                               Of(w.box_axis[k])));
     }
     r_star = std::max(r_star, Len(Sub(corner, c)));
   }
@@ -175,8 +180,10 @@ bool RefTouches(const World3& w, const RefCurve& c, int pieces) {
   for (const auto& tri : w.triangles) {
     V tlo = Of(tri[0]), thi = Of(tri[0]);
     for (int k = 1; k < 3; ++k) {
-      tlo = {std::min(tlo.x, tri[k].x), std::min(tlo.y, tri[k].y), std::min(tlo.z, tri[k].z)};
-      thi = {std::max(thi.x, tri[k].x), std::max(thi.y, tri[k].y), std::max(thi.z, tri[k].z)};
+      tlo = {std::min(tlo.x, tri[k].x), std::min(tlo.y, tri[k].y),
+             std::min(tlo.z, tri[k].z)};
+      thi = {std::max(thi.x, tri[k].x), std::max(thi.y, tri[k].y),
+             std::max(thi.z, tri[k].z)};
     }
     if (apart(tlo, thi, lo, hi)) continue;
     for (int b = 0; b < blocks; ++b) {
@@ -211,7 +218,8 @@ double RefSampledClearance(const World3& w, const RefCurve& c, int samples) {
   for (int j = 0; j <= samples; ++j) {
     const V p = Eval(c, static_cast<double>(j) / samples);
     best = std::min(best, BoxMargin(w, p));
-    for (const auto& tri : w.triangles) best = std::min(best, RefPointTriangleDistance(P(p), tri));
+    for (const auto& tri : w.triangles)
+      best = std::min(best, RefPointTriangleDistance(P(p), tri));
   }
   return best;
 }

@@ -42,10 +42,12 @@ void BoxTriangles(Point3 lo, Point3 hi, std::vector<Tri>* out) {
   auto c = [&](int x, int y, int z) {
     return Point3{x ? hi.x : lo.x, y ? hi.y : lo.y, z ? hi.z : lo.z};
   };
-  const int quads[6][4][3] = {
-      {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}}, {{0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}},
-      {{0, 0, 0}, {1, 0, 0}, {1, 0, 1}, {0, 0, 1}}, {{0, 1, 0}, {1, 1, 0}, {1, 1, 1}, {0, 1, 1}},
-      {{0, 0, 0}, {0, 1, 0}, {0, 1, 1}, {0, 0, 1}}, {{1, 0, 0}, {1, 1, 0}, {1, 1, 1}, {1, 0, 1}}};
+  const int quads[6][4][3] = {{{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}},
+                              {{0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}},
+                              {{0, 0, 0}, {1, 0, 0}, {1, 0, 1}, {0, 0, 1}},
+                              {{0, 1, 0}, {1, 1, 0}, {1, 1, 1}, {0, 1, 1}},
+                              {{0, 0, 0}, {0, 1, 0}, {0, 1, 1}, {0, 0, 1}},
+                              {{1, 0, 0}, {1, 1, 0}, {1, 1, 1}, {1, 0, 1}}};
   for (const auto& q : quads) {
     const Point3 a = c(q[0][0], q[0][1], q[0][2]), b = c(q[1][0], q[1][1], q[1][2]);
     const Point3 d = c(q[2][0], q[2][1], q[2][2]), e = c(q[3][0], q[3][1], q[3][2]);
@@ -61,8 +63,8 @@ struct BoxWorld {
 };
 
 bool InsideBox(Point3 p, const Aabb3& b, double m) {
-  return p.x > b.min.x - m && p.x < b.max.x + m && p.y > b.min.y - m && p.y < b.max.y + m &&
-         p.z > b.min.z - m && p.z < b.max.z + m;
+  return p.x > b.min.x - m && p.x < b.max.x + m && p.y > b.min.y - m &&
+         p.y < b.max.y + m && p.z > b.min.z - m && p.z < b.max.z + m;
 }
 
 BoxWorld MakeBoxWorld(uint32_t seed) {
@@ -129,8 +131,8 @@ void CompareCps(const World3& ref, Point3 s, Point3 t, const Cps3& cps, int thet
           if (c.hi < 1.0) end_gap = std::min(end_gap, std::abs(rho - c.hi));
         }
         if (end_gap < 2e-3) continue;
-        const Point3 q =
-            RefControlPoint(ref, s, t, cps.reference_normal, plane.plane.phi, slice.theta, rho);
+        const Point3 q = RefControlPoint(ref, s, t, cps.reference_normal, plane.plane.phi,
+                                         slice.theta, rho);
         const bool touches = RefTouches(ref, {s, q, t}, pieces);
         ++a->compared;
         a->clear_points += clear;
@@ -157,20 +159,24 @@ TEST(Planner3Agreement, MatchesBruteForceOnRandomBoxWorlds) {
     PlanOptions3 options;
     options.phi_slices = 6;
     options.theta_slices = 24;
-    const absl::StatusOr<Plan3Result> r = Plan3(scene, bw.start, bw.goal, options, nullptr);
+    const absl::StatusOr<Plan3Result> r =
+        Plan3(scene, bw.start, bw.goal, options, nullptr);
     ASSERT_TRUE(r.ok()) << seed << ": " << r.status();
-    CompareCps(ref, bw.start, bw.goal, r->cps, 24, 48, 2048, &a, "seed " + std::to_string(seed));
+    CompareCps(ref, bw.start, bw.goal, r->cps, 24, 48, 2048, &a,
+               "seed " + std::to_string(seed));
     if (r->status == PlanStatus3::kFound) {
       ++found;
       const PlannedPath3& p = *r->path;
       EXPECT_FALSE(RefTouches(ref, {p.start, p.control, p.goal}, 4096)) << seed;
-      EXPECT_LE(p.clearance, RefSampledClearance(ref, {p.start, p.control, p.goal}, 2000) + 1e-12)
+      EXPECT_LE(p.clearance,
+                RefSampledClearance(ref, {p.start, p.control, p.goal}, 2000) + 1e-12)
           << seed;
     }
   }
-  std::printf("[planner3 vs brute force, box worlds] %zu points compared (%zu clear), "
-              "%zu mismatches, %d of 60 FOUND\n",
-              a.compared, a.clear_points, a.mismatches, found);
+  std::printf(
+      "[planner3 vs brute force, box worlds] %zu points compared (%zu clear), "
+      "%zu mismatches, %d of 60 FOUND\n",
+      a.compared, a.clear_points, a.mismatches, found);
   EXPECT_EQ(a.mismatches, 0u);
   EXPECT_GT(a.clear_points, a.compared / 10);  // Both answers are exercised.
   EXPECT_GT(found, 10);
@@ -210,11 +216,14 @@ TEST(Planner3Agreement, MatchesBruteForceOnOmpl3dWorlds) {
       options.theta_slices = 36;
       const absl::StatusOr<Cps3> cps = MapQuery3(*scene, s, t, options, nullptr);
       ASSERT_TRUE(cps.ok()) << world << ": " << cps.status();
-      CompareCps(ref, s, t, *cps, 12, 24, 1024, &a, std::string(world) + " query " + std::to_string(q));
+      CompareCps(ref, s, t, *cps, 12, 24, 1024, &a,
+                 std::string(world) + " query " + std::to_string(q));
     }
   }
-  std::printf("[planner3 vs brute force, ompl3d] %zu points compared (%zu clear), %zu mismatches\n",
-              a.compared, a.clear_points, a.mismatches);
+  std::printf(
+      "[planner3 vs brute force, ompl3d] %zu points compared (%zu clear), %zu "
+      "mismatches\n",
+      a.compared, a.clear_points, a.mismatches);
   EXPECT_EQ(a.mismatches, 0u);
   EXPECT_GT(a.clear_points, 0u);
 }
@@ -270,7 +279,8 @@ TEST(Planner3Agreement, InvariantUnderRigidMotionAndScaling) {
     options.reference_normal = DefaultReferenceNormal(bw.start, bw.goal);
     PlanOptions3 moved_options = options;
     moved_options.reference_normal = m.Rotate(*options.reference_normal);
-    const absl::StatusOr<Plan3Result> a = Plan3(scene, bw.start, bw.goal, options, nullptr);
+    const absl::StatusOr<Plan3Result> a =
+        Plan3(scene, bw.start, bw.goal, options, nullptr);
     const absl::StatusOr<Plan3Result> b =
         Plan3(moved, m.Apply(bw.start), m.Apply(bw.goal), moved_options, nullptr);
     ASSERT_TRUE(a.ok() && b.ok());
@@ -298,8 +308,9 @@ TEST(Planner3Agreement, InvariantUnderRigidMotionAndScaling) {
       EXPECT_LT(Norm(b->path->control - m.Apply(a->path->control)), 1e-6 * m.scale * 10);
     }
   }
-  std::printf("[planner3 invariance] largest interval-end change %.3g, %d paths compared\n",
-              max_end_error, compared_paths);
+  std::printf(
+      "[planner3 invariance] largest interval-end change %.3g, %d paths compared\n",
+      max_end_error, compared_paths);
   EXPECT_LT(max_end_error, 1e-7);
   EXPECT_GT(compared_paths, 5);
 }

@@ -2,8 +2,6 @@
 // Tests of 3D planning by phi-plane slicing (core/planner3.h) and its parts
 // (plane_cut.h, path_verifier3.h, scene3.h, triangle_bvh.h) on small scenes.
 
-#include "core/planner3.h"
-
 #include <atomic>
 #include <cmath>
 #include <limits>
@@ -12,6 +10,7 @@
 
 #include "core/path_verifier3.h"
 #include "core/plane_cut.h"
+#include "core/planner3.h"
 #include "core/scene3.h"
 #include "gtest/gtest.h"
 
@@ -25,7 +24,9 @@ Aabb3 Box(double x0, double y0, double z0, double x1, double y1, double z1) {
 }
 
 // A 10^3 room with a cube in the middle.
-Scene3 CubeRoom() { return Scene3::Build(Box(0, 0, 0, 10, 10, 10), {}, {Box(4, 4, 4, 6, 6, 6)}); }
+Scene3 CubeRoom() {
+  return Scene3::Build(Box(0, 0, 0, 10, 10, 10), {}, {Box(4, 4, 4, 6, 6, 6)});
+}
 
 // A wall across the room with no hole: no path at all.
 Scene3 WalledRoom() {
@@ -37,7 +38,8 @@ double SampledClearance(const Scene3& scene, const Bezier3& c, int n) {
   double best = std::numeric_limits<double>::infinity();
   for (int i = 0; i <= n; ++i) {
     const Point3 p = c.Eval(static_cast<double>(i) / n);
-    for (const Triangle3& t : scene.triangles()) best = std::min(best, PointTriangleDistance(p, t));
+    for (const Triangle3& t : scene.triangles())
+      best = std::min(best, PointTriangleDistance(p, t));
     best = std::min(best, scene.workspace().InsideMargin(p));
   }
   return best;
@@ -48,7 +50,8 @@ TEST(PlaneCut, PlanesContainStartAndGoalAndAreOrthonormal) {
   const Point3 t{4, -1, 5};
   for (uint32_t j = 0; j < 12; ++j) {
     SCOPED_TRACE(j);
-    const CuttingPlane p = PlaneForPhi(s, t, DefaultReferenceNormal(s, t), PhiForIndex(j, 12));
+    const CuttingPlane p =
+        PlaneForPhi(s, t, DefaultReferenceNormal(s, t), PhiForIndex(j, 12));
     EXPECT_NEAR(p.SignedDistance(s), 0.0, 1e-12);
     EXPECT_NEAR(p.SignedDistance(t), 0.0, 1e-12);
     EXPECT_NEAR(Dot(p.u, p.v), 0.0, 1e-15);
@@ -66,20 +69,25 @@ TEST(PlaneCut, TriangleCutsAreSegmentsCornersAndEdges) {
   const CuttingPlane p = PlaneForPhi({-1, 0, 0}, {1, 0, 0}, {0, 0, 1}, 0.0);  // z = 0.
   Segment2 seg[3];
   // Crossing: a segment at z = 0.
-  ASSERT_EQ(CutTriangle({{Point3{0, 0, -1}, Point3{2, 0, 1}, Point3{0, 2, 1}}}, p, seg), 1);
+  ASSERT_EQ(CutTriangle({{Point3{0, 0, -1}, Point3{2, 0, 1}, Point3{0, 2, 1}}}, p, seg),
+            1);
   // Far: nothing.
-  EXPECT_EQ(CutTriangle({{Point3{0, 0, 1}, Point3{2, 0, 1}, Point3{0, 2, 3}}}, p, seg), 0);
+  EXPECT_EQ(CutTriangle({{Point3{0, 0, 1}, Point3{2, 0, 1}, Point3{0, 2, 3}}}, p, seg),
+            0);
   // One corner on the plane: a point.
-  ASSERT_EQ(CutTriangle({{Point3{0, 0, 0}, Point3{2, 0, 1}, Point3{0, 2, 1}}}, p, seg), 1);
+  ASSERT_EQ(CutTriangle({{Point3{0, 0, 0}, Point3{2, 0, 1}, Point3{0, 2, 1}}}, p, seg),
+            1);
   EXPECT_TRUE(seg[0].a == seg[0].b);
   // Coplanar: its three edges.
-  EXPECT_EQ(CutTriangle({{Point3{0, 0, 0}, Point3{2, 0, 0}, Point3{0, 2, 0}}}, p, seg), 3);
+  EXPECT_EQ(CutTriangle({{Point3{0, 0, 0}, Point3{2, 0, 0}, Point3{0, 2, 0}}}, p, seg),
+            3);
 }
 
 TEST(PlaneCut, BoxSectionIsConvexAndInsideTheBox) {
   const OrientedBox3 box = OrientedBox3::FromAabb({0, 0, 0}, {10, 4, 3});
   for (uint32_t j = 0; j < 18; ++j) {
-    const CuttingPlane p = PlaneForPhi({2, 1, 1}, {8, 3, 2}, {0, 0, 1}, PhiForIndex(j, 18));
+    const CuttingPlane p =
+        PlaneForPhi({2, 1, 1}, {8, 3, 2}, {0, 0, 1}, PhiForIndex(j, 18));
     const Polygon2 sec = BoxSection(box, p);
     ASSERT_GE(sec.points.size(), 3u);
     EXPECT_GT(SignedArea(sec), 0.0);
@@ -99,7 +107,8 @@ TEST(PathVerifier3, CurveTriangleDistanceMatchesDenseSampling) {
     double sampled = std::numeric_limits<double>::infinity();
     constexpr int kN = 20000;
     for (int i = 0; i <= kN; ++i) {
-      sampled = std::min(sampled, PointTriangleDistance(c.Eval(static_cast<double>(i) / kN), t));
+      sampled = std::min(sampled,
+                         PointTriangleDistance(c.Eval(static_cast<double>(i) / kN), t));
     }
     EXPECT_LE(exact, sampled + 1e-12);
     EXPECT_GE(exact, sampled - 1e-3);  // Sampling overshoots the minimum slightly.
@@ -125,7 +134,8 @@ TEST(Planner3, EveryObjectiveGoesAroundTheCubeAndIsVerified) {
     PlanOptions3 options;
     options.objective = o;
     options.path_samples = 50;
-    const absl::StatusOr<Plan3Result> r = Plan3(scene, {1, 5, 5}, {9, 5, 5}, options, &pool);
+    const absl::StatusOr<Plan3Result> r =
+        Plan3(scene, {1, 5, 5}, {9, 5, 5}, options, &pool);
     ASSERT_TRUE(r.ok()) << r.status();
     ASSERT_EQ(r->status, PlanStatus3::kFound);
     const PlannedPath3& p = *r->path;
@@ -145,7 +155,8 @@ TEST(Planner3, RobotRadiusIsThe3DClearance) {
     SCOPED_TRACE(r);
     PlanOptions3 options;
     options.robot_radius = r;
-    const absl::StatusOr<Plan3Result> res = Plan3(scene, {1.5, 5, 5}, {8.5, 5, 5}, options, nullptr);
+    const absl::StatusOr<Plan3Result> res =
+        Plan3(scene, {1.5, 5, 5}, {8.5, 5, 5}, options, nullptr);
     ASSERT_TRUE(res.ok()) << res.status();
     ASSERT_EQ(res->status, PlanStatus3::kFound);
     EXPECT_GE(res->path->clearance, r);
@@ -174,7 +185,8 @@ TEST(Planner3, ResultDoesNotDependOnThreadCount) {
     results.push_back(*std::move(r));
   }
   for (size_t i = 1; i < results.size(); ++i) {
-    for (size_t j = 0; j < 7; ++j) EXPECT_TRUE(results[i].cps.planes[j].cps == results[0].cps.planes[j].cps);
+    for (size_t j = 0; j < 7; ++j)
+      EXPECT_TRUE(results[i].cps.planes[j].cps == results[0].cps.planes[j].cps);
     EXPECT_EQ(results[i].path->control, results[0].path->control);
   }
 }
@@ -200,7 +212,8 @@ TEST(Planner3, BadInputNamesTheField) {
 TEST(Planner3, StopsWhenCancelled) {
   std::atomic<bool> cancelled{true};
   const StopToken stop(StopToken::Clock::time_point::max(), &cancelled);
-  const absl::StatusOr<Plan3Result> r = Plan3(CubeRoom(), {1, 5, 5}, {9, 5, 5}, PlanOptions3{}, nullptr, stop);
+  const absl::StatusOr<Plan3Result> r =
+      Plan3(CubeRoom(), {1, 5, 5}, {9, 5, 5}, PlanOptions3{}, nullptr, stop);
   EXPECT_EQ(r.status().code(), absl::StatusCode::kCancelled);
 }
 
