@@ -18,6 +18,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -55,11 +56,11 @@ int main(int argc, char** argv) {
   parapath::ThreadPool pool(threads);
   std::printf("threads %d, phi_slices %u, theta_slices %u, objective SHORTEST\n", threads,
               phi, theta);
-  std::printf("%-10s %9s %8s %7s %8s %9s %9s %9s %9s %11s %10s\n", "world", "triangles",
-              "prep_ms", "queries", "found", "verified", "map_ms", "map_ms", "map_ms",
-              "visited/pl", "cut/plane");
-  std::printf("%-10s %9s %8s %7s %8s %9s %9s %9s %9s %11s %10s\n", "", "", "", "", "", "",
-              "mean", "median", "max", "", "");
+  std::printf("%-10s %9s %8s %7s %8s %9s %9s %9s %9s %9s %11s %10s\n", "world",
+              "triangles", "prep_ms", "queries", "found", "verified", "map_ms", "map_ms",
+              "map_ms", "cpu_ms", "visited/pl", "cut/plane");
+  std::printf("%-10s %9s %8s %7s %8s %9s %9s %9s %9s %9s %11s %10s\n", "", "", "", "", "",
+              "", "mean", "median", "max", "mean", "", "");
   bool all_verified = true;
   for (const char* world :
        {"Easy", "cubicles", "Home", "Abstract", "alpha_1.0", "bugtrap", "Apartment"}) {
@@ -100,6 +101,7 @@ int main(int argc, char** argv) {
     int verified = 0;
     bool own_found = false;
     std::vector<double> map_ms;
+    std::vector<double> cpu_ms;  // Process CPU time of the whole plan, all threads.
     double visited = 0.0;
     double cut = 0.0;
     parapath::PlanOptions3 options;
@@ -108,14 +110,17 @@ int main(int argc, char** argv) {
     // The world's own request first (reported separately), then the queries.
     pairs.insert(pairs.begin(), {P(own.start()), P(own.goal())});
     for (size_t i = 0; i < pairs.size(); ++i) {
+      const std::clock_t c0 = std::clock();
       absl::StatusOr<parapath::Plan3Result> r =
           parapath::Plan3(*scene, pairs[i].first, pairs[i].second, options, &pool);
+      const double cpu = 1e3 * static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
       if (!r.ok()) {
         std::printf("%-10s query %zu: %s\n", world, i,
                     std::string(r.status().message()).c_str());
         continue;
       }
       if (i > 0) map_ms.push_back(1e3 * r->stats.map_seconds);
+      if (i > 0) cpu_ms.push_back(cpu);
       visited += static_cast<double>(r->stats.triangles_visited) / phi;
       cut += static_cast<double>(r->stats.triangles_cut) / phi;
       if (r->status != parapath::PlanStatus3::kFound) continue;
@@ -140,16 +145,19 @@ int main(int argc, char** argv) {
       }
     }
     std::sort(map_ms.begin(), map_ms.end());
+    double cpu_mean = 0.0;
+    for (double m : cpu_ms) cpu_mean += m;
+    cpu_mean /= std::max<size_t>(1, cpu_ms.size());
     double mean = 0.0;
     for (double m : map_ms) mean += m;
     mean /= std::max<size_t>(1, map_ms.size());
     std::printf(
-        "%-10s %9zu %8.1f %7zu %8d %9d %9.1f %9.1f %9.1f %11.0f %10.0f   own request: "
-        "%s\n",
+        "%-10s %9zu %8.1f %7zu %8d %9d %9.1f %9.1f %9.1f %9.1f %11.0f %10.0f   own "
+        "request: %s\n",
         world, scene->num_triangles(), prep_ms, map_ms.size(), found, verified, mean,
         map_ms.empty() ? 0.0 : map_ms[map_ms.size() / 2],
-        map_ms.empty() ? 0.0 : map_ms.back(), visited / pairs.size(), cut / pairs.size(),
-        own_found ? "FOUND" : "NO_PARABOLIC_PATH");
+        map_ms.empty() ? 0.0 : map_ms.back(), cpu_mean, visited / pairs.size(),
+        cut / pairs.size(), own_found ? "FOUND" : "NO_PARABOLIC_PATH");
     std::fflush(stdout);
   }
   return all_verified ? 0 : 1;

@@ -113,5 +113,6 @@ set_tests_properties(scale_out_test PROPERTIES
 
 # The `parapath` CLI on 3D files, and its three.js viewer in headless Chromium.
 parapath_test(cli3_test.cc LIBS parapath_convert)
-target_compile_definitions(cli3_test PRIVATE PARAPATH_CLI="$<TARGET_FILE:parapath>")
-add_dependencies(cli3_test parapath)
+target_compile_definitions(cli3_test PRIVATE PARAPATH_CLI="$<TARGET_FILE:parapath>"
+                           PARAPATH_SERVER="$<TARGET_FILE:parapath_server>")
+add_dependencies(cli3_test parapath parapath_server)

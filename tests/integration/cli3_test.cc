@@ -3,6 +3,7 @@
 // cross-section and CPS) and --html (the three.js viewer), and the viewer in
 // headless Chromium with a screenshot (skipped without /usr/bin/chromium).
 
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -16,6 +17,7 @@
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
+#include "absl/strings/strip.h"
 #include "gtest/gtest.h"
 #include "parapath/v1/plan3.pb.h"
 #include "proto/json.h"
@@ -170,6 +172,77 @@ TEST_F(Cli3Test, SvgAndHtmlPictures) {
   ASSERT_GT(image.size(), 8u);
   EXPECT_EQ(image.substr(1, 3), "PNG");
   EXPECT_GT(image.size(), 10000u);  // Not a blank page.
+}
+
+// parapath_server --listen 127.0.0.1:0 as a child process; the address is read
+// from its "parapath_server listening on HOST:PORT" line. SIGTERM at the end.
+class ServerProcess {
+ public:
+  ServerProcess() {
+    int out[2];
+    if (pipe(out) != 0) return;
+    pid_ = fork();
+    if (pid_ == 0) {
+      dup2(out[1], STDOUT_FILENO);
+      close(out[0]);
+      close(out[1]);
+      execl(PARAPATH_SERVER, PARAPATH_SERVER, "--listen", "127.0.0.1:0", "--threads", "2",
+            "--log-level", "warn", static_cast<char*>(nullptr));
+      _exit(127);
+    }
+    close(out[1]);
+    if (pid_ < 0) {
+      close(out[0]);
+      return;
+    }
+    out_ = out[0];
+    std::string line;
+    char c = 0;
+    while (read(out_, &c, 1) == 1 && c != '\n') line += c;
+    absl::string_view address = line;
+    if (absl::ConsumePrefix(&address, "parapath_server listening on ")) {
+      target_ = std::string(address);
+    }
+  }
+  ~ServerProcess() {
+    if (pid_ <= 0) return;
+    kill(pid_, SIGTERM);
+    int status = 0;
+    waitpid(pid_, &status, 0);
+    if (out_ >= 0) close(out_);
+  }
+  ServerProcess(const ServerProcess&) = delete;
+  ServerProcess& operator=(const ServerProcess&) = delete;
+  [[nodiscard]] const std::string& target() const { return target_; }
+
+ private:
+  pid_t pid_ = -1;
+  int out_ = -1;
+  std::string target_;
+};
+
+TEST_F(Cli3Test, ServerModeAnswersAsEmbeddedMode) {
+  ServerProcess server;
+  ASSERT_FALSE(server.target().empty());
+  const CliRun embedded = Cli(absl::StrCat("plan ", request_, " --phi-slices 5"));
+  const CliRun remote =
+      Cli(absl::StrCat("plan ", request_, " --phi-slices 5 --server ", server.target()));
+  ASSERT_EQ(embedded.exit_code, 0) << embedded.err;
+  ASSERT_EQ(remote.exit_code, 0) << remote.err;
+  v1::PlanResponse3 a;
+  v1::PlanResponse3 b;
+  ASSERT_TRUE(ParseJson(embedded.out, "embedded", &a).ok());
+  ASSERT_TRUE(ParseJson(remote.out, "remote", &b).ok());
+  a.clear_stats();
+  b.clear_stats();
+  EXPECT_EQ(a.SerializeAsString(), b.SerializeAsString());
+  const CliRun batch = Cli(absl::StrCat("batch ", scene_, " ", queries_,
+                                        " --phi-slices 6 --server ", server.target()));
+  EXPECT_EQ(batch.exit_code, 2) << batch.err;
+  EXPECT_EQ(
+      std::vector<std::string>(absl::StrSplit(batch.out, '\n', absl::SkipEmpty())).size(),
+      3u);
+  EXPECT_TRUE(absl::StrContains(batch.err, "queries[1].start")) << batch.err;
 }
 
 }  // namespace
