@@ -6,6 +6,8 @@
 #   nginx                     the scale-out test (tests/integration/scale_out_test.py)
 #                             runs Debian's nginx as a plain child process with its
 #                             own config; the system service is never started
+#   chromium                  the 3D viewer test (tests/integration/cli3_test.cc)
+#                             opens `parapath plan --html` pages headless
 # and, when podman is there, writes /etc/containers/containers.conf with the
 # settings this kernel needs (runc, cgroupfs; crun fails on hybrid cgroups)
 # unless that file already sets them.
@@ -14,7 +16,7 @@
 # scripts/install-deps.sh stays the one list of build dependencies.
 set -euo pipefail
 
-PACKAGES=(podman runc debootstrap nginx)
+PACKAGES=(podman runc debootstrap nginx chromium)
 
 SUDO=""
 if [ "$(id -u)" -ne 0 ]; then

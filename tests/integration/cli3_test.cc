@@ -139,6 +139,9 @@ TEST_F(Cli3Test, SvgAndHtmlPictures) {
   const std::string html = dir_ + "/cube.html";
   const CliRun r = Cli(
       absl::StrCat("plan ", request_, " --phi-slices 6 --svg ", svg, " --html ", html));
+  if (r.exit_code != 0 && absl::StrContains(r.err, "built without three.js")) {
+    GTEST_SKIP() << "parapath was built without three.js: " << r.err;
+  }
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::string drawing = ReadAll(svg);
   EXPECT_TRUE(absl::StartsWith(drawing, "<svg") || absl::StrContains(drawing, "<svg "));
