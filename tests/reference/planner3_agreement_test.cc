@@ -15,6 +15,8 @@
 // 3. InvariantUnderRigidMotionAndScaling: rotating, translating and scaling a
 //    whole scene (with its reference normal) leaves every plane's CPS and the
 //    chosen (phi, theta, rho) unchanged and scales length and clearance.
+// 4. RobotRadiusIsTheReferencesClearance: with a robot radius r, every FOUND
+//    path's exact clearance and the reference's sampled 3D clearance are >= r.
 
 #include <array>
 #include <cmath>
@@ -25,6 +27,7 @@
 #include <string>
 #include <vector>
 
+#include "absl/strings/match.h"
 #include "core/planner3.h"
 #include "core/scene3.h"
 #include "gtest/gtest.h"
@@ -226,6 +229,37 @@ TEST(Planner3Agreement, MatchesBruteForceOnOmpl3dWorlds) {
       a.compared, a.clear_points, a.mismatches);
   EXPECT_EQ(a.mismatches, 0u);
   EXPECT_GT(a.clear_points, 0u);
+}
+
+TEST(Planner3Agreement, RobotRadiusIsTheReferencesClearance) {
+  int found = 0;
+  for (uint32_t seed = 0; seed < 20; ++seed) {
+    SCOPED_TRACE(seed);
+    const BoxWorld bw = MakeBoxWorld(200 + seed);
+    const Scene3 scene = Scene3::Build(bw.room, {}, bw.boxes);
+    std::vector<Tri> tris;
+    for (const Aabb3& b : bw.boxes) BoxTriangles(b.min, b.max, &tris);
+    const World3 ref = RefWorld(OrientedBox3::FromAabb(bw.room.min, bw.room.max), tris);
+    PlanOptions3 options;
+    options.phi_slices = 8;
+    options.theta_slices = 72;
+    options.robot_radius = 0.08;  // Endpoints are >= 0.1 from every box.
+    const absl::StatusOr<Plan3Result> r =
+        Plan3(scene, bw.start, bw.goal, options, nullptr);
+    if (!r.ok()) {
+      // An endpoint within the radius of the room's walls: a named error.
+      EXPECT_TRUE(absl::StrContains(r.status().message(), "robot_radius")) << r.status();
+      continue;
+    }
+    if (r->status != PlanStatus3::kFound) continue;
+    ++found;
+    const PlannedPath3& p = *r->path;
+    EXPECT_GE(p.clearance, options.robot_radius);
+    EXPECT_GE(RefSampledClearance(ref, {p.start, p.control, p.goal}, 4000),
+              options.robot_radius);
+  }
+  std::printf("[planner3 robot radius] %d of 20 FOUND with clearance >= r\n", found);
+  EXPECT_GT(found, 5);
 }
 
 // p -> k R p + t.
