@@ -56,7 +56,8 @@ class PlannerService final : public v1::Planner::CallbackService {
   // 3D calls (plan3.proto), with the same admission, stop token, logging and
   // metrics. Stored 3D scenes live in their own store with the same byte
   // budget (--scene-store-bytes); --max-edges also bounds a 3D scene's
-  // triangles and --max-slices its theta_slices.
+  // triangles and --max-slices its theta_slices. Their log lines and records
+  // count triangles as edges= and phi x theta slices as slices=.
   grpc::ServerUnaryReactor* PlanPath3(grpc::CallbackServerContext* context,
                                       const v1::PlanRequest3* request,
                                       v1::PlanResponse3* response) override;
