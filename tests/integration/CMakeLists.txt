@@ -65,6 +65,11 @@ parapath_test(service_test.cc
   LIBS parapath_server_lib parapath_grpc parapath_convert parapath_core
        parapath_test_health_grpc)
 
+# The 3D calls on an in-process server.
+parapath_test(service3_test.cc
+  LIBS parapath_server_lib parapath_grpc parapath_convert parapath_core
+       parapath_test_health_grpc)
+
 # The parapath_server binary as a child process: reflection, signals, drain.
 parapath_test(server_process_test.cc
   LIBS parapath_grpc parapath_convert parapath_core parapath_test_health_grpc
@@ -105,3 +110,9 @@ target_compile_definitions(scale_out_test PRIVATE
 add_dependencies(scale_out_test parapath_server)
 set_tests_properties(scale_out_test PROPERTIES
   TIMEOUT 120 LABELS "scale_out" SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
+
+# The `parapath` CLI on 3D files, and its three.js viewer in headless Chromium.
+parapath_test(cli3_test.cc LIBS parapath_convert)
+target_compile_definitions(cli3_test PRIVATE PARAPATH_CLI="$<TARGET_FILE:parapath>"
+                           PARAPATH_SERVER="$<TARGET_FILE:parapath_server>")
+add_dependencies(cli3_test parapath parapath_server)
