@@ -1,7 +1,11 @@
 # parapath_core: the Geometry Mapping library. No gRPC, protobuf or logging.
 add_library(parapath_core
+  chain_planner.cc
   cps.cc
+  curvature_bound.cc
   geometry.cc
+  heading_kernel.cc
+  heading_planner.cc
   cps_mapper.cc
   interval_set.cc
   path_selection.cc
@@ -15,6 +19,7 @@ add_library(parapath_core
   scene_validation.cc
   slice_kernel.cc
   thread_pool.cc
+  visibility_graph.cc
 )
 target_include_directories(parapath_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(parapath_core

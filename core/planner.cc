@@ -2,9 +2,13 @@
 
 #include <chrono>
 #include <cmath>
+#include <utility>
 
 #include "absl/strings/str_cat.h"
+#include "core/chain_planner.h"
 #include "core/cps_mapper.h"
+#include "core/curvature_bound.h"
+#include "core/heading_planner.h"
 #include "core/path_verifier.h"
 #include "core/quadratic_bezier.h"
 #include "core/query_frame.h"
@@ -36,6 +40,20 @@ absl::Status ValidateQuery(const Scene& scene, Point2 start, Point2 goal,
     return absl::InvalidArgumentError(
         absl::StrCat("options.path_samples: ", options.path_samples,
                      " is neither 0 nor in [2, ", kMaxPathSamples, "]"));
+  }
+  for (const auto& [value, name] :
+       {std::pair{options.start_heading, "options.start_heading"},
+        std::pair{options.goal_heading, "options.goal_heading"}}) {
+    if (value.has_value() && !std::isfinite(*value)) {
+      return absl::InvalidArgumentError(
+          absl::StrCat(name, ": must be a finite number of radians, got ", *value));
+    }
+  }
+  if (options.max_curvature.has_value() &&
+      !(std::isfinite(*options.max_curvature) && *options.max_curvature > 0.0)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("options.max_curvature: must be a finite number > 0, got ",
+                     *options.max_curvature));
   }
   if (absl::Status s =
           ValidateEndpoint(scene, start, "start", options.robot_radius, scene_prefix);
@@ -70,12 +88,20 @@ absl::StatusOr<Cps> MapQuery(
   return CpsMapper(pool).Map(scene.edges(), frame, mapper_options, stop);
 }
 
-absl::StatusOr<PlanResult> Plan(const Scene& scene, Point2 start, Point2 goal,
-                                const PlanOptions& options, ThreadPool* pool,
-                                const StopToken& stop) {
+namespace {
+
+// The single-parabola answer (steps 1-5).
+absl::StatusOr<PlanResult> PlanParabola(const Scene& scene, Point2 start, Point2 goal,
+                                        const PlanOptions& options, ThreadPool* pool,
+                                        const StopToken& stop) {
+  if (options.start_heading.has_value() || options.goal_heading.has_value()) {
+    if (absl::Status s = ValidateQuery(scene, start, goal, options); !s.ok()) return s;
+    return PlanWithHeadings(scene, start, goal, options, stop);
+  }
   auto t0 = std::chrono::steady_clock::now();
   absl::StatusOr<Cps> cps = MapQuery(scene, start, goal, options, pool, stop);
   if (!cps.ok()) return cps.status();
+  if (options.max_curvature.has_value()) *cps = BoundCurvature(*cps, *options.max_curvature);
   const EdgeArrays& edges = scene.edges();
   PlanResult result{PlanStatus::kNoParabolicPath, std::nullopt, *std::move(cps), {}};
   const QueryFrame& frame = result.cps.frame();
@@ -97,6 +123,10 @@ absl::StatusOr<PlanResult> Plan(const Scene& scene, Point2 start, Point2 goal,
     const QuadraticBezier curve(start, frame.ControlPoint(c.theta, c.rho), goal);
     const CurveCheck check = CheckCurve(curve, edges);
     if (check.collides || check.clearance < required) continue;
+    if (options.max_curvature.has_value() &&
+        !(curve.MaxCurvature() <= *options.max_curvature)) {
+      continue;
+    }
     PlannedPath path;
     path.start = start;
     path.control = curve.p1();
@@ -112,6 +142,28 @@ absl::StatusOr<PlanResult> Plan(const Scene& scene, Point2 start, Point2 goal,
     break;
   }
   result.stats.select_seconds = SecondsSince(t0);
+  return result;
+}
+
+}  // namespace
+
+absl::StatusOr<PlanResult> Plan(const Scene& scene, Point2 start, Point2 goal,
+                                const PlanOptions& options, ThreadPool* pool,
+                                const StopToken& stop) {
+  absl::StatusOr<PlanResult> result =
+      PlanParabola(scene, start, goal, options, pool, stop);
+  if (!result.ok() || result->status == PlanStatus::kFound || !options.allow_chain) {
+    return result;
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  absl::StatusOr<ChainResult> chain = PlanChain(scene, start, goal, options, stop);
+  if (!chain.ok()) return chain.status();
+  result->stats.route_lower_bound = chain->lower_bound;
+  result->stats.chain_seconds = SecondsSince(t0);
+  if (chain->path.has_value()) {
+    result->status = PlanStatus::kFoundChain;
+    result->path = *std::move(chain->path);
+  }
   return result;
 }
 

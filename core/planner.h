@@ -38,11 +38,23 @@ struct PlanOptions {
   Objective objective = Objective::kShortest;
   double robot_radius = 0.0;  // World units, >= 0.
   uint32_t path_samples = 0;  // Points of the curve to return; 0 for none.
+  // Beyond the paper (heading_kernel.h, curvature_bound.h, chain_planner.h):
+  std::optional<double> start_heading;  // Radians, finite: tangent at S.
+  std::optional<double> goal_heading;   // Radians, finite: tangent at T.
+  std::optional<double> max_curvature;  // 1 / world units, finite, > 0.
+  bool allow_chain = false;  // A G1 chain of parabolas when no single one fits.
 };
 
 inline constexpr uint32_t kMinThetaSlices = 4;
 inline constexpr uint32_t kMaxThetaSlices = 1'000'000;
 inline constexpr uint32_t kMaxPathSamples = 100'000;
+
+// One quadratic Bezier leg of a chain.
+struct PathSegment {
+  Point2 start;
+  Point2 control;
+  Point2 goal;
+};
 
 struct PlannedPath {
   Point2 start;
@@ -54,9 +66,14 @@ struct PlannedPath {
   double clearance = 0.0;      // Exact least distance to any edge, world units.
   double max_curvature = 0.0;  // 1 / world units.
   std::vector<Point2> samples;
+  // kFoundChain: the legs S -> W1 -> ... -> T, tangent continuous at every
+  // joint; start, control and goal above are then the first leg's control
+  // point between S and T, and length, clearance and max_curvature are the
+  // whole chain's. Empty for a single parabola.
+  std::vector<PathSegment> segments;
 };
 
-enum class PlanStatus { kFound, kNoParabolicPath };
+enum class PlanStatus { kFound, kNoParabolicPath, kFoundChain };
 
 struct PlanStats {
   uint32_t theta_slices = 0;
@@ -66,6 +83,10 @@ struct PlanStats {
   uint32_t candidates_checked = 0;
   double map_seconds = 0.0;
   double select_seconds = 0.0;
+  // Chains: the visibility-graph lower bound on any free path's length
+  // (visibility_graph.h; 0 when not computed) and the time to build the chain.
+  double route_lower_bound = 0.0;
+  double chain_seconds = 0.0;
 };
 
 struct PlanResult {

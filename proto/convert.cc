@@ -121,6 +121,25 @@ absl::StatusOr<RequestOptions> OptionsFromProto(const v1::PlanOptions& options) 
         absl::StrCat("options.path_samples: ", out.plan.path_samples,
                      " is neither 0 nor in [2, ", kMaxPathSamples, "]"));
   }
+  if (options.has_start_heading()) out.plan.start_heading = options.start_heading();
+  if (options.has_goal_heading()) out.plan.goal_heading = options.goal_heading();
+  for (const auto& [value, name] :
+       {std::pair{out.plan.start_heading, "options.start_heading"},
+        std::pair{out.plan.goal_heading, "options.goal_heading"}}) {
+    if (value.has_value() && !std::isfinite(*value)) {
+      return absl::InvalidArgumentError(
+          absl::StrCat(name, ": must be a finite number of radians, got ", *value));
+    }
+  }
+  if (options.has_max_curvature()) {
+    out.plan.max_curvature = options.max_curvature();
+    if (!(std::isfinite(*out.plan.max_curvature) && *out.plan.max_curvature > 0.0)) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("options.max_curvature: must be a finite number > 0, got ",
+                       *out.plan.max_curvature));
+    }
+  }
+  out.plan.allow_chain = options.allow_chain();
   out.include_cps = options.include_cps();
   out.cps_raster_rho_cells = options.cps_raster_rho_cells();
   if (out.cps_raster_rho_cells > kMaxCpsRasterRhoCells) {
@@ -274,6 +293,10 @@ v1::PlanOptions ToProto(const RequestOptions& options) {
   out.set_include_cps(options.include_cps);
   out.set_path_samples(options.plan.path_samples);
   out.set_cps_raster_rho_cells(options.cps_raster_rho_cells);
+  if (options.plan.start_heading) out.set_start_heading(*options.plan.start_heading);
+  if (options.plan.goal_heading) out.set_goal_heading(*options.plan.goal_heading);
+  if (options.plan.max_curvature) out.set_max_curvature(*options.plan.max_curvature);
+  out.set_allow_chain(options.plan.allow_chain);
   return out;
 }
 
@@ -283,6 +306,8 @@ v1::PlanStatus ToProto(PlanStatus status) {
       return v1::FOUND;
     case PlanStatus::kNoParabolicPath:
       return v1::NO_PARABOLIC_PATH;
+    case PlanStatus::kFoundChain:
+      return v1::FOUND_CHAIN;
   }
   return v1::PLAN_STATUS_UNSPECIFIED;
 }
@@ -299,6 +324,13 @@ v1::Path ToProto(const PlannedPath& path) {
   out.set_max_curvature(path.max_curvature);
   out.mutable_samples()->Reserve(static_cast<int>(path.samples.size()));
   for (const Point2& p : path.samples) *out.add_samples() = ToProto(p);
+  out.mutable_segments()->Reserve(static_cast<int>(path.segments.size()));
+  for (const PathSegment& leg : path.segments) {
+    v1::PathSegment* seg = out.add_segments();
+    *seg->mutable_start() = ToProto(leg.start);
+    *seg->mutable_control() = ToProto(leg.control);
+    *seg->mutable_goal() = ToProto(leg.goal);
+  }
   return out;
 }
 
@@ -311,6 +343,8 @@ v1::PlanStats ToProto(const PlanStats& stats) {
   out.set_candidates_checked(stats.candidates_checked);
   out.set_map_seconds(stats.map_seconds);
   out.set_select_seconds(stats.select_seconds);
+  out.set_route_lower_bound(stats.route_lower_bound);
+  out.set_chain_seconds(stats.chain_seconds);
   return out;
 }
 
@@ -353,7 +387,8 @@ v1::CpsGrid ToProto(const Cps& cps, uint32_t raster_rho_cells) {
 v1::PlanResponse ToProto(const PlanResult& result, const RequestOptions& options) {
   v1::PlanResponse out;
   out.set_status(ToProto(result.status));
-  if (result.status == PlanStatus::kFound && result.path.has_value()) {
+  if ((result.status == PlanStatus::kFound || result.status == PlanStatus::kFoundChain) &&
+      result.path.has_value()) {
     *out.mutable_path() = ToProto(*result.path);
   }
   if (options.include_cps) {

@@ -12,6 +12,8 @@ parapath_test(client_test.cc LIBS parapath_client_lib parapath_server_lib)
 
 # OMPL's planar worlds from ../shared/scenes/ompl (skipped when absent).
 parapath_test(ompl_worlds_test.cc LIBS parapath_convert parapath_core)
+# G1 chains of parabolas on the same worlds (skipped when absent).
+parapath_test(chain_worlds_test.cc LIBS parapath_convert parapath_core)
 
 # --- The gRPC server: in-process (service_test) and as a process --------------
 # Client stubs of grpc.health.v1.Health and grpc.reflection.v1alpha from

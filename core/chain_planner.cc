@@ -1,0 +1,284 @@
+#include "core/chain_planner.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <utility>
+#include <vector>
+
+#include "core/heading_kernel.h"
+#include "core/heading_planner.h"
+#include "core/path_verifier.h"
+#include "core/quadratic_bezier.h"
+#include "core/query_frame.h"
+#include "core/robot_offset.h"
+#include "core/visibility_graph.h"
+
+namespace parapath {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+struct Leg {
+  QuadraticBezier curve;
+  double clearance;
+};
+
+class ChainBuilder {
+ public:
+  ChainBuilder(const Scene& scene, const EdgeArrays& map_edges,
+               const CurveRequirements& req, const StopToken& stop)
+      : scene_(scene), map_edges_(map_edges), req_(req), stop_(stop) {}
+
+  // The leg from `from` (tangent along `dir`, unit) to `to` with control point
+  // `q` = from + lambda dir: Geometry Mapping on its heading ray says whether
+  // q is clear, then the closed-form check decides.
+  std::optional<Leg> TryLeg(Point2 from, Point2 dir, double lambda, Point2 q, Point2 to) {
+    ++mapped_;
+    const QueryFrame frame = QueryFrame::Create(from, to, scene_.workspace());
+    const HeadingRay ray =
+        HeadingRay::Create(from, to, std::atan2(dir.y, dir.x), frame.r_star());
+    const double mu = lambda / ray.lambda_max();
+    bool clear = false;
+    const IntervalSet clear_set = ray.ClearSet(map_edges_);
+    for (const Interval& iv : clear_set.intervals()) {
+      if (iv.lo < mu && mu < iv.hi) clear = true;
+    }
+    if (!clear) return std::nullopt;
+    const QuadraticBezier curve(from, q, to);
+    const CurveCheck check = CheckCurve(curve, scene_.edges());
+    if (!MeetsRequirements(curve, check, req_)) return std::nullopt;
+    return Leg{curve, check.clearance};
+  }
+
+  std::optional<Leg> Straight(Point2 from, Point2 to) {
+    const Point2 d = to - from;
+    const double len = Norm(d);
+    return TryLeg(from, (1.0 / len) * d, 0.5 * len, 0.5 * (from + to), to);
+  }
+
+  // Legs along the polyline pts (>= 2 points), leaving pts[0] along the first
+  // segment and reaching pts.back() along the last.
+  bool AlongPolyline(const std::vector<Point2>& pts, std::vector<Leg>* legs) {
+    const size_t n = pts.size() - 1;  // Segments.
+    if (n == 1) {
+      std::optional<Leg> leg = Straight(pts[0], pts[1]);
+      if (!leg) return false;
+      legs->push_back(*leg);
+      return true;
+    }
+    std::vector<double> len(n);
+    std::vector<Point2> dir(n);
+    std::vector<Point2> mid(n);
+    for (size_t j = 0; j < n; ++j) {
+      const Point2 d = pts[j + 1] - pts[j];
+      len[j] = Norm(d);
+      dir[j] = (1.0 / len[j]) * d;
+      mid[j] = 0.5 * (pts[j] + pts[j + 1]);
+    }
+    Point2 cursor = pts[0];
+    for (size_t i = 1; i < n; ++i) {
+      if (!stop_.Check().ok()) return false;
+      const bool first = i == 1;
+      const bool last = i == n - 1;
+      const double avail_in = first ? len[0] : 0.5 * len[i - 1];
+      const double avail_out = last ? len[n - 1] : 0.5 * len[i];
+      std::optional<Leg> corner;
+      for (double frac = 1.0; frac >= kMinCornerFraction && !corner; frac *= 0.5) {
+        const double d_in = frac * avail_in;
+        const double d_out = frac * avail_out;
+        Point2 wa = pts[i] - d_in * dir[i - 1];
+        Point2 wb = pts[i] + d_out * dir[i];
+        if (frac == 1.0) {  // Shared joints, bit for bit.
+          wa = first ? pts[0] : mid[i - 1];
+          wb = last ? pts[n] : mid[i];
+        }
+        corner = TryLeg(wa, dir[i - 1], d_in, pts[i], wb);
+      }
+      if (!corner) return false;
+      if (!(cursor == corner->curve.p0())) {
+        std::optional<Leg> gap = Straight(cursor, corner->curve.p0());
+        if (!gap) return false;
+        legs->push_back(*gap);
+      }
+      legs->push_back(*corner);
+      cursor = corner->curve.p2();
+    }
+    if (!(cursor == pts[n])) {
+      std::optional<Leg> gap = Straight(cursor, pts[n]);
+      if (!gap) return false;
+      legs->push_back(*gap);
+    }
+    return true;
+  }
+
+  int mapped() const { return mapped_; }
+
+ private:
+  const Scene& scene_;
+  const EdgeArrays& map_edges_;
+  CurveRequirements req_;
+  const StopToken& stop_;
+  int mapped_ = 0;
+};
+
+// Where the ray p + lambda u (lambda > 0) meets the ray w - mu a (mu > 0).
+std::optional<Point2> MeetBehind(Point2 p, Point2 u, Point2 w, Point2 a,
+                                 double* lambda) {
+  const double det = Cross(u, a);
+  if (std::abs(det) <= 1e-12) return std::nullopt;
+  const Point2 v = w - p;
+  const double l = Cross(v, a) / det;
+  const double m = Cross(u, v) / det;
+  if (!(l > 0.0 && m > 0.0)) return std::nullopt;
+  *lambda = l;
+  return p + l * u;
+}
+
+constexpr double kJointFractions[] = {0.5, 0.25, 0.75, 0.125, 0.875};
+constexpr size_t kHeadingSegments = 4;
+
+// Legs for the route, with the heading connectors.
+bool LegsForRoute(ChainBuilder* b, const std::vector<Point2>& route,
+                  const PlanOptions& options, std::vector<Leg>* legs) {
+  std::vector<Point2> pts = route;
+  std::vector<Leg> head;
+  std::vector<Leg> tail;
+  auto unit = [](Point2 d) { return (1.0 / Norm(d)) * d; };
+  if (options.start_heading.has_value()) {
+    const Point2 u{std::cos(*options.start_heading), std::sin(*options.start_heading)};
+    const Point2 a0 = unit(pts[1] - pts[0]);
+    if (!(std::abs(Cross(u, a0)) <= 1e-15 && Dot(u, a0) > 0.0)) {
+      bool done = false;
+      for (size_t j = 0; j + 1 < pts.size() && j < kHeadingSegments && !done; ++j) {
+        const Point2 a = unit(pts[j + 1] - pts[j]);
+        for (double f : kJointFractions) {
+          const Point2 w = pts[j] + f * (pts[j + 1] - pts[j]);
+          double lambda = 0.0;
+          const std::optional<Point2> q = MeetBehind(pts[0], u, w, a, &lambda);
+          if (!q) continue;
+          if (std::optional<Leg> leg = b->TryLeg(pts[0], u, lambda, *q, w)) {
+            head.push_back(*leg);
+            std::vector<Point2> rest{w};
+            rest.insert(rest.end(), pts.begin() + static_cast<long>(j) + 1, pts.end());
+            pts = std::move(rest);
+            done = true;
+            break;
+          }
+        }
+      }
+      if (!done) return false;
+    }
+  }
+  if (options.goal_heading.has_value()) {
+    const Point2 g{std::cos(*options.goal_heading), std::sin(*options.goal_heading)};
+    const size_t n = pts.size() - 1;
+    const Point2 an = unit(pts[n] - pts[n - 1]);
+    if (!(std::abs(Cross(g, an)) <= 1e-15 && Dot(g, an) > 0.0)) {
+      bool done = false;
+      for (size_t k = 0; k < n && k < kHeadingSegments && !done; ++k) {
+        const size_t j = n - 1 - k;
+        const Point2 a = unit(pts[j + 1] - pts[j]);
+        for (double f : kJointFractions) {
+          const Point2 w = pts[j] + f * (pts[j + 1] - pts[j]);
+          // The leg w -> T leaves along a and arrives along g: Q = w + l a =
+          // T - m g, the same meeting point seen from T backwards.
+          double nu = 0.0;
+          const std::optional<Point2> q = MeetBehind(pts[n], -1.0 * g, w, -1.0 * a, &nu);
+          if (!q) continue;
+          if (std::optional<Leg> leg = b->TryLeg(w, a, Norm(*q - w), *q, pts[n])) {
+            tail.push_back(*leg);
+            std::vector<Point2> rest(pts.begin(), pts.begin() + static_cast<long>(j) + 1);
+            rest.push_back(w);
+            pts = std::move(rest);
+            done = true;
+            break;
+          }
+        }
+      }
+      if (!done) return false;
+    }
+  }
+  std::vector<Leg> middle;
+  if (!b->AlongPolyline(pts, &middle)) return false;
+  legs->insert(legs->end(), head.begin(), head.end());
+  legs->insert(legs->end(), middle.begin(), middle.end());
+  legs->insert(legs->end(), tail.begin(), tail.end());
+  return true;
+}
+
+double EndpointClearance(const EdgeArrays& edges, Point2 p) {
+  double c = kInf;
+  for (size_t i = 0; i < edges.num_edges(); ++i) {
+    c = std::min(c, PointSegmentDistance(p, edges.edge(i)));
+  }
+  return c;
+}
+
+}  // namespace
+
+absl::StatusOr<ChainResult> PlanChain(const Scene& scene, Point2 start, Point2 goal,
+                                      const PlanOptions& options,
+                                      const StopToken& stop) {
+  ChainResult result;
+  const EdgeArrays& edges = scene.edges();
+  const QueryFrame frame = QueryFrame::Create(start, goal, scene.workspace());
+  const VisibilityGraph bound_graph = VisibilityGraph::Build(edges, 0.0, 0.0);
+  const std::optional<Route> bound = bound_graph.ShortestRoute(start, goal);
+  if (!bound) return result;
+  result.connected = true;
+  result.lower_bound = bound->length;
+  if (absl::Status s = stop.Check(); !s.ok()) return s;
+
+  const double r = options.robot_radius;
+  EdgeArrays grown;
+  if (r > 0.0) grown = GrowEdges(edges, r);
+  const EdgeArrays& map_edges = r > 0.0 ? grown : edges;
+  const CurveRequirements req{RequiredClearance(r, frame.r_star()), options.max_curvature};
+  ChainBuilder builder(scene, map_edges, req, stop);
+  const double spare =
+      std::min(EndpointClearance(edges, start), EndpointClearance(edges, goal)) - r;
+  double margin = std::min(0.01 * frame.r_star(), 64.0 * spare);
+  for (int attempt = 0; attempt < 3; ++attempt, margin /= 16.0) {
+    if (absl::Status s = stop.Check(); !s.ok()) return s;
+    const VisibilityGraph graph = VisibilityGraph::Build(edges, r, margin);
+    const std::optional<Route> route = graph.ShortestRoute(start, goal);
+    if (!route) continue;
+    std::vector<Leg> legs;
+    if (!LegsForRoute(&builder, route->points, options, &legs)) continue;
+    PlannedPath path;
+    path.start = start;
+    path.goal = goal;
+    path.control = legs.front().curve.p1();
+    path.clearance = kInf;
+    for (const Leg& leg : legs) {
+      path.segments.push_back({leg.curve.p0(), leg.curve.p1(), leg.curve.p2()});
+      path.length += leg.curve.ArcLength();
+      path.clearance = std::min(path.clearance, leg.clearance);
+      path.max_curvature = std::max(path.max_curvature, leg.curve.MaxCurvature());
+    }
+    if (options.path_samples >= 2) {
+      const double n_legs = static_cast<double>(legs.size());
+      for (uint32_t i = 0; i < options.path_samples; ++i) {
+        const double u = n_legs * i / (options.path_samples - 1);
+        const size_t k = std::min(static_cast<size_t>(u), legs.size() - 1);
+        path.samples.push_back(legs[k].curve.Eval(u - static_cast<double>(k)));
+      }
+    }
+    result.path = std::move(path);
+    return result;
+  }
+  return result;
+}
+
+double MaxTangentJump(const std::vector<PathSegment>& segments) {
+  double worst = 0.0;
+  for (size_t i = 0; i + 1 < segments.size(); ++i) {
+    const Point2 a = segments[i].goal - segments[i].control;
+    const Point2 b = segments[i + 1].control - segments[i + 1].start;
+    worst = std::max(worst, std::atan2(std::abs(Cross(a, b)), Dot(a, b)));
+  }
+  return worst;
+}
+
+}  // namespace parapath

@@ -1,0 +1,70 @@
+// G1 chains of parabolas, for queries where no single parabola fits (a full
+// CPS: the paper's conclusion says a curve with more control points is then
+// needed). A chain S -> W1 -> ... -> T is a list of quadratic Bezier legs; at
+// every joint W_i the neighbouring control points Q_i, W_i, Q_{i+1} are
+// collinear with W_i between them, so the tangent direction is continuous.
+//
+// The route (visibility_graph.h):
+//  1. The bound: the shortest path of the visibility graph over the scene's
+//     convex corners (bound mode) is a lower bound on the length of any free
+//     path from S to T. No route there means S and T lie in different free
+//     regions: no chain.
+//  2. The route: the same graph with its corners pushed out by the robot
+//     radius plus a margin (route mode): a free polyline S, P1, ..., Pk, T.
+//     The margin starts at 1% of R* (and at most 64x the endpoints' spare
+//     clearance) and is cut by 16 when no route is found, twice.
+// The legs: corner i gets the leg (P_i - d_in a_in, P_i, P_i + d_out a_out),
+// a_in and a_out the unit directions of the route before and after P_i, with
+// d_in, d_out at most half of the route segments they sit on (all of the first
+// and last segments). The leg's start heading is a_in, fixed by the leg before
+// (which ends along a_in), and it is found by Geometry Mapping on its heading
+// ray (heading_kernel.h, on edges grown by the robot radius): the control
+// point at the corner (lambda = d_in) must be clear in the ray's exact clear
+// set, then the leg is verified in closed form (clearance >= RequiredClearance,
+// curvature <= max_curvature). When it is not, the leg is split: d_in and
+// d_out are halved (down to kMinCornerFraction of their maximum), which pulls
+// it onto the route, which is free. Between two corner legs a straight leg
+// along the route (control point at its middle) fills any gap. Long legs cut
+// corners most, so the largest passing d is kept: the chain is the route with
+// each corner rounded as far as the obstacles allow.
+//
+// Headings: a start heading h adds a first leg (S, Q, W), W on the route's
+// first segments and Q the meeting point of the ray S + lambda u(h) with the
+// route's line through W behind W (so the tangent at W is the route's): one
+// exact check per candidate W. A goal heading does the same at T.
+//
+// Pure functions; thread-safe.
+
+#ifndef PARAPATH_CORE_CHAIN_PLANNER_H_
+#define PARAPATH_CORE_CHAIN_PLANNER_H_
+
+#include <optional>
+
+#include "absl/status/statusor.h"
+#include "core/planner.h"
+#include "core/scene.h"
+#include "core/stop_token.h"
+
+namespace parapath {
+
+inline constexpr double kMinCornerFraction = 1.0 / 4096.0;
+
+struct ChainResult {
+  std::optional<PlannedPath> path;  // Set when a chain was found (segments set).
+  double lower_bound = 0.0;         // Visibility-graph bound; 0 when unreachable.
+  bool connected = false;           // S and T lie in one free region (bound graph).
+};
+
+// REQUIRES: ValidateQuery passed for these options.
+[[nodiscard]] absl::StatusOr<ChainResult> PlanChain(const Scene& scene, Point2 start,
+                                                    Point2 goal,
+                                                    const PlanOptions& options,
+                                                    const StopToken& stop);
+
+// The largest angle, radians, between the end tangent of one leg and the
+// start tangent of the next, over every joint of `segments`.
+[[nodiscard]] double MaxTangentJump(const std::vector<PathSegment>& segments);
+
+}  // namespace parapath
+
+#endif  // PARAPATH_CORE_CHAIN_PLANNER_H_
