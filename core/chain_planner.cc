@@ -123,8 +123,7 @@ class ChainBuilder {
 };
 
 // Where the ray p + lambda u (lambda > 0) meets the ray w - mu a (mu > 0).
-std::optional<Point2> MeetBehind(Point2 p, Point2 u, Point2 w, Point2 a,
-                                 double* lambda) {
+std::optional<Point2> MeetBehind(Point2 p, Point2 u, Point2 w, Point2 a, double* lambda) {
   const double det = Cross(u, a);
   if (std::abs(det) <= 1e-12) return std::nullopt;
   const Point2 v = w - p;
@@ -218,8 +217,7 @@ double EndpointClearance(const EdgeArrays& edges, Point2 p) {
 }  // namespace
 
 absl::StatusOr<ChainResult> PlanChain(const Scene& scene, Point2 start, Point2 goal,
-                                      const PlanOptions& options,
-                                      const StopToken& stop) {
+                                      const PlanOptions& options, const StopToken& stop) {
   ChainResult result;
   const EdgeArrays& edges = scene.edges();
   const QueryFrame frame = QueryFrame::Create(start, goal, scene.workspace());
@@ -234,7 +232,8 @@ absl::StatusOr<ChainResult> PlanChain(const Scene& scene, Point2 start, Point2 g
   EdgeArrays grown;
   if (r > 0.0) grown = GrowEdges(edges, r);
   const EdgeArrays& map_edges = r > 0.0 ? grown : edges;
-  const CurveRequirements req{RequiredClearance(r, frame.r_star()), options.max_curvature};
+  const CurveRequirements req{RequiredClearance(r, frame.r_star()),
+                              options.max_curvature};
   ChainBuilder builder(scene, map_edges, req, stop);
   const double spare =
       std::min(EndpointClearance(edges, start), EndpointClearance(edges, goal)) - r;

@@ -89,9 +89,7 @@ class HeadingRay {
   // True when u is parallel to L (to rounding): the curves lie on line ST.
   [[nodiscard]] bool degenerate() const { return degenerate_; }
   // Q(lambda) = S + lambda u.
-  [[nodiscard]] Point2 ControlPoint(double lambda) const {
-    return start_ + lambda * u_;
-  }
+  [[nodiscard]] Point2 ControlPoint(double lambda) const { return start_ + lambda * u_; }
 
   // The lambda-interval (world units, before clipping; ends may be
   // +-infinity) that the closed edge a-b blocks; Interval::Empty() when it

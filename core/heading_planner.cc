@@ -66,8 +66,9 @@ std::optional<QuadraticBezier> BestOnRay(const HeadingRay& ray, const IntervalSe
       candidates.push_back(c);
     }
   }
-  std::stable_sort(candidates.begin(), candidates.end(),
-                   [](const Candidate& a, const Candidate& b) { return a.score < b.score; });
+  std::stable_sort(
+      candidates.begin(), candidates.end(),
+      [](const Candidate& a, const Candidate& b) { return a.score < b.score; });
   for (const Candidate& c : candidates) {
     if (checked != nullptr) ++*checked;
     const QuadraticBezier curve = curve_at(c.mu);
@@ -89,14 +90,14 @@ PlannedPath PathOfCurve(const QuadraticBezier& curve, const CurveCheck& check,
   return path;
 }
 
-absl::StatusOr<PlanResult> PlanWithHeadings(const Scene& scene, Point2 start,
-                                            Point2 goal, const PlanOptions& options,
+absl::StatusOr<PlanResult> PlanWithHeadings(const Scene& scene, Point2 start, Point2 goal,
+                                            const PlanOptions& options,
                                             const StopToken& stop) {
   const auto t0 = std::chrono::steady_clock::now();
   const EdgeArrays& edges = scene.edges();
   const QueryFrame frame = QueryFrame::Create(start, goal, scene.workspace());
-  PlanResult result{PlanStatus::kNoParabolicPath, std::nullopt, Cps(frame, {}, false),
-                    {}};
+  PlanResult result{
+      PlanStatus::kNoParabolicPath, std::nullopt, Cps(frame, {}, false), {}};
   result.stats.scene_edges = edges.num_edges();
   const CurveRequirements req{RequiredClearance(options.robot_radius, frame.r_star()),
                               options.max_curvature};
@@ -107,8 +108,8 @@ absl::StatusOr<PlanResult> PlanWithHeadings(const Scene& scene, Point2 start,
     path.start = start;
     path.goal = goal;
     if (options.path_samples >= 2) {
-      path.samples = QuadraticBezier(start, curve.p1(), goal).Sample(
-          static_cast<int>(options.path_samples));
+      path.samples = QuadraticBezier(start, curve.p1(), goal)
+                         .Sample(static_cast<int>(options.path_samples));
     }
     path.theta = theta;
     path.rho = rho;
@@ -149,10 +150,9 @@ absl::StatusOr<PlanResult> PlanWithHeadings(const Scene& scene, Point2 start,
   const double heading =
       from_start ? *options.start_heading : *options.goal_heading + std::numbers::pi;
   const HeadingRay ray = HeadingRay::Create(from, to, heading, frame.r_star());
-  const IntervalSet clear =
-      options.robot_radius > 0.0
-          ? ray.ClearSet(GrowEdges(edges, options.robot_radius))
-          : ray.ClearSet(edges);
+  const IntervalSet clear = options.robot_radius > 0.0
+                                ? ray.ClearSet(GrowEdges(edges, options.robot_radius))
+                                : ray.ClearSet(edges);
   result.stats.kernel_edges = options.robot_radius > 0.0
                                   ? kGrownEdgesPerEdge * edges.num_edges()
                                   : edges.num_edges();
@@ -160,9 +160,8 @@ absl::StatusOr<PlanResult> PlanWithHeadings(const Scene& scene, Point2 start,
   result.stats.map_seconds = SecondsSince(t0);
   if (absl::Status s = stop.Check(); !s.ok()) return s;
   const auto t1 = std::chrono::steady_clock::now();
-  std::optional<QuadraticBezier> curve = BestOnRay(ray, clear, edges, req,
-                                                   options.objective,
-                                                   &result.stats.candidates_checked);
+  std::optional<QuadraticBezier> curve = BestOnRay(
+      ray, clear, edges, req, options.objective, &result.stats.candidates_checked);
   if (curve.has_value()) {
     finish(*curve, heading, Norm(curve->p1() - from) / ray.lambda_max());
   }

@@ -101,7 +101,8 @@ absl::StatusOr<PlanResult> PlanParabola(const Scene& scene, Point2 start, Point2
   auto t0 = std::chrono::steady_clock::now();
   absl::StatusOr<Cps> cps = MapQuery(scene, start, goal, options, pool, stop);
   if (!cps.ok()) return cps.status();
-  if (options.max_curvature.has_value()) *cps = BoundCurvature(*cps, *options.max_curvature);
+  if (options.max_curvature.has_value())
+    *cps = BoundCurvature(*cps, *options.max_curvature);
   const EdgeArrays& edges = scene.edges();
   PlanResult result{PlanStatus::kNoParabolicPath, std::nullopt, *std::move(cps), {}};
   const QueryFrame& frame = result.cps.frame();

@@ -14,7 +14,6 @@ namespace {
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-
 double SegmentDistance(Point2 a, Point2 b, const Segment2& e) {
   if (SegmentsIntersect({a, b}, e)) return 0.0;
   return std::min({PointSegmentDistance(a, e), PointSegmentDistance(b, e),
@@ -147,7 +146,7 @@ int VisibilityGraph::SideAlong(const Node& n, Point2 dir) const {
   if (route_mode_) return 0;
   const double rel = AngleFrom(n.wedge_lo, dir);
   const double tol = 1e-12;
-  if (rel <= tol || rel >= kTwoPi - tol) return 1;   // Wedge counter-clockwise of dir.
+  if (rel <= tol || rel >= kTwoPi - tol) return 1;    // Wedge counter-clockwise of dir.
   if (std::abs(rel - n.wedge_len) <= tol) return -1;  // Wedge clockwise of dir.
   return 0;
 }

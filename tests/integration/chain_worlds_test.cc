@@ -77,8 +77,7 @@ void ExpectValidChain(const Scene& scene, Point2 start, Point2 goal,
       const Point2 p = curve.Eval(static_cast<double>(k) / kSamples);
       ASSERT_EQ(ClassifyPoint(scene.workspace(), p), RingSide::kInside);
       for (size_t e = 0; e < scene.edges().num_edges(); ++e) {
-        ASSERT_GE(PointSegmentDistance(p, scene.edges().edge(e)),
-                  check.clearance - 1e-9);
+        ASSERT_GE(PointSegmentDistance(p, scene.edges().edge(e)), check.clearance - 1e-9);
       }
     }
   }
@@ -184,16 +183,19 @@ TEST(ChainWorlds, EverySharedQueryInOneFreeRegionIsSolved) {
         "%-20s %2d parabolas, %2d chains (length / bound median %.4f, max %.4f; legs "
         "median %.0f, max %.0f), %d in separate regions, %.1f ms per query\n",
         world, parabolas, tally.chains, Median(tally.ratios),
-        tally.ratios.empty() ? 0.0
-                             : *std::max_element(tally.ratios.begin(), tally.ratios.end()),
+        tally.ratios.empty()
+            ? 0.0
+            : *std::max_element(tally.ratios.begin(), tally.ratios.end()),
         Median(tally.legs),
-        tally.legs.empty() ? 0.0 : *std::max_element(tally.legs.begin(), tally.legs.end()),
+        tally.legs.empty() ? 0.0
+                           : *std::max_element(tally.legs.begin(), tally.legs.end()),
         separated, 1e3 * tally.seconds / queries.queries_size());
     all_ratios.insert(all_ratios.end(), tally.ratios.begin(), tally.ratios.end());
     separated_total += separated;
   }
-  std::printf("all worlds: %zu chains, median length / bound %.4f, %d in separate regions\n",
-              all_ratios.size(), Median(all_ratios), separated_total);
+  std::printf(
+      "all worlds: %zu chains, median length / bound %.4f, %d in separate regions\n",
+      all_ratios.size(), Median(all_ratios), separated_total);
   EXPECT_LE(Median(all_ratios), 1.10);
 }
 
