@@ -2,6 +2,7 @@
 # that shares no code with the kernel (parapath_reference), the paper's own
 # formulas, metamorphic relations, degenerate geometry and determinism.
 add_library(parapath_reference STATIC
+  brute_force_heading.cc
   brute_force_mapper.cc
   random_scene.cc
 )
@@ -12,3 +13,5 @@ parapath_test(paper_formulas_test.cc LIBS parapath_reference parapath_core)
 parapath_test(metamorphic_test.cc LIBS parapath_reference parapath_core)
 parapath_test(determinism_test.cc LIBS parapath_reference parapath_core)
 parapath_test(degenerate_geometry_test.cc LIBS parapath_reference parapath_core)
+parapath_test(heading_agreement_test.cc LIBS parapath_reference parapath_core)
+parapath_test(curvature_agreement_test.cc LIBS parapath_reference parapath_core)
