@@ -18,6 +18,7 @@ namespace parapath {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kMinArm = 1e-6;
 
 struct Leg {
   QuadraticBezier curve;
@@ -84,15 +85,25 @@ class ChainBuilder {
       const double avail_in = first ? len[0] : 0.5 * len[i - 1];
       const double avail_out = last ? len[n - 1] : 0.5 * len[i];
       std::optional<Leg> corner;
-      for (double frac = 1.0; frac >= kMinCornerFraction && !corner; frac *= 0.5) {
-        const double d_in = frac * avail_in;
-        const double d_out = frac * avail_out;
+      // Both arms equally long: a lopsided leg bends hard at its short end.
+      const double arm = std::min(avail_in, avail_out);
+      // Arms shorter than kMinArm times the coordinates' size would leave the
+      // joint's tangent direction to rounding (an error of about 1e-16 / that
+      // ratio, radians).
+      const double min_arm = kMinArm * (std::abs(pts[i].x) + std::abs(pts[i].y) + arm);
+      for (double frac = 1.0;
+           frac >= kMinCornerFraction && frac * arm >= min_arm && !corner; frac *= 0.5) {
+        const double d_in = frac * arm;
+        const double d_out = frac * arm;
         Point2 wa = pts[i] - d_in * dir[i - 1];
         Point2 wb = pts[i] + d_out * dir[i];
-        if (frac == 1.0) {  // Shared joints, bit for bit.
-          wa = first ? pts[0] : mid[i - 1];
-          wb = last ? pts[n] : mid[i];
-        }
+        // Joints shared with the neighbouring corner's leg, bit for bit.
+        if (frac == 1.0 && arm == avail_in) wa = first ? pts[0] : mid[i - 1];
+        if (frac == 1.0 && arm == avail_out) wb = last ? pts[n] : mid[i];
+        // A joint very near the last leg's end (or T) is that end: a leg
+        // between them would be all rounding, its direction with it.
+        if (Norm(wa - cursor) <= 1e-3 * d_in) wa = cursor;
+        if (last && Norm(wb - pts[n]) <= 1e-3 * d_out) wb = pts[n];
         corner = TryLeg(wa, dir[i - 1], d_in, pts[i], wb);
       }
       if (!corner) return false;
@@ -135,7 +146,75 @@ std::optional<Point2> MeetBehind(Point2 p, Point2 u, Point2 w, Point2 a, double*
 }
 
 constexpr double kJointFractions[] = {0.5, 0.25, 0.75, 0.125, 0.875};
+constexpr double kArmFractions[] = {0.3, 0.6, 1.0};
 constexpr size_t kHeadingSegments = 4;
+
+Point2 Unit(Point2 d) { return (1.0 / Norm(d)) * d; }
+
+// Legs from pts[0] leaving along u (unit) that join the route at a point W
+// of one of its first segments, arriving along the route: one leg whose
+// control point is where the ray pts[0] + lambda u meets the route's line
+// behind W, or else two legs (pts[0], Q1, J), (J, Q2, W) with Q1 = pts[0] +
+// l1 u, Q2 = W - l2 a and J the middle of Q1 Q2 (so Q1, J, Q2 are collinear
+// with J between). `rest` is the route from W on.
+bool ConnectHeading(ChainBuilder* b, const std::vector<Point2>& pts, Point2 u,
+                    std::vector<Leg>* legs, std::vector<Point2>* rest) {
+  const Point2 s = pts[0];
+  const Point2 a0 = Unit(pts[1] - pts[0]);
+  if (std::abs(Cross(u, a0)) <= 1e-15 && Dot(u, a0) > 0.0) {
+    *rest = pts;  // Already along the route.
+    return true;
+  }
+  auto take = [&](size_t j, Point2 w) {
+    rest->assign({w});
+    rest->insert(rest->end(), pts.begin() + static_cast<long>(j) + 1, pts.end());
+  };
+  const size_t segments = std::min(pts.size() - 1, kHeadingSegments);
+  // Segment 0's line runs through pts[0] itself: no meeting point there.
+  for (size_t j = 1; j < segments; ++j) {
+    const Point2 a = Unit(pts[j + 1] - pts[j]);
+    for (double f : kJointFractions) {
+      const Point2 w = pts[j] + f * (pts[j + 1] - pts[j]);
+      double lambda = 0.0;
+      const std::optional<Point2> q = MeetBehind(s, u, w, a, &lambda);
+      if (!q) continue;
+      if (std::optional<Leg> leg = b->TryLeg(s, u, lambda, *q, w)) {
+        legs->push_back(*leg);
+        take(j, w);
+        return true;
+      }
+    }
+  }
+  for (size_t j = 0; j < segments; ++j) {
+    const Point2 a = Unit(pts[j + 1] - pts[j]);
+    for (double f : kJointFractions) {
+      const Point2 w = pts[j] + f * (pts[j + 1] - pts[j]);
+      const double reach = Norm(w - s);
+      for (double f1 : kArmFractions) {
+        for (double f2 : kArmFractions) {
+          const Point2 q1 = s + (f1 * reach) * u;
+          const Point2 q2 = w - (f2 * reach) * a;
+          if (q1 == q2) continue;
+          const Point2 joint = 0.5 * (q1 + q2);
+          std::optional<Leg> first = b->TryLeg(s, u, f1 * reach, q1, joint);
+          if (!first) continue;
+          std::optional<Leg> second =
+              b->TryLeg(joint, Unit(q2 - q1), Norm(q2 - joint), q2, w);
+          if (!second) continue;
+          legs->push_back(*first);
+          legs->push_back(*second);
+          take(j, w);
+          return true;
+        }
+      }
+    }
+  }
+  return false;
+}
+
+Leg Reversed(const Leg& leg) {
+  return {QuadraticBezier(leg.curve.p2(), leg.curve.p1(), leg.curve.p0()), leg.clearance};
+}
 
 // Legs for the route, with the heading connectors.
 bool LegsForRoute(ChainBuilder* b, const std::vector<Point2>& route,
@@ -143,60 +222,21 @@ bool LegsForRoute(ChainBuilder* b, const std::vector<Point2>& route,
   std::vector<Point2> pts = route;
   std::vector<Leg> head;
   std::vector<Leg> tail;
-  auto unit = [](Point2 d) { return (1.0 / Norm(d)) * d; };
   if (options.start_heading.has_value()) {
     const Point2 u{std::cos(*options.start_heading), std::sin(*options.start_heading)};
-    const Point2 a0 = unit(pts[1] - pts[0]);
-    if (!(std::abs(Cross(u, a0)) <= 1e-15 && Dot(u, a0) > 0.0)) {
-      bool done = false;
-      for (size_t j = 0; j + 1 < pts.size() && j < kHeadingSegments && !done; ++j) {
-        const Point2 a = unit(pts[j + 1] - pts[j]);
-        for (double f : kJointFractions) {
-          const Point2 w = pts[j] + f * (pts[j + 1] - pts[j]);
-          double lambda = 0.0;
-          const std::optional<Point2> q = MeetBehind(pts[0], u, w, a, &lambda);
-          if (!q) continue;
-          if (std::optional<Leg> leg = b->TryLeg(pts[0], u, lambda, *q, w)) {
-            head.push_back(*leg);
-            std::vector<Point2> rest{w};
-            rest.insert(rest.end(), pts.begin() + static_cast<long>(j) + 1, pts.end());
-            pts = std::move(rest);
-            done = true;
-            break;
-          }
-        }
-      }
-      if (!done) return false;
-    }
+    std::vector<Point2> rest;
+    if (!ConnectHeading(b, pts, u, &head, &rest)) return false;
+    pts = std::move(rest);
   }
   if (options.goal_heading.has_value()) {
+    // The same from T backwards, then reversed.
     const Point2 g{std::cos(*options.goal_heading), std::sin(*options.goal_heading)};
-    const size_t n = pts.size() - 1;
-    const Point2 an = unit(pts[n] - pts[n - 1]);
-    if (!(std::abs(Cross(g, an)) <= 1e-15 && Dot(g, an) > 0.0)) {
-      bool done = false;
-      for (size_t k = 0; k < n && k < kHeadingSegments && !done; ++k) {
-        const size_t j = n - 1 - k;
-        const Point2 a = unit(pts[j + 1] - pts[j]);
-        for (double f : kJointFractions) {
-          const Point2 w = pts[j] + f * (pts[j + 1] - pts[j]);
-          // The leg w -> T leaves along a and arrives along g: Q = w + l a =
-          // T - m g, the same meeting point seen from T backwards.
-          double nu = 0.0;
-          const std::optional<Point2> q = MeetBehind(pts[n], -1.0 * g, w, -1.0 * a, &nu);
-          if (!q) continue;
-          if (std::optional<Leg> leg = b->TryLeg(w, a, Norm(*q - w), *q, pts[n])) {
-            tail.push_back(*leg);
-            std::vector<Point2> rest(pts.begin(), pts.begin() + static_cast<long>(j) + 1);
-            rest.push_back(w);
-            pts = std::move(rest);
-            done = true;
-            break;
-          }
-        }
-      }
-      if (!done) return false;
-    }
+    std::vector<Point2> back(pts.rbegin(), pts.rend());
+    std::vector<Point2> rest;
+    if (!ConnectHeading(b, back, -1.0 * g, &tail, &rest)) return false;
+    std::reverse(tail.begin(), tail.end());
+    for (Leg& leg : tail) leg = Reversed(leg);
+    pts.assign(rest.rbegin(), rest.rend());
   }
   std::vector<Leg> middle;
   if (!b->AlongPolyline(pts, &middle)) return false;
@@ -238,6 +278,11 @@ absl::StatusOr<ChainResult> PlanChain(const Scene& scene, Point2 start, Point2 g
   const double spare =
       std::min(EndpointClearance(edges, start), EndpointClearance(edges, goal)) - r;
   double margin = std::min(0.01 * frame.r_star(), 64.0 * spare);
+  // A chain that wraps around an arc of radius c bends about 1 / c (pi / 4
+  // arc spacing: 1 / (c cos^2(pi / 8))): make c = 1.25 / max_curvature.
+  if (options.max_curvature.has_value()) {
+    margin = std::max(margin, 1.25 / *options.max_curvature - r);
+  }
   for (int attempt = 0; attempt < 3; ++attempt, margin /= 16.0) {
     if (absl::Status s = stop.Check(); !s.ok()) return s;
     const VisibilityGraph graph = VisibilityGraph::Build(edges, r, margin);
@@ -254,7 +299,7 @@ absl::StatusOr<ChainResult> PlanChain(const Scene& scene, Point2 start, Point2 g
       path.segments.push_back({leg.curve.p0(), leg.curve.p1(), leg.curve.p2()});
       path.length += leg.curve.ArcLength();
       path.clearance = std::min(path.clearance, leg.clearance);
-      path.max_curvature = std::max(path.max_curvature, leg.curve.MaxCurvature());
+      path.max_curvature = std::max(path.max_curvature, LegMaxCurvature(leg.curve));
     }
     if (options.path_samples >= 2) {
       const double n_legs = static_cast<double>(legs.size());

@@ -12,26 +12,32 @@
 //  2. The route: the same graph with its corners pushed out by the robot
 //     radius plus a margin (route mode): a free polyline S, P1, ..., Pk, T.
 //     The margin starts at 1% of R* (and at most 64x the endpoints' spare
-//     clearance) and is cut by 16 when no route is found, twice.
+//     clearance; with max_curvature at least 1.25 / max_curvature - radius,
+//     so that wrapping around a corner bends less than the bound) and is cut
+//     by 16 when no route or no chain is found, twice.
 // The legs: corner i gets the leg (P_i - d_in a_in, P_i, P_i + d_out a_out),
 // a_in and a_out the unit directions of the route before and after P_i, with
-// d_in, d_out at most half of the route segments they sit on (all of the first
-// and last segments). The leg's start heading is a_in, fixed by the leg before
-// (which ends along a_in), and it is found by Geometry Mapping on its heading
-// ray (heading_kernel.h, on edges grown by the robot radius): the control
-// point at the corner (lambda = d_in) must be clear in the ray's exact clear
-// set, then the leg is verified in closed form (clearance >= RequiredClearance,
-// curvature <= max_curvature). When it is not, the leg is split: d_in and
-// d_out are halved (down to kMinCornerFraction of their maximum), which pulls
-// it onto the route, which is free. Between two corner legs a straight leg
-// along the route (control point at its middle) fills any gap. Long legs cut
-// corners most, so the largest passing d is kept: the chain is the route with
-// each corner rounded as far as the obstacles allow.
+// d_in = d_out (a lopsided leg bends hard at its short end) at most half of
+// the route segments they sit on (all of the first and last segments). The leg's start
+// heading is a_in, fixed by the leg before (which ends along a_in), and it is found by
+// Geometry Mapping on its heading ray (heading_kernel.h, on edges grown by the robot
+// radius): the control point at the corner (lambda = d_in) must be clear in the ray's
+// exact clear set, then the leg is verified in closed form (clearance >=
+// RequiredClearance, curvature <= max_curvature). When it is not, the leg is split: d_in
+// and d_out are halved (down to kMinCornerFraction of their maximum), which pulls it onto
+// the route, which is free. Between two corner legs a straight leg along the route
+// (control point at its middle) fills any gap. Long legs cut corners most, so the largest
+// passing d is kept: the chain is the route with each corner rounded as far as the
+// obstacles allow.
 //
-// Headings: a start heading h adds a first leg (S, Q, W), W on the route's
-// first segments and Q the meeting point of the ray S + lambda u(h) with the
-// route's line through W behind W (so the tangent at W is the route's): one
-// exact check per candidate W. A goal heading does the same at T.
+// Headings: a start heading h adds legs from S that join the route at a
+// point W of its first segments, arriving along the route: one leg whose
+// control point is where the ray S + lambda u(h) meets the route's line
+// behind W (one exact check per W), or else two legs (S, Q1, J), (J, Q2, W)
+// with Q1 on the heading ray, Q2 on the route's line behind W and J the
+// middle of Q1 Q2, over a small set of arm lengths. A goal heading does the
+// same from T backwards. Each of these legs, too, is checked on its heading
+// ray by Geometry Mapping first.
 //
 // Pure functions; thread-safe.
 

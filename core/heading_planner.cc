@@ -24,10 +24,17 @@ struct Candidate {
 
 }  // namespace
 
+double LegMaxCurvature(const QuadraticBezier& curve) {
+  const Point2 a = curve.p1() - curve.p0();
+  const Point2 b = curve.p2() - curve.p1();
+  if (std::abs(Cross(a, b)) <= 1e-12 * Norm(a) * Norm(b) && Dot(a, b) > 0.0) return 0.0;
+  return curve.MaxCurvature();
+}
+
 bool MeetsRequirements(const QuadraticBezier& curve, const CurveCheck& check,
                        const CurveRequirements& req) {
   if (check.collides || !(check.clearance >= req.clearance)) return false;
-  if (req.max_curvature.has_value() && !(curve.MaxCurvature() <= *req.max_curvature)) {
+  if (req.max_curvature.has_value() && !(LegMaxCurvature(curve) <= *req.max_curvature)) {
     return false;
   }
   return true;
@@ -85,7 +92,7 @@ PlannedPath PathOfCurve(const QuadraticBezier& curve, const CurveCheck& check,
   path.goal = curve.p2();
   path.length = curve.ArcLength();
   path.clearance = check.clearance;
-  path.max_curvature = curve.MaxCurvature();
+  path.max_curvature = LegMaxCurvature(curve);
   if (samples >= 2) path.samples = curve.Sample(static_cast<int>(samples));
   return path;
 }

@@ -41,6 +41,12 @@ struct CurveRequirements {
   std::optional<double> max_curvature;  // MaxCurvature() <= this, when set.
 };
 
+// The curve's maximum curvature (QuadraticBezier::MaxCurvature), and 0 for a
+// control point on the segment between the ends (to rounding): a straight leg
+// of a chain, whose MaxCurvature would depend on rounding noise in
+// P0 - 2 P1 + P2.
+[[nodiscard]] double LegMaxCurvature(const QuadraticBezier& curve);
+
 // True when `check` (of `curve` against the scene's own edges) and the
 // curve's maximum curvature meet `req`.
 [[nodiscard]] bool MeetsRequirements(const QuadraticBezier& curve,

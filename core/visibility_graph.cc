@@ -103,21 +103,47 @@ VisibilityGraph VisibilityGraph::Build(const EdgeArrays& edges, double radius,
       // (len = pi to rounding), where a taut path runs along a wall made of
       // collinear edges.
       if (!(len > std::numbers::pi + (g.route_mode_ ? 1e-12 : -1e-9))) continue;
-      Node n{v, v, lo, len};
-      if (g.route_mode_) {
-        const double bis = lo + 0.5 * len;
-        bool placed = false;
-        for (double m = margin; m >= margin / 64.0 && !placed; m /= 4.0) {
-          n.p = v + (radius + m) * Point2{std::cos(bis), std::sin(bis)};
+      if (!g.route_mode_) {
+        g.nodes_.push_back({v, v, lo, len, 0.0, 0.0});
+        continue;
+      }
+      // Route mode: points on an arc of radius c = radius + m around the
+      // corner, from the normal of its first edge to that of its last, close
+      // enough that the chord between neighbours keeps the link clearance
+      // (c cos(spacing / 2) >= RouteClearance), so that a route can wrap
+      // around the corner. m = margin, then margin / 4, ... when the arc is
+      // too near other edges. The spacing is at most pi / 4, so that a chain
+      // of parabolas wrapping around the arc bends little more than 1 / c.
+      const double span = len - std::numbers::pi;
+      for (double m = margin; m >= margin / 64.0; m /= 4.0) {
+        const double c = radius + m;
+        const double max_spacing =
+            std::min(0.25 * std::numbers::pi,
+                     2.0 * std::acos(std::min(1.0, g.min_clearance_ / c)));
+        const int count =
+            span <= 1e-9 ? 1
+                         : std::min(64, 1 + static_cast<int>(std::ceil(
+                                                span / std::max(max_spacing, 1e-3))));
+        const double spacing = count > 1 ? span / (count - 1) : 0.0;
+        std::vector<Node> arc;
+        for (int k = 0; k < count; ++k) {
+          const double phi =
+              count > 1 ? lo + 0.5 * std::numbers::pi + spacing * k : lo + 0.5 * len;
+          const Point2 normal{std::cos(phi), std::sin(phi)};
+          const Point2 p = v + c * normal;
           double clear = kInf;
           for (size_t e = 0; e < ne && clear >= g.min_clearance_; ++e) {
-            clear = std::min(clear, PointSegmentDistance(n.p, edges.edge(e)));
+            clear = std::min(clear, PointSegmentDistance(p, edges.edge(e)));
           }
-          placed = clear >= g.min_clearance_;
+          if (clear >= g.min_clearance_) {
+            arc.push_back({p, v, lo, len, phi, 0.5 * spacing});
+          }
         }
-        if (!placed) continue;
+        if (arc.size() == static_cast<size_t>(count)) {
+          g.nodes_.insert(g.nodes_.end(), arc.begin(), arc.end());
+          break;
+        }
       }
-      g.nodes_.push_back(n);
     }
   }
 
@@ -152,10 +178,14 @@ int VisibilityGraph::SideAlong(const Node& n, Point2 dir) const {
 }
 
 bool VisibilityGraph::Tangent(const Node& n, Point2 dir) const {
-  // Route mode tests every pair: a link between pushed points runs beside its
-  // corners, not through them, and its direction says little about the wedge
-  // there (it may lean past a wall's end that it clears).
-  if (route_mode_) return true;
+  if (route_mode_) {
+    // A taut route leaves an arc point along the arc, within half the arc's
+    // spacing (plus slack) of its tangent, that is, nearly perpendicular to
+    // the point's normal.
+    const double along = std::abs(Dot(dir, {std::cos(n.normal), std::sin(n.normal)}));
+    return along <=
+           std::sin(std::min(0.5 * std::numbers::pi, n.half_spacing + 0.1)) * Norm(dir);
+  }
   const double tol = 1e-12;
   return AngleFrom(n.wedge_lo, dir) <= n.wedge_len + tol &&
          AngleFrom(n.wedge_lo, -1.0 * dir) <= n.wedge_len + tol;

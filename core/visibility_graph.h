@@ -7,9 +7,11 @@
 // than pi is a convex corner seen from free space, and only such corners can
 // be bends of a shortest path (a taut string wraps around convex corners
 // only). A node is a (vertex, wedge) pair, optionally pushed out along the
-// wedge's bisector (route mode). Two nodes are joined when (bound mode only)
-// the segment between them is tangent at both (both its directions lie in
-// each node's closed wedge, so the string does not cut into the corner) and
+// wedge (route mode: several points on an arc around the corner, so that a
+// route can wrap around it). Two nodes are joined when the segment between
+// them is tangent at both (bound mode: both its directions lie in each node's
+// closed wedge, so the string does not cut into the corner; route mode: it
+// runs nearly along the arc) and
 //
 //  - bound mode (margin = 0): no edge other than the nodes' own touches it,
 //    and straight corners (wedges of pi, collinear walls) are nodes too. A
@@ -41,15 +43,16 @@ struct Route {
 
 class VisibilityGraph {
  public:
-  // margin = 0: bound mode (radius ignored). margin > 0: route mode; a node
-  // sits at radius + margin 4^-j (j = 0..3, the first whose exact clearance
-  // is at least that of a link) from its corner, and a link needs exact
-  // clearance >= RouteClearance(radius, margin) = radius + margin / 128.
+  // margin = 0: bound mode (radius ignored). margin > 0: route mode; a
+  // corner's arc has radius radius + margin 4^-j (j = 0..3, the first whose
+  // points all have exact clearance at least that of a link), and a link
+  // needs exact clearance >= RouteClearance(radius, margin) = radius +
+  // margin / 8.
   // REQUIRES: radius >= 0, margin >= 0.
   [[nodiscard]] static VisibilityGraph Build(const EdgeArrays& edges, double radius,
                                              double margin);
   [[nodiscard]] static double RouteClearance(double radius, double margin) {
-    return radius + margin / 128.0;
+    return radius + margin / 8.0;
   }
 
   [[nodiscard]] size_t num_nodes() const { return nodes_.size(); }
@@ -66,10 +69,12 @@ class VisibilityGraph {
 
  private:
   struct Node {
-    Point2 p;          // Where the route bends (pushed out in route mode).
-    Point2 vertex;     // The corner itself.
-    double wedge_lo;   // Free directions: from wedge_lo counter-clockwise
-    double wedge_len;  // through wedge_len radians (> pi).
+    Point2 p;             // Where the route bends (pushed out in route mode).
+    Point2 vertex;        // The corner itself.
+    double wedge_lo;      // Free directions: from wedge_lo counter-clockwise
+    double wedge_len;     // through wedge_len radians (> pi).
+    double normal;        // Route mode: direction from the corner to p.
+    double half_spacing;  // Route mode: half the angle to the next arc point.
   };
   struct Grid {
     double x0 = 0.0, y0 = 0.0, cell = 1.0;

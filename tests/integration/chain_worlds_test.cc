@@ -62,7 +62,12 @@ void ExpectValidChain(const Scene& scene, Point2 start, Point2 goal,
       ASSERT_EQ(legs[i].goal, legs[i + 1].start);
       // W between Q_i and Q_{i+1}.
       EXPECT_GT(Dot(legs[i].goal - legs[i].control, legs[i + 1].control - legs[i].goal),
-                0.0);
+                0.0)
+          << "legs (" << legs[i].start.x << ", " << legs[i].start.y << ") ("
+          << legs[i].control.x << ", " << legs[i].control.y << ") (" << legs[i].goal.x
+          << ", " << legs[i].goal.y << ") then (" << legs[i + 1].control.x << ", "
+          << legs[i + 1].control.y << ") (" << legs[i + 1].goal.x << ", "
+          << legs[i + 1].goal.y << ")";
     }
     const QuadraticBezier curve(legs[i].start, legs[i].control, legs[i].goal);
     const CurveCheck check = CheckCurve(curve, scene.edges());
@@ -82,6 +87,16 @@ void ExpectValidChain(const Scene& scene, Point2 start, Point2 goal,
     }
   }
   EXPECT_LT(MaxTangentJump(legs), 1e-9);
+  for (size_t i = 0; i + 1 < legs.size(); ++i) {
+    const Point2 a = legs[i].goal - legs[i].control;
+    const Point2 b = legs[i + 1].control - legs[i + 1].start;
+    const double jump = std::atan2(std::abs(Cross(a, b)), Dot(a, b));
+    if (jump >= 1e-9) {
+      ADD_FAILURE() << "joint " << i << " jump " << jump << " |a| " << Norm(a) << " |b| "
+                    << Norm(b) << " at (" << legs[i].goal.x << ", " << legs[i].goal.y
+                    << ") of " << legs.size();
+    }
+  }
   EXPECT_NEAR(r.path->length, length, 1e-9 * length);
   EXPECT_EQ(r.path->clearance, clearance);
   EXPECT_GT(r.stats.route_lower_bound, 0.0);
