@@ -8,6 +8,8 @@
 #                           start and goal: no parabola, a full CPS)
 #   random_polygons_path.png plan of RandomPolygons.queries.json's query
 #                           $RANDOM_POLYGONS_QUERY (default 1), FOUND
+#   chain_<world>.png       plan of each OMPL world's own request with
+#                           options.allow_chain: a G1 chain (FOUND_CHAIN)
 #
 # Needs a built parapath ($BUILD_DIR, default build/; scripts/build.sh),
 # chromium on PATH (Debian: apt-get install chromium) and python3. The
@@ -75,6 +77,19 @@ with open(out, "w") as f:
     json.dump({"scene": scene, "start": query["start"], "goal": query["goal"]}, f)
 EOF
   draw random_polygons_path plan "$tmp/RandomPolygons.query$QUERY.request.json"
+  # The worlds' own problems have no single parabola: chains.
+  for world in BugTrap Maze RandomPolygons UniqueSolutionMaze; do
+    python3 - "$SCENES/$world.request.json" "$tmp/$world.chain.request.json" <<'EOF'
+import json, sys
+with open(sys.argv[1]) as f:
+    request = json.load(f)
+request.setdefault("options", {})["allow_chain"] = True
+with open(sys.argv[2], "w") as f:
+    json.dump(request, f)
+EOF
+    snake=$(echo "$world" | sed 's/\([a-z]\)\([A-Z]\)/\1_\2/g' | tr 'A-Z' 'a-z')
+    draw "chain_$snake" plan "$tmp/$world.chain.request.json"
+  done
 else
   echo "render-images: $SCENES not found; RandomPolygons pictures skipped" >&2
 fi

@@ -502,6 +502,7 @@ struct Drawing {
   const v1::PlanRequest* request = nullptr;
   const v1::CpsGrid* grid = nullptr;  // May be null.
   const v1::Path* path = nullptr;     // May be null.
+  bool chain = false;                 // path is a FOUND_CHAIN path: draw its segments.
   QueryGeometry geometry;
   SvgOptions options;
 };
@@ -528,6 +529,11 @@ void PanelWorkspace(SvgWriter& svg, const Drawing& dr) {
     points.push_back(g.center + Vec{r, r});
   }
   if (dr.path != nullptr) points.push_back(FromProto(dr.path->control()));
+  if (dr.chain) {
+    for (const v1::PathSegment& leg : dr.path->segments()) {
+      points.push_back(FromProto(leg.control()));
+    }
+  }
   const WorldView view = FitView(points, frame);
 
   Text(svg, {frame.x, frame.y - 8}, "a. Workspace", "start", 14, "font-weight:bold");
@@ -596,7 +602,51 @@ void PanelWorkspace(SvgWriter& svg, const Drawing& dr) {
 
   const Vec s = view(g.start);
   const Vec t = view(g.goal);
-  if (dr.path != nullptr) {
+  if (dr.chain) {
+    // A G1 chain: every leg's control triangle (dashed), the legs as one
+    // path of quadratic Beziers, each leg's control point and the joints.
+    PathData triangles(kFine);
+    PathData curve(kFine);
+    for (const v1::PathSegment& leg : dr.path->segments()) {
+      triangles.MoveTo(view(FromProto(leg.start())));
+      triangles.LineTo(view(FromProto(leg.control())));
+      triangles.LineTo(view(FromProto(leg.goal())));
+      curve.MoveTo(view(FromProto(leg.start())));
+      curve.QuadTo(view(FromProto(leg.control())), view(FromProto(leg.goal())));
+    }
+    svg.Empty("path", {{"id", "control-triangles"},
+                       {"d", triangles.str()},
+                       {"fill", "none"},
+                       {"stroke", kTriangleStroke},
+                       {"stroke-width", "0.8"},
+                       {"stroke-dasharray", "4 3"}});
+    svg.Empty("path", {{"id", "path-curve"},
+                       {"d", curve.str()},
+                       {"fill", "none"},
+                       {"stroke", kPathStroke},
+                       {"stroke-width", "2.5"},
+                       {"stroke-linecap", "round"},
+                       {"stroke-linejoin", "round"}});
+    svg.Open("g", {{"id", "chain-controls"}});
+    for (const v1::PathSegment& leg : dr.path->segments()) {
+      svg.Empty("circle", {{"cx", Px(view(FromProto(leg.control())).x)},
+                           {"cy", Px(view(FromProto(leg.control())).y)},
+                           {"r", "2.2"},
+                           {"fill", kQColor}});
+    }
+    svg.End("g");
+    svg.Open("g", {{"id", "chain-joints"}});
+    for (int i = 0; i + 1 < dr.path->segments_size(); ++i) {
+      const Vec w = view(FromProto(dr.path->segments(i).goal()));
+      svg.Empty("circle", {{"cx", Px(w.x)},
+                           {"cy", Px(w.y)},
+                           {"r", "3"},
+                           {"fill", "#ffffff"},
+                           {"stroke", kPathStroke},
+                           {"stroke-width", "1.5"}});
+    }
+    svg.End("g");
+  } else if (dr.path != nullptr) {
     const v1::Path& path = *dr.path;
     if (dr.options.bundle) {
       // Paper Fig. 4: the parabolas of one theta, rho from 0.1 to 1. Each is a
@@ -939,7 +989,7 @@ void PanelPolar(SvgWriter& svg, const Drawing& dr) {
   corner_label(best, "upper half", "θ∈(0,π): left of S→T");
   corner_label(3 - best, "lower half", "θ∈(π,2π): right of S→T");
 
-  if (dr.path != nullptr) {
+  if (dr.path != nullptr && !dr.chain) {
     const v1::Path& path = *dr.path;
     PathData ray(kFine);
     ray.MoveTo(c);
@@ -1104,7 +1154,7 @@ void PanelChart(SvgWriter& svg, const Drawing& dr) {
                                   Px(frame.y + frame.h / 2) + ") rotate(-90)"}},
                "ρ");
 
-  if (dr.path != nullptr) {
+  if (dr.path != nullptr && !dr.chain) {
     const Vec q{x_at(dr.path->theta()), y_at(dr.path->rho())};
     QMarker(svg, "q-marker-chart", q);
     Label(svg, q + Vec{9, -9}, "Q", {frame.x, frame.y - 20, frame.w, frame.h + 20},
@@ -1122,7 +1172,14 @@ void Header(SvgWriter& svg, const Drawing& dr, const v1::PlanResponse* response)
   std::string status;
   if (response != nullptr) {
     status = v1::PlanStatus_Name(response->status());
-    if (dr.path != nullptr) {
+    if (dr.chain) {
+      const v1::Path& p = *dr.path;
+      status += ": " + std::to_string(p.segments_size()) + " parabolas, length " +
+                Significant(p.length(), 4) + " (visibility-graph bound " +
+                Significant(response->stats().route_lower_bound(), 4) + "), clearance " +
+                Significant(p.clearance(), 4) + ", max curvature " +
+                Significant(p.max_curvature(), 3);
+    } else if (dr.path != nullptr) {
       const v1::Path& p = *dr.path;
       status += ": θ = " + Fixed(p.theta(), 4) + " rad (" +
                 Fixed(p.theta() * 180 / kPi, 1) + "°), ρ = " + Fixed(p.rho(), 4) +
@@ -1180,7 +1237,27 @@ void Legend(SvgWriter& svg, const Drawing& dr) {
       {[&svg](Vec p) { GoalMarker(svg, "legend-goal", p); }, "goal T"},
   };
   // The path's entries only when there is a path to draw.
-  if (dr.path != nullptr) {
+  if (dr.chain) {
+    entries.emplace_back(line(kPathStroke, "2.5", ""), "G1 chain of parabolas");
+    entries.emplace_back(line(kTriangleStroke, "0.8", "4 3"),
+                         "each leg's control triangle");
+    entries.emplace_back(
+        [&svg](Vec p) {
+          svg.Empty("circle",
+                    {{"cx", Px(p.x)}, {"cy", Px(p.y)}, {"r", "2.2"}, {"fill", kQColor}});
+        },
+        "leg control points");
+    entries.emplace_back(
+        [&svg](Vec p) {
+          svg.Empty("circle", {{"cx", Px(p.x)},
+                               {"cy", Px(p.y)},
+                               {"r", "3"},
+                               {"fill", "#ffffff"},
+                               {"stroke", kPathStroke},
+                               {"stroke-width", "1.5"}});
+        },
+        "joints (tangent continuous)");
+  } else if (dr.path != nullptr) {
     entries.emplace_back(line(kPathStroke, "3", ""), "parabola R(s)");
     entries.emplace_back(line(kTriangleStroke, "1.2", "6 4"), "control triangle S–Q–T");
     entries.emplace_back([&svg](Vec p) { QMarker(svg, "legend-q", p); },
@@ -1242,6 +1319,11 @@ std::string RenderPlanSvg(const v1::PlanRequest& request,
   dr.grid = response.has_cps() ? &response.cps() : nullptr;
   dr.path =
       response.status() == v1::FOUND && response.has_path() ? &response.path() : nullptr;
+  if (response.status() == v1::FOUND_CHAIN && response.has_path() &&
+      response.path().segments_size() > 0) {
+    dr.path = &response.path();
+    dr.chain = true;
+  }
   dr.geometry = MakeGeometry(request, dr.grid);
   dr.options = options;
   return Render(dr, &response);

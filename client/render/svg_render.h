@@ -9,8 +9,11 @@
 //      obstacles (filled), the walls (stroked), start S and goal T; the chosen
 //      parabola R(s) = (1-s)^2 S + 2s(1-s) Q + s^2 T, its control triangle
 //      S-Q-T (dashed) and Q; optionally the bundle of parabolas of the chosen
-//      theta (paper Fig. 4), faint and clipped to the panel. A scale bar in
-//      world units sits under the panel.
+//      theta (paper Fig. 4), faint and clipped to the panel. For a
+//      FOUND_CHAIN answer: every leg, each leg's control triangle (dashed)
+//      and control point, and the joints (the CPS panels then show the full
+//      CPS of S-T, without Q). A scale bar in world units sits under the
+//      panel.
 //   b. "CPS, control-point plane" (paper Fig. 6): the plane of Q around C,
 //      same orientation and handedness as panel a. Slice k is the wedge of
 //      directions within pi/N of the direction of d(theta_k), i.e. the angle
@@ -46,6 +49,8 @@
 //   g#q-marker-polar, g#q-marker-chart   transform="translate(X,Y)": the point
 //   path#workspace, path#obstacles, path#walls, path#path-curve,
 //   path#control-triangle, path#bundle
+//   path#control-triangles, g#chain-controls, g#chain-joints (chains; the
+//                       chain's legs are path#path-curve)
 //   g#panel-cps-polar   data-center-x, data-center-y (C), data-radius (rho = 1)
 //   path#cps-polar-blocked, circle#cps-polar-rim, path#cps-polar-l-line
 //   g#panel-cps-chart   data-x0, data-y0 (theta = 0, rho = 0), data-width
@@ -79,7 +84,7 @@ struct SvgOptions {
 // The drawing of a `plan` answer. The scene comes from request.scene (a
 // request by scene_id draws without it, and says so); the CPS from
 // response.cps (without one, panels b and c say that there is none); the path
-// from response.path when response.status is FOUND.
+// from response.path when response.status is FOUND or FOUND_CHAIN.
 [[nodiscard]] std::string RenderPlanSvg(const v1::PlanRequest& request,
                                         const v1::PlanResponse& response,
                                         const SvgOptions& options);
