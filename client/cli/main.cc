@@ -89,6 +89,8 @@ int Main(int argc, char** argv) {
   double robot_radius = 0.0;
   bool include_cps = false;
   uint32_t path_samples = 0;
+  bool allow_chain = false;
+  double max_curvature = 0.0;
   CLI::App* batch = app.add_subcommand(
       "batch", "Plan many queries against one scene; print one PlanResponse a line");
   batch->add_option("SCENE", scene_path, "Scene JSON file")
@@ -105,6 +107,10 @@ int Main(int argc, char** argv) {
   batch->add_flag("--include-cps", include_cps, "options.include_cps");
   batch->add_option("--path-samples", path_samples, "options.path_samples")
       ->capture_default_str();
+  batch->add_flag("--allow-chain", allow_chain,
+                  "options.allow_chain: a G1 chain of parabolas when no single one fits");
+  CLI::Option* max_curvature_flag = batch->add_option(
+      "--max-curvature", max_curvature, "options.max_curvature, 1 / world units");
 
   try {
     app.parse(argc, argv);
@@ -142,6 +148,8 @@ int Main(int argc, char** argv) {
   options.set_robot_radius(robot_radius);
   options.set_include_cps(include_cps);
   options.set_path_samples(path_samples);
+  options.set_allow_chain(allow_chain);
+  if (max_curvature_flag->count() > 0) options.set_max_curvature(max_curvature);
   if (overrides.theta_slices.has_value()) {
     options.set_theta_slices(*overrides.theta_slices);
   }

@@ -257,6 +257,27 @@ std::vector<BadCase> BadCases() {
          r->mutable_options()->set_cps_raster_rho_cells(kMaxCpsRasterRhoCells);
        },
        C::kResourceExhausted, "options.cps_raster_rho_cells: "},
+      // Headings and the curvature bound.
+      {"max_curvature 0", [](auto* r) { r->mutable_options()->set_max_curvature(0.0); },
+       kInvalid, "options.max_curvature: must be a finite number > 0, got 0"},
+      {"max_curvature -1", [](auto* r) { r->mutable_options()->set_max_curvature(-1.0); },
+       kInvalid, "options.max_curvature: "},
+      {"max_curvature inf",
+       [](auto* r) {
+         r->mutable_options()->set_max_curvature(std::numeric_limits<double>::infinity());
+       },
+       kInvalid, "options.max_curvature: "},
+      {"start_heading nan",
+       [](auto* r) {
+         r->mutable_options()->set_start_heading(
+             std::numeric_limits<double>::quiet_NaN());
+       },
+       kInvalid, "options.start_heading: must be a finite number of radians"},
+      {"goal_heading inf",
+       [](auto* r) {
+         r->mutable_options()->set_goal_heading(-std::numeric_limits<double>::infinity());
+       },
+       kInvalid, "options.goal_heading: must be a finite number of radians"},
       // Enum values outside the enum (proto3 enums are open).
       {"unknown objective 17",
        [](auto* r) {
@@ -434,6 +455,53 @@ TEST(SceneFromProto, RoundTripsThroughToProto) {
   ASSERT_TRUE(scene.ok()) << scene.status();
   EXPECT_TRUE(
       google::protobuf::util::MessageDifferencer::Equals(ToProto(*scene), original));
+}
+
+TEST(OptionsFromProto, HeadingsCurvatureAndChainsRoundTrip) {
+  v1::PlanOptions original;
+  original.set_theta_slices(360);
+  original.set_start_heading(-0.5);
+  original.set_goal_heading(2.0);
+  original.set_max_curvature(0.25);
+  original.set_allow_chain(true);
+  const absl::StatusOr<RequestOptions> options = OptionsFromProto(original);
+  ASSERT_TRUE(options.ok()) << options.status();
+  EXPECT_EQ(options->plan.start_heading, -0.5);
+  EXPECT_EQ(options->plan.goal_heading, 2.0);
+  EXPECT_EQ(options->plan.max_curvature, 0.25);
+  EXPECT_TRUE(options->plan.allow_chain);
+  EXPECT_TRUE(
+      google::protobuf::util::MessageDifferencer::Equals(ToProto(*options), original));
+  // Unset stays unset.
+  const absl::StatusOr<RequestOptions> plain = OptionsFromProto(v1::PlanOptions());
+  ASSERT_TRUE(plain.ok());
+  EXPECT_FALSE(plain->plan.start_heading.has_value());
+  EXPECT_FALSE(plain->plan.max_curvature.has_value());
+  EXPECT_FALSE(ToProto(*plain).has_max_curvature());
+}
+
+TEST(ToProto, FoundChainCarriesTheSegments) {
+  PlanResult result{
+      PlanStatus::kFoundChain,
+      std::nullopt,
+      Cps(QueryFrame::Create({1, 1}, {5, 1}, Polygon2{{{0, 0}, {6, 0}, {6, 3}}}), {},
+          false),
+      {}};
+  PlannedPath path;
+  path.start = {1, 1};
+  path.goal = {5, 1};
+  path.control = {2, 2};
+  path.length = 4.5;
+  path.segments = {{{1, 1}, {2, 2}, {3, 2}}, {{3, 2}, {4, 2}, {5, 1}}};
+  result.path = path;
+  result.stats.route_lower_bound = 4.25;
+  const v1::PlanResponse out = ToProto(result, RequestOptions());
+  EXPECT_EQ(out.status(), v1::FOUND_CHAIN);
+  ASSERT_EQ(out.path().segments_size(), 2);
+  EXPECT_EQ(out.path().segments(1).control().x(), 4.0);
+  EXPECT_EQ(out.path().segments(1).goal().y(), 1.0);
+  EXPECT_EQ(out.path().length(), 4.5);
+  EXPECT_EQ(out.stats().route_lower_bound(), 4.25);
 }
 
 TEST(OptionsFromProto, RoundTripsThroughToProto) {
