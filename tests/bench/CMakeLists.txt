@@ -23,3 +23,24 @@ target_compile_definitions(parapath_loadgen PRIVATE
 add_dependencies(parapath_loadgen parapath_server)
 set_target_properties(parapath_loadgen PROPERTIES
   RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+
+# chain_vs_ompl: G1 chains against OMPL's RRT-Connect (with and without its
+# simplifier) on the OMPL worlds; built only when OMPL is installed (Debian
+# libompl-dev).
+find_package(ompl CONFIG QUIET PATHS /usr/share/ompl/cmake)
+if(OMPL_FOUND OR ompl_FOUND)
+  # libompl itself only: OMPL_LIBRARIES also names Boost's development
+  # symlinks, which libompl-dev does not install; libompl.so brings its own
+  # Boost runtime dependencies.
+  list(GET OMPL_LIBRARIES 0 PARAPATH_OMPL_LIBRARY)
+  add_executable(chain_vs_ompl chain_vs_ompl.cc)
+  target_include_directories(chain_vs_ompl SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
+  target_link_libraries(chain_vs_ompl PRIVATE parapath_core parapath_convert
+                        ${PARAPATH_OMPL_LIBRARY} parapath_warnings)
+  target_compile_definitions(chain_vs_ompl PRIVATE
+    PARAPATH_SHARED_SCENES="${PARAPATH_SHARED_SCENES}")
+  set_target_properties(chain_vs_ompl PROPERTIES
+    RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+else()
+  message(STATUS "OMPL not found (apt-get install libompl-dev): chain_vs_ompl is not built")
+endif()
