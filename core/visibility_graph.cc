@@ -131,11 +131,7 @@ VisibilityGraph VisibilityGraph::Build(const EdgeArrays& edges, double radius,
               count > 1 ? lo + 0.5 * std::numbers::pi + spacing * k : lo + 0.5 * len;
           const Point2 normal{std::cos(phi), std::sin(phi)};
           const Point2 p = v + c * normal;
-          double clear = kInf;
-          for (size_t e = 0; e < ne && clear >= g.min_clearance_; ++e) {
-            clear = std::min(clear, PointSegmentDistance(p, edges.edge(e)));
-          }
-          if (clear >= g.min_clearance_) {
+          if (g.PointClear(p)) {
             arc.push_back({p, v, lo, len, phi, 0.5 * spacing});
           }
         }
@@ -147,25 +143,21 @@ VisibilityGraph VisibilityGraph::Build(const EdgeArrays& edges, double radius,
     }
   }
 
-  const size_t nn = g.nodes_.size();
-  g.adjacency_.assign(nn, {});
-  for (size_t i = 0; i < nn; ++i) {
-    for (size_t j = i + 1; j < nn; ++j) {
-      const Node& a = g.nodes_[i];
-      const Node& b = g.nodes_[j];
-      const Point2 d = b.p - a.p;
-      if (d == Point2{0.0, 0.0}) continue;
-      if (!g.Tangent(a, d) || !g.Tangent(b, d)) continue;
-      // A link along an edge runs on one side of it: both wedges there.
-      if (g.SideAlong(a, d) != -g.SideAlong(b, -1.0 * d)) continue;
-      if (!g.SegmentFree(a.p, b.p)) continue;
-      const double w = Norm(d);
-      g.adjacency_[i].push_back({static_cast<uint32_t>(j), w});
-      g.adjacency_[j].push_back({static_cast<uint32_t>(i), w});
-      ++g.num_links_;
-    }
-  }
   return g;
+}
+
+bool VisibilityGraph::PointClear(Point2 p) const {
+  // Every edge nearer p than min_clearance has its grown box over p's cell.
+  const Grid& g = grid_;
+  const int cx =
+      std::clamp(static_cast<int>(std::floor((p.x - g.x0) / g.cell)), 0, g.nx - 1);
+  const int cy =
+      std::clamp(static_cast<int>(std::floor((p.y - g.y0) / g.cell)), 0, g.ny - 1);
+  const size_t c = static_cast<size_t>(cy) * g.nx + cx;
+  for (uint32_t k = g.start[c]; k < g.start[c + 1]; ++k) {
+    if (PointSegmentDistance(p, edges_.edge(g.index[k])) < min_clearance_) return false;
+  }
+  return true;
 }
 
 int VisibilityGraph::SideAlong(const Node& n, Point2 dir) const {
@@ -240,53 +232,52 @@ bool VisibilityGraph::SegmentFree(Point2 a, Point2 b) const {
 }
 
 std::optional<Route> VisibilityGraph::ShortestRoute(Point2 s, Point2 t) const {
+  // A* with the straight distance to t (consistent, so a node is final when
+  // it is taken off the heap), and links tested only when they would improve
+  // a node: most of the N^2 candidate links are never tested.
   const size_t nn = nodes_.size();
   const uint32_t src = static_cast<uint32_t>(nn);
   const uint32_t dst = static_cast<uint32_t>(nn + 1);
-  std::vector<std::vector<std::pair<uint32_t, double>>> extra(nn + 2);
-  auto link_end = [&](Point2 p, uint32_t id) {
-    for (size_t i = 0; i < nn; ++i) {
-      const Point2 d = nodes_[i].p - p;
-      if (d == Point2{0.0, 0.0} || !Tangent(nodes_[i], d)) continue;
-      if (!SegmentFree(p, nodes_[i].p)) continue;
-      const double w = Norm(d);
-      extra[id].push_back({static_cast<uint32_t>(i), w});
-      extra[i].push_back({id, w});
+  auto pos = [&](uint32_t i) { return i == src ? s : i == dst ? t : nodes_[i].p; };
+  auto link = [&](uint32_t a, uint32_t b) {
+    const Point2 d = pos(b) - pos(a);
+    if (d == Point2{0.0, 0.0}) return false;
+    if (a < nn && !Tangent(nodes_[a], d)) return false;
+    if (b < nn && !Tangent(nodes_[b], d)) return false;
+    // A link along an edge runs on one side of it: both wedges there.
+    if (a < nn && b < nn && SideAlong(nodes_[a], d) != -SideAlong(nodes_[b], -1.0 * d)) {
+      return false;
     }
+    return SegmentFree(pos(a), pos(b));
   };
-  link_end(s, src);
-  link_end(t, dst);
-  if (SegmentFree(s, t)) extra[src].push_back({dst, Norm(t - s)});
-
   std::vector<double> dist(nn + 2, kInf);
   std::vector<uint32_t> prev(nn + 2, UINT32_MAX);
-  using Item = std::pair<double, uint32_t>;
+  std::vector<char> done(nn + 2, 0);
+  using Item = std::pair<double, uint32_t>;  // (dist + distance to t, node)
   std::priority_queue<Item, std::vector<Item>, std::greater<>> heap;
   dist[src] = 0.0;
-  heap.push({0.0, src});
+  heap.push({Norm(t - s), src});
   while (!heap.empty()) {
-    const auto [d, u] = heap.top();
+    const uint32_t u = heap.top().second;
     heap.pop();
-    if (d > dist[u]) continue;
+    if (done[u]) continue;
+    done[u] = 1;
     if (u == dst) break;
-    auto relax = [&](uint32_t v, double w) {
-      if (d + w < dist[v]) {
-        dist[v] = d + w;
-        prev[v] = u;
-        heap.push({dist[v], v});
-      }
-    };
-    if (u < nn) {
-      for (const auto& [v, w] : adjacency_[u]) relax(v, w);
+    const Point2 pu = pos(u);
+    for (uint32_t v = 0; v < nn + 2; ++v) {
+      if (done[v] || v == src) continue;
+      const double w = Norm(pos(v) - pu);
+      if (!(dist[u] + w < dist[v])) continue;
+      if (!link(u, v)) continue;
+      dist[v] = dist[u] + w;
+      prev[v] = u;
+      heap.push({dist[v] + Norm(t - pos(v)), v});
     }
-    for (const auto& [v, w] : extra[u]) relax(v, w);
   }
   if (dist[dst] == kInf) return std::nullopt;
   Route route;
   route.length = dist[dst];
-  for (uint32_t v = dst; v != UINT32_MAX; v = prev[v]) {
-    route.points.push_back(v == src ? s : v == dst ? t : nodes_[v].p);
-  }
+  for (uint32_t v = dst; v != UINT32_MAX; v = prev[v]) route.points.push_back(pos(v));
   std::reverse(route.points.begin(), route.points.end());
   return route;
 }

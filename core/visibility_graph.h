@@ -56,11 +56,12 @@ class VisibilityGraph {
   }
 
   [[nodiscard]] size_t num_nodes() const { return nodes_.size(); }
-  [[nodiscard]] size_t num_links() const { return num_links_; }
 
-  // The shortest route from s to t through the graph (Dijkstra), or nullopt
-  // when t cannot be reached. s and t connect to every node they see (and to
-  // each other) under the same test.
+  // The shortest route from s to t through the graph, or nullopt when t
+  // cannot be reached. s and t connect to every node they see (and to each
+  // other) under the same test. A* with the straight distance to t; links
+  // are tested as the search reaches them, only when they would shorten the
+  // way to a node.
   [[nodiscard]] std::optional<Route> ShortestRoute(Point2 s, Point2 t) const;
 
   // True when the segment a-b passes the graph's test against every edge
@@ -84,6 +85,8 @@ class VisibilityGraph {
   };
 
   [[nodiscard]] bool Tangent(const Node& n, Point2 dir) const;
+  // Route mode: p's exact distance to every edge is >= min_clearance_.
+  [[nodiscard]] bool PointClear(Point2 p) const;
   // Bound mode: +1 when dir runs along the wedge's first edge (the wedge on
   // its left), -1 along its last edge (on its right), 0 otherwise. A link
   // along an edge joins only nodes on the same side of it, so that a string
@@ -96,8 +99,6 @@ class VisibilityGraph {
   double min_clearance_ = 0.0;
   Grid grid_;
   std::vector<Node> nodes_;
-  std::vector<std::vector<std::pair<uint32_t, double>>> adjacency_;
-  size_t num_links_ = 0;
 };
 
 }  // namespace parapath

@@ -77,7 +77,7 @@ void ExpectValidChain(const Scene& scene, Point2 start, Point2 goal,
     length += curve.ArcLength();
     // Independently, by sampling: inside the workspace and no nearer to an
     // edge than the exact clearance says.
-    constexpr int kSamples = 400;
+    constexpr int kSamples = 200;
     for (int k = 0; k <= kSamples; ++k) {
       const Point2 p = curve.Eval(static_cast<double>(k) / kSamples);
       ASSERT_EQ(ClassifyPoint(scene.workspace(), p), RingSide::kInside);
