@@ -14,6 +14,7 @@
 // is absent.
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cstdint>
 #include <filesystem>
@@ -331,6 +332,56 @@ TEST_F(PlannerServiceTest, PlanPathReportsNoParabolicPathAsAnAnswer) {
     EXPECT_EQ(slice.clear_size(), 0) << "theta " << slice.theta();
   }
   EXPECT_EQ(response.stats().clear_fraction(), 0.0);
+  ExpectHealthy();
+}
+
+TEST_F(PlannerServiceTest, PlanPathPassesChainsHeadingsAndCurvatureThrough) {
+  ASSERT_NO_FATAL_FAILURE(StartServer());
+  // Two walls force an S-bend: no single parabola.
+  v1::PlanRequest request;
+  for (auto [x, y] : {std::pair{0.0, 0.0}, {20.0, 0.0}, {20.0, 10.0}, {0.0, 10.0}}) {
+    v1::Point2* p = request.mutable_scene()->mutable_workspace()->add_points();
+    p->set_x(x);
+    p->set_y(y);
+  }
+  for (auto [x0, y0, x1, y1] : {std::array{7.0, 0.0, 7.0, 8.0}, {13.0, 2.0, 13.0, 10.0}}) {
+    v1::Polyline2* w = request.mutable_scene()->add_walls();
+    v1::Point2* a = w->add_points();
+    a->set_x(x0);
+    a->set_y(y0);
+    v1::Point2* b = w->add_points();
+    b->set_x(x1);
+    b->set_y(y1);
+  }
+  request.mutable_start()->set_x(3);
+  request.mutable_start()->set_y(5);
+  request.mutable_goal()->set_x(17);
+  request.mutable_goal()->set_y(5);
+  request.mutable_options()->set_allow_chain(true);
+  request.mutable_options()->set_max_curvature(2.0);
+  v1::PlanResponse response;
+  grpc::Status s = PlanPath(request, &response);
+  ASSERT_TRUE(s.ok()) << StatusText(s);
+  ASSERT_EQ(response.status(), v1::FOUND_CHAIN);
+  EXPECT_GE(response.path().segments_size(), 2);
+  EXPECT_LE(response.path().max_curvature(), 2.0);
+  EXPECT_GT(response.stats().route_lower_bound(), 0.0);
+  EXPECT_GE(response.path().length(), response.stats().route_lower_bound());
+
+  request.mutable_options()->clear_max_curvature();
+  request.mutable_options()->set_start_heading(-1.5707963267948966);
+  s = PlanPath(request, &response);
+  ASSERT_TRUE(s.ok()) << StatusText(s);
+  ASSERT_EQ(response.status(), v1::FOUND_CHAIN);
+  const v1::PathSegment& first = response.path().segments(0);
+  EXPECT_NEAR(first.control().x(), 3.0, 1e-12);  // Leaves S straight down.
+  EXPECT_LT(first.control().y(), 5.0);
+
+  request.mutable_options()->set_max_curvature(0.0);
+  s = PlanPath(request, &response);
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_TRUE(absl::StartsWith(s.error_message(), "options.max_curvature: "))
+      << s.error_message();
   ExpectHealthy();
 }
 
