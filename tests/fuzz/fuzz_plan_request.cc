@@ -236,6 +236,13 @@ void CheckOne(const uint8_t* data, size_t size) {
                       kMaxFuzzEdges);
 
   PlanOptions& options = query->options.plan;
+  // The checks below are those of the single-parabola planner over the CPS;
+  // headings (no CPS), the curvature bound and chains (a path despite a full
+  // CPS) have their own tests (tests/reference, tests/unit/core).
+  options.start_heading.reset();
+  options.goal_heading.reset();
+  options.max_curvature.reset();
+  options.allow_chain = false;
   if (options.theta_slices > kMaxFuzzSlices) {
     options.theta_slices =
         kMinThetaSlices + options.theta_slices % (kMaxFuzzSlices - kMinThetaSlices + 1);
