@@ -344,7 +344,8 @@ TEST_F(PlannerServiceTest, PlanPathPassesChainsHeadingsAndCurvatureThrough) {
     p->set_x(x);
     p->set_y(y);
   }
-  for (auto [x0, y0, x1, y1] : {std::array{7.0, 0.0, 7.0, 8.0}, {13.0, 2.0, 13.0, 10.0}}) {
+  for (auto [x0, y0, x1, y1] :
+       {std::array{7.0, 0.0, 7.0, 8.0}, {13.0, 2.0, 13.0, 10.0}}) {
     v1::Polyline2* w = request.mutable_scene()->add_walls();
     v1::Point2* a = w->add_points();
     a->set_x(x0);
