@@ -1,8 +1,12 @@
 # parapath_core: the Geometry Mapping library. No gRPC, protobuf or logging.
 add_library(parapath_core
+  chain_planner.cc
   cps.cc
+  curvature_bound.cc
   geometry.cc
   geometry3.cc
+  heading_kernel.cc
+  heading_planner.cc
   cps_mapper.cc
   interval_set.cc
   path_selection.cc
@@ -21,6 +25,7 @@ add_library(parapath_core
   slice_kernel.cc
   thread_pool.cc
   triangle_bvh.cc
+  visibility_graph.cc
 )
 target_include_directories(parapath_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(parapath_core

@@ -2,6 +2,7 @@
 # that shares no code with the kernel (parapath_reference), the paper's own
 # formulas, metamorphic relations, degenerate geometry and determinism.
 add_library(parapath_reference STATIC
+  brute_force_heading.cc
   brute_force_mapper.cc
   random_scene.cc
 )
@@ -17,3 +18,5 @@ parapath_test(degenerate_geometry_test.cc LIBS parapath_reference parapath_core)
 add_library(parapath_reference3 STATIC brute_force3d.cc)
 target_link_libraries(parapath_reference3 PUBLIC parapath_core PRIVATE parapath_warnings)
 parapath_test(planner3_agreement_test.cc LIBS parapath_reference3 parapath_core parapath_convert)
+parapath_test(heading_agreement_test.cc LIBS parapath_reference parapath_core)
+parapath_test(curvature_agreement_test.cc LIBS parapath_reference parapath_core)
