@@ -2,12 +2,12 @@
 add_library(parapath_core
   chain_planner.cc
   cps.cc
+  cps_mapper.cc
   curvature_bound.cc
   geometry.cc
   geometry3.cc
   heading_kernel.cc
   heading_planner.cc
-  cps_mapper.cc
   interval_set.cc
   path_selection.cc
   path_verifier.cc
