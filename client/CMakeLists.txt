@@ -5,6 +5,7 @@ find_package(OpenSSL REQUIRED)  # SHA-256 of scenes for the scene-id cache.
 find_package(CLI11 CONFIG REQUIRED)
 
 add_library(parapath_client_lib
+  credentials.cc
   planner_client.cc
   scene_id_cache.cc
 )

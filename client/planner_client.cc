@@ -55,6 +55,9 @@ grpc::ChannelArguments MakePlannerChannelArguments(const ClientOptions& options)
     // The default service config; gRPC retries are on by default (1.51).
     args.SetServiceConfigJSON(options.service_config);
   }
+  if (!options.tls_server_name.empty()) {
+    args.SetSslTargetNameOverride(options.tls_server_name);
+  }
   return args;
 }
 
@@ -85,6 +88,9 @@ PlannerClient::PlannerClient(std::shared_ptr<grpc::Channel> channel,
 void PlannerClient::Prepare(grpc::ClientContext* context) const {
   if (options_.deadline.count() > 0) {
     context->set_deadline(std::chrono::system_clock::now() + options_.deadline);
+  }
+  if (!options_.auth_token.empty()) {
+    context->AddMetadata("authorization", absl::StrCat("Bearer ", options_.auth_token));
   }
 }
 

@@ -70,9 +70,17 @@ inline constexpr char kRetryServiceConfig[] =
     R"("backoffMultiplier":2,"retryableStatusCodes":["UNAVAILABLE"]}}]})";
 
 struct ClientOptions {
-  // How the channel authenticates; nullptr means insecure (plaintext), the
-  // only mode the server has for now. For TLS, pass grpc::SslCredentials(...).
+  // How the channel authenticates; nullptr means insecure (plaintext). For
+  // TLS, pass grpc::SslCredentials(...) or TlsChannelCredentialsFromFiles
+  // (client/credentials.h).
   std::shared_ptr<grpc::ChannelCredentials> credentials;
+  // The name the server's certificate must carry when it differs from the
+  // target's host (e.g. a target by IP address); empty: the target's host.
+  std::string tls_server_name;
+  // When non-empty, every call carries "authorization: Bearer <auth_token>"
+  // metadata (a server started with --auth-token-file asks for it). Sent on
+  // plaintext channels too: use TLS wherever the network is not trusted.
+  std::string auth_token;
   // Deadline of each rpc attempt (a PutScene or a retry gets its own), from
   // when it starts; for a stream it covers the whole stream. Zero: none.
   std::chrono::milliseconds deadline{60'000};
@@ -91,7 +99,7 @@ struct ClientOptions {
 };
 
 // The channel arguments PlannerClient(target, options) creates its channel
-// with: message size limits and the service config.
+// with: message size limits, the service config and tls_server_name.
 [[nodiscard]] grpc::ChannelArguments MakePlannerChannelArguments(
     const ClientOptions& options);
 
@@ -107,8 +115,9 @@ class PlannerClient {
   // as UNAVAILABLE from the first call (after the retries).
   explicit PlannerClient(const std::string& target, ClientOptions options = {});
   // Over an existing channel (e.g. one with interceptors); the options'
-  // credentials, max_message_bytes and service_config are not used (give the
-  // channel MakePlannerChannelArguments(options) for the same behaviour).
+  // credentials, tls_server_name, max_message_bytes and service_config are
+  // not used (give the channel MakePlannerChannelArguments(options) for the
+  // same behaviour), auth_token is.
   // REQUIRES: channel != nullptr.
   PlannerClient(std::shared_ptr<grpc::Channel> channel, ClientOptions options);
 
@@ -169,7 +178,7 @@ class PlannerClient {
   [[nodiscard]] absl::StatusOr<std::string> Upload(const v1::Scene& scene,
                                                    const SceneIdCache::Key& key);
 
-  // A fresh context with the per-call deadline.
+  // A fresh context with the per-call deadline and the bearer token.
   void Prepare(grpc::ClientContext* context) const;
 
   // Constant after construction.

@@ -62,14 +62,18 @@ target_include_directories(parapath_health_proto SYSTEM PUBLIC ${HEALTH_GEN_DIR}
 target_link_libraries(parapath_health_proto PUBLIC protobuf::libprotobuf)
 
 add_library(parapath_server_lib
+  auth.cc
   planner_service.cc
+  read_file.cc
   scene_store.cc
   server.cc
+  tls.cc
 )
 target_include_directories(parapath_server_lib PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(parapath_server_lib
   PUBLIC parapath_core parapath_convert parapath_grpc parapath_metrics gRPC::grpc++
-  PRIVATE gRPC::grpc++_reflection spdlog::spdlog OpenSSL::Crypto parapath_warnings)
+  PRIVATE gRPC::grpc++_reflection spdlog::spdlog OpenSSL::Crypto
+          parapath_warnings)
 # Linked whole: nothing references the health descriptors by symbol, and the
 # linker would drop them.
 target_link_libraries(parapath_server_lib PRIVATE

@@ -1,8 +1,13 @@
 // parapath_server: the Parapath gRPC server.
 //
-//   parapath_server [--listen HOST:PORT] [--threads N] [limits...] [--metrics-listen
-//   HOST:PORT]
+//   parapath_server [--listen HOST:PORT] [--threads N] [limits...]
+//                   [--tls-cert PEM --tls-key PEM [--tls-client-ca PEM]]
+//                   [--auth-token-file FILE] [--metrics-listen HOST:PORT]
 //                   [--log-level LEVEL]
+//
+// The default, 0.0.0.0:50051 in plaintext without a token, lets anyone who can
+// reach the port in (docs/security.md). A TLS or token file that cannot be
+// read stops the start-up with exit code 2 and a message naming the flag.
 //
 // Prints "parapath_server listening on HOST:PORT" on stdout once serving.
 // SIGTERM or SIGINT: stop accepting, finish calls in flight within the grace
@@ -55,6 +60,16 @@ int main(int argc, char** argv) {
   app.add_option("--scene-store-bytes", config.scene_store_bytes,
                  "Byte budget of the stored scenes (least recently used evicted)")
       ->capture_default_str();
+  app.add_option("--tls-cert", config.tls_cert_file,
+                 "PEM certificate chain (leaf first): serve TLS instead of plaintext");
+  app.add_option("--tls-key", config.tls_key_file, "PEM private key of --tls-cert");
+  app.add_option("--tls-client-ca", config.tls_client_ca_file,
+                 "PEM CA certificates: require every client to present a certificate "
+                 "they signed (mutual TLS; needs --tls-cert)");
+  app.add_option("--auth-token-file", config.auth_token_file,
+                 "File of accepted bearer tokens, one a line: Planner calls need "
+                 "\"authorization: Bearer <token>\" metadata (health and reflection "
+                 "stay open)");
   app.add_option("--metrics-listen", config.metrics_listen,
                  "Prometheus text endpoint HOST:PORT (GET /metrics); off when empty");
   app.add_option("--drain-delay-ms", drain_ms,
@@ -93,6 +108,20 @@ int main(int argc, char** argv) {
     return server.status().code() == absl::StatusCode::kInvalidArgument ? 2 : 1;
   }
   const std::string host = config.listen.substr(0, config.listen.rfind(':'));
+  const bool tls = !config.tls_cert_file.empty();
+  const bool auth = !config.auth_token_file.empty();
+  spdlog::info("transport {}; Planner calls {}",
+               !tls                                  ? "plaintext"
+               : config.tls_client_ca_file.empty()   ? "TLS"
+                                                     : "mutual TLS (client certificates)",
+               auth ? "need a bearer token" : "need no token");
+  const bool loopback = host == "127.0.0.1" || host == "localhost" || host == "[::1]";
+  if (!loopback && !tls && !auth) {
+    spdlog::warn(
+        "listening on {} in plaintext without authentication: anyone who can reach "
+        "the port can plan and store scenes (see --tls-cert, --auth-token-file)",
+        config.listen);
+  }
   std::printf("parapath_server listening on %s:%d\n", host.c_str(), (*server)->port());
   if ((*server)->metrics_port() != 0) {
     std::printf("parapath_server metrics on %s:%d\n",

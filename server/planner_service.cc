@@ -6,6 +6,7 @@
 #include <functional>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <utility>
 #include <vector>
 
@@ -32,6 +33,16 @@ Clock::time_point SteadyDeadline(const grpc::CallbackServerContext* context) {
   return Clock::now() + std::chrono::duration_cast<Clock::duration>(left);
 }
 
+// The value of the call's `authorization` metadata, if any (the first, when
+// a client sends several).
+std::optional<std::string> AuthorizationOf(const grpc::CallbackServerContext* context) {
+  const auto& metadata = context->client_metadata();
+  if (auto it = metadata.find("authorization"); it != metadata.end()) {
+    return std::string(it->second.data(), it->second.size());
+  }
+  return std::nullopt;
+}
+
 std::string RequestIdOf(const grpc::CallbackServerContext* context) {
   static std::atomic<uint64_t> next{1};
   const auto& metadata = context->client_metadata();
@@ -46,14 +57,23 @@ class CallBase {
  public:
   CallBase(PlannerService* service, grpc::CallbackServerContext* context,
            const char* method)
-      : service_(service), deadline_(SteadyDeadline(context)), start_(Clock::now()) {
+      : service_(service),
+        deadline_(SteadyDeadline(context)),
+        start_(Clock::now()),
+        authorization_(AuthorizationOf(context)) {
     record_.method = method;
     record_.request_id = RequestIdOf(context);
   }
 
   [[nodiscard]] StopToken stop() const { return StopToken(deadline_, &cancelled_); }
-  // Counts the call against max_concurrent_calls: OK, or why it is refused.
+  // Authenticates the call, then counts it against max_concurrent_calls: OK,
+  // or why it is refused. A call refused for its token takes no place.
   [[nodiscard]] absl::Status Admit() {
+    if (absl::Status s = service_->Authenticate(
+            authorization_.has_value() ? &*authorization_ : nullptr);
+        !s.ok()) {
+      return s;
+    }
     absl::Status s = service_->Admit();
     admitted_ = s.ok();
     return s;
@@ -83,6 +103,7 @@ class CallBase {
  private:
   const Clock::time_point deadline_;
   const Clock::time_point start_;
+  const std::optional<std::string> authorization_;
   mutable std::atomic<bool> cancelled_{false};
   bool admitted_ = false;
   PlannerService::CallRecord record_;
@@ -344,12 +365,19 @@ class BatchCall final : public StreamCall<v1::PlanResponse> {
 }  // namespace
 
 PlannerService::PlannerService(const ServerConfig& config, ThreadPool* mapper_pool,
-                               ThreadPool* call_pool, SceneStore* store, Metrics* metrics)
+                               ThreadPool* call_pool, SceneStore* store, Metrics* metrics,
+                               const BearerTokens* tokens)
     : config_(config),
       mapper_pool_(mapper_pool),
       call_pool_(call_pool),
       store_(store),
-      metrics_(metrics) {}
+      metrics_(metrics),
+      tokens_(tokens) {}
+
+absl::Status PlannerService::Authenticate(const std::string* authorization) const {
+  if (tokens_ == nullptr) return absl::OkStatus();
+  return tokens_->Check(authorization);
+}
 
 absl::Status PlannerService::Admit() {
   if (draining_.load(std::memory_order_acquire)) {

@@ -1,6 +1,8 @@
 // The parapath.v1.Planner service on gRPC's callback API.
 //
-// Each call is admitted against max_concurrent_calls (RESOURCE_EXHAUSTED
+// Each call is first authenticated (when the server has a token file: a
+// missing or wrong bearer token is UNAUTHENTICATED, before it takes a place),
+// then admitted against max_concurrent_calls (RESOURCE_EXHAUSTED
 // beyond it), then its work runs on the call pool (calls wait in its queue,
 // never rejected for want of a thread) and maps slices on the mapper pool that
 // every call shares. The call's deadline and cancellation reach the mapper as
@@ -26,6 +28,7 @@
 #include "grpcpp/grpcpp.h"
 #include "parapath/v1/planner.grpc.pb.h"
 #include "proto/convert.h"
+#include "server/auth.h"
 #include "server/metrics.h"
 #include "server/scene_store.h"
 #include "server/server.h"
@@ -34,8 +37,10 @@ namespace parapath {
 
 class PlannerService final : public v1::Planner::CallbackService {
  public:
+  // `tokens` (may be nullptr: no authentication) must outlive the service.
   PlannerService(const ServerConfig& config, ThreadPool* mapper_pool,
-                 ThreadPool* call_pool, SceneStore* store, Metrics* metrics);
+                 ThreadPool* call_pool, SceneStore* store, Metrics* metrics,
+                 const BearerTokens* tokens = nullptr);
 
   grpc::ServerUnaryReactor* PlanPath(grpc::CallbackServerContext* context,
                                      const v1::PlanRequest* request,
@@ -71,8 +76,12 @@ class PlannerService final : public v1::Planner::CallbackService {
   // on. For a drain: then wait for unfinished() to reach 0.
   void BeginDrain();
 
-  // Internal: used by the per-call reactors. Admits a call, or says why not
-  // (UNAVAILABLE while draining, RESOURCE_EXHAUSTED over the limit).
+  // Internal: used by the per-call reactors. Authenticates a call, given the
+  // value of its `authorization` metadata (nullptr when absent): OK when the
+  // server asks no token, else BearerTokens::Check.
+  [[nodiscard]] absl::Status Authenticate(const std::string* authorization) const;
+  // Admits a call, or says why not (UNAVAILABLE while draining,
+  // RESOURCE_EXHAUSTED over the limit).
   [[nodiscard]] absl::Status Admit();
   // An admitted call is done: gRPC has sent its status.
   void Leave();
@@ -95,6 +104,7 @@ class PlannerService final : public v1::Planner::CallbackService {
   ThreadPool* const call_pool_;
   SceneStore* const store_;
   Metrics* const metrics_;
+  const BearerTokens* const tokens_;
 
   std::atomic<int> inflight_{0};
   std::atomic<int> unfinished_{0};

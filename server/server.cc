@@ -2,6 +2,7 @@
 
 #include <condition_variable>
 #include <mutex>
+#include <optional>
 #include <thread>
 #include <utility>
 
@@ -10,10 +11,12 @@
 #include "grpcpp/ext/proto_server_reflection_plugin.h"
 #include "grpcpp/grpcpp.h"
 #include "grpcpp/health_check_service_interface.h"
+#include "server/auth.h"
 #include "server/metrics.h"
 #include "server/metrics_http.h"
 #include "server/planner_service.h"
 #include "server/scene_store.h"
+#include "server/tls.h"
 #include "spdlog/spdlog.h"
 
 namespace parapath {
@@ -22,16 +25,18 @@ constexpr char kServiceName[] = "parapath.v1.Planner";
 
 class PlannerServer::Impl {
  public:
-  explicit Impl(const ServerConfig& config)
+  Impl(const ServerConfig& config, std::optional<BearerTokens> tokens)
       : config_(config),
+        tokens_(std::move(tokens)),
         mapper_pool_(config.threads > 0 ? config.threads : ThreadPool::HardwareThreads()),
         // Workers only: ThreadPool(n) starts n - 1 of them.
         call_pool_(1 + (config.call_threads > 0 ? config.call_threads
                                                 : 2 * ThreadPool::HardwareThreads())),
         store_(config.scene_store_bytes),
-        service_(config_, &mapper_pool_, &call_pool_, &store_, &metrics_) {}
+        service_(config_, &mapper_pool_, &call_pool_, &store_, &metrics_,
+                 tokens_ ? &*tokens_ : nullptr) {}
 
-  absl::Status Start() {
+  absl::Status Start(const std::shared_ptr<grpc::ServerCredentials>& credentials) {
     metrics_.AddGauge("parapath_mapper_queue_depth",
                       "Mapper pool tasks waiting for a thread.",
                       [this] { return static_cast<double>(mapper_pool_.QueueDepth()); });
@@ -47,7 +52,7 @@ class PlannerServer::Impl {
     grpc::EnableDefaultHealthCheckService(true);
     grpc::reflection::InitProtoReflectionServerBuilderPlugin();
     grpc::ServerBuilder builder;
-    builder.AddListeningPort(config_.listen, grpc::InsecureServerCredentials(), &port_);
+    builder.AddListeningPort(config_.listen, credentials, &port_);
     builder.RegisterService(&service_);
     builder.SetMaxReceiveMessageSize(static_cast<int>(config_.max_message_bytes));
     server_ = builder.BuildAndStart();
@@ -111,6 +116,7 @@ class PlannerServer::Impl {
 
  private:
   const ServerConfig config_;
+  const std::optional<BearerTokens> tokens_;  // Unset: no authentication.
   ThreadPool mapper_pool_;
   ThreadPool call_pool_;
   SceneStore store_;
@@ -134,8 +140,18 @@ absl::StatusOr<std::unique_ptr<PlannerServer>> PlannerServer::Start(
         "limits: --max-concurrent-calls >= 1, --max-slices >= 4, --max-edges >= 3 and "
         "--max-message-bytes in [1024, 2^31 - 1] are required");
   }
-  auto impl = std::make_unique<Impl>(config);
-  if (absl::Status s = impl->Start(); !s.ok()) return s;
+  absl::StatusOr<std::shared_ptr<grpc::ServerCredentials>> credentials =
+      ServerCredentialsFromFiles(
+          {config.tls_cert_file, config.tls_key_file, config.tls_client_ca_file});
+  if (!credentials.ok()) return credentials.status();
+  std::optional<BearerTokens> tokens;
+  if (!config.auth_token_file.empty()) {
+    absl::StatusOr<BearerTokens> read = BearerTokens::FromFile(config.auth_token_file);
+    if (!read.ok()) return read.status();
+    tokens = *std::move(read);
+  }
+  auto impl = std::make_unique<Impl>(config, std::move(tokens));
+  if (absl::Status s = impl->Start(*credentials); !s.ok()) return s;
   return std::unique_ptr<PlannerServer>(new PlannerServer(std::move(impl)));
 }
 

@@ -23,7 +23,19 @@ namespace parapath {
 
 struct ServerConfig {
   // Where gRPC listens, "HOST:PORT"; port 0 picks a free port (see port()).
+  // The default is every interface, in plaintext and without authentication
+  // unless the fields below say otherwise (docs/security.md).
   std::string listen = "0.0.0.0:50051";
+
+  // Transport security (server/tls.h): TLS with tls_cert_file and
+  // tls_key_file (PEM files); mutual TLS with tls_client_ca_file too. All
+  // empty: plaintext.
+  std::string tls_cert_file;
+  std::string tls_key_file;
+  std::string tls_client_ca_file;
+  // Bearer-token authentication of Planner calls (server/auth.h): the file of
+  // accepted tokens, one a line; empty: none asked.
+  std::string auth_token_file;
   // Mapper pool threads (slices of one call map in parallel on it).
   int threads = 0;  // 0: all hardware threads.
   // Calls planned at once; more wait in a queue (see max_concurrent_calls).
@@ -52,7 +64,8 @@ struct ServerConfig {
 class PlannerServer {
  public:
   // Builds and starts the server; fails when it cannot listen (UNAVAILABLE)
-  // or the config is invalid (INVALID_ARGUMENT).
+  // or the config is invalid (INVALID_ARGUMENT), e.g. a TLS or token file that
+  // cannot be read (the message names the flag).
   [[nodiscard]] static absl::StatusOr<std::unique_ptr<PlannerServer>> Start(
       const ServerConfig& config);
   ~PlannerServer();  // Shuts down (if not done yet) and waits.

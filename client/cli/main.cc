@@ -9,7 +9,9 @@
 // The planner runs in-process (embedded mode) on a pool of --threads threads,
 // or, with --server HOST:PORT, on a parapath_server reached over gRPC
 // (client/cli/server_backend.h); the output is the same either way, apart
-// from PlanStats timings. Exit codes and error output: client/cli/commands.h.
+// from PlanStats timings. With --server, --tls-ca (and --tls-cert/--tls-key
+// for mutual TLS) connect over TLS and --auth-token-file sends a bearer token
+// (client/credentials.h); a file that cannot be read exits 1. Exit codes and error output: client/cli/commands.h.
 // --svg draws the answer (scene, path, CPS) from the response messages
 // (client/render/svg_render.h), so it draws the same in both modes.
 
@@ -20,11 +22,13 @@
 #include <iostream>
 #include <memory>
 #include <string>
+#include <utility>
 
 #include "CLI/CLI.hpp"
 #include "client/cli/commands.h"
 #include "client/cli/embedded_backend.h"
 #include "client/cli/server_backend.h"
+#include "client/credentials.h"
 #include "core/thread_pool.h"
 #include "parapath/v1/plan.pb.h"
 
@@ -49,8 +53,33 @@ int Main(int argc, char** argv) {
   int threads = ThreadPool::HardwareThreads();
   uint32_t slices = 0;
   std::string server;
-  app.add_option("--server", server,
-                 "Plan on the parapath_server at HOST:PORT instead of in-process");
+  CLI::Option* server_flag = app.add_option(
+      "--server", server, "Plan on the parapath_server at HOST:PORT instead of in-process");
+  TlsClientFiles tls;
+  std::string tls_server_name;
+  std::string token_file;
+  CLI::Option* tls_ca_flag =
+      app.add_option("--tls-ca", tls.ca,
+                     "Connect with TLS, trusting the CA certificates in this PEM file")
+          ->needs(server_flag);
+  CLI::Option* tls_cert_flag =
+      app.add_option("--tls-cert", tls.cert,
+                     "Client certificate (PEM) for a server that asks for one (mutual "
+                     "TLS); implies TLS, with the system's CAs unless --tls-ca")
+          ->needs(server_flag);
+  CLI::Option* tls_key_flag =
+      app.add_option("--tls-key", tls.key, "Private key (PEM) of --tls-cert")
+          ->needs(server_flag);
+  tls_cert_flag->needs(tls_key_flag);
+  tls_key_flag->needs(tls_cert_flag);
+  CLI::Option* tls_name_flag =
+      app.add_option("--tls-server-name", tls_server_name,
+                     "Name the server's certificate must carry, when not the host of "
+                     "--server; implies TLS")
+          ->needs(server_flag);
+  app.add_option("--auth-token-file", token_file,
+                 "Send the bearer token in this file (its first line) with every call")
+      ->needs(server_flag);
   app.add_option("--threads", threads, "Threads of the embedded planner's pool")
       ->check(CLI::Range(1, 1024))
       ->capture_default_str();
@@ -117,7 +146,28 @@ int Main(int argc, char** argv) {
   if (server.empty()) {
     backend = std::make_unique<EmbeddedBackend>(threads);
   } else {
-    backend = std::make_unique<ServerBackend>(server);
+    ClientOptions options = ServerBackend::DefaultOptions();
+    const bool use_tls = tls_ca_flag->count() > 0 || tls_cert_flag->count() > 0 ||
+                         tls_name_flag->count() > 0;
+    if (use_tls) {
+      absl::StatusOr<std::shared_ptr<grpc::ChannelCredentials>> credentials =
+          TlsChannelCredentialsFromFiles(tls);
+      if (!credentials.ok()) {
+        std::cerr << "parapath: " << credentials.status().message() << '\n';
+        return kExitError;
+      }
+      options.credentials = *std::move(credentials);
+      options.tls_server_name = tls_server_name;
+    }
+    if (!token_file.empty()) {
+      absl::StatusOr<std::string> token = ReadTokenFile(token_file);
+      if (!token.ok()) {
+        std::cerr << "parapath: " << token.status().message() << '\n';
+        return kExitError;
+      }
+      options.auth_token = *std::move(token);
+    }
+    backend = std::make_unique<ServerBackend>(server, std::move(options));
   }
   RequestOverrides overrides;
   if (slices_flag->count() > 0) overrides.theta_slices = slices;
