@@ -105,3 +105,9 @@ target_compile_definitions(scale_out_test PRIVATE
 add_dependencies(scale_out_test parapath_server)
 set_tests_properties(scale_out_test PROPERTIES
   TIMEOUT 120 LABELS "scale_out" SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
+
+# TLS, mutual TLS and bearer tokens (docs/security.md) on PlannerServers
+# in-process, with certificates made by the openssl program at run time
+# (tests/integration/test_certificates.h).
+parapath_test(security_test.cc
+  LIBS parapath_server_lib parapath_client_lib parapath_test_health_grpc)
