@@ -111,3 +111,9 @@ set_tests_properties(scale_out_test PROPERTIES
 # (tests/integration/test_certificates.h).
 parapath_test(security_test.cc
   LIBS parapath_server_lib parapath_client_lib parapath_test_health_grpc)
+
+# The bad-input matrix: a table of spoiled requests over gRPC against one
+# in-process PlannerServer with the default limits; each gets its code and a
+# message naming the field, and the server keeps serving.
+parapath_test(bad_input_matrix_test.cc
+  LIBS parapath_server_lib parapath_grpc parapath_convert parapath_test_health_grpc)
