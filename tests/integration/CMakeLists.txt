@@ -117,3 +117,11 @@ parapath_test(security_test.cc
 # message naming the field, and the server keeps serving.
 parapath_test(bad_input_matrix_test.cc
   LIBS parapath_server_lib parapath_grpc parapath_convert parapath_test_health_grpc)
+
+# Faults on an in-process PlannerServer: connections dropped mid-stream
+# (through a TCP proxy in the test), calls cancelled while mapping or queued,
+# and a storm of short-deadline calls; the server must stop the orphaned work
+# and keep serving. About 15 s.
+parapath_test(fault_test.cc
+  LIBS parapath_server_lib parapath_grpc parapath_convert parapath_test_health_grpc)
+set_tests_properties(fault_test PROPERTIES TIMEOUT 180)
