@@ -108,6 +108,13 @@ int main(int argc, char** argv) {
     return server.status().code() == absl::StatusCode::kInvalidArgument ? 2 : 1;
   }
   const std::string host = config.listen.substr(0, config.listen.rfind(':'));
+  std::printf("parapath_server listening on %s:%d\n", host.c_str(), (*server)->port());
+  if ((*server)->metrics_port() != 0) {
+    std::printf("parapath_server metrics on %s:%d\n",
+                config.metrics_listen.substr(0, config.metrics_listen.rfind(':')).c_str(),
+                (*server)->metrics_port());
+  }
+  std::fflush(stdout);
   const bool tls = !config.tls_cert_file.empty();
   const bool auth = !config.auth_token_file.empty();
   spdlog::info("transport {}; Planner calls {}",
@@ -122,13 +129,6 @@ int main(int argc, char** argv) {
         "the port can plan and store scenes (see --tls-cert, --auth-token-file)",
         config.listen);
   }
-  std::printf("parapath_server listening on %s:%d\n", host.c_str(), (*server)->port());
-  if ((*server)->metrics_port() != 0) {
-    std::printf("parapath_server metrics on %s:%d\n",
-                config.metrics_listen.substr(0, config.metrics_listen.rfind(':')).c_str(),
-                (*server)->metrics_port());
-  }
-  std::fflush(stdout);
   spdlog::info("serving on port {} with {} mapper threads", (*server)->port(),
                config.threads);
 

@@ -70,8 +70,9 @@ parapath_test(server_process_test.cc
   LIBS parapath_grpc parapath_convert parapath_core parapath_test_health_grpc
        parapath_test_reflection_grpc)
 target_compile_definitions(server_process_test PRIVATE
-  PARAPATH_SERVER="$<TARGET_FILE:parapath_server>")
-add_dependencies(server_process_test parapath_server)
+  PARAPATH_SERVER="$<TARGET_FILE:parapath_server>"
+  PARAPATH_HEALTH_PROBE="$<TARGET_FILE:parapath_health_probe>")
+add_dependencies(server_process_test parapath_server parapath_health_probe)
 
 # The sample clients (client/python, client/node, buf curl from tools/buf)
 # against a parapath_server child on port 0: the same paths as the embedded

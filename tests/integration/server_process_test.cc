@@ -1,13 +1,17 @@
 // The parapath_server binary as a child process on 127.0.0.1:0: it announces
 // its port on stdout, answers health and reflection, plans like the embedded
 // planner, and stops cleanly on SIGTERM and SIGINT: a call in flight completes
-// OK, new calls are UNAVAILABLE, and the process exits 0 within a few seconds.
+// OK, new calls are UNAVAILABLE, and the process exits 0 within a few seconds;
+// under load, every call accepted before the signal completes. With TLS and a
+// token file, health and reflection stay open while Planner calls need the
+// token, and a file it cannot read stops it at start-up naming the flag.
 //
 // The child is started with posix_spawn; its stdout (the "listening on" line,
 // then spdlog's log) is read on a thread until it closes.
 
 #include <arpa/inet.h>
 #include <fcntl.h>
+#include <poll.h>
 #include <netinet/in.h>
 #include <signal.h>
 #include <spawn.h>
@@ -22,6 +26,7 @@
 #include <chrono>
 #include <condition_variable>
 #include <cstdio>
+#include <cstdlib>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -29,11 +34,13 @@
 #include <string>
 #include <thread>
 #include <tuple>
+#include <utility>
 #include <vector>
 
 #include "absl/strings/match.h"
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
 #include "core/planner.h"
 #include "core/thread_pool.h"
 #include "google/protobuf/descriptor.pb.h"
@@ -44,6 +51,7 @@
 #include "parapath/v1/planner.grpc.pb.h"
 #include "proto/convert.h"
 #include "tests/integration/server_test_util.h"
+#include "tests/integration/test_certificates.h"
 
 extern char** environ;
 
@@ -553,6 +561,305 @@ TEST(ServerProcess, CallsDuringTheDrainAreUnavailableNotCancelled) {
       EXPECT_TRUE(code == grpc::StatusCode::OK || code == grpc::StatusCode::UNAVAILABLE)
           << count << " calls ended with code " << code;
     }
+  }
+}
+
+// ---- SIGTERM under load ----
+
+// One call thread, a ~1 s PlanPath running on it and 16 more calls of every
+// streaming and unary kind admitted behind it (queued: parapath_calls_in_flight
+// counts them). SIGTERM then: every one of the 17 accepted calls completes OK
+// and whole, calls made after the signal are UNAVAILABLE (the first few may
+// still be accepted before the signal is handled; those complete OK too), and
+// the process exits 0.
+TEST(ServerProcess, SigtermDuringLoadCompletesEveryAcceptedCall) {
+  ServerProcess server;
+  ASSERT_NO_FATAL_FAILURE(
+      server.Start({"--log-level", "warn", "--metrics-listen", "127.0.0.1:0",
+                    "--call-threads", "1", "--shutdown-grace-ms", "60000"}));
+  std::shared_ptr<grpc::Channel> channel = LocalChannel(server.port());
+  auto stub = v1::Planner::NewStub(channel);
+  constexpr auto kTimeout = std::chrono::seconds(60);
+
+  std::atomic<bool> blocker_done{false};
+  grpc::Status blocker_status;
+  std::thread blocker([&] {
+    v1::PlanResponse response;
+    blocker_status = PlanPathOn(channel, GridRequest(70, 9000), &response, kTimeout);
+    blocker_done = true;
+  });
+  ASSERT_TRUE(WaitFor([&] { return server.Metric("parapath_calls_in_flight") >= 1.0; },
+                      std::chrono::seconds(5)));
+
+  // 1,604 edges at 3,600 slices: tens of milliseconds a query.
+  const v1::PlanRequest request = GridRequest(20, 3600);
+  v1::PlanBatchRequest batch;
+  *batch.mutable_scene() = request.scene();
+  *batch.mutable_options() = request.options();
+  for (int i = 0; i < 3; ++i) {
+    v1::Query* q = batch.add_queries();
+    *q->mutable_start() = request.start();
+    *q->mutable_goal() = request.goal();
+  }
+  constexpr int kQueued = 16;
+  std::vector<grpc::Status> statuses(kQueued);
+  std::vector<std::string> problems(kQueued);  // Incomplete answers.
+  std::vector<std::thread> calls;
+  for (int i = 0; i < kQueued; ++i) {
+    calls.emplace_back([&, i] {
+      grpc::ClientContext context;
+      context.set_deadline(std::chrono::system_clock::now() + kTimeout);
+      if (i % 4 < 2) {
+        v1::PlanResponse response;
+        statuses[i] = stub->PlanPath(&context, request, &response);
+        if (statuses[i].ok() && response.stats().theta_slices() != 3600) {
+          problems[i] = "PlanPath answered without its stats";
+        }
+      } else if (i % 4 == 2) {
+        auto reader = stub->StreamCps(&context, request);
+        v1::CpsChunk chunk;
+        uint32_t slices_done = 0;
+        while (reader->Read(&chunk)) slices_done = chunk.slices_done();
+        statuses[i] = reader->Finish();
+        if (statuses[i].ok() && slices_done != 3600) {
+          problems[i] = absl::StrCat("StreamCps ended at slice ", slices_done);
+        }
+      } else {
+        auto reader = stub->PlanBatch(&context, batch);
+        v1::PlanResponse response;
+        int answers = 0;
+        while (reader->Read(&response)) ++answers;
+        statuses[i] = reader->Finish();
+        if (statuses[i].ok() && answers != 3) {
+          problems[i] = absl::StrCat("PlanBatch gave ", answers, " answers of 3");
+        }
+      }
+    });
+  }
+  const bool all_admitted = WaitFor(
+      [&] { return server.Metric("parapath_calls_in_flight") >= 1.0 + kQueued; },
+      std::chrono::seconds(5));
+  const bool blocker_running = !blocker_done;
+  server.Signal(SIGTERM);
+
+  // Calls after the signal, on new connections and on the loaded one, one
+  // every 10 ms, each on its own thread: one that the server accepted before
+  // it handled the signal waits behind the queue and must complete OK.
+  constexpr int kAfter = 20;
+  std::vector<grpc::StatusCode> after(kAfter, grpc::StatusCode::UNKNOWN);
+  std::vector<std::thread> probes;
+  for (int i = 0; i < kAfter; ++i) {
+    probes.emplace_back([&, i] {
+      v1::PlanResponse response;
+      after[i] = PlanPathOn(i % 2 == 0 ? LocalChannel(server.port()) : channel,
+                            EmptyRoomRequest(), &response, kTimeout)
+                     .error_code();
+    });
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  const bool drain_outlasted_probes = server.Metric("parapath_calls_in_flight") >= 1.0;
+  for (std::thread& call : calls) call.join();
+  for (std::thread& probe : probes) probe.join();
+  blocker.join();
+  ASSERT_TRUE(all_admitted) << "the queued calls never all showed as in flight";
+  ASSERT_TRUE(blocker_running) << "the blocking call ended before the signal";
+  EXPECT_TRUE(blocker_status.ok()) << StatusText(blocker_status);
+  for (int i = 0; i < kQueued; ++i) {
+    SCOPED_TRACE(absl::StrCat("accepted call ", i));
+    EXPECT_TRUE(statuses[i].ok()) << StatusText(statuses[i]);
+    EXPECT_TRUE(problems[i].empty()) << problems[i];
+  }
+  if (drain_outlasted_probes) {
+    for (int i = 0; i < kAfter; ++i) {
+      SCOPED_TRACE(absl::StrCat("call ", i, " after the signal"));
+      EXPECT_TRUE(after[i] == grpc::StatusCode::OK ||
+                  after[i] == grpc::StatusCode::UNAVAILABLE)
+          << "code " << after[i];
+      // From 100 ms after the signal on, the drain has surely begun.
+      if (i >= kAfter / 2) {
+        EXPECT_EQ(after[i], grpc::StatusCode::UNAVAILABLE);
+      }
+    }
+  } else {
+    std::printf("machine too slow: the drain ended before the calls after the signal\n");
+  }
+  channel.reset();
+  ExpectExitedZero(&server, std::chrono::seconds(10));
+}
+
+// ---- Security: TLS, tokens and start-up errors ----
+
+// Runs PARAPATH_SERVER `flags`... to its exit (it must exit within 10 s);
+// returns its exit status and its stdout and stderr together.
+std::pair<int, std::string> RunToExit(std::vector<std::string> flags) {
+  flags.insert(flags.begin(), PARAPATH_SERVER);
+  std::vector<char*> argv;
+  for (std::string& arg : flags) argv.push_back(arg.data());
+  argv.push_back(nullptr);
+  int out[2];
+  if (pipe2(out, O_CLOEXEC) != 0) return {-1, "pipe failed"};
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_adddup2(&actions, out[1], STDOUT_FILENO);
+  posix_spawn_file_actions_adddup2(&actions, out[1], STDERR_FILENO);
+  pid_t pid = -1;
+  const int spawned = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  close(out[1]);
+  if (spawned != 0) {
+    close(out[0]);
+    return {-1, "posix_spawn failed"};
+  }
+  std::string output;
+  const Clock::time_point give_up = Clock::now() + std::chrono::seconds(10);
+  char buffer[4096];
+  for (;;) {
+    pollfd p{out[0], POLLIN, 0};
+    if (Clock::now() > give_up) {
+      kill(pid, SIGKILL);
+      output += "\n(killed: still running after 10 s)";
+      break;
+    }
+    if (poll(&p, 1, 100) <= 0) continue;
+    const ssize_t n = read(out[0], buffer, sizeof(buffer));
+    if (n <= 0) break;
+    output.append(buffer, static_cast<size_t>(n));
+  }
+  close(out[0]);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return {status, output};
+}
+
+class ServerProcessSecurity : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    absl::StatusOr<integration::TestCertificates> made =
+        integration::TestCertificates::Make();
+    if (made.ok()) {
+      certs_ = new integration::TestCertificates(*std::move(made));
+    } else {
+      error_ = new std::string(made.status().ToString());
+    }
+  }
+  static void TearDownTestSuite() {
+    delete certs_;
+    certs_ = nullptr;
+    delete error_;
+    error_ = nullptr;
+  }
+  void SetUp() override {
+    ASSERT_NE(certs_, nullptr) << "making the test certificates failed: "
+                               << (error_ != nullptr ? *error_ : "");
+  }
+
+  static std::shared_ptr<grpc::Channel> TlsChannel(int port) {
+    grpc::SslCredentialsOptions options;
+    options.pem_root_certs = certs_->Read("ca.pem");
+    return grpc::CreateChannel(absl::StrCat("127.0.0.1:", port),
+                               grpc::SslCredentials(options));
+  }
+
+  static integration::TestCertificates* certs_;
+  static std::string* error_;
+};
+
+integration::TestCertificates* ServerProcessSecurity::certs_ = nullptr;
+std::string* ServerProcessSecurity::error_ = nullptr;
+
+constexpr char kProcessToken[] = "process-token-0123456789abcdef";
+
+// Over TLS with a token file: Planner calls need the token; health and
+// reflection answer without one (docs/security.md); parapath_health_probe
+// checks health over TLS. The log says what is on.
+TEST_F(ServerProcessSecurity, TlsWithATokenKeepsHealthAndReflectionOpen) {
+  ServerProcess server;
+  ASSERT_NO_FATAL_FAILURE(server.Start(
+      {"--tls-cert", certs_->Path("server.pem"), "--tls-key", certs_->Path("server.key"),
+       "--auth-token-file", certs_->Write("process-tokens", kProcessToken)}));
+  std::shared_ptr<grpc::Channel> channel = TlsChannel(server.port());
+  EXPECT_TRUE(WaitFor(
+      [&] {
+        return absl::StrContains(server.output(),
+                                 "transport TLS; Planner calls need a bearer token");
+      },
+      std::chrono::seconds(5)))
+      << server.output();
+
+  auto stub = v1::Planner::NewStub(channel);
+  {
+    grpc::ClientContext context;
+    context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(10));
+    v1::PlanResponse response;
+    const grpc::Status s = stub->PlanPath(&context, EmptyRoomRequest(), &response);
+    EXPECT_EQ(s.error_code(), grpc::StatusCode::UNAUTHENTICATED) << StatusText(s);
+  }
+  {
+    grpc::ClientContext context;
+    context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(10));
+    context.AddMetadata("authorization", absl::StrCat("Bearer ", kProcessToken));
+    v1::PlanResponse response;
+    const grpc::Status s = stub->PlanPath(&context, EmptyRoomRequest(), &response);
+    ASSERT_TRUE(s.ok()) << StatusText(s);
+    EXPECT_EQ(response.status(), v1::FOUND);
+  }
+  HealthResponse::ServingStatus serving = HealthResponse::UNKNOWN;
+  const grpc::Status health = HealthCheck(channel, "parapath.v1.Planner", &serving);
+  ASSERT_TRUE(health.ok()) << StatusText(health);
+  EXPECT_EQ(serving, HealthResponse::SERVING);
+
+  namespace reflection = grpc::reflection::v1alpha;
+  auto reflect = reflection::ServerReflection::NewStub(channel);
+  reflection::ServerReflectionRequest request;
+  request.set_list_services("");
+  absl::StatusOr<reflection::ServerReflectionResponse> listed =
+      Reflect(reflect.get(), request);
+  ASSERT_TRUE(listed.ok()) << listed.status();
+  EXPECT_GT(listed->list_services_response().service_size(), 0);
+
+  // parapath_health_probe over TLS (it has no token flag: health needs none).
+  const std::string probe =
+      absl::StrCat(PARAPATH_HEALTH_PROBE, " --addr 127.0.0.1:", server.port());
+  EXPECT_EQ(std::system((probe + " --tls-ca " + certs_->Path("ca.pem") +
+                         " >/dev/null 2>&1")
+                            .c_str()),
+            0);
+  EXPECT_NE(std::system((probe + " >/dev/null 2>&1").c_str()), 0)
+      << "a plaintext probe was answered by a TLS server";
+  server.Signal(SIGTERM);
+  ExpectExitedZero(&server, std::chrono::seconds(10));
+}
+
+TEST_F(ServerProcessSecurity, UnreadableOrBadFilesStopTheStartNamingTheFlag) {
+  const std::string missing = certs_->Path("missing.pem");
+  const std::string cert = certs_->Path("server.pem");
+  const std::string key = certs_->Path("server.key");
+  struct Case {
+    std::vector<std::string> flags;
+    std::string expected;  // The line on stderr.
+  };
+  const std::vector<Case> cases = {
+      {{"--tls-cert", missing, "--tls-key", key},
+       absl::StrCat("--tls-cert ", missing, ": cannot read")},
+      {{"--tls-cert", cert, "--tls-key", missing},
+       absl::StrCat("--tls-key ", missing, ": cannot read")},
+      {{"--tls-cert", cert, "--tls-key", certs_->Path("client.key")},
+       "--tls-key " + certs_->Path("client.key") + ": does not match"},
+      {{"--tls-cert", cert, "--tls-key", key, "--tls-client-ca", missing},
+       absl::StrCat("--tls-client-ca ", missing, ": cannot read")},
+      {{"--tls-cert", cert}, "--tls-cert needs --tls-key"},
+      {{"--auth-token-file", missing}, absl::StrCat("--auth-token-file ", missing)},
+      {{"--auth-token-file", certs_->dir()}, "--auth-token-file " + certs_->dir()},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(absl::StrJoin(c.flags, " "));
+    std::vector<std::string> flags = {"--listen", "127.0.0.1:0"};
+    flags.insert(flags.end(), c.flags.begin(), c.flags.end());
+    const auto [status, output] = RunToExit(flags);
+    ASSERT_TRUE(WIFEXITED(status)) << output;
+    EXPECT_EQ(WEXITSTATUS(status), 2) << output;
+    EXPECT_TRUE(absl::StrContains(output, "parapath_server: " + c.expected)) << output;
+    EXPECT_FALSE(absl::StrContains(output, "listening on")) << output;
   }
 }
 
