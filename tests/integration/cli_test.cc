@@ -32,6 +32,7 @@
 #include "parapath/v1/plan.pb.h"
 #include "parapath/v1/queries.pb.h"
 #include "proto/json.h"
+#include "tests/integration/test_certificates.h"
 #include "tests/unit/render/svg_dom.h"
 
 #ifndef PARAPATH_CLI
@@ -423,11 +424,19 @@ TEST(CliErrors, HelpExitsWithZero) {
 
 // ---- --server: the same commands against a parapath_server subprocess ---------
 
-// parapath_server --listen 127.0.0.1:0 as a child process; the port is read
-// from its "parapath_server listening on HOST:PORT" line. SIGTERM at the end.
+// parapath_server --listen 127.0.0.1:0 `flags`... as a child process; the
+// port is read from its "parapath_server listening on HOST:PORT" line.
+// SIGTERM at the end.
 class ServerProcess {
  public:
-  ServerProcess() {
+  explicit ServerProcess(const std::vector<std::string>& flags = {}) {
+    std::vector<std::string> args = {PARAPATH_SERVER, "--listen",    "127.0.0.1:0",
+                                     "--threads",     "2",           "--log-level",
+                                     "warn"};
+    args.insert(args.end(), flags.begin(), flags.end());
+    std::vector<char*> argv;
+    for (std::string& arg : args) argv.push_back(arg.data());
+    argv.push_back(nullptr);
     int out[2];
     if (pipe(out) != 0) return;
     pid_ = fork();
@@ -435,8 +444,7 @@ class ServerProcess {
       dup2(out[1], STDOUT_FILENO);
       close(out[0]);
       close(out[1]);
-      execl(PARAPATH_SERVER, PARAPATH_SERVER, "--listen", "127.0.0.1:0", "--threads", "2",
-            "--log-level", "warn", static_cast<char*>(nullptr));
+      execv(PARAPATH_SERVER, argv.data());
       _exit(127);
     }
     close(out[1]);
@@ -754,6 +762,119 @@ TEST(CliServerErrors, UnreachableServerExitsWithOne) {
         << run.err;
     EXPECT_TRUE(absl::StrContains(run.err, "[UNAVAILABLE]")) << run.err;
   }
+}
+
+// --- TLS and bearer tokens (--tls-ca, --tls-cert, --tls-key, --auth-token-file)
+
+class CliServerSecurity : public testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    absl::StatusOr<integration::TestCertificates> made =
+        integration::TestCertificates::Make();
+    if (made.ok()) {
+      certs_ = new integration::TestCertificates(*std::move(made));
+    } else {
+      error_ = new std::string(made.status().ToString());
+    }
+  }
+  static void TearDownTestSuite() {
+    delete certs_;
+    certs_ = nullptr;
+    delete error_;
+    error_ = nullptr;
+  }
+  void SetUp() override {
+    ASSERT_NE(certs_, nullptr) << "making the test certificates failed: "
+                               << (error_ != nullptr ? *error_ : "");
+  }
+  static integration::TestCertificates* certs_;
+  static std::string* error_;
+};
+
+integration::TestCertificates* CliServerSecurity::certs_ = nullptr;
+std::string* CliServerSecurity::error_ = nullptr;
+
+TEST_F(CliServerSecurity, PlansOverTlsWithATokenAndFailsWithoutEither) {
+  const std::string token_file =
+      certs_->Write("cli-token", "# the fleet's token\ncli-token-0123456789abcdef\n");
+  ServerProcess server({"--tls-cert", certs_->Path("server.pem"), "--tls-key",
+                        certs_->Path("server.key"), "--auth-token-file", token_file});
+  ASSERT_FALSE(server.target().empty()) << server.first_line();
+  const std::string request = Example("two_boxes.request.json");
+  const CliRun embedded = RunCli({"plan", request});
+  ASSERT_EQ(embedded.exit_code, 0) << embedded.err;
+
+  const CliRun served = RunCli({"plan", request, "--server", server.target(), "--tls-ca",
+                                certs_->Path("ca.pem"), "--auth-token-file", token_file});
+  EXPECT_EQ(served.exit_code, 0) << served.err;
+  EXPECT_EQ(WithoutTimings(served.out), WithoutTimings(embedded.out));
+
+  // StreamCps and PlanBatch (with its PutScene) carry the token too.
+  const CliRun cps = RunCli({"cps", request, "--server", server.target(), "--tls-ca",
+                             certs_->Path("ca.pem"), "--auth-token-file", token_file});
+  EXPECT_EQ(cps.exit_code, 0) << cps.err;
+  const CliRun batch = RunCli(
+      {"batch", WriteTemp("tls.scene.json", kSquareScene),
+       WriteTemp("tls.queries.json",
+                 R"({"queries": [{"start": {"x": 1, "y": 1}, "goal": {"x": 9, "y": 1}}]})"),
+       "--server", server.target(), "--tls-ca", certs_->Path("ca.pem"),
+       "--auth-token-file", token_file});
+  EXPECT_EQ(batch.exit_code, 0) << batch.err;
+  EXPECT_EQ(Lines(batch.out).size(), 1u) << batch.out;
+
+  const CliRun no_token = RunCli(
+      {"plan", request, "--server", server.target(), "--tls-ca", certs_->Path("ca.pem")});
+  EXPECT_EQ(no_token.exit_code, 1);
+  EXPECT_TRUE(absl::StrContains(no_token.err, "[UNAUTHENTICATED]")) << no_token.err;
+  EXPECT_TRUE(no_token.out.empty()) << no_token.out;
+
+  const CliRun no_tls = RunCli(
+      {"plan", request, "--server", server.target(), "--auth-token-file", token_file});
+  EXPECT_EQ(no_tls.exit_code, 1);
+  EXPECT_TRUE(absl::StrContains(no_tls.err, "[UNAVAILABLE]")) << no_tls.err;
+
+  const CliRun wrong_ca =
+      RunCli({"plan", request, "--server", server.target(), "--tls-ca",
+              certs_->Path("other_ca.pem"), "--auth-token-file", token_file});
+  EXPECT_EQ(wrong_ca.exit_code, 1);
+  EXPECT_TRUE(absl::StrContains(wrong_ca.err, "[UNAVAILABLE]")) << wrong_ca.err;
+}
+
+TEST_F(CliServerSecurity, PresentsAClientCertificateForMutualTls) {
+  ServerProcess server({"--tls-cert", certs_->Path("server.pem"), "--tls-key",
+                        certs_->Path("server.key"), "--tls-client-ca",
+                        certs_->Path("ca.pem")});
+  ASSERT_FALSE(server.target().empty()) << server.first_line();
+  const std::string request = Example("two_boxes.request.json");
+  const CliRun with_cert =
+      RunCli({"plan", request, "--server", server.target(), "--tls-ca",
+              certs_->Path("ca.pem"), "--tls-cert", certs_->Path("client.pem"),
+              "--tls-key", certs_->Path("client.key")});
+  EXPECT_EQ(with_cert.exit_code, 0) << with_cert.err;
+  const CliRun without = RunCli(
+      {"plan", request, "--server", server.target(), "--tls-ca", certs_->Path("ca.pem")});
+  EXPECT_EQ(without.exit_code, 1);
+  EXPECT_TRUE(absl::StrContains(without.err, "[UNAVAILABLE]")) << without.err;
+}
+
+TEST_F(CliServerSecurity, CredentialFlagErrors) {
+  const std::string request = Example("two_boxes.request.json");
+  const std::string missing = certs_->Path("missing.pem");
+  // A file that cannot be read: exit 1, naming the flag.
+  CliRun run = RunCli({"plan", request, "--server", "127.0.0.1:1", "--tls-ca", missing});
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_TRUE(absl::StrContains(run.err, "--tls-ca " + missing + ": cannot read"))
+      << run.err;
+  run = RunCli(
+      {"plan", request, "--server", "127.0.0.1:1", "--auth-token-file", missing});
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_TRUE(absl::StrContains(run.err, "--auth-token-file " + missing)) << run.err;
+  // Usage errors: exit 2.
+  run = RunCli({"plan", request, "--tls-ca", certs_->Path("ca.pem")});
+  EXPECT_EQ(run.exit_code, 2) << "--tls-ca without --server: " << run.err;
+  run = RunCli({"plan", request, "--server", "127.0.0.1:1", "--tls-cert",
+                certs_->Path("client.pem")});
+  EXPECT_EQ(run.exit_code, 2) << "--tls-cert without --tls-key: " << run.err;
 }
 
 // --- --svg: the drawing (client/render/svg_render.h) -------------------------
