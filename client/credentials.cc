@@ -19,7 +19,8 @@ absl::StatusOr<std::string> ReadFile(absl::string_view flag, const std::string& 
     return absl::InvalidArgumentError(
         absl::StrCat(flag, " ", path, ": cannot read: ", std::strerror(errno)));
   }
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::string text((std::istreambuf_iterator<char>(in)),
+                   std::istreambuf_iterator<char>());
   if (in.bad()) {
     return absl::InvalidArgumentError(absl::StrCat(flag, " ", path, ": read error"));
   }

@@ -42,9 +42,9 @@ absl::StatusOr<BearerTokens> BearerTokens::FromText(absl::string_view text,
     if (token.empty() || token.front() == '#') continue;
     for (const char c : token) {
       if (c <= ' ' || c == 0x7f) {
-        return absl::InvalidArgumentError(absl::StrCat(
-            source, ": line ", line_number,
-            ": a token may not hold spaces or control characters"));
+        return absl::InvalidArgumentError(
+            absl::StrCat(source, ": line ", line_number,
+                         ": a token may not hold spaces or control characters"));
       }
     }
     if (token.size() < kMinTokenBytes) {
@@ -73,7 +73,8 @@ absl::Status BearerTokens::Check(const std::string* authorization) const {
     return absl::UnauthenticatedError(
         "authorization: not a bearer token (expected \"Bearer <token>\")");
   }
-  const Digest presented = Sha256(absl::StripAsciiWhitespace(value.substr(kScheme.size())));
+  const Digest presented =
+      Sha256(absl::StripAsciiWhitespace(value.substr(kScheme.size())));
   // Every accepted digest is compared, so the time does not say which one
   // (if any) matched.
   bool accepted = false;

@@ -47,7 +47,8 @@ int main(int argc, char** argv) {
   app.add_option("--tls-ca", ca_file, "Connect with TLS, trusting these PEM CAs");
   CLI::Option* cert_flag =
       app.add_option("--tls-cert", cert_file, "Client certificate (PEM), mutual TLS");
-  CLI::Option* key_flag = app.add_option("--tls-key", key_file, "Key (PEM) of --tls-cert");
+  CLI::Option* key_flag =
+      app.add_option("--tls-key", key_file, "Key (PEM) of --tls-cert");
   cert_flag->needs(key_flag);
   key_flag->needs(cert_flag);
   app.add_option("--tls-server-name", server_name,

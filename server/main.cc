@@ -118,9 +118,9 @@ int main(int argc, char** argv) {
   const bool tls = !config.tls_cert_file.empty();
   const bool auth = !config.auth_token_file.empty();
   spdlog::info("transport {}; Planner calls {}",
-               !tls                                  ? "plaintext"
-               : config.tls_client_ca_file.empty()   ? "TLS"
-                                                     : "mutual TLS (client certificates)",
+               !tls                                ? "plaintext"
+               : config.tls_client_ca_file.empty() ? "TLS"
+                                                   : "mutual TLS (client certificates)",
                auth ? "need a bearer token" : "need no token");
   const bool loopback = host == "127.0.0.1" || host == "localhost" || host == "[::1]";
   if (!loopback && !tls && !auth) {

@@ -28,16 +28,16 @@ absl::StatusOr<std::string> ReadFlagFile(absl::string_view flag,
         absl::StrCat(flag, " ", path, ": cannot read: not a regular file"));
   }
   if (static_cast<size_t>(info.st_size) > kMaxBytes) {
-    return absl::InvalidArgumentError(absl::StrCat(flag, " ", path, ": ", info.st_size,
-                                                   " bytes, over the limit of ",
-                                                   kMaxBytes));
+    return absl::InvalidArgumentError(absl::StrCat(
+        flag, " ", path, ": ", info.st_size, " bytes, over the limit of ", kMaxBytes));
   }
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     return absl::InvalidArgumentError(
         absl::StrCat(flag, " ", path, ": cannot read: ", std::strerror(errno)));
   }
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::string text((std::istreambuf_iterator<char>(in)),
+                   std::istreambuf_iterator<char>());
   if (in.bad()) {
     return absl::InvalidArgumentError(absl::StrCat(flag, " ", path, ": read error"));
   }

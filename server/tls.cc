@@ -35,9 +35,9 @@ int CountCertificates(const std::string& pem) {
 absl::Status CheckKeyMatches(const std::string& cert_pem, const std::string& key_pem,
                              const TlsFiles& files) {
   BIO* key_bio = BIO_new_mem_buf(key_pem.data(), static_cast<int>(key_pem.size()));
-  EVP_PKEY* key =
-      key_bio != nullptr ? PEM_read_bio_PrivateKey(key_bio, nullptr, nullptr, nullptr)
-                         : nullptr;
+  EVP_PKEY* key = key_bio != nullptr
+                      ? PEM_read_bio_PrivateKey(key_bio, nullptr, nullptr, nullptr)
+                      : nullptr;
   BIO_free(key_bio);
   if (key == nullptr) {
     ERR_clear_error();
@@ -93,8 +93,8 @@ absl::StatusOr<std::shared_ptr<grpc::ServerCredentials>> ServerCredentialsFromFi
     absl::StatusOr<std::string> ca = ReadFlagFile("--tls-client-ca", files.client_ca);
     if (!ca.ok()) return ca.status();
     if (CountCertificates(*ca) == 0) {
-      return absl::InvalidArgumentError(
-          absl::StrCat("--tls-client-ca ", files.client_ca, ": holds no PEM certificate"));
+      return absl::InvalidArgumentError(absl::StrCat("--tls-client-ca ", files.client_ca,
+                                                     ": holds no PEM certificate"));
     }
     options.pem_root_certs = *ca;
     options.client_certificate_request =

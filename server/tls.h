@@ -22,9 +22,11 @@
 namespace parapath {
 
 struct TlsFiles {
-  std::string cert;       // PEM certificate chain, leaf first; empty: plaintext.
-  std::string key;        // PEM private key of the leaf.
-  std::string client_ca;  // PEM CA certificates for client certificates; empty: none asked.
+  std::string cert;  // PEM certificate chain, leaf first; empty: plaintext.
+  std::string key;   // PEM private key of the leaf.
+  // PEM CA certificates that client certificates must chain to; empty: no
+  // client certificate is asked for.
+  std::string client_ca;
 };
 
 // Plaintext credentials when files.cert, files.key and files.client_ca are all

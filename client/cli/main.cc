@@ -11,7 +11,8 @@
 // (client/cli/server_backend.h); the output is the same either way, apart
 // from PlanStats timings. With --server, --tls-ca (and --tls-cert/--tls-key
 // for mutual TLS) connect over TLS and --auth-token-file sends a bearer token
-// (client/credentials.h); a file that cannot be read exits 1. Exit codes and error output: client/cli/commands.h.
+// (client/credentials.h); a file that cannot be read exits 1. Exit codes and error
+// output: client/cli/commands.h.
 // --svg draws the answer (scene, path, CPS) from the response messages
 // (client/render/svg_render.h), so it draws the same in both modes.
 
@@ -53,8 +54,9 @@ int Main(int argc, char** argv) {
   int threads = ThreadPool::HardwareThreads();
   uint32_t slices = 0;
   std::string server;
-  CLI::Option* server_flag = app.add_option(
-      "--server", server, "Plan on the parapath_server at HOST:PORT instead of in-process");
+  CLI::Option* server_flag =
+      app.add_option("--server", server,
+                     "Plan on the parapath_server at HOST:PORT instead of in-process");
   TlsClientFiles tls;
   std::string tls_server_name;
   std::string token_file;

@@ -94,8 +94,9 @@ v1::Scene ManySquares(int squares) {
   v1::Scene scene;
   int side = 1;
   while (side * side < squares) ++side;
-  SetPoints(scene.mutable_workspace()->mutable_points(),
-            {{0, -2}, {double(side), -2}, {double(side), double(side)}, {0, double(side)}});
+  SetPoints(
+      scene.mutable_workspace()->mutable_points(),
+      {{0, -2}, {double(side), -2}, {double(side), double(side)}, {0, double(side)}});
   for (int k = 0; k < squares; ++k) {
     const double x = k % side + 0.25;
     const double y = k / side + 0.25;
@@ -178,9 +179,10 @@ std::vector<Case> Cases() {
   for (const NumericField& f : NumericFields()) {
     for (const auto& [label, value] :
          {std::pair{"NaN", kNan}, {"+Inf", kInf}, {"-Inf", -kInf}}) {
-      cases.push_back({absl::StrCat(label, " in ", f.name),
-                       [set = f.set, value = value](v1::PlanRequest* r) { set(r, value); },
-                       kInvalid, f.field});
+      cases.push_back(
+          {absl::StrCat(label, " in ", f.name),
+           [set = f.set, value = value](v1::PlanRequest* r) { set(r, value); }, kInvalid,
+           f.field});
     }
   }
   cases.push_back({"coordinate 1e300 (finite, over the magnitude limit)",
@@ -207,24 +209,35 @@ std::vector<Case> Cases() {
                    [=](v1::PlanRequest* r) { workspace(r)->Clear(); }, kInvalid,
                    "scene.workspace.points"});
   cases.push_back({"1-point workspace ring",
-                   [=](v1::PlanRequest* r) { SetPoints(workspace(r), {{0, 0}}); },
+                   [=](v1::PlanRequest* r) {
+                     SetPoints(workspace(r), {{0, 0}});
+                   },
                    kInvalid, "scene.workspace.points"});
   cases.push_back({"2-point workspace ring",
-                   [=](v1::PlanRequest* r) { SetPoints(workspace(r), {{0, 0}, {10, 0}}); },
+                   [=](v1::PlanRequest* r) {
+                     SetPoints(workspace(r), {{0, 0}, {10, 0}});
+                   },
                    kInvalid, "scene.workspace.points"});
-  cases.push_back({"empty obstacle ring", [=](v1::PlanRequest* r) { obstacle(r)->Clear(); },
-                   kInvalid, "scene.obstacles[0].points"});
-  cases.push_back({"1-point obstacle ring",
-                   [=](v1::PlanRequest* r) { SetPoints(obstacle(r), {{5, 5}}); }, kInvalid,
+  cases.push_back({"empty obstacle ring",
+                   [=](v1::PlanRequest* r) { obstacle(r)->Clear(); }, kInvalid,
                    "scene.obstacles[0].points"});
+  cases.push_back({"1-point obstacle ring",
+                   [=](v1::PlanRequest* r) {
+                     SetPoints(obstacle(r), {{5, 5}});
+                   },
+                   kInvalid, "scene.obstacles[0].points"});
   cases.push_back({"2-point obstacle ring",
-                   [=](v1::PlanRequest* r) { SetPoints(obstacle(r), {{4, 4}, {6, 6}}); },
+                   [=](v1::PlanRequest* r) {
+                     SetPoints(obstacle(r), {{4, 4}, {6, 6}});
+                   },
                    kInvalid, "scene.obstacles[0].points"});
   cases.push_back({"empty wall", [=](v1::PlanRequest* r) { wall(r)->Clear(); }, kInvalid,
                    "scene.walls[0].points"});
   cases.push_back({"1-point wall",
-                   [=](v1::PlanRequest* r) { SetPoints(wall(r), {{2, 8}}); }, kInvalid,
-                   "scene.walls[0].points"});
+                   [=](v1::PlanRequest* r) {
+                     SetPoints(wall(r), {{2, 8}});
+                   },
+                   kInvalid, "scene.walls[0].points"});
   cases.push_back({"zero-area workspace (collinear points)",
                    [=](v1::PlanRequest* r) {
                      SetPoints(workspace(r), {{0, 0}, {5, 0}, {10, 0}});
@@ -237,11 +250,12 @@ std::vector<Case> Cases() {
                      SetPoints(workspace(r), {{0, 0}, {10, 10}, {10, 0}, {0, 10}});
                    },
                    kInvalid, "scene.workspace"});
-  cases.push_back({"duplicate consecutive workspace points",
-                   [=](v1::PlanRequest* r) {
-                     SetPoints(workspace(r), {{0, 0}, {10, 0}, {10, 0}, {10, 10}, {0, 10}});
-                   },
-                   kInvalid, "scene.workspace.points[2]"});
+  cases.push_back(
+      {"duplicate consecutive workspace points",
+       [=](v1::PlanRequest* r) {
+         SetPoints(workspace(r), {{0, 0}, {10, 0}, {10, 0}, {10, 10}, {0, 10}});
+       },
+       kInvalid, "scene.workspace.points[2]"});
   cases.push_back({"duplicate consecutive obstacle points",
                    [=](v1::PlanRequest* r) {
                      SetPoints(obstacle(r), {{4, 4}, {6, 4}, {6, 6}, {6, 6}, {4, 6}});
@@ -253,7 +267,9 @@ std::vector<Case> Cases() {
                    },
                    kInvalid, "scene.obstacles[0].points[4]"});
   cases.push_back({"zero-length wall (two equal points)",
-                   [=](v1::PlanRequest* r) { SetPoints(wall(r), {{2, 8}, {2, 8}}); },
+                   [=](v1::PlanRequest* r) {
+                     SetPoints(wall(r), {{2, 8}, {2, 8}});
+                   },
                    kInvalid, "scene.walls[0].points[1]"});
   cases.push_back({"wall with a zero-length segment in the middle",
                    [=](v1::PlanRequest* r) {
@@ -264,10 +280,10 @@ std::vector<Case> Cases() {
   // Endpoints.
   cases.push_back({"S = T", [](v1::PlanRequest* r) { *r->mutable_goal() = r->start(); },
                    kInvalid, "goal"});
-  cases.push_back({"no start", [](v1::PlanRequest* r) { r->clear_start(); }, kInvalid,
-                   "start"});
-  cases.push_back({"no goal", [](v1::PlanRequest* r) { r->clear_goal(); }, kInvalid,
-                   "goal"});
+  cases.push_back(
+      {"no start", [](v1::PlanRequest* r) { r->clear_start(); }, kInvalid, "start"});
+  cases.push_back(
+      {"no goal", [](v1::PlanRequest* r) { r->clear_goal(); }, kInvalid, "goal"});
   cases.push_back({"S outside the workspace",
                    [](v1::PlanRequest* r) { *r->mutable_start() = P(-1, 5); }, kInvalid,
                    "start"});
@@ -305,9 +321,10 @@ std::vector<Case> Cases() {
       {"theta_slices over the server's --max-slices (36,000)",
        [](v1::PlanRequest* r) { r->mutable_options()->set_theta_slices(36'001); },
        kExhausted, "options.theta_slices"});
-  cases.push_back({"negative robot_radius",
-                   [](v1::PlanRequest* r) { r->mutable_options()->set_robot_radius(-0.1); },
-                   kInvalid, "options.robot_radius"});
+  cases.push_back(
+      {"negative robot_radius",
+       [](v1::PlanRequest* r) { r->mutable_options()->set_robot_radius(-0.1); }, kInvalid,
+       "options.robot_radius"});
   cases.push_back({"unknown objective 99",
                    [](v1::PlanRequest* r) {
                      r->mutable_options()->set_objective(static_cast<v1::Objective>(99));
@@ -329,7 +346,8 @@ std::vector<Case> Cases() {
                    kExhausted, "scene"});
   cases.push_back({"10^6 edges in one wall",
                    [](v1::PlanRequest* r) {
-                     auto* points = r->mutable_scene()->mutable_walls(0)->mutable_points();
+                     auto* points =
+                         r->mutable_scene()->mutable_walls(0)->mutable_points();
                      points->Clear();
                      points->Reserve(1'000'001);
                      for (int i = 0; i <= 1'000'000; ++i) {
@@ -356,18 +374,18 @@ std::vector<Case> Cases() {
   cases.push_back(too_big);
 
   // Unknown scene id and a deadline that cannot be met.
-  cases.push_back({"unknown scene id",
-                   [](v1::PlanRequest* r) {
-                     r->set_scene_id("sha256:" + std::string(64, '0'));
-                   },
-                   Code::NOT_FOUND, "scene_id"});
+  cases.push_back(
+      {"unknown scene id",
+       [](v1::PlanRequest* r) { r->set_scene_id("sha256:" + std::string(64, '0')); },
+       Code::NOT_FOUND, "scene_id"});
   // gRPC rounds a deadline up to the next millisecond, and the base request
   // plans in well under one on loopback (answered OK when this case had it
   // unchanged): at 36,000 slices the planning takes several milliseconds, so
   // the deadline, not the clock's grain, decides.
-  Case deadline{"a 1 us deadline",
-                [](v1::PlanRequest* r) { r->mutable_options()->set_theta_slices(36'000); },
-                Code::DEADLINE_EXCEEDED, ""};
+  Case deadline{
+      "a 1 us deadline",
+      [](v1::PlanRequest* r) { r->mutable_options()->set_theta_slices(36'000); },
+      Code::DEADLINE_EXCEEDED, ""};
   deadline.deadline = std::chrono::microseconds(1);
   cases.push_back(deadline);
   return cases;

@@ -430,8 +430,8 @@ TEST(CliErrors, HelpExitsWithZero) {
 class ServerProcess {
  public:
   explicit ServerProcess(const std::vector<std::string>& flags = {}) {
-    std::vector<std::string> args = {PARAPATH_SERVER, "--listen",    "127.0.0.1:0",
-                                     "--threads",     "2",           "--log-level",
+    std::vector<std::string> args = {PARAPATH_SERVER, "--listen", "127.0.0.1:0",
+                                     "--threads",     "2",        "--log-level",
                                      "warn"};
     args.insert(args.end(), flags.begin(), flags.end());
     std::vector<char*> argv;
@@ -815,8 +815,9 @@ TEST_F(CliServerSecurity, PlansOverTlsWithATokenAndFailsWithoutEither) {
   EXPECT_EQ(cps.exit_code, 0) << cps.err;
   const CliRun batch = RunCli(
       {"batch", WriteTemp("tls.scene.json", kSquareScene),
-       WriteTemp("tls.queries.json",
-                 R"({"queries": [{"start": {"x": 1, "y": 1}, "goal": {"x": 9, "y": 1}}]})"),
+       WriteTemp(
+           "tls.queries.json",
+           R"({"queries": [{"start": {"x": 1, "y": 1}, "goal": {"x": 9, "y": 1}}]})"),
        "--server", server.target(), "--tls-ca", certs_->Path("ca.pem"),
        "--auth-token-file", token_file});
   EXPECT_EQ(batch.exit_code, 0) << batch.err;
@@ -865,8 +866,8 @@ TEST_F(CliServerSecurity, CredentialFlagErrors) {
   EXPECT_EQ(run.exit_code, 1);
   EXPECT_TRUE(absl::StrContains(run.err, "--tls-ca " + missing + ": cannot read"))
       << run.err;
-  run = RunCli(
-      {"plan", request, "--server", "127.0.0.1:1", "--auth-token-file", missing});
+  run =
+      RunCli({"plan", request, "--server", "127.0.0.1:1", "--auth-token-file", missing});
   EXPECT_EQ(run.exit_code, 1);
   EXPECT_TRUE(absl::StrContains(run.err, "--auth-token-file " + missing)) << run.err;
   // Usage errors: exit 2.

@@ -187,8 +187,8 @@ class TcpProxy {
   std::atomic<size_t> downstream_{0};
   std::thread acceptor_;
   std::mutex mu_;
-  std::vector<int> open_fds_;         // GUARDED_BY(mu_)
-  std::vector<std::thread> pumps_;    // GUARDED_BY(mu_)
+  std::vector<int> open_fds_;       // GUARDED_BY(mu_)
+  std::vector<std::thread> pumps_;  // GUARDED_BY(mu_)
 };
 
 v1::PlanRequest EmptyRoomRequest() {
@@ -400,8 +400,9 @@ TEST_F(FaultTest, UnaryCallsCancelledDuringMappingStopTheWork) {
       }
     });
     // Mapping: admitted, and the mapper pool busy for a while.
-    const bool mapping = WaitFor(
-        [&] { return Metric("parapath_calls_in_flight") == 1.0; }, std::chrono::seconds(5));
+    const bool mapping =
+        WaitFor([&] { return Metric("parapath_calls_in_flight") == 1.0; },
+                std::chrono::seconds(5));
     const double cpu_before = ProcessCpuSeconds();
     std::this_thread::sleep_for(std::chrono::milliseconds(300));
     // Printed, not checked: on a shared machine the mapping gets what CPU it
@@ -441,8 +442,8 @@ TEST_F(FaultTest, CallCancelledWhileQueuedNeverMaps) {
     v1::PlanResponse response;
     queued_status = stub_->PlanPath(&queued_context, request, &response);
   });
-  const bool waiting = WaitFor(
-      [&] { return Metric("parapath_call_queue_depth") == 1.0; }, std::chrono::seconds(5));
+  const bool waiting = WaitFor([&] { return Metric("parapath_call_queue_depth") == 1.0; },
+                               std::chrono::seconds(5));
   queued_context.TryCancel();
   queued.join();
   EXPECT_TRUE(waiting) << Scrape();

@@ -196,8 +196,8 @@ class SecurityTest : public ::testing::Test {
   }
   static ServerConfig TokenConfig(ServerConfig config = Config()) {
     config.auth_token_file = certs_->Write(
-        "tokens", absl::StrCat("# accepted tokens\n", kToken, "\n\n  ", kRotatedToken,
-                               "  \n"));
+        "tokens",
+        absl::StrCat("# accepted tokens\n", kToken, "\n\n  ", kRotatedToken, "  \n"));
     return config;
   }
 
@@ -363,9 +363,8 @@ TEST_F(SecurityTest, MissingOrBadTokenIsUnauthenticatedForEveryPlannerRpc) {
   // work: every one was counted as UNAUTHENTICATED, none as anything else.
   EXPECT_TRUE(WaitFor([&] { return Metric("parapath_calls_in_flight") == 0.0; },
                       std::chrono::seconds(2)));
-  EXPECT_EQ(
-      Metric(R"(parapath_calls_total{method="PlanPath",code="UNAUTHENTICATED"})"),
-      static_cast<double>(bad.size()));
+  EXPECT_EQ(Metric(R"(parapath_calls_total{method="PlanPath",code="UNAUTHENTICATED"})"),
+            static_cast<double>(bad.size()));
   EXPECT_EQ(Metric(R"(parapath_calls_total{method="PlanPath",code="OK"})"), 0.0);
   EXPECT_EQ(Metric("parapath_scene_store_scenes"), 0.0);
 }
@@ -432,8 +431,8 @@ TEST_F(SecurityTest, StartRefusesBadFilesNamingTheFlag) {
     const char* flag;  // The message starts with it.
   };
   const std::vector<Case> cases = {
-      {"missing certificate file",
-       [&](ServerConfig* c) { c->tls_cert_file = missing; }, "--tls-cert"},
+      {"missing certificate file", [&](ServerConfig* c) { c->tls_cert_file = missing; },
+       "--tls-cert"},
       {"certificate file is a folder",
        [&](ServerConfig* c) { c->tls_cert_file = certs_->dir(); }, "--tls-cert"},
       {"certificate file holds no certificate",
@@ -492,8 +491,7 @@ TEST_F(SecurityTest, StartRefusesBadFilesNamingTheFlag) {
   config.auth_token_file = certs_->Write("short-secret", "s3cr3t\n");
   absl::StatusOr<std::unique_ptr<PlannerServer>> server = PlannerServer::Start(config);
   ASSERT_FALSE(server.ok());
-  EXPECT_FALSE(absl::StrContains(server.status().message(), "s3cr3t"))
-      << server.status();
+  EXPECT_FALSE(absl::StrContains(server.status().message(), "s3cr3t")) << server.status();
 }
 
 TEST_F(SecurityTest, ClientCredentialErrorsNameTheFlag) {

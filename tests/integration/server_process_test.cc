@@ -11,8 +11,8 @@
 
 #include <arpa/inet.h>
 #include <fcntl.h>
-#include <poll.h>
 #include <netinet/in.h>
+#include <poll.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/socket.h>
@@ -636,9 +636,9 @@ TEST(ServerProcess, SigtermDuringLoadCompletesEveryAcceptedCall) {
       }
     });
   }
-  const bool all_admitted = WaitFor(
-      [&] { return server.Metric("parapath_calls_in_flight") >= 1.0 + kQueued; },
-      std::chrono::seconds(5));
+  const bool all_admitted =
+      WaitFor([&] { return server.Metric("parapath_calls_in_flight") >= 1.0 + kQueued; },
+              std::chrono::seconds(5));
   const bool blocker_running = !blocker_done;
   server.Signal(SIGTERM);
 
@@ -820,10 +820,10 @@ TEST_F(ServerProcessSecurity, TlsWithATokenKeepsHealthAndReflectionOpen) {
   // parapath_health_probe over TLS (it has no token flag: health needs none).
   const std::string probe =
       absl::StrCat(PARAPATH_HEALTH_PROBE, " --addr 127.0.0.1:", server.port());
-  EXPECT_EQ(std::system((probe + " --tls-ca " + certs_->Path("ca.pem") +
-                         " >/dev/null 2>&1")
-                            .c_str()),
-            0);
+  EXPECT_EQ(
+      std::system(
+          (probe + " --tls-ca " + certs_->Path("ca.pem") + " >/dev/null 2>&1").c_str()),
+      0);
   EXPECT_NE(std::system((probe + " >/dev/null 2>&1").c_str()), 0)
       << "a plaintext probe was answered by a TLS server";
   server.Signal(SIGTERM);
