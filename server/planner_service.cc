@@ -60,7 +60,9 @@ class CallBase {
       : service_(service),
         deadline_(SteadyDeadline(context)),
         start_(Clock::now()),
-        authorization_(AuthorizationOf(context)) {
+        // Copied only when checked: most servers ask for no token.
+        authorization_(service->authenticates() ? AuthorizationOf(context)
+                                                : std::nullopt) {
     record_.method = method;
     record_.request_id = RequestIdOf(context);
   }

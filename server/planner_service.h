@@ -80,6 +80,8 @@ class PlannerService final : public v1::Planner::CallbackService {
   // value of its `authorization` metadata (nullptr when absent): OK when the
   // server asks no token, else BearerTokens::Check.
   [[nodiscard]] absl::Status Authenticate(const std::string* authorization) const;
+  // Whether calls need a bearer token.
+  [[nodiscard]] bool authenticates() const { return tokens_ != nullptr; }
   // Admits a call, or says why not (UNAVAILABLE while draining,
   // RESOURCE_EXHAUSTED over the limit).
   [[nodiscard]] absl::Status Admit();

@@ -436,14 +436,25 @@ TEST_F(FaultTest, CallCancelledWhileQueuedNeverMaps) {
     v1::PlanResponse response;
     first_status = stub_->PlanPath(&first_context, request, &response);
   });
-  ASSERT_TRUE(WaitFor([&] { return Metric("parapath_calls_in_flight") == 1.0; },
-                      std::chrono::seconds(5)));
+  // Running: admitted and taken off the call queue by the only call thread.
+  ASSERT_TRUE(WaitFor(
+      [&] {
+        const std::string text = Scrape();
+        return MetricValue(text, "parapath_calls_in_flight") == 1.0 &&
+               MetricValue(text, "parapath_call_queue_depth") == 0.0;
+      },
+      std::chrono::seconds(5)));
   std::thread queued([&] {
     v1::PlanResponse response;
     queued_status = stub_->PlanPath(&queued_context, request, &response);
   });
-  const bool waiting = WaitFor([&] { return Metric("parapath_call_queue_depth") == 1.0; },
-                               std::chrono::seconds(5));
+  const bool waiting = WaitFor(
+      [&] {
+        const std::string text = Scrape();
+        return MetricValue(text, "parapath_calls_in_flight") == 2.0 &&
+               MetricValue(text, "parapath_call_queue_depth") == 1.0;
+      },
+      std::chrono::seconds(5));
   queued_context.TryCancel();
   queued.join();
   EXPECT_TRUE(waiting) << Scrape();

@@ -253,13 +253,21 @@ TEST_F(SecurityTest, TlsServesAClientThatTrustsTheCa) {
   ASSERT_TRUE(health.ok()) << StatusText(health);
   EXPECT_EQ(serving, HealthResponse::SERVING);
 
-  // The same through PlannerClient, by the name the certificate carries.
+  // The same through PlannerClient, checking the certificate's DNS name.
+  // (By address and tls_server_name rather than "localhost:PORT": c-ares,
+  // gRPC's DNS resolver, leaks a few bytes per lookup under LeakSanitizer.)
   ClientOptions options;
   options.credentials = Tls("ca.pem");
-  PlannerClient client(absl::StrCat("localhost:", port()), options);
+  options.tls_server_name = "localhost";
+  PlannerClient client(absl::StrCat("127.0.0.1:", port()), options);
   absl::StatusOr<v1::PlanResponse> response = client.PlanPath(EmptyRoomRequest());
   ASSERT_TRUE(response.ok()) << response.status();
   EXPECT_EQ(response->status(), v1::FOUND);
+  options.tls_server_name = "other.example";
+  PlannerClient misnamed(absl::StrCat("127.0.0.1:", port()), options);
+  response = misnamed.PlanPath(EmptyRoomRequest());
+  EXPECT_EQ(response.status().code(), absl::StatusCode::kUnavailable)
+      << response.status();
 }
 
 TEST_F(SecurityTest, TlsRefusesAClientThatDoesNotTrustTheCa) {
