@@ -77,8 +77,9 @@ parapath_test(server_process_test.cc
   LIBS parapath_grpc parapath_convert parapath_core parapath_test_health_grpc
        parapath_test_reflection_grpc)
 target_compile_definitions(server_process_test PRIVATE
-  PARAPATH_SERVER="$<TARGET_FILE:parapath_server>")
-add_dependencies(server_process_test parapath_server)
+  PARAPATH_SERVER="$<TARGET_FILE:parapath_server>"
+  PARAPATH_HEALTH_PROBE="$<TARGET_FILE:parapath_health_probe>")
+add_dependencies(server_process_test parapath_server parapath_health_probe)
 
 # The sample clients (client/python, client/node, buf curl from tools/buf)
 # against a parapath_server child on port 0: the same paths as the embedded
@@ -118,3 +119,22 @@ parapath_test(cli3_test.cc LIBS parapath_convert)
 target_compile_definitions(cli3_test PRIVATE PARAPATH_CLI="$<TARGET_FILE:parapath>"
                            PARAPATH_SERVER="$<TARGET_FILE:parapath_server>")
 add_dependencies(cli3_test parapath parapath_server)
+# TLS, mutual TLS and bearer tokens (docs/security.md) on PlannerServers
+# in-process, with certificates made by the openssl program at run time
+# (tests/integration/test_certificates.h).
+parapath_test(security_test.cc
+  LIBS parapath_server_lib parapath_client_lib parapath_test_health_grpc)
+
+# The bad-input matrix: a table of spoiled requests over gRPC against one
+# in-process PlannerServer with the default limits; each gets its code and a
+# message naming the field, and the server keeps serving.
+parapath_test(bad_input_matrix_test.cc
+  LIBS parapath_server_lib parapath_grpc parapath_convert parapath_test_health_grpc)
+
+# Faults on an in-process PlannerServer: connections dropped mid-stream
+# (through a TCP proxy in the test), calls cancelled while mapping or queued,
+# and a storm of short-deadline calls; the server must stop the orphaned work
+# and keep serving. About 15 s.
+parapath_test(fault_test.cc
+  LIBS parapath_server_lib parapath_grpc parapath_convert parapath_test_health_grpc)
+set_tests_properties(fault_test PROPERTIES TIMEOUT 180)
