@@ -149,6 +149,61 @@ std::vector<std::pair<const char*, grpc::Status>> EveryRpc(
     }
     out.emplace_back("PlanBatch", reader->Finish());
   }
+  // The 3D calls: a 10^3 room with a cube in the middle.
+  v1::PlanRequest3 request3;
+  {
+    auto point = [](double x, double y, double z) {
+      v1::Point3 p;
+      p.set_x(x);
+      p.set_y(y);
+      p.set_z(z);
+      return p;
+    };
+    *request3.mutable_scene()->mutable_workspace()->mutable_min() = point(0, 0, 0);
+    *request3.mutable_scene()->mutable_workspace()->mutable_max() = point(10, 10, 10);
+    v1::Box3* box = request3.mutable_scene()->add_boxes();
+    *box->mutable_min() = point(4, 4, 4);
+    *box->mutable_max() = point(6, 6, 6);
+    *request3.mutable_start() = point(1, 5, 5);
+    *request3.mutable_goal() = point(9, 5, 5);
+    request3.mutable_options()->set_phi_slices(4);
+    request3.mutable_options()->set_theta_slices(90);
+  }
+  {
+    grpc::ClientContext context;
+    prepare(&context);
+    v1::PlanResponse3 response;
+    out.emplace_back("PlanPath3", stub->PlanPath3(&context, request3, &response));
+  }
+  {
+    grpc::ClientContext context;
+    prepare(&context);
+    v1::Cps3Grid grid;
+    out.emplace_back("ComputeCps3", stub->ComputeCps3(&context, request3, &grid));
+  }
+  {
+    grpc::ClientContext context;
+    prepare(&context);
+    v1::PutScene3Request put;
+    *put.mutable_scene() = request3.scene();
+    v1::PutScene3Response response;
+    out.emplace_back("PutScene3", stub->PutScene3(&context, put, &response));
+  }
+  {
+    grpc::ClientContext context;
+    prepare(&context);
+    v1::PlanBatch3Request batch;
+    *batch.mutable_scene() = request3.scene();
+    *batch.mutable_options() = request3.options();
+    v1::Query3* q = batch.add_queries();
+    *q->mutable_start() = request3.start();
+    *q->mutable_goal() = request3.goal();
+    auto reader = stub->PlanBatch3(&context, batch);
+    v1::PlanResponse3 response;
+    while (reader->Read(&response)) {
+    }
+    out.emplace_back("PlanBatch3", reader->Finish());
+  }
   return out;
 }
 
