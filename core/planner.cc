@@ -91,12 +91,18 @@ absl::StatusOr<PlanResult> Plan(const Scene& scene, Point2 start, Point2 goal,
   CandidateRanking ranking(result.cps, options.objective, edges);
   const double required = RequiredClearance(options.robot_radius, frame.r_star());
   CpsPoint c;
+  // The best rejected candidate, for the error below.
+  CurveCheck closest_rejected;
+  closest_rejected.clearance = -1.0;
   while (ranking.Next(&c)) {
     if (absl::Status s = stop.Check(); !s.ok()) return s;
     ++result.stats.candidates_checked;
     const QuadraticBezier curve(start, frame.ControlPoint(c.theta, c.rho), goal);
     const CurveCheck check = CheckCurve(curve, edges);
-    if (check.collides || check.clearance < required) continue;
+    if (check.collides || check.clearance < required) {
+      if (check.clearance > closest_rejected.clearance) closest_rejected = check;
+      continue;
+    }
     PlannedPath path;
     path.start = start;
     path.control = curve.p1();
@@ -112,6 +118,29 @@ absl::StatusOr<PlanResult> Plan(const Scene& scene, Point2 start, Point2 goal,
     break;
   }
   result.stats.select_seconds = SecondsSince(t0);
+  if (!result.path.has_value() && !result.cps.IsFull()) {
+    // NO_PARABOLIC_PATH is a proof that rests on a full CPS. With clear area
+    // left, every candidate failing the closed-form check means the kernel and
+    // the verifier disagree (or the clear area holds only curves closer than
+    // the rounding margin): say so instead of claiming that no parabola exists.
+    if (result.stats.candidates_checked == 0) {
+      return absl::InternalError(absl::StrCat(
+          "planner: the CPS has clear area (fraction ", result.stats.clear_fraction,
+          ") but no candidate curve to offer; this is not a proof that no parabola "
+          "exists"));
+    }
+    return absl::InternalError(absl::StrCat(
+        "planner: the CPS has clear area (fraction ", result.stats.clear_fraction,
+        ") but none of its ", result.stats.candidates_checked,
+        " candidate curves passed the closed-form check (best: ",
+        closest_rejected.collides
+            ? absl::StrCat("meets ", EdgeOwner(scene, closest_rejected.nearest_edge))
+            : absl::StrCat("clearance ", closest_rejected.clearance, " from ",
+                           EdgeOwner(scene, closest_rejected.nearest_edge),
+                           " < required ", required),
+        "); this is a numerical limit of the planner, not a proof that no parabola "
+        "exists"));
+  }
   return result;
 }
 

@@ -8,8 +8,12 @@
 //   5. Return the first candidate that passes the closed-form check against
 //      every original edge with clearance >= RequiredClearance (path_verifier.h).
 //
-// FOUND and NO_PARABOLIC_PATH are answers, not errors. Errors are only bad
-// input (INVALID_ARGUMENT) and stopping (CANCELLED, DEADLINE_EXCEEDED).
+// FOUND and NO_PARABOLIC_PATH are answers, not errors; NO_PARABOLIC_PATH is
+// returned only with a full CPS (the proof). Errors are bad input
+// (INVALID_ARGUMENT), stopping (CANCELLED, DEADLINE_EXCEEDED), and INTERNAL
+// when the CPS has clear area but no candidate from it passes step 5 (the
+// kernel and the verifier disagree: a bug or a numerical limit, reported as
+// such rather than as a false proof).
 //
 // Thread-safe: concurrent calls share only the pool.
 

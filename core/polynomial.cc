@@ -28,6 +28,22 @@ double PolishCubicRoot(double a, double b, double c, double d, double x) {
 }  // namespace
 
 int SolveQuadratic(double a, double b, double c, double roots[2]) {
+  // The roots do not change when every coefficient is multiplied by the same
+  // power of two, and that scaling is exact: bring the largest coefficient
+  // into [1, 2), so that b^2 and 4ac cannot underflow (or overflow) unless the
+  // roots lie astronomically far out. Without it, coefficients around 1e-160
+  // give a discriminant of exactly 0 and a spurious double root (finding F1,
+  // docs/reliability.md). Results are unchanged whenever no intermediate
+  // under- or overflowed before.
+  const double largest = std::max({std::abs(a), std::abs(b), std::abs(c)});
+  if (largest > 0.0 && std::isfinite(largest)) {
+    const int e = std::ilogb(largest);
+    if (e != 0) {
+      a = std::scalbn(a, -e);
+      b = std::scalbn(b, -e);
+      c = std::scalbn(c, -e);
+    }
+  }
   if (a == 0.0) {
     if (b == 0.0) return 0;
     roots[0] = -c / b;

@@ -11,6 +11,8 @@ namespace parapath {
 // Real roots of a*x^2 + b*x + c = 0, written to roots[0..n), ascending.
 // Degrades to the linear case when a == 0; returns 0 roots when all
 // coefficients vanish (every x is a root: the caller handles that case).
+// Coefficients are first scaled by a common power of two (exact), so tiny or
+// huge ones (down to subnormals) give the same roots as moderate ones.
 int SolveQuadratic(double a, double b, double c, double roots[2]);
 
 // Real roots of a*x^3 + b*x^2 + c*x + d = 0, ascending, up to 3 of them.

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <initializer_list>
 #include <limits>
 
 #include "core/polynomial.h"
@@ -34,6 +35,35 @@ constexpr std::array<double, 8> kGlWeights = {
     0.1894506104550685, 0.1826034150449236, 0.1691565193950025, 0.1495959888165767,
     0.1246289712555339, 0.0951585116824928, 0.0622535239386479, 0.0271524594117541};
 
+// Finding F1 (docs/reliability.md): the closed forms below multiply up to four
+// coordinate differences (b^2 - 4ac of a quadratic whose coefficients are
+// cross products), so a curve and segment whose whole extent is below about
+// 1e-77 (a scene in tiny units, subnormal coordinates) underflow: a far
+// segment "intersects", an arc length is 0 / 0. Such inputs are moved to a
+// local origin and scaled by a power of two (exact) into [1, 2) first, and
+// lengths are scaled back. Inputs whose extent lies between 2^-200 and 2^200
+// never take this path, so their results are exactly those of the plain
+// formulas.
+constexpr int kMinPlainExponent = -200;
+constexpr int kMaxPlainExponent = 200;
+
+// 0 when the largest |coordinate - origin| of `points` lies within the plain
+// range (or is 0 or not finite), else its binary exponent.
+int RescaleExponent(std::initializer_list<Point2> points, Point2 origin) {
+  double largest = 0.0;
+  for (const Point2& p : points) {
+    largest = std::max({largest, std::abs(p.x - origin.x), std::abs(p.y - origin.y)});
+  }
+  if (!(largest > 0.0) || !std::isfinite(largest)) return 0;
+  const int e = std::ilogb(largest);
+  return e < kMinPlainExponent || e > kMaxPlainExponent ? e : 0;
+}
+
+// (p - origin) * 2^-e.
+Point2 Rescaled(Point2 p, Point2 origin, int e) {
+  return {std::scalbn(p.x - origin.x, -e), std::scalbn(p.y - origin.y, -e)};
+}
+
 }  // namespace
 
 Point2 QuadraticBezier::Eval(double s) const {
@@ -48,6 +78,11 @@ Point2 QuadraticBezier::Derivative(double s) const {
 Point2 QuadraticBezier::SecondDerivative() const { return 2.0 * (p0_ - 2.0 * p1_ + p2_); }
 
 double QuadraticBezier::ArcLength() const {
+  if (const int e = RescaleExponent({p1_, p2_}, p0_); e != 0) {
+    const QuadraticBezier local(Rescaled(p0_, p0_, e), Rescaled(p1_, p0_, e),
+                                Rescaled(p2_, p0_, e));
+    return std::scalbn(local.ArcLength(), e);
+  }
   const PowerForm f = ToPowerForm(p0_, p1_, p2_);
   const double m_norm = Norm(f.m);
   const double b_norm = Norm(f.b);
@@ -76,6 +111,11 @@ double QuadraticBezier::ArcLength() const {
 }
 
 double QuadraticBezier::Curvature(double s) const {
+  if (const int e = RescaleExponent({p1_, p2_}, p0_); e != 0) {
+    const QuadraticBezier local(Rescaled(p0_, p0_, e), Rescaled(p1_, p0_, e),
+                                Rescaled(p2_, p0_, e));
+    return std::scalbn(local.Curvature(s), -e);
+  }
   const Point2 d1 = Derivative(s);
   const double speed = Norm(d1);
   const double cross = std::abs(Cross(d1, SecondDerivative()));
@@ -85,6 +125,11 @@ double QuadraticBezier::Curvature(double s) const {
 }
 
 double QuadraticBezier::MaxCurvature() const {
+  if (const int e = RescaleExponent({p1_, p2_}, p0_); e != 0) {
+    const QuadraticBezier local(Rescaled(p0_, p0_, e), Rescaled(p1_, p0_, e),
+                                Rescaled(p2_, p0_, e));
+    return std::scalbn(local.MaxCurvature(), -e);
+  }
   const PowerForm f = ToPowerForm(p0_, p1_, p2_);
   const double mm = Dot(f.m, f.m);
   // Speed^2 is least at s* = -(B.M) / (2 |M|^2), clipped to [0, 1].
@@ -104,6 +149,11 @@ double QuadraticBezier::MaxCurvature() const {
 }
 
 bool QuadraticBezier::Intersects(const Segment2& seg) const {
+  if (const int e = RescaleExponent({p1_, p2_, seg.a, seg.b}, p0_); e != 0) {
+    const QuadraticBezier local(Rescaled(p0_, p0_, e), Rescaled(p1_, p0_, e),
+                                Rescaled(p2_, p0_, e));
+    return local.Intersects({Rescaled(seg.a, p0_, e), Rescaled(seg.b, p0_, e)});
+  }
   const PowerForm f = ToPowerForm(p0_, p1_, p2_);
   const Point2 d = seg.b - seg.a;
   const double dd = Dot(d, d);
@@ -140,6 +190,11 @@ bool QuadraticBezier::Intersects(const Segment2& seg) const {
 }
 
 double QuadraticBezier::DistanceToPoint(Point2 p, double* s_at) const {
+  if (const int e = RescaleExponent({p1_, p2_, p}, p0_); e != 0) {
+    const QuadraticBezier local(Rescaled(p0_, p0_, e), Rescaled(p1_, p0_, e),
+                                Rescaled(p2_, p0_, e));
+    return std::scalbn(local.DistanceToPoint(Rescaled(p, p0_, e), s_at), e);
+  }
   const PowerForm f = ToPowerForm(p0_, p1_, p2_);
   const Point2 w = p0_ - p;
   // d/ds |R(s) - p|^2 / 2 = (W + B s + M s^2) . (B + 2 M s), a cubic.
@@ -165,6 +220,12 @@ double QuadraticBezier::DistanceToPoint(Point2 p, double* s_at) const {
 }
 
 double QuadraticBezier::DistanceToSegment(const Segment2& seg) const {
+  if (const int e = RescaleExponent({p1_, p2_, seg.a, seg.b}, p0_); e != 0) {
+    const QuadraticBezier local(Rescaled(p0_, p0_, e), Rescaled(p1_, p0_, e),
+                                Rescaled(p2_, p0_, e));
+    return std::scalbn(
+        local.DistanceToSegment({Rescaled(seg.a, p0_, e), Rescaled(seg.b, p0_, e)}), e);
+  }
   if (Intersects(seg)) return 0.0;
   // The least distance sits at a segment end against the curve, a curve end
   // against the segment, or where the curve's tangent is parallel to the

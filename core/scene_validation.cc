@@ -1,5 +1,6 @@
 #include "core/scene_validation.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -66,6 +67,13 @@ absl::Status ValidateScene(const Polygon2& workspace,
   if (absl::Status s = CheckPoints(workspace.points, ws, 3, true, limits); !s.ok()) {
     return s;
   }
+  if (const double extent = WorkspaceExtent(workspace); !(extent >= limits.min_extent)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat(ws, ".points: the workspace spans ", extent,
+                     ", below the smallest extent ", limits.min_extent,
+                     " (its products of coordinates would underflow; use larger "
+                     "units)"));
+  }
   size_t e1 = 0;
   size_t e2 = 0;
   if (FindSelfIntersection(workspace, &e1, &e2)) {
@@ -93,6 +101,21 @@ absl::Status ValidateScene(const Polygon2& workspace,
     }
   }
   return absl::OkStatus();
+}
+
+double WorkspaceExtent(const Polygon2& workspace) {
+  if (workspace.points.empty()) return 0.0;
+  double x0 = workspace.points[0].x;
+  double x1 = x0;
+  double y0 = workspace.points[0].y;
+  double y1 = y0;
+  for (const Point2& p : workspace.points) {
+    x0 = std::min(x0, p.x);
+    x1 = std::max(x1, p.x);
+    y0 = std::min(y0, p.y);
+    y1 = std::max(y1, p.y);
+  }
+  return std::max(x1 - x0, y1 - y0);
 }
 
 std::string EdgeOwner(const Scene& scene, size_t edge_index) {
@@ -146,6 +169,13 @@ absl::Status ValidateEndpoint(const Scene& scene, Point2 p, absl::string_view fi
       best = d;
       best_edge = i;
     }
+  }
+  const double tolerance = kEndpointEdgeTolerance * WorkspaceExtent(scene.workspace());
+  if (best <= tolerance) {
+    return absl::InvalidArgumentError(
+        absl::StrCat(field, ": lies on an edge of ", scene_prefix,
+                     EdgeOwner(scene, best_edge), " (closer than ", tolerance, ", ",
+                     kEndpointEdgeTolerance, " of the workspace's extent)"));
   }
   if (robot_radius > 0.0 && best <= robot_radius) {
     return absl::InvalidArgumentError(absl::StrCat(

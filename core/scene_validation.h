@@ -28,7 +28,26 @@ namespace parapath {
 struct SceneLimits {
   size_t max_edges = 2'000'000;      // Over it: RESOURCE_EXHAUSTED.
   double max_abs_coordinate = 1e15;  // Larger magnitudes: INVALID_ARGUMENT.
+  // The workspace's extent (the larger side of its bounding box) must be at
+  // least this: orientation tests and areas multiply two coordinate
+  // differences, and the verifier up to four (within its own rescaling, see
+  // quadratic_bezier.cc), so a smaller scene would underflow. Smaller:
+  // INVALID_ARGUMENT.
+  double min_extent = 1e-100;
 };
+
+// How close a start or goal may come to an edge, relative to the workspace's
+// extent: closer counts as on the edge (INVALID_ARGUMENT). The GM kernel
+// computes oblique coordinates from differences of frame coordinates up to
+// about R* / |L| in size, so an edge within rounding (~1e-16 of the extent)
+// of S or T can lose its tangency contact and a crossing curve be mapped clear
+// (finding F2, docs/reliability.md); 1e-9 leaves seven orders of magnitude
+// above that rounding, and is far below any real robot's accuracy (10 nm in a
+// 10 m workspace).
+inline constexpr double kEndpointEdgeTolerance = 1e-9;
+
+// The larger side of the workspace's bounding box; 0 for an empty ring.
+[[nodiscard]] double WorkspaceExtent(const Polygon2& workspace);
 
 // Checks the raw geometry of a scene:
 //  - every coordinate finite and within max_abs_coordinate;
@@ -36,7 +55,8 @@ struct SceneLimits {
 //    not self-intersecting;
 //  - obstacles: >= 3 points each, no repeated consecutive point;
 //  - walls: >= 2 points each, no repeated consecutive point (zero-length wall);
-//  - the total edge count within max_edges.
+//  - the total edge count within max_edges;
+//  - the workspace's extent at least min_extent.
 [[nodiscard]] absl::Status ValidateScene(const Polygon2& workspace,
                                          const std::vector<Polygon2>& obstacles,
                                          const std::vector<Polyline2>& walls,
@@ -48,9 +68,10 @@ struct SceneLimits {
 [[nodiscard]] std::string EdgeOwner(const Scene& scene, size_t edge_index);
 
 // Checks a start or goal point (named `field`) against a valid scene: finite,
-// strictly inside the workspace, outside every obstacle, on no edge, and more
-// than robot_radius from every edge. `scene_prefix` is prepended to the names
-// of scene fields in messages (e.g. "scene.").
+// strictly inside the workspace, outside every obstacle, farther than
+// kEndpointEdgeTolerance * WorkspaceExtent from every edge (closer is "on an
+// edge"), and more than robot_radius from every edge. `scene_prefix` is prepended to the
+// names of scene fields in messages (e.g. "scene.").
 [[nodiscard]] absl::Status ValidateEndpoint(const Scene& scene, Point2 p,
                                             absl::string_view field, double robot_radius,
                                             absl::string_view scene_prefix = "");

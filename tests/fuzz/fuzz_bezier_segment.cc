@@ -68,10 +68,6 @@ void CheckOne(const uint8_t* data, size_t size) {
                  p0.x, p0.y, p1.x, p1.y, p2.x, p2.y, a.x, a.y, b.x, b.y);
   }
 
-  // Known finding F1 (fuzz_util.h): skip tiny non-zero differences.
-  const Point2 points[] = {p0, p1, p2, a, b};
-  if (HasTinyDifference(points)) return;
-
   const QuadraticBezier curve(p0, p1, p2);
   const RefCurve ref{p0, p1, p2};
   const Segment2 seg{a, b};

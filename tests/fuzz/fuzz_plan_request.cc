@@ -15,8 +15,8 @@
 //    PlanQueryFromProto and InlinePlanQueryFromProto agree on inline scenes;
 //  - a converted query plans without error;
 //  - the CPS: one slice per theta_k = 2 pi k / N, each clear set finite,
-//    sorted, disjoint and inside [0, 1]; ClearFraction in [0, 1]; a full CPS
-//    answers NO_PARABOLIC_PATH;
+//    sorted, disjoint and inside [0, 1]; ClearFraction in [0, 1];
+//    NO_PARABOLIC_PATH exactly when the CPS is full (no false proofs);
 //  - a FOUND path: its start and goal are the query's, its control point is
 //    C + rho d(theta), CheckCurve (core/path_verifier.h) finds no collision
 //    and a clearance >= RequiredClearance equal to the reported one, the
@@ -163,12 +163,6 @@ void SpotCheckClear(const Cps& cps, const Scene& scene) {
                            frame.goal()};
       for (size_t i = 0; i < edges.num_edges(); ++i) {
         const Segment2 e = edges.edge(i);
-        // Known finding F2 (fuzz_util.h): edges within rounding of S or T.
-        const double near = kKnownNearEndpoint * frame.r_star();
-        if (RefPointSegmentDistance(frame.start(), e.a, e.b) < near ||
-            RefPointSegmentDistance(frame.goal(), e.a, e.b) < near) {
-          continue;
-        }
         PARAPATH_FUZZ_CHECK(!DefinitelyCrosses(curve, e.a, e.b),
                             "theta %.17g rho %.17g in clear [%.17g, %.17g] crosses edge "
                             "%zu (%.17g, %.17g)-(%.17g, %.17g)",
@@ -250,10 +244,13 @@ void CheckOne(const uint8_t* data, size_t size) {
 
   ++(result->path.has_value() ? outcomes.found : outcomes.no_path);
   CheckCps(result->cps, options.theta_slices);
-  if (result->cps.IsFull()) {
-    PARAPATH_FUZZ_CHECK(result->status == PlanStatus::kNoParabolicPath,
-                        "a full CPS, but a path was found");
-  }
+  // NO_PARABOLIC_PATH exactly when the CPS is full (the proof; planner.h).
+  PARAPATH_FUZZ_CHECK(
+      result->cps.IsFull() == (result->status == PlanStatus::kNoParabolicPath),
+      "CPS full: %d, but status %s (clear fraction %.17g)",
+      static_cast<int>(result->cps.IsFull()),
+      result->status == PlanStatus::kFound ? "FOUND" : "NO_PARABOLIC_PATH",
+      result->cps.ClearFraction());
   PARAPATH_FUZZ_CHECK((result->status == PlanStatus::kFound) == result->path.has_value(),
                       "status and path disagree");
   if (result->path.has_value()) CheckPath(*result->path, *query, result->cps);

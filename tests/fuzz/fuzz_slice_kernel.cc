@@ -118,14 +118,14 @@ RefCurve FrameCurve(const SliceParams& p, double rho) {
   return {{0.0, 0.0}, {0.5 + rho * p.k * u.x, rho * p.k * u.y}, {1.0, 0.0}};
 }
 
-// Known finding F2 (fuzz_util.h): the edge passes within kKnownNearEndpoint
-// (relative) of S = (0, 0) or T = (1, 0). (Edges through them are included:
-// the computed distance cannot tell them from ones that only nearly are.)
-bool NearStartOrGoal(const Segment2& e) {
-  const double tol = kKnownNearEndpoint * std::max({1.0, std::abs(e.a.x), std::abs(e.a.y),
-                                                    std::abs(e.b.x), std::abs(e.b.y)});
+// The planner's precondition (finding F2, fuzz_util.h): validation keeps
+// every edge farther than FrameEndpointGuarantee(k) from S = (0, 0) and
+// T = (1, 0), so edges closer than that are not judged against the reference.
+// (The interval is still computed and checked for NaN and consistency.)
+bool NearStartOrGoal(const Segment2& e, double k) {
+  const double tol = FrameEndpointGuarantee(k);
   for (Point2 end : {Point2{0.0, 0.0}, Point2{1.0, 0.0}}) {
-    if (RefPointSegmentDistance(end, e.a, e.b) < tol) return true;
+    if (RefPointSegmentDistance(end, e.a, e.b) <= tol) return true;
   }
   return false;
 }
@@ -186,7 +186,7 @@ void CheckOne(const uint8_t* data, size_t size) {
         p.kind == SliceKind::kRegular &&
         (p.g > 0.0 ? (e.a.y < 0.0 && e.b.y < 0.0) : (e.a.y > 0.0 && e.b.y > 0.0));
     if (!far_side) blocked.push_back(iv);
-    if (NearStartOrGoal(e)) continue;  // Known finding F2.
+    if (NearStartOrGoal(e, k)) continue;  // The precondition (F2).
     for (double rho : probes) {
       if (!DefinitelyCrosses(FrameCurve(p, rho), e.a, e.b)) continue;
       PARAPATH_FUZZ_CHECK(
@@ -228,7 +228,7 @@ void CheckOne(const uint8_t* data, size_t size) {
       const RefCurve curve = FrameCurve(p, rho);
       for (size_t i = 0; i < edges.num_edges(); ++i) {
         const Segment2 e = edges.edge(i);
-        if (NearStartOrGoal(e)) continue;  // Known finding F2.
+        if (NearStartOrGoal(e, k)) continue;  // The precondition (F2).
         PARAPATH_FUZZ_CHECK(
             !DefinitelyCrosses(curve, e.a, e.b),
             "rho %.17g is in clear [%.17g, %.17g] but the curve crosses edge %zu "

@@ -28,6 +28,7 @@
 #include <string>
 
 #include "core/geometry.h"
+#include "core/scene_validation.h"
 
 namespace parapath::fuzz {
 
@@ -50,36 +51,23 @@ namespace parapath::fuzz {
   return verbose;
 }
 
-// Known finding F1 (docs/reliability.md): when coordinates differ by tiny
-// non-zero amounts (below about 1e-77: a scene in tiny units, or a subnormal
-// coordinate), products of squared lengths underflow, and QuadraticBezier's
-// Intersects, DistanceToSegment and ArcLength go wrong (a far segment
-// "intersects", the length is NaN). The targets skip such inputs until core/
-// is fixed; then set this to 0 and the reproducers in regressions/*/f1_* must
-// pass.
-inline constexpr double kKnownTinyExtent = 1e-60;
-
-// True when two of the points differ in x or in y by a non-zero amount below
-// kKnownTinyExtent.
-template <typename Points>
-[[nodiscard]] bool HasTinyDifference(const Points& points) {
-  for (auto i = std::begin(points); i != std::end(points); ++i) {
-    for (auto j = std::next(i); j != std::end(points); ++j) {
-      for (double d : {std::abs(i->x - j->x), std::abs(i->y - j->y)}) {
-        if (d > 0.0 && d < kKnownTinyExtent) return true;
-      }
-    }
-  }
-  return false;
+// Finding F1 (docs/reliability.md), fixed: coordinates that differ by tiny
+// non-zero amounts (below about 1e-77) used to underflow in QuadraticBezier
+// and SolveQuadratic. The targets no longer skip such inputs; the reproducers
+// in regressions/*/f1_* pin the fix.
+//
+// Finding F2 (docs/reliability.md): an edge that passes within rounding of S
+// or T can lose its tangency contact in the slice kernel, so that curves
+// crossing it are mapped clear. The kernel is not changed; instead validation
+// refuses a start or goal within kEndpointEdgeTolerance * the workspace's
+// extent of any edge (core/scene_validation.h), so the planner never maps
+// such an edge. In the frame (lengths over |L|) that guarantee is a distance
+// of at least kEndpointEdgeTolerance * R* / (sqrt(2) |L|) >
+// kEndpointEdgeTolerance * k / 4 (R* <= sqrt(2) * the extent, k = 2 R* / |L|):
+// fuzz_slice_kernel judges only edges farther than that from S and T.
+[[nodiscard]] inline double FrameEndpointGuarantee(double k) {
+  return kEndpointEdgeTolerance * k / 4.0;
 }
-
-// Known finding F2 (docs/reliability.md): an edge that passes within rounding
-// of S or T, without touching it, can lose its tangency contact in the slice
-// kernel (alpha or gamma cancels to 0, or s* rounds onto the piece's end), so
-// curves that cross it are mapped clear. The targets leave such edges out of
-// their crossing checks until core/ is fixed; then set this to 0 and the
-// reproducers in regressions/*/f2_* must pass.
-inline constexpr double kKnownNearEndpoint = 1e-9;
 
 // Reads fixed-size little-endian values from the front of the input; past
 // its end every read returns zeros, so any input decodes to something.
@@ -221,14 +209,21 @@ struct RefCurve {
   }
 };
 
-// Distance from p to the closed segment a-b, written out here.
+// Distance from p to the closed segment a-b, written out here. In long
+// double (x87: a 15-bit exponent), so that squares of tiny or subnormal
+// differences cannot underflow as they would in double.
 [[nodiscard]] inline double RefPointSegmentDistance(Point2 p, Point2 a, Point2 b) {
-  const double ex = b.x - a.x;
-  const double ey = b.y - a.y;
-  const double len2 = ex * ex + ey * ey;
-  double t = 0.0;
-  if (len2 > 0.0) t = std::clamp(((p.x - a.x) * ex + (p.y - a.y) * ey) / len2, 0.0, 1.0);
-  return std::hypot(p.x - (a.x + t * ex), p.y - (a.y + t * ey));
+  using F = long double;
+  const F ex = F{b.x} - F{a.x};
+  const F ey = F{b.y} - F{a.y};
+  const F px = F{p.x} - F{a.x};
+  const F py = F{p.y} - F{a.y};
+  const F len2 = ex * ex + ey * ey;
+  F t = 0.0L;
+  if (len2 > 0.0L) t = std::clamp((px * ex + py * ey) / len2, F{0.0L}, F{1.0L});
+  const F dx = px - t * ex;
+  const F dy = py - t * ey;
+  return static_cast<double>(std::sqrt(dx * dx + dy * dy));
 }
 
 // True only when the curve certainly crosses the segment a-b transversally:

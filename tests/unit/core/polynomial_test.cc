@@ -404,5 +404,35 @@ TEST(SolveCubic, RandomCubicsFromOneRealRootAndAComplexPair) {
   }
 }
 
+// Finding F1 (docs/reliability.md): coefficients around 1e-160 used to give a
+// discriminant of exactly 0 (b^2 and 4ac underflow) and a spurious double
+// root. Scaling every coefficient by one power of two changes no root.
+TEST(SolveQuadratic, TinyAndHugeCoefficientsGiveTheSameRoots) {
+  struct Case {
+    double a, b, c;
+  };
+  const Case cases[] = {{1, -3, 2}, {1, 0, 1}, {2, 1, -1}, {0, 2, -1}, {1, -2, 1}};
+  for (const Case& c : cases) {
+    double expected[2];
+    const int n = SolveQuadratic(c.a, c.b, c.c, expected);
+    for (const int e : {-1070, -900, -530, -300, 300, 900}) {
+      SCOPED_TRACE(testing::Message() << c.a << " " << c.b << " " << c.c << " * 2^" << e);
+      double r[2];
+      ASSERT_EQ(
+          SolveQuadratic(std::ldexp(c.a, e), std::ldexp(c.b, e), std::ldexp(c.c, e), r),
+          n);
+      for (int i = 0; i < n; ++i) EXPECT_EQ(r[i], expected[i]);
+    }
+  }
+}
+
+// The cases found by fuzz_bezier_segment: a x^2 + a x + c with a tiny against
+// c (subnormal in the first) has no real root, not a double root at -1/2.
+TEST(SolveQuadratic, RelativelyTinyLeadingCoefficientsHaveNoSpuriousRoot) {
+  double r[2];
+  EXPECT_EQ(SolveQuadratic(5e-323, 5e-323, 7e-9, r), 0);
+  EXPECT_EQ(SolveQuadratic(1.9e-270, 1.9e-270, 1.4e-135, r), 0);
+}
+
 }  // namespace
 }  // namespace parapath

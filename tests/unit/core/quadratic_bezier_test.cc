@@ -743,5 +743,63 @@ TEST(QuadraticBezier, DistanceToSegmentHandCases) {
       2.0, 1e-15);
 }
 
+// Finding F1 (docs/reliability.md): a curve and segment in tiny units (or
+// huge ones) answer as their unit-sized originals, scaled. Scaling by a power
+// of two is exact, so lengths and distances scale exactly up to rounding in
+// the final step, and yes/no answers are identical.
+TEST(QuadraticBezier, TinyAndHugeUnitsGiveTheScaledAnswers) {
+  CurveGenerator gen(77);
+  for (int i = 0; i < 200; ++i) {
+    const QuadraticBezier c = MixedCurve(gen, i);
+    const Segment2 seg{gen.RandomPoint(), gen.RandomPoint()};
+    const Point2 p = gen.RandomPoint();
+    for (const int e : {-1000, -700, -300, 300, 700}) {
+      SCOPED_TRACE(absl::StrCat("iteration ", i, " 2^", e, " ", Str(c), " ", Str(seg)));
+      auto sc = [e](Point2 q) { return Point2{std::ldexp(q.x, e), std::ldexp(q.y, e)}; };
+      const QuadraticBezier t(sc(c.p0()), sc(c.p1()), sc(c.p2()));
+      const Segment2 ts{sc(seg.a), sc(seg.b)};
+      const double k = std::ldexp(1.0, e);
+      ASSERT_EQ(t.Intersects(ts), c.Intersects(seg));
+      const double d = c.DistanceToSegment(seg);
+      EXPECT_NEAR(t.DistanceToSegment(ts) / k, d, 1e-12 * (1 + d));
+      const double dp = c.DistanceToPoint(p);
+      EXPECT_NEAR(t.DistanceToPoint(sc(p)) / k, dp, 1e-12 * (1 + dp));
+      const double len = c.ArcLength();
+      EXPECT_NEAR(t.ArcLength() / k, len, 1e-12 * len);
+      const double kappa = c.MaxCurvature();
+      if (std::isfinite(kappa)) {
+        EXPECT_NEAR(t.MaxCurvature() * k, kappa, 1e-9 * kappa);
+      } else {
+        EXPECT_EQ(t.MaxCurvature(), kappa);
+      }
+    }
+  }
+}
+
+// The reproducers of tests/fuzz/regressions/fuzz_bezier_segment/f1_*.
+TEST(QuadraticBezier, SubnormalDifferencesFoundByTheFuzzer) {
+  // A segment whose y extent is subnormal, 7e-9 below a short curve: it does
+  // not intersect.
+  const QuadraticBezier c({7.0415291131710959e-09, 7.0415291131711472e-09},
+                          {7.0415288217376032e-09, 7.0415291131711472e-09},
+                          {4.7293724492357022e-10, 7.0415291131711472e-09});
+  EXPECT_FALSE(c.Intersects({{1, 5.3049897837338812e-315}, {0, 0}}));
+  EXPECT_GT(c.DistanceToSegment({{1, 5.3049897837338812e-315}, {0, 0}}), 7e-9);
+  // A curve of extent 1e-135 and a segment of that length 1 away.
+  const QuadraticBezier tiny({1.3758210268297398e-135, 1.3758210268297396e-135}, {0, 0},
+                             {0, 0});
+  EXPECT_FALSE(tiny.Intersects({{-1, 0}, {-1, 1.3758210268297396e-135}}));
+  EXPECT_NEAR(tiny.DistanceToSegment({{-1, 0}, {-1, 1.3758210268297396e-135}}), 1.0,
+              1e-15);
+  // Subnormal curves: a finite length, between chord and control polygon.
+  const QuadraticBezier sub({1, 0}, {1, -1.2598673968951787e-321},
+                            {1, 1.2598673968951787e-321});
+  EXPECT_TRUE(std::isfinite(sub.ArcLength()));
+  EXPECT_GE(sub.ArcLength(), 1.2598673968951787e-321);
+  EXPECT_LE(sub.ArcLength(), 3 * 1.2598673968951787e-321);
+  const QuadraticBezier sub2({3.1620201333839779e-322, 0}, {0, 0}, {0, 0});
+  EXPECT_EQ(sub2.ArcLength(), 3.1620201333839779e-322);
+}
+
 }  // namespace
 }  // namespace parapath

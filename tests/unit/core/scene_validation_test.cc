@@ -8,6 +8,7 @@
 #include <functional>
 #include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "absl/status/status.h"
@@ -312,6 +313,43 @@ TEST(ValidateEndpoint, RejectsEachBadPointWithTheFieldName) {
       EXPECT_TRUE(absl::StrContains(goal.message(), "scene." + c.contains)) << goal;
     }
   }
+}
+
+// Finding F2 (docs/reliability.md): a point within rounding of an edge, but
+// not exactly on it, counts as on the edge; the tolerance is
+// kEndpointEdgeTolerance of the workspace's extent (10 here).
+TEST(ValidateEndpoint, WithinTheEdgeToleranceIsOnTheEdge) {
+  const Scene scene = Build(BoxScene());
+  const double tol = kEndpointEdgeTolerance * 10.0;
+  ASSERT_EQ(WorkspaceExtent(scene.workspace()), 10.0);
+  // (4, 5) is on obstacles[0]'s edge x = 4; (2, 8) on walls[0].
+  for (const double d : {std::nextafter(0.0, 1.0), 4.84e-322, 1e-300, 0.9 * tol}) {
+    SCOPED_TRACE(d);
+    for (const auto& [p, owner] : {std::pair{Point2{4 - d, 5}, "obstacles[0]"},
+                                   std::pair{Point2{2, 8 + d}, "walls[0]"},
+                                   std::pair{Point2{d, 5}, "workspace"}}) {
+      const absl::Status status = ValidateEndpoint(scene, p, "start", 0.0, "scene.");
+      ExpectError(status, absl::StatusCode::kInvalidArgument, "start: ");
+      EXPECT_TRUE(absl::StrContains(status.message(),
+                                    absl::StrCat("lies on an edge of scene.", owner)))
+          << status;
+    }
+  }
+  EXPECT_TRUE(ValidateEndpoint(scene, {4 - 1.1 * tol, 5}, "start", 0.0).ok());
+  EXPECT_TRUE(ValidateEndpoint(scene, {2, 8 + 1.1 * tol}, "start", 0.0).ok());
+}
+
+// Finding F1: a workspace too small for products of its coordinates.
+TEST(ValidateScene, RejectsAWorkspaceBelowTheMinimumExtent) {
+  for (const double size : {1e-101, 1e-200, 1e-310}) {
+    SCOPED_TRACE(size);
+    const Polygon2 ws{{{0, 0}, {size, 0}, {size, size}, {0, size}}};
+    const absl::Status status = ValidateScene(ws, {}, {});
+    ExpectError(status, absl::StatusCode::kInvalidArgument, "workspace.points: ");
+    EXPECT_TRUE(absl::StrContains(status.message(), "extent")) << status;
+  }
+  const Polygon2 ws{{{0, 0}, {1e-100, 0}, {1e-100, 1e-100}, {0, 1e-100}}};
+  EXPECT_TRUE(ValidateScene(ws, {}, {}).ok()) << ValidateScene(ws, {}, {});
 }
 
 TEST(ValidateEndpoint, JustMoreThanRobotRadiusIsAccepted) {
