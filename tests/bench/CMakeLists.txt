@@ -23,3 +23,14 @@ target_compile_definitions(parapath_loadgen PRIVATE
 add_dependencies(parapath_loadgen parapath_server)
 set_target_properties(parapath_loadgen PROPERTIES
   RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+
+# A short soak in the test suite: 20,000 PlanPath calls at concurrency 64
+# against a parapath_server child process. It asserts only that every call
+# succeeds with the first call's answer and that the server's RSS stays within
+# 20% + 32 MiB of its value after warm-up (docs/reliability.md, "Load and
+# soak"); nothing about time. The long run is a command in that document.
+add_test(NAME loadgen_soak_short
+         COMMAND parapath_loadgen --concurrency 64 --calls 20000 --warmup 2000
+                 --max-rss-growth-percent 20 --max-rss-growth-mib 32
+                 --server-arg=--log-level=warn)
+set_tests_properties(loadgen_soak_short PROPERTIES LABELS soak TIMEOUT 600)

@@ -8,6 +8,8 @@
 //                    [--client-threads T] [--channels C] [--deadline-ms MS]
 //                    [--server-binary PATH] [--server-threads N]
 //                    [--server-arg=ARG ...] [--server-log FILE]
+//                    [--all-queries] [--rss-sample-ms MS]
+//                    [--max-rss-growth-percent P --max-rss-growth-mib M]
 //
 // Without --target it starts parapath_server (the one built beside it) on
 // 127.0.0.1:0 with --threads N, its stdout and stderr going to a log file,
@@ -18,7 +20,8 @@
 // The request is a PlanRequest JSON file, or a scene file and one query of a
 // queries file (QuerySet JSON; by default the scene's name with .queries.json
 // for .scene.json). With --scene-id the scene is stored once with PutScene and
-// every call sends only its id.
+// every call sends only its id. With --all-queries every query of the
+// queries file is a request, and calls take them in turn.
 //
 // For each concurrency level C it runs --warmup calls (not counted), then
 // --calls calls (or as many as fit in --duration seconds) with C calls in
@@ -29,8 +32,18 @@
 // before it is sent to its completion.
 //
 // Every response is checked: status OK, and the same PlanStatus as the first
-// response, and for FOUND the same control point, compared exactly. A failed
-// call counts under its status code; a different answer under MISMATCH.
+// response to the same request, and for FOUND the same control point,
+// compared exactly. A failed call counts under its status code; a different
+// answer under MISMATCH.
+//
+// Memory (soak): when it started the server, it reads the server's VmRSS
+// (/proc/PID/status) at the start of each level (after its warmup), every
+// --rss-sample-ms while it runs, and at its end, and reports the start, the
+// sample nearest the middle (by calls completed), the end and the largest.
+// With --max-rss-growth-percent and --max-rss-growth-mib, a final RSS above
+// baseline * (1 + P / 100) + M MiB (baseline: the first level's start, after
+// warm-up) fails the run (exit status 3), so that a test can bound growth
+// without asserting anything about time.
 //
 // Output: one line per level (calls, errors by code, calls/s, latency p50 /
 // p90 / p99 / max in microseconds, the server's mean map + select time from
@@ -38,7 +51,8 @@
 // started it), then one JSON line with every level.
 //
 // Exit status: 0 when every call succeeded and the server (if started) exited
-// 0; 3 when some call failed or mismatched or the server exited otherwise; 1
+// 0; 3 when some call failed or mismatched, the RSS bound (if given) was
+// exceeded or the server exited otherwise; 1
 // when the run could not be set up; 2 for bad flags.
 
 #include <fcntl.h>
@@ -56,8 +70,10 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <condition_variable>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <thread>
@@ -112,6 +128,10 @@ struct Flags {
   int server_threads = 2;
   std::vector<std::string> server_args;
   std::string server_log;  // Empty: a temporary file, removed after a clean run.
+  bool all_queries = false;
+  int rss_sample_ms = 200;
+  double max_rss_growth_percent = -1;  // < 0: no bound.
+  double max_rss_growth_mib = 0;
 };
 
 // ---- The server subprocess -------------------------------------------------
@@ -162,6 +182,19 @@ int OwnThreads() {
         absl::SimpleAtoi(absl::StripAsciiWhitespace(line.substr(8)), &threads)) {
       return threads;
     }
+  }
+  return -1;
+}
+
+// VmRSS of a process in KiB; -1 when /proc cannot be read.
+int64_t ResidentKib(pid_t pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/status");
+  for (std::string line; std::getline(in, line);) {
+    if (!absl::StartsWith(line, "VmRSS:")) continue;
+    std::vector<std::string> fields =
+        absl::StrSplit(line.substr(6), ' ', absl::SkipWhitespace());
+    int64_t kib = -1;
+    if (!fields.empty() && absl::SimpleAtoi(fields[0], &kib)) return kib;
   }
   return -1;
 }
@@ -265,10 +298,13 @@ class ServerProcess {
 
 // ---- The request and the expected answer -----------------------------------
 
-absl::StatusOr<v1::PlanRequest> LoadRequest(const Flags& flags) {
+absl::StatusOr<std::vector<v1::PlanRequest>> LoadRequests(const Flags& flags) {
   v1::PlanRequest request;
+  std::vector<v1::PlanRequest> out;
   if (flags.scene_path.empty()) {
     if (absl::Status s = ReadJsonFile(flags.request_path, &request); !s.ok()) return s;
+    if (flags.slices != 0) request.mutable_options()->set_theta_slices(flags.slices);
+    out.push_back(std::move(request));
   } else {
     std::string queries_path = flags.queries_path;
     if (queries_path.empty()) {
@@ -286,6 +322,19 @@ absl::StatusOr<v1::PlanRequest> LoadRequest(const Flags& flags) {
       return s;
     }
     if (absl::Status s = ReadJsonFile(queries_path, &queries); !s.ok()) return s;
+    if (flags.slices != 0) request.mutable_options()->set_theta_slices(flags.slices);
+    if (flags.all_queries) {
+      if (queries.queries_size() == 0) {
+        return absl::InvalidArgumentError(
+            absl::StrCat("--all-queries: ", queries_path, " has no queries"));
+      }
+      for (const v1::Query& q : queries.queries()) {
+        *request.mutable_start() = q.start();
+        *request.mutable_goal() = q.goal();
+        out.push_back(request);
+      }
+      return out;
+    }
     if (flags.query_index < 0 || flags.query_index >= queries.queries_size()) {
       return absl::InvalidArgumentError(
           absl::StrCat("--query-index: ", flags.query_index, " is outside [0, ",
@@ -294,9 +343,9 @@ absl::StatusOr<v1::PlanRequest> LoadRequest(const Flags& flags) {
     const v1::Query& q = queries.queries(flags.query_index);
     *request.mutable_start() = q.start();
     *request.mutable_goal() = q.goal();
+    out.push_back(std::move(request));
   }
-  if (flags.slices != 0) request.mutable_options()->set_theta_slices(flags.slices);
-  return request;
+  return out;
 }
 
 // What every response must say: the first response's status and, for FOUND,
@@ -341,6 +390,15 @@ class Tickets {
   const std::optional<Clock::time_point> until_;
 };
 
+// The requests calls take in turn, what each must answer, and counts shared
+// by the client threads.
+struct Workload {
+  const std::vector<v1::PlanRequest>* requests = nullptr;
+  const std::vector<Expected>* expected = nullptr;
+  std::atomic<uint64_t> next{0};       // The next call's sequence number.
+  std::atomic<int64_t> completed{0};  // Calls completed in the current phase.
+};
+
 // What one client thread saw in one phase.
 struct ThreadResult {
   std::vector<int64_t> latencies_ns;
@@ -351,6 +409,7 @@ struct ThreadResult {
 
 // One PlanPath in flight.
 struct Call {
+  size_t request = 0;  // Index into Workload::requests.
   grpc::ClientContext context;
   v1::PlanResponse response;
   grpc::Status status;
@@ -361,9 +420,8 @@ struct Call {
 // Keeps `in_flight` calls going on its own CompletionQueue until `tickets`
 // runs out, then waits for the last of them.
 ThreadResult DriveCalls(const std::vector<std::unique_ptr<v1::Planner::Stub>>& stubs,
-                        const v1::PlanRequest& request, const Expected& expected,
-                        std::chrono::milliseconds deadline, int in_flight,
-                        Tickets* tickets) {
+                        Workload* work, std::chrono::milliseconds deadline,
+                        int in_flight, Tickets* tickets) {
   ThreadResult result;
   grpc::CompletionQueue cq;
   int outstanding = 0;
@@ -371,10 +429,13 @@ ThreadResult DriveCalls(const std::vector<std::unique_ptr<v1::Planner::Stub>>& s
   auto start_call = [&] {
     if (!tickets->Take()) return;
     auto* call = new Call;
+    call->request = static_cast<size_t>(work->next.fetch_add(1, std::memory_order_relaxed) %
+                                        work->requests->size());
     call->context.set_deadline(std::chrono::system_clock::now() + deadline);
     v1::Planner::Stub* stub = stubs[next_stub++ % stubs.size()].get();
     call->sent = Clock::now();
-    call->reader = stub->PrepareAsyncPlanPath(&call->context, request, &cq);
+    call->reader =
+        stub->PrepareAsyncPlanPath(&call->context, (*work->requests)[call->request], &cq);
     call->reader->StartCall();
     call->reader->Finish(&call->response, &call->status, call);
     ++outstanding;
@@ -390,7 +451,9 @@ ThreadResult DriveCalls(const std::vector<std::unique_ptr<v1::Planner::Stub>>& s
     result.latencies_ns.push_back(
         std::chrono::duration_cast<std::chrono::nanoseconds>(done - call->sent).count());
     result.last_done = done;
-    if (std::string error = CheckCall(call->status, call->response, expected);
+    work->completed.fetch_add(1, std::memory_order_relaxed);
+    if (std::string error =
+            CheckCall(call->status, call->response, (*work->expected)[call->request]);
         !error.empty()) {
       ++result.errors[error];
     } else {
@@ -425,6 +488,12 @@ struct LevelResult {
   // this process's and the server's, over the level's wall time); -1 when
   // unknown (no server started here).
   double other_cores = -1;
+  // The server's VmRSS in KiB (-1: unknown): at the start (after the warmup),
+  // the sample nearest the middle by calls completed, the end, the largest.
+  int64_t rss_start_kib = -1;
+  int64_t rss_mid_kib = -1;
+  int64_t rss_end_kib = -1;
+  int64_t rss_max_kib = -1;
 };
 
 // The nearest-rank percentile of sorted values, in microseconds.
@@ -438,9 +507,8 @@ double PercentileUs(const std::vector<int64_t>& sorted, double p) {
 
 // Runs one phase at `concurrency` on up to `client_threads` threads.
 std::vector<ThreadResult> RunPhase(
-    const std::vector<std::unique_ptr<v1::Planner::Stub>>& stubs,
-    const v1::PlanRequest& request, const Expected& expected, const Flags& flags,
-    int concurrency, Tickets* tickets) {
+    const std::vector<std::unique_ptr<v1::Planner::Stub>>& stubs, Workload* work,
+    const Flags& flags, int concurrency, Tickets* tickets) {
   const int threads = std::min(flags.client_threads, concurrency);
   std::vector<ThreadResult> results(static_cast<size_t>(threads));
   std::vector<std::thread> workers;
@@ -448,23 +516,68 @@ std::vector<ThreadResult> RunPhase(
     const int share = concurrency / threads + (t < concurrency % threads ? 1 : 0);
     workers.emplace_back([&, t, share] {
       results[static_cast<size_t>(t)] =
-          DriveCalls(stubs, request, expected,
-                     std::chrono::milliseconds(flags.deadline_ms), share, tickets);
+          DriveCalls(stubs, work, std::chrono::milliseconds(flags.deadline_ms), share,
+                     tickets);
     });
   }
   for (std::thread& w : workers) w.join();
   return results;
 }
 
+// Samples the server's VmRSS every `period` on its own thread, with the
+// number of calls completed at the time, until Stop().
+class RssSampler {
+ public:
+  struct Sample {
+    int64_t completed = 0;
+    int64_t kib = -1;
+  };
+  RssSampler(pid_t pid, const std::atomic<int64_t>* completed,
+             std::chrono::milliseconds period)
+      : thread_([this, pid, completed, period] {
+          while (!stop_.load()) {
+            const int64_t kib = ResidentKib(pid);
+            const int64_t n = completed->load(std::memory_order_relaxed);
+            {
+              std::lock_guard<std::mutex> lock(mu_);
+              samples_.push_back({n, kib});
+            }
+            std::unique_lock<std::mutex> lock(mu_);
+            wake_.wait_for(lock, period, [this] { return stop_.load(); });
+          }
+        }) {}
+  ~RssSampler() { Stop(); }
+  RssSampler(const RssSampler&) = delete;
+  RssSampler& operator=(const RssSampler&) = delete;
+
+  std::vector<Sample> Stop() {
+    {
+      std::lock_guard<std::mutex> lock(mu_);
+      stop_.store(true);
+    }
+    wake_.notify_all();
+    if (thread_.joinable()) thread_.join();
+    std::lock_guard<std::mutex> lock(mu_);
+    return samples_;
+  }
+
+ private:
+  std::atomic<bool> stop_{false};
+  std::mutex mu_;
+  std::condition_variable wake_;
+  std::vector<Sample> samples_;  // GUARDED_BY(mu_)
+  std::thread thread_;           // Last: starts after the members it uses.
+};
+
 LevelResult RunLevel(const std::vector<std::unique_ptr<v1::Planner::Stub>>& stubs,
-                     const v1::PlanRequest& request, const Expected& expected,
-                     const Flags& flags, int concurrency, const ServerProcess* server) {
+                     Workload* work, const Flags& flags, int concurrency,
+                     const ServerProcess* server) {
   LevelResult level;
   level.concurrency = concurrency;
   if (flags.warmup > 0) {
     Tickets warmup(flags.warmup, std::nullopt);
     for (const ThreadResult& r :
-         RunPhase(stubs, request, expected, flags, concurrency, &warmup)) {
+         RunPhase(stubs, work, flags, concurrency, &warmup)) {
       for (const auto& [code, count] : r.errors) level.warmup_errors += count;
     }
   }
@@ -479,8 +592,30 @@ LevelResult RunLevel(const std::vector<std::unique_ptr<v1::Planner::Stub>>& stub
                         std::chrono::duration<double>(flags.duration_seconds));
   }
   Tickets tickets(flags.calls, until);
+  work->completed.store(0);
+  std::optional<RssSampler> sampler;
+  if (server != nullptr) {
+    level.rss_start_kib = ResidentKib(server->pid());
+    sampler.emplace(server->pid(), &work->completed,
+                    std::chrono::milliseconds(flags.rss_sample_ms));
+  }
   std::vector<ThreadResult> results =
-      RunPhase(stubs, request, expected, flags, concurrency, &tickets);
+      RunPhase(stubs, work, flags, concurrency, &tickets);
+  if (sampler.has_value()) {
+    const std::vector<RssSampler::Sample> samples = sampler->Stop();
+    level.rss_end_kib = ResidentKib(server->pid());
+    level.rss_max_kib = std::max(level.rss_start_kib, level.rss_end_kib);
+    const int64_t half = work->completed.load() / 2;
+    int64_t best_gap = -1;
+    for (const RssSampler::Sample& sample : samples) {
+      level.rss_max_kib = std::max(level.rss_max_kib, sample.kib);
+      const int64_t gap = std::abs(sample.completed - half);
+      if (sample.kib >= 0 && (best_gap < 0 || gap < best_gap)) {
+        best_gap = gap;
+        level.rss_mid_kib = sample.kib;
+      }
+    }
+  }
   const double client_cpu1 = ProcessCpuSeconds("self");
   const double server_cpu1 = server != nullptr ? server->CpuSeconds() : -1;
   const double machine_busy1 = MachineBusySeconds();
@@ -557,28 +692,38 @@ std::string LevelJson(const LevelResult& l) {
       "{\"concurrency\":%d,\"calls\":%d,\"errors\":%s,\"warmup_errors\":%d,"
       "\"seconds\":%.6f,\"calls_per_s\":%.1f,\"p50_us\":%.1f,\"p90_us\":%.1f,"
       "\"p99_us\":%.1f,\"max_us\":%.1f,\"plan_us\":%.1f,\"client_cpu_us_per_call\":%.1f,"
-      "\"server_cpu_us_per_call\":%s,\"other_cores\":%s}",
+      "\"server_cpu_us_per_call\":%s,\"other_cores\":%s,\"server_rss_kib\":{\"start\":%d,"
+      "\"mid\":%d,\"end\":%d,\"max\":%d}}",
       l.concurrency, l.calls, errors, l.warmup_errors, l.seconds, l.throughput, l.p50_us,
       l.p90_us, l.p99_us, l.max_us, l.plan_us, l.client_cpu_us,
       l.server_cpu_us >= 0 ? absl::StrFormat("%.1f", l.server_cpu_us) : "null",
-      l.other_cores >= 0 ? absl::StrFormat("%.2f", l.other_cores) : "null");
+      l.other_cores >= 0 ? absl::StrFormat("%.2f", l.other_cores) : "null", l.rss_start_kib,
+      l.rss_mid_kib, l.rss_end_kib, l.rss_max_kib);
+}
+
+// KiB as MiB with one decimal, "-" when unknown.
+std::string Mib(int64_t kib) {
+  return kib >= 0 ? absl::StrFormat("%.1f", static_cast<double>(kib) / 1024.0) : "-";
 }
 
 void PrintLevel(const LevelResult& l) {
-  absl::PrintF("%11d %8d %8s %10.1f %9.1f %9.1f %9.1f %9.1f %9.1f %10.1f %10s %7s\n",
-               l.concurrency, l.calls, ErrorsText(l.errors), l.throughput, l.p50_us,
-               l.p90_us, l.p99_us, l.max_us, l.plan_us, l.client_cpu_us,
-               l.server_cpu_us >= 0 ? absl::StrFormat("%.1f", l.server_cpu_us) : "-",
-               l.other_cores >= 0 ? absl::StrFormat("%.2f", l.other_cores) : "-");
+  absl::PrintF(
+      "%11d %8d %8s %10.1f %9.1f %9.1f %9.1f %9.1f %9.1f %10.1f %10s %7s  %s / %s / %s "
+      "(max %s)\n",
+      l.concurrency, l.calls, ErrorsText(l.errors), l.throughput, l.p50_us, l.p90_us,
+      l.p99_us, l.max_us, l.plan_us, l.client_cpu_us,
+      l.server_cpu_us >= 0 ? absl::StrFormat("%.1f", l.server_cpu_us) : "-",
+      l.other_cores >= 0 ? absl::StrFormat("%.2f", l.other_cores) : "-",
+      Mib(l.rss_start_kib), Mib(l.rss_mid_kib), Mib(l.rss_end_kib), Mib(l.rss_max_kib));
 }
 
 // ---- Main ------------------------------------------------------------------
 
 int Run(const Flags& flags) {
-  absl::StatusOr<v1::PlanRequest> request = LoadRequest(flags);
-  if (!request.ok()) {
+  absl::StatusOr<std::vector<v1::PlanRequest>> requests = LoadRequests(flags);
+  if (!requests.ok()) {
     std::fprintf(stderr, "parapath_loadgen: %s\n",
-                 std::string(request.status().message()).c_str());
+                 std::string(requests.status().message()).c_str());
     return 1;
   }
 
@@ -633,53 +778,62 @@ int Run(const Flags& flags) {
   }
 
   const std::string source =
-      flags.scene_path.empty()
-          ? flags.request_path
+      flags.scene_path.empty() ? flags.request_path
+      : flags.all_queries
+          ? absl::StrCat(flags.scene_path, " all ", requests->size(), " queries")
           : absl::StrCat(flags.scene_path, " query ", flags.query_index);
   std::string scene_id;
   if (flags.scene_id) {
     grpc::ClientContext context;
     context.set_deadline(std::chrono::system_clock::now() + kSetupCallTimeout);
     v1::PutSceneRequest put;
-    *put.mutable_scene() = request->scene();
+    *put.mutable_scene() = requests->front().scene();
     v1::PutSceneResponse stored;
     if (grpc::Status s = stubs[0]->PutScene(&context, put, &stored); !s.ok()) {
       std::fprintf(stderr, "parapath_loadgen: PutScene: %s\n", s.error_message().c_str());
       return 1;
     }
     scene_id = stored.scene_id();
-    request->set_scene_id(scene_id);  // Clears the inline scene.
+    // All requests share the scene (one scene file); set_scene_id clears it.
+    for (v1::PlanRequest& r : *requests) r.set_scene_id(scene_id);
   }
 
-  // The first response: what every later one must repeat.
-  Expected expected;
+  // The first response to each request: what every later one must repeat.
+  std::vector<Expected> expected(requests->size());
   uint32_t slices = 0;
-  {
+  size_t found = 0;
+  for (size_t i = 0; i < requests->size(); ++i) {
     grpc::ClientContext context;
     context.set_deadline(std::chrono::system_clock::now() + kSetupCallTimeout);
     v1::PlanResponse first;
-    if (grpc::Status s = stubs[0]->PlanPath(&context, *request, &first); !s.ok()) {
+    if (grpc::Status s = stubs[0]->PlanPath(&context, (*requests)[i], &first); !s.ok()) {
       std::fprintf(
-          stderr, "parapath_loadgen: first PlanPath: %s: %s\n",
+          stderr, "parapath_loadgen: first PlanPath of request %zu: %s: %s\n", i,
           absl::StatusCodeToString(static_cast<absl::StatusCode>(s.error_code())).c_str(),
           s.error_message().c_str());
       return 1;
     }
-    expected.status = first.status();
+    expected[i].status = first.status();
+    expected[i].control_x = first.path().control().x();
+    expected[i].control_y = first.path().control().y();
+    if (first.status() == v1::FOUND) ++found;
+    if (i > 0) continue;
     slices = first.stats().theta_slices();
-    expected.control_x = first.path().control().x();
-    expected.control_y = first.path().control().y();
     std::printf(
         "request: %s, %s, %u slices, %u edges, %zu request bytes; first answer %s%s\n",
         source.c_str(),
         scene_id.empty() ? "scene inline" : ("scene_id " + scene_id).c_str(),
         first.stats().theta_slices(), first.stats().scene_edges(),
-        request->ByteSizeLong(), v1::PlanStatus_Name(first.status()).c_str(),
+        (*requests)[0].ByteSizeLong(), v1::PlanStatus_Name(first.status()).c_str(),
         first.status() == v1::FOUND
-            ? absl::StrFormat(" control (%.17g, %.17g)", expected.control_x,
-                              expected.control_y)
+            ? absl::StrFormat(" control (%.17g, %.17g)", expected[0].control_x,
+                              expected[0].control_y)
                   .c_str()
             : "");
+  }
+  if (requests->size() > 1) {
+    std::printf("requests: %zu, taken in turn; %zu FOUND, %zu NO_PARABOLIC_PATH\n",
+                requests->size(), found, requests->size() - found);
   }
   std::printf(
       "load: %s per level, %lld warmup calls, %d client thread(s), %d channel(s)\n",
@@ -687,17 +841,42 @@ int Run(const Flags& flags) {
           ? absl::StrFormat("%g s", flags.duration_seconds).c_str()
           : absl::StrFormat("%lld calls", static_cast<long long>(flags.calls)).c_str(),
       static_cast<long long>(flags.warmup), flags.client_threads, flags.channels);
-  absl::PrintF("%11s %8s %8s %10s %9s %9s %9s %9s %9s %10s %10s %7s\n", "concurrency",
-               "calls", "errors", "calls/s", "p50_us", "p90_us", "p99_us", "max_us",
-               "plan_us", "cli_cpu_us", "srv_cpu_us", "others");
+  absl::PrintF("%11s %8s %8s %10s %9s %9s %9s %9s %9s %10s %10s %7s  %s\n",
+               "concurrency", "calls", "errors", "calls/s", "p50_us", "p90_us", "p99_us",
+               "max_us", "plan_us", "cli_cpu_us", "srv_cpu_us", "others",
+               "server RSS MiB start / mid / end");
 
   std::vector<LevelResult> levels;
   bool clean = true;
+  Workload work;
+  work.requests = &*requests;
+  work.expected = &expected;
   for (const int concurrency : flags.concurrency) {
-    levels.push_back(
-        RunLevel(stubs, *request, expected, flags, concurrency, server.get()));
+    levels.push_back(RunLevel(stubs, &work, flags, concurrency, server.get()));
     PrintLevel(levels.back());
     clean = clean && levels.back().errors.empty() && levels.back().warmup_errors == 0;
+  }
+  // RSS growth from the first level's start (after its warm-up) to the end.
+  std::string rss_growth = "null";
+  if (server != nullptr && !levels.empty() && levels.front().rss_start_kib >= 0 &&
+      levels.back().rss_end_kib >= 0) {
+    const double base = static_cast<double>(levels.front().rss_start_kib);
+    const double end = static_cast<double>(levels.back().rss_end_kib);
+    const double percent = base > 0 ? (end - base) / base * 100.0 : 0.0;
+    std::string verdict;
+    bool within = true;
+    if (flags.max_rss_growth_percent >= 0) {
+      const double bound = base * (1.0 + flags.max_rss_growth_percent / 100.0) +
+                           flags.max_rss_growth_mib * 1024.0;
+      within = end <= bound;
+      verdict = absl::StrFormat(", bound %.1f MiB (+%g%% + %g MiB): %s", bound / 1024.0,
+                                flags.max_rss_growth_percent, flags.max_rss_growth_mib,
+                                within ? "within" : "EXCEEDED");
+    }
+    std::printf("server RSS: %.1f MiB after warm-up, %.1f MiB at the end (%+.1f%%)%s\n",
+                base / 1024.0, end / 1024.0, percent, verdict.c_str());
+    rss_growth = absl::StrFormat("%.2f", percent);
+    clean = clean && within;
   }
   const int client_threads = OwnThreads();
 
@@ -716,12 +895,13 @@ int Run(const Flags& flags) {
   std::printf(
       "{\"target\":%s,\"request\":%s,\"scene_id\":%s,\"theta_slices\":%u,"
       "\"client_threads\":%d,\"channels\":%d,\"client_os_threads\":%d,"
-      "\"server_threads\":%s,\"levels\":[%s],\"server_exit_code\":%s}\n",
+      "\"server_threads\":%s,\"levels\":[%s],\"server_rss_growth_percent\":%s,"
+      "\"server_exit_code\":%s}\n",
       JsonString(target).c_str(), JsonString(source).c_str(),
       scene_id.empty() ? "null" : JsonString(scene_id).c_str(), slices,
       flags.client_threads, flags.channels, client_threads,
       server != nullptr ? std::to_string(flags.server_threads).c_str() : "null",
-      absl::StrJoin(level_json, ",").c_str(), server_exit.c_str());
+      absl::StrJoin(level_json, ",").c_str(), rss_growth.c_str(), server_exit.c_str());
   return clean ? 0 : 3;
 }
 
@@ -787,6 +967,21 @@ int main(int argc, char** argv) {
       "--server-log", flags.server_log,
       "The started server's stderr (default: a temporary file, removed after a "
       "clean run)");
+  app.add_flag("--all-queries", flags.all_queries,
+               "Every query of --queries is a request; calls take them in turn")
+      ->needs(scene);
+  app.add_option("--rss-sample-ms", flags.rss_sample_ms,
+                 "Period of the server VmRSS samples (a server started here)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  auto* growth = app.add_option("--max-rss-growth-percent", flags.max_rss_growth_percent,
+                                "Fail (exit 3) when the server's final RSS exceeds the "
+                                "first level's after warm-up by more than this percent "
+                                "plus --max-rss-growth-mib");
+  app.add_option("--max-rss-growth-mib", flags.max_rss_growth_mib,
+                 "The fixed part of that bound, MiB")
+      ->needs(growth)
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   std::setvbuf(stdout, nullptr, _IOLBF, 0);  // Lines appear as levels finish.
   return parapath::Run(flags);
