@@ -31,6 +31,5 @@ set_target_properties(parapath_loadgen PROPERTIES
 # soak"); nothing about time. The long run is a command in that document.
 add_test(NAME loadgen_soak_short
          COMMAND parapath_loadgen --concurrency 64 --calls 20000 --warmup 2000
-                 --max-rss-growth-percent 20 --max-rss-growth-mib 32
-                 --server-arg=--log-level=warn)
+                 --max-rss-growth-percent 20 --max-rss-growth-mib 32)
 set_tests_properties(loadgen_soak_short PROPERTIES LABELS soak TIMEOUT 600)

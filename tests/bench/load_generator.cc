@@ -65,12 +65,12 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
-#include <condition_variable>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -395,7 +395,7 @@ class Tickets {
 struct Workload {
   const std::vector<v1::PlanRequest>* requests = nullptr;
   const std::vector<Expected>* expected = nullptr;
-  std::atomic<uint64_t> next{0};       // The next call's sequence number.
+  std::atomic<uint64_t> next{0};      // The next call's sequence number.
   std::atomic<int64_t> completed{0};  // Calls completed in the current phase.
 };
 
@@ -420,8 +420,8 @@ struct Call {
 // Keeps `in_flight` calls going on its own CompletionQueue until `tickets`
 // runs out, then waits for the last of them.
 ThreadResult DriveCalls(const std::vector<std::unique_ptr<v1::Planner::Stub>>& stubs,
-                        Workload* work, std::chrono::milliseconds deadline,
-                        int in_flight, Tickets* tickets) {
+                        Workload* work, std::chrono::milliseconds deadline, int in_flight,
+                        Tickets* tickets) {
   ThreadResult result;
   grpc::CompletionQueue cq;
   int outstanding = 0;
@@ -429,8 +429,8 @@ ThreadResult DriveCalls(const std::vector<std::unique_ptr<v1::Planner::Stub>>& s
   auto start_call = [&] {
     if (!tickets->Take()) return;
     auto* call = new Call;
-    call->request = static_cast<size_t>(work->next.fetch_add(1, std::memory_order_relaxed) %
-                                        work->requests->size());
+    call->request = static_cast<size_t>(
+        work->next.fetch_add(1, std::memory_order_relaxed) % work->requests->size());
     call->context.set_deadline(std::chrono::system_clock::now() + deadline);
     v1::Planner::Stub* stub = stubs[next_stub++ % stubs.size()].get();
     call->sent = Clock::now();
@@ -515,9 +515,8 @@ std::vector<ThreadResult> RunPhase(
   for (int t = 0; t < threads; ++t) {
     const int share = concurrency / threads + (t < concurrency % threads ? 1 : 0);
     workers.emplace_back([&, t, share] {
-      results[static_cast<size_t>(t)] =
-          DriveCalls(stubs, work, std::chrono::milliseconds(flags.deadline_ms), share,
-                     tickets);
+      results[static_cast<size_t>(t)] = DriveCalls(
+          stubs, work, std::chrono::milliseconds(flags.deadline_ms), share, tickets);
     });
   }
   for (std::thread& w : workers) w.join();
@@ -576,8 +575,7 @@ LevelResult RunLevel(const std::vector<std::unique_ptr<v1::Planner::Stub>>& stub
   level.concurrency = concurrency;
   if (flags.warmup > 0) {
     Tickets warmup(flags.warmup, std::nullopt);
-    for (const ThreadResult& r :
-         RunPhase(stubs, work, flags, concurrency, &warmup)) {
+    for (const ThreadResult& r : RunPhase(stubs, work, flags, concurrency, &warmup)) {
       for (const auto& [code, count] : r.errors) level.warmup_errors += count;
     }
   }
@@ -599,8 +597,7 @@ LevelResult RunLevel(const std::vector<std::unique_ptr<v1::Planner::Stub>>& stub
     sampler.emplace(server->pid(), &work->completed,
                     std::chrono::milliseconds(flags.rss_sample_ms));
   }
-  std::vector<ThreadResult> results =
-      RunPhase(stubs, work, flags, concurrency, &tickets);
+  std::vector<ThreadResult> results = RunPhase(stubs, work, flags, concurrency, &tickets);
   if (sampler.has_value()) {
     const std::vector<RssSampler::Sample> samples = sampler->Stop();
     level.rss_end_kib = ResidentKib(server->pid());
@@ -697,8 +694,8 @@ std::string LevelJson(const LevelResult& l) {
       l.concurrency, l.calls, errors, l.warmup_errors, l.seconds, l.throughput, l.p50_us,
       l.p90_us, l.p99_us, l.max_us, l.plan_us, l.client_cpu_us,
       l.server_cpu_us >= 0 ? absl::StrFormat("%.1f", l.server_cpu_us) : "null",
-      l.other_cores >= 0 ? absl::StrFormat("%.2f", l.other_cores) : "null", l.rss_start_kib,
-      l.rss_mid_kib, l.rss_end_kib, l.rss_max_kib);
+      l.other_cores >= 0 ? absl::StrFormat("%.2f", l.other_cores) : "null",
+      l.rss_start_kib, l.rss_mid_kib, l.rss_end_kib, l.rss_max_kib);
 }
 
 // KiB as MiB with one decimal, "-" when unknown.
@@ -841,9 +838,9 @@ int Run(const Flags& flags) {
           ? absl::StrFormat("%g s", flags.duration_seconds).c_str()
           : absl::StrFormat("%lld calls", static_cast<long long>(flags.calls)).c_str(),
       static_cast<long long>(flags.warmup), flags.client_threads, flags.channels);
-  absl::PrintF("%11s %8s %8s %10s %9s %9s %9s %9s %9s %10s %10s %7s  %s\n",
-               "concurrency", "calls", "errors", "calls/s", "p50_us", "p90_us", "p99_us",
-               "max_us", "plan_us", "cli_cpu_us", "srv_cpu_us", "others",
+  absl::PrintF("%11s %8s %8s %10s %9s %9s %9s %9s %9s %10s %10s %7s  %s\n", "concurrency",
+               "calls", "errors", "calls/s", "p50_us", "p90_us", "p99_us", "max_us",
+               "plan_us", "cli_cpu_us", "srv_cpu_us", "others",
                "server RSS MiB start / mid / end");
 
   std::vector<LevelResult> levels;
