@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <string>
 
 #include "absl/strings/str_cat.h"
 #include "core/cps_mapper.h"
@@ -120,26 +121,38 @@ absl::StatusOr<PlanResult> Plan(const Scene& scene, Point2 start, Point2 goal,
   result.stats.select_seconds = SecondsSince(t0);
   if (!result.path.has_value() && !result.cps.IsFull()) {
     // NO_PARABOLIC_PATH is a proof that rests on a full CPS. With clear area
-    // left, every candidate failing the closed-form check means the kernel and
-    // the verifier disagree (or the clear area holds only curves closer than
-    // the rounding margin): say so instead of claiming that no parabola exists.
+    // left but no candidate accepted, say why instead of claiming that no
+    // parabola exists.
+    const std::string clear = absl::StrCat("planner: the CPS has clear area (fraction ",
+                                           result.stats.clear_fraction, ") but ");
+    const std::string not_a_proof = "; this is not a proof that no parabola exists";
     if (result.stats.candidates_checked == 0) {
-      return absl::InternalError(absl::StrCat(
-          "planner: the CPS has clear area (fraction ", result.stats.clear_fraction,
-          ") but no candidate curve to offer; this is not a proof that no parabola "
-          "exists"));
+      return absl::InternalError(
+          absl::StrCat(clear, "no candidate curve to offer", not_a_proof));
     }
+    const std::string nearest = EdgeOwner(scene, closest_rejected.nearest_edge);
+    const double margin = RequiredClearance(0.0, frame.r_star());
+    if (!closest_rejected.collides && closest_rejected.clearance < margin) {
+      // Finding F3 (docs/reliability.md): a passage narrower than the
+      // rounding margin. Its curves are clear in exact arithmetic as far as
+      // the kernel and the verifier can tell, but none can be certified.
+      return absl::FailedPreconditionError(absl::StrCat(
+          clear, "every one of its ", result.stats.candidates_checked,
+          " candidate curves passes closer to an edge than the rounding margin ", margin,
+          " (1e-12 of R*; the best: ", closest_rejected.clearance, " from scene.",
+          nearest, "): the only passages are too narrow to verify", not_a_proof));
+    }
+    // A candidate of the clear area meets an edge, or keeps a clearance above
+    // the margin but below the robot radius: the kernel (or the robot offset)
+    // and the verifier disagree, which is a bug.
     return absl::InternalError(absl::StrCat(
-        "planner: the CPS has clear area (fraction ", result.stats.clear_fraction,
-        ") but none of its ", result.stats.candidates_checked,
-        " candidate curves passed the closed-form check (best: ",
+        clear, "none of its ", result.stats.candidates_checked,
+        " candidate curves passed the closed-form check (the best: ",
         closest_rejected.collides
-            ? absl::StrCat("meets ", EdgeOwner(scene, closest_rejected.nearest_edge))
-            : absl::StrCat("clearance ", closest_rejected.clearance, " from ",
-                           EdgeOwner(scene, closest_rejected.nearest_edge),
-                           " < required ", required),
-        "); this is a numerical limit of the planner, not a proof that no parabola "
-        "exists"));
+            ? absl::StrCat("meets scene.", nearest)
+            : absl::StrCat("clearance ", closest_rejected.clearance, " from scene.",
+                           nearest, " < required ", required),
+        ")", not_a_proof));
   }
   return result;
 }

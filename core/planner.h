@@ -10,10 +10,14 @@
 //
 // FOUND and NO_PARABOLIC_PATH are answers, not errors; NO_PARABOLIC_PATH is
 // returned only with a full CPS (the proof). Errors are bad input
-// (INVALID_ARGUMENT), stopping (CANCELLED, DEADLINE_EXCEEDED), and INTERNAL
-// when the CPS has clear area but no candidate from it passes step 5 (the
-// kernel and the verifier disagree: a bug or a numerical limit, reported as
-// such rather than as a false proof).
+// (INVALID_ARGUMENT), stopping (CANCELLED, DEADLINE_EXCEEDED), and, when the
+// CPS has clear area but no candidate from it passes step 5 (reported as such
+// rather than as a false proof):
+//  - FAILED_PRECONDITION when every candidate is collision-free but closer to
+//    an edge than the rounding margin (RequiredClearance with radius 0): the
+//    scene's only passages are too narrow to verify;
+//  - INTERNAL otherwise (a candidate meets an edge: the kernel and the
+//    verifier disagree, a bug).
 //
 // Thread-safe: concurrent calls share only the pool.
 

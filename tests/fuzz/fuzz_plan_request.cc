@@ -13,7 +13,9 @@
 //  - an error is INVALID_ARGUMENT or RESOURCE_EXHAUSTED with a message that
 //    starts with a PlanRequest field (convert.h's contract), and
 //    PlanQueryFromProto and InlinePlanQueryFromProto agree on inline scenes;
-//  - a converted query plans without error;
+//  - a converted query plans without error, or with FAILED_PRECONDITION
+//    (every candidate within the rounding margin of an edge; planner.h) and
+//    then a well-formed CPS that is not full;
 //  - the CPS: one slice per theta_k = 2 pi k / N, each clear set finite,
 //    sorted, disjoint and inside [0, 1]; ClearFraction in [0, 1];
 //    NO_PARABOLIC_PATH exactly when the CPS is full (no false proofs);
@@ -176,13 +178,13 @@ void SpotCheckClear(const Cps& cps, const Scene& scene) {
 // Outcome counts, printed at exit when PARAPATH_FUZZ_STATS is set (to see
 // how much of a corpus gets past parsing and validation).
 struct Outcomes {
-  size_t unparsed = 0, scene_id = 0, invalid = 0, found = 0, no_path = 0;
+  size_t unparsed = 0, scene_id = 0, invalid = 0, found = 0, no_path = 0, too_narrow = 0;
   ~Outcomes() {
     if (std::getenv("PARAPATH_FUZZ_STATS") == nullptr) return;
     std::fprintf(stderr,
                  "outcomes: %zu unparsed, %zu scene_id, %zu invalid, %zu FOUND, %zu "
-                 "NO_PARABOLIC_PATH\n",
-                 unparsed, scene_id, invalid, found, no_path);
+                 "NO_PARABOLIC_PATH, %zu too narrow to verify\n",
+                 unparsed, scene_id, invalid, found, no_path, too_narrow);
   }
 };
 Outcomes outcomes;
@@ -239,6 +241,21 @@ void CheckOne(const uint8_t* data, size_t size) {
   }
   absl::StatusOr<PlanResult> result =
       Plan(*query->scene, query->start, query->goal, options, /*pool=*/nullptr);
+  if (absl::IsFailedPrecondition(result.status())) {
+    // Finding F3 (planner.h): every candidate lies within the rounding margin
+    // of an edge. Allowed, with a CPS that is well formed and not full.
+    ++outcomes.too_narrow;
+    PARAPATH_FUZZ_CHECK(
+        absl::StartsWith(result.status().message(), "planner: the CPS has clear area"),
+        "%s", result.status().ToString().c_str());
+    absl::StatusOr<Cps> cps =
+        MapQuery(*query->scene, query->start, query->goal, options, /*pool=*/nullptr);
+    PARAPATH_FUZZ_CHECK(cps.ok(), "MapQuery: %s", cps.status().ToString().c_str());
+    CheckCps(*cps, options.theta_slices);
+    PARAPATH_FUZZ_CHECK(!cps->IsFull(), "FAILED_PRECONDITION with a full CPS");
+    if (options.robot_radius == 0.0) SpotCheckClear(*cps, *query->scene);
+    return;
+  }
   PARAPATH_FUZZ_CHECK(result.ok(), "Plan failed on a validated query: %s",
                       result.status().ToString().c_str());
 

@@ -10,6 +10,8 @@
 //      start or goal within kEndpointEdgeTolerance of the workspace's extent
 //      of an edge is INVALID_ARGUMENT ("lies on an edge"), and the planner
 //      answers NO_PARABOLIC_PATH only with a full CPS.
+//  F3  a passage narrower than the rounding margin made the planner refuse
+//      every candidate; it now says so (FAILED_PRECONDITION), see planner.h.
 //
 // The reproducers are tests/fuzz/regressions/*.request.json.
 
@@ -220,6 +222,46 @@ TEST(FuzzFindingF2, NoParabolicPathOnlyWithAFullCps) {
   }
   EXPECT_GT(found, 0);
   EXPECT_GT(none + found, 0);
+}
+
+// F3 (fuzz_plan_request, regressions/fuzz_plan_request/f3_*): a wall that
+// closes a 10 x 10 workspace but for a gap of 7e-12 at its top edge. The CPS
+// is clear there (correctly), but every curve through the gap passes closer to
+// an edge than the rounding margin (1e-12 of R*), so none can be certified:
+// FAILED_PRECONDITION saying so, not NO_PARABOLIC_PATH (a false proof) and not
+// INTERNAL (no bug). A gap of 1e-6 plans.
+TEST(FuzzFindingF3, APassageNarrowerThanTheRoundingMarginIsFailedPrecondition) {
+  for (const double gap : {1.4552e-11, 1e-6}) {
+    SCOPED_TRACE(gap);
+    // The workspace's top edge rises from y = 10 at x = 0 to 10 + gap at x = 10:
+    // gap / 2 above the wall's end at x = 5.
+    const Polygon2 ws{{{0, 0}, {10, 0}, {10, 10 + gap}, {0, 10}}};
+    const Polyline2 wall{{{5, 0}, {5, 10}}};
+    ASSERT_TRUE(ValidateScene(ws, {}, {wall}).ok());
+    const Scene scene = Scene::Build(ws, {}, {wall});
+    for (const Objective objective :
+         {Objective::kShortest, Objective::kSafest, Objective::kCpsCenter,
+          Objective::kWidestRange}) {
+      SCOPED_TRACE(static_cast<int>(objective));
+      PlanOptions options;
+      options.theta_slices = 16;
+      options.objective = objective;
+      const absl::StatusOr<PlanResult> r = Plan(scene, {2, 5}, {8, 5}, options, nullptr);
+      if (gap < 1e-10) {
+        ASSERT_EQ(r.status().code(), absl::StatusCode::kFailedPrecondition) << r.status();
+        EXPECT_TRUE(absl::StrContains(r.status().message(), "rounding margin"))
+            << r.status();
+        EXPECT_TRUE(absl::StrContains(r.status().message(), "not a proof")) << r.status();
+        const absl::StatusOr<Cps> cps = MapQuery(scene, {2, 5}, {8, 5}, options, nullptr);
+        ASSERT_TRUE(cps.ok());
+        EXPECT_FALSE(cps->IsFull());
+      } else {
+        ASSERT_TRUE(r.ok()) << r.status();
+        ASSERT_EQ(r->status, PlanStatus::kFound);
+        EXPECT_GE(r->path->clearance, RequiredClearance(0.0, r->cps.frame().r_star()));
+      }
+    }
+  }
 }
 
 }  // namespace
