@@ -1,5 +1,6 @@
 #include "core/planner.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <string>
@@ -132,10 +133,27 @@ absl::StatusOr<PlanResult> Plan(const Scene& scene, Point2 start, Point2 goal,
     }
     const std::string nearest = EdgeOwner(scene, closest_rejected.nearest_edge);
     const double margin = RequiredClearance(0.0, frame.r_star());
+    // Finding F3 (docs/reliability.md): passages too narrow to verify. Either
+    // every clear rho-interval is narrower than the kernel can resolve (two
+    // edges meeting at a vertex may leave a gap of a few ulps between their
+    // intervals), or every candidate is collision-free but closer to an edge
+    // than the rounding margin. Neither proves or disproves a parabola.
+    double widest = 0.0;
+    for (const CpsSlice& slice : result.cps.slices()) {
+      for (const Interval& iv : slice.clear.intervals()) {
+        widest = std::max(widest, iv.length());
+      }
+    }
+    if (widest < kResolvableClearWidth) {
+      return absl::FailedPreconditionError(absl::StrCat(
+          clear, "its widest clear rho-interval (", widest,
+          ") is narrower than the kernel resolves (", kResolvableClearWidth,
+          "), and none of its ", result.stats.candidates_checked,
+          " candidate curves passed the closed-form check: the only passages are too "
+          "narrow to verify",
+          not_a_proof));
+    }
     if (!closest_rejected.collides && closest_rejected.clearance < margin) {
-      // Finding F3 (docs/reliability.md): a passage narrower than the
-      // rounding margin. Its curves are clear in exact arithmetic as far as
-      // the kernel and the verifier can tell, but none can be certified.
       return absl::FailedPreconditionError(absl::StrCat(
           clear, "every one of its ", result.stats.candidates_checked,
           " candidate curves passes closer to an edge than the rounding margin ", margin,

@@ -13,11 +13,12 @@
 // (INVALID_ARGUMENT), stopping (CANCELLED, DEADLINE_EXCEEDED), and, when the
 // CPS has clear area but no candidate from it passes step 5 (reported as such
 // rather than as a false proof):
-//  - FAILED_PRECONDITION when every candidate is collision-free but closer to
-//    an edge than the rounding margin (RequiredClearance with radius 0): the
-//    scene's only passages are too narrow to verify;
-//  - INTERNAL otherwise (a candidate meets an edge: the kernel and the
-//    verifier disagree, a bug).
+//  - FAILED_PRECONDITION when the scene's only passages are too narrow to
+//    verify: every clear rho-interval is narrower than kResolvableClearWidth,
+//    or every candidate is collision-free but closer to an edge than the
+//    rounding margin (RequiredClearance with radius 0);
+//  - INTERNAL otherwise (a candidate from a resolvable clear interval meets
+//    an edge: the kernel and the verifier disagree, a bug).
 //
 // Thread-safe: concurrent calls share only the pool.
 
@@ -51,6 +52,11 @@ struct PlanOptions {
 inline constexpr uint32_t kMinThetaSlices = 4;
 inline constexpr uint32_t kMaxThetaSlices = 1'000'000;
 inline constexpr uint32_t kMaxPathSamples = 100'000;
+
+// Clear rho-intervals narrower than this may be artefacts of rounding: the
+// kernel computes the rho of a vertex shared by two edges once per edge, and
+// the two values may differ by a few ulps of the largest rho involved.
+inline constexpr double kResolvableClearWidth = 1e-9;
 
 struct PlannedPath {
   Point2 start;

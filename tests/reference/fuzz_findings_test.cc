@@ -239,9 +239,8 @@ TEST(FuzzFindingF3, APassageNarrowerThanTheRoundingMarginIsFailedPrecondition) {
     const Polyline2 wall{{{5, 0}, {5, 10}}};
     ASSERT_TRUE(ValidateScene(ws, {}, {wall}).ok());
     const Scene scene = Scene::Build(ws, {}, {wall});
-    for (const Objective objective :
-         {Objective::kShortest, Objective::kSafest, Objective::kCpsCenter,
-          Objective::kWidestRange}) {
+    for (const Objective objective : {Objective::kShortest, Objective::kSafest,
+                                      Objective::kCpsCenter, Objective::kWidestRange}) {
       SCOPED_TRACE(static_cast<int>(objective));
       PlanOptions options;
       options.theta_slices = 16;
@@ -259,6 +258,39 @@ TEST(FuzzFindingF3, APassageNarrowerThanTheRoundingMarginIsFailedPrecondition) {
         ASSERT_TRUE(r.ok()) << r.status();
         ASSERT_EQ(r->status, PlanStatus::kFound);
         EXPECT_GE(r->path->clearance, RequiredClearance(0.0, r->cps.frame().r_star()));
+      }
+    }
+  }
+}
+
+// F3, second form (regressions/fuzz_plan_request/f3_wall_closing_*): a wall
+// from the workspace's bottom edge to its top edge closes the passage, but the
+// kernel computes the rho of each end once per edge, and the two values may
+// differ by ulps: a clear sliver of about 1e-17 remains, and its candidate
+// meets the workspace. Not NO_PARABOLIC_PATH (the CPS is not full), not
+// INTERNAL (no bug): FAILED_PRECONDITION naming the resolution.
+TEST(FuzzFindingF3, ASubResolutionClearSliverIsFailedPrecondition) {
+  const Polygon2 ws{{{0, 0}, {10, 0}, {10, 10}, {0, 10}}};
+  const Polyline2 wall{{{5, 0}, {5, 10}}};
+  ASSERT_TRUE(ValidateScene(ws, {}, {wall}).ok());
+  const Scene scene = Scene::Build(ws, {}, {wall});
+  for (const double goal_y : {5.0, 5.0000000001164153, 6.0}) {
+    for (const Objective objective : {Objective::kShortest, Objective::kSafest,
+                                      Objective::kCpsCenter, Objective::kWidestRange}) {
+      SCOPED_TRACE(testing::Message() << "goal y " << goal_y << " objective "
+                                      << static_cast<int>(objective));
+      PlanOptions options;
+      options.theta_slices = 16;
+      options.objective = objective;
+      const absl::StatusOr<PlanResult> r =
+          Plan(scene, {2, 5}, {8, goal_y}, options, nullptr);
+      if (r.ok()) {
+        EXPECT_EQ(r->status, PlanStatus::kNoParabolicPath);
+        EXPECT_TRUE(r->cps.IsFull());
+      } else {
+        ASSERT_EQ(r.status().code(), absl::StatusCode::kFailedPrecondition) << r.status();
+        EXPECT_TRUE(absl::StrContains(r.status().message(), "too narrow to verify"))
+            << r.status();
       }
     }
   }
