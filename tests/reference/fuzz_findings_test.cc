@@ -248,7 +248,7 @@ TEST(FuzzFindingF3, APassageNarrowerThanTheRoundingMarginIsFailedPrecondition) {
       const absl::StatusOr<PlanResult> r = Plan(scene, {2, 5}, {8, 5}, options, nullptr);
       if (gap < 1e-10) {
         ASSERT_EQ(r.status().code(), absl::StatusCode::kFailedPrecondition) << r.status();
-        EXPECT_TRUE(absl::StrContains(r.status().message(), "rounding margin"))
+        EXPECT_TRUE(absl::StrContains(r.status().message(), "too narrow to verify"))
             << r.status();
         EXPECT_TRUE(absl::StrContains(r.status().message(), "not a proof")) << r.status();
         const absl::StatusOr<Cps> cps = MapQuery(scene, {2, 5}, {8, 5}, options, nullptr);
