@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
 
 #include "absl/strings/str_cat.h"
 
@@ -96,6 +97,47 @@ absl::Status ValidateScene(const Polygon2& workspace,
     if (absl::Status s =
             CheckPoints(walls[i].points, Join(field, absl::StrCat("walls[", i, "]")), 2,
                         false, limits);
+        !s.ok()) {
+      return s;
+    }
+  }
+  // Reach: distance of each point from the workspace's bounding box.
+  double x0 = workspace.points[0].x;
+  double x1 = x0;
+  double y0 = workspace.points[0].y;
+  double y1 = y0;
+  for (const Point2& p : workspace.points) {
+    x0 = std::min(x0, p.x);
+    x1 = std::max(x1, p.x);
+    y0 = std::min(y0, p.y);
+    y1 = std::max(y1, p.y);
+  }
+  const double reach = limits.max_reach * std::max(x1 - x0, y1 - y0);
+  auto check_reach = [&](const std::vector<Point2>& points,
+                         const std::string& path) -> absl::Status {
+    for (size_t j = 0; j < points.size(); ++j) {
+      const Point2 p = points[j];
+      const double out = std::max({x0 - p.x, p.x - x1, y0 - p.y, p.y - y1, 0.0});
+      if (out > reach) {
+        return absl::InvalidArgumentError(absl::StrCat(
+            path, ".points[", j, "]: lies ", out,
+            " outside the workspace's bounding box, more than ", limits.max_reach,
+            " times the workspace's extent; nothing that far can meet a path, and it "
+            "would cost the verifier its precision: clip it to the workspace"));
+      }
+    }
+    return absl::OkStatus();
+  };
+  for (size_t i = 0; i < obstacles.size(); ++i) {
+    if (absl::Status s = check_reach(obstacles[i].points,
+                                     Join(field, absl::StrCat("obstacles[", i, "]")));
+        !s.ok()) {
+      return s;
+    }
+  }
+  for (size_t i = 0; i < walls.size(); ++i) {
+    if (absl::Status s =
+            check_reach(walls[i].points, Join(field, absl::StrCat("walls[", i, "]")));
         !s.ok()) {
       return s;
     }

@@ -34,6 +34,13 @@ struct SceneLimits {
   // quadratic_bezier.cc), so a smaller scene would underflow. Smaller:
   // INVALID_ARGUMENT.
   double min_extent = 1e-100;
+  // Every obstacle and wall point must lie within max_reach times the
+  // workspace's extent of the workspace's bounding box. Nothing farther can
+  // meet a path, and a vertex at distance D costs the verifier about
+  // 1e-16 * D of absolute precision (finding F4, docs/reliability.md): at 100
+  // extents that stays 50 times below the rounding margin of 1e-12 R*.
+  // Farther: INVALID_ARGUMENT.
+  double max_reach = 100.0;
 };
 
 // How close a start or goal may come to an edge, relative to the workspace's
@@ -56,7 +63,9 @@ inline constexpr double kEndpointEdgeTolerance = 1e-9;
 //  - obstacles: >= 3 points each, no repeated consecutive point;
 //  - walls: >= 2 points each, no repeated consecutive point (zero-length wall);
 //  - the total edge count within max_edges;
-//  - the workspace's extent at least min_extent.
+//  - the workspace's extent at least min_extent;
+//  - obstacle and wall points within max_reach extents of the workspace's
+//    bounding box.
 [[nodiscard]] absl::Status ValidateScene(const Polygon2& workspace,
                                          const std::vector<Polygon2>& obstacles,
                                          const std::vector<Polyline2>& walls,
