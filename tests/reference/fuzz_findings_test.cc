@@ -12,9 +12,12 @@
 //      answers NO_PARABOLIC_PATH only with a full CPS.
 //  F3  a passage narrower than the rounding margin made the planner refuse
 //      every candidate; it now says so (FAILED_PRECONDITION), see planner.h.
+//  F4  a wall vertex 1e14 outside the workspace made the verifier overestimate
+//      a clearance; such geometry is refused (SceneLimits::max_reach).
 //
 // The reproducers are tests/fuzz/regressions/*.request.json.
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -293,6 +296,69 @@ TEST(FuzzFindingF3, ASubResolutionClearSliverIsFailedPrecondition) {
             << r.status();
       }
     }
+  }
+}
+
+// F4 (regressions/fuzz_plan_request/f4_*): a wall vertex 1.3e14 below a
+// 10 x 10 workspace. The verifier's point-segment distance lost about 1e-16 *
+// 1.3e14 of precision and overestimated a FOUND path's clearance (7.13e-4
+// reported, at most 7.10e-4 attained). Such geometry is now refused, naming the
+// point; the same wall within the reach plans, and its clearance is attained.
+TEST(FuzzFindingF4, GeometryBeyondTheReachIsInvalidArgument) {
+  const Polygon2 ws{{{0, 0}, {10, 0}, {10, 10}, {0, 10.000000029802322}}};
+  const Point2 start{8.0007095336914062, 3.0000686645507812};
+  const Point2 goal{9, 3};
+  for (const double far_y : {-131941395333120.0, -900.0}) {
+    SCOPED_TRACE(far_y);
+    v1::PlanRequest request;
+    auto add_point = [](v1::Point2* p, Point2 q) {
+      p->set_x(q.x);
+      p->set_y(q.y);
+    };
+    for (const Point2& p : ws.points) {
+      add_point(request.mutable_scene()->mutable_workspace()->add_points(), p);
+    }
+    v1::Polyline2* w0 = request.mutable_scene()->add_walls();
+    add_point(w0->add_points(), {5, 1});
+    add_point(w0->add_points(), {5, 6});
+    v1::Polyline2* w1 = request.mutable_scene()->add_walls();
+    add_point(w1->add_points(), {2, 8});
+    add_point(w1->add_points(), {4, far_y});
+    add_point(w1->add_points(), {8, 9});
+    add_point(request.mutable_start(), start);
+    add_point(request.mutable_goal(), goal);
+    request.mutable_options()->set_objective(v1::SAFEST);
+    const absl::StatusOr<PlanResult> r = PlanRequestProto(request);
+    if (far_y < -1e6) {
+      ASSERT_EQ(r.status().code(), absl::StatusCode::kInvalidArgument) << r.status();
+      EXPECT_TRUE(absl::StartsWith(r.status().message(), "scene.walls[1].points[1]: "))
+          << r.status();
+      continue;
+    }
+    ASSERT_TRUE(r.ok()) << r.status();
+    ASSERT_EQ(r->status, PlanStatus::kFound);
+    // The clearance is attained: no sampled point of the curve is nearer to an
+    // edge than it claims, by more than rounding (long double distances).
+    const QuadraticBezier curve(r->path->start, r->path->control, r->path->goal);
+    const absl::StatusOr<PlanQuery> q = InlinePlanQueryFromProto(request);
+    ASSERT_TRUE(q.ok());
+    long double nearest = 1e300L;
+    for (int i = 0; i <= 4096; ++i) {
+      const Point2 p = curve.Eval(i / 4096.0);
+      for (size_t e = 0; e < q->scene->edges().num_edges(); ++e) {
+        const Segment2 seg = q->scene->edges().edge(e);
+        const long double dx = seg.b.x - static_cast<long double>(seg.a.x);
+        const long double dy = seg.b.y - static_cast<long double>(seg.a.y);
+        const long double px = p.x - static_cast<long double>(seg.a.x);
+        const long double py = p.y - static_cast<long double>(seg.a.y);
+        long double t = (px * dx + py * dy) / (dx * dx + dy * dy);
+        t = t < 0 ? 0 : (t > 1 ? 1 : t);
+        const long double ex = px - t * dx;
+        const long double ey = py - t * dy;
+        nearest = std::min(nearest, std::sqrt(ex * ex + ey * ey));
+      }
+    }
+    EXPECT_LE(r->path->clearance, static_cast<double>(nearest) + 1e-12);
   }
 }
 

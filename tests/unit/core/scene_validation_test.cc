@@ -352,6 +352,25 @@ TEST(ValidateScene, RejectsAWorkspaceBelowTheMinimumExtent) {
   EXPECT_TRUE(ValidateScene(ws, {}, {}).ok()) << ValidateScene(ws, {}, {});
 }
 
+// Finding F4: geometry far outside the workspace is refused (max_reach
+// extents of the workspace's bounding box; 100 by default).
+TEST(ValidateScene, RejectsPointsBeyondTheMaximumReach) {
+  // The box scene's workspace is [0, 10]^2: the reach is 1000 beyond it.
+  RawScene near = BoxScene();
+  near.walls[0].points.push_back({3, 1010});
+  EXPECT_TRUE(Validate(near).ok()) << Validate(near);
+  RawScene far = BoxScene();
+  far.walls[0].points.push_back({3, 1010.5});
+  ExpectError(Validate(far), absl::StatusCode::kInvalidArgument, "walls[0].points[3]: ");
+  RawScene far_obstacle = BoxScene();
+  far_obstacle.obstacles[1].points[1] = {-1.3e14, 5};
+  ExpectError(Validate(far_obstacle), absl::StatusCode::kInvalidArgument,
+              "obstacles[1].points[1]: ");
+  SceneLimits limits;
+  limits.max_reach = 1e14;
+  EXPECT_TRUE(Validate(far_obstacle, limits).ok()) << Validate(far_obstacle, limits);
+}
+
 TEST(ValidateEndpoint, JustMoreThanRobotRadiusIsAccepted) {
   const Scene scene = Build(BoxScene());
   // (3.5, 5) is 0.5 from obstacles[0]'s edge x = 4 and farther from the rest.
