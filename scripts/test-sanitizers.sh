@@ -2,18 +2,23 @@
 # Builds Parapath with sanitizers and runs tests under them (docs/reliability.md,
 # "Sanitizers"):
 #
-#   scripts/test-sanitizers.sh [asan] [tsan]     (no argument: asan)
+#   scripts/test-sanitizers.sh [asan-core] [asan] [tsan]  (no argument: asan)
 #
-#   asan  build-asan, -DPARAPATH_SANITIZE=address,undefined (AddressSanitizer,
-#         LeakSanitizer, UndefinedBehaviorSanitizer; any report fails the
-#         test): every CTest test except those labelled "container".
+#   asan-core  build-asan, -DPARAPATH_SANITIZE=address,undefined
+#         (AddressSanitizer, LeakSanitizer, UndefinedBehaviorSanitizer; any
+#         report fails the test): only the unit tests of core/ and proto/ and
+#         the reference tests, ASAN_CORE_TESTS below (no gRPC server or client
+#         to build). What .ci/run runs.
+#   asan  the same build: every CTest test except those labelled
+#         "container" (unit, reference, integration, CLI, polyglot clients).
 #   tsan  build-tsan, -DPARAPATH_SANITIZE=thread (ThreadSanitizer): the tests
 #         of the thread pool, the mapper and the server, TSAN_TESTS below.
 #
 # The compiler is the build's usual one (g++). Debian's gRPC, protobuf and
 # Abseil are not instrumented: races inside them are invisible, and the
 # suppression files in scripts/sanitizers/ name only their frames, never the
-# project's. Prints each stage's time. .ci/run calls it after scripts/test.sh.
+# project's. Prints each stage's time. .ci/run calls it (asan-core) after
+# scripts/test.sh.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -21,12 +26,23 @@ modes=("$@")
 if [ "${#modes[@]}" -eq 0 ]; then modes=(asan); fi
 for m in "${modes[@]}"; do
   case "$m" in
-    asan | tsan) ;;
-    *) echo "usage: scripts/test-sanitizers.sh [asan] [tsan]" >&2; exit 2 ;;
+    asan-core | asan | tsan) ;;
+    *) echo "usage: scripts/test-sanitizers.sh [asan-core] [asan] [tsan]" >&2; exit 2 ;;
   esac
 done
 
 TSAN_TESTS=(thread_pool_test cps_mapper_test determinism_test service_test client_test)
+ASAN_CORE_TESTS=(geometry_test interval_set_test polynomial_test quadratic_bezier_test
+  thread_pool_test query_frame_test robot_offset_test path_verifier_test
+  scene_validation_test cps_test planner_test scene_test slice_kernel_test
+  cps_mapper_test convert_test json_test kernel_agreement_test paper_formulas_test
+  metamorphic_test determinism_test degenerate_geometry_test fuzz_findings_test)
+
+# ^(a|b|...)$ for ctest -R.
+exact_regex() {
+  local IFS='|'
+  echo "^($*)\$"
+}
 
 scripts/install-deps.sh >/dev/null
 jobs=$(nproc)
@@ -50,6 +66,14 @@ build_and_test() {
 
 for m in "${modes[@]}"; do
   case "$m" in
+    asan-core)
+      echo "== ASan + UBSan (build-asan): ${ASAN_CORE_TESTS[*]}"
+      export ASAN_OPTIONS="detect_leaks=1:check_initialization_order=1"
+      export LSAN_OPTIONS="suppressions=$supp/lsan.supp:print_suppressions=0"
+      export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
+      build_and_test build-asan address,undefined "${ASAN_CORE_TESTS[*]}" \
+        -R "$(exact_regex "${ASAN_CORE_TESTS[@]}")"
+      ;;
     asan)
       echo "== ASan + UBSan (build-asan)"
       export ASAN_OPTIONS="detect_leaks=1:check_initialization_order=1"
