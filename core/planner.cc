@@ -1,7 +1,10 @@
 #include "core/planner.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
+#include <string>
 #include <utility>
 
 #include "absl/strings/str_cat.h"
@@ -118,14 +121,24 @@ absl::StatusOr<PlanResult> PlanParabola(const Scene& scene, Point2 start, Point2
   CandidateRanking ranking(result.cps, options.objective, edges);
   const double required = RequiredClearance(options.robot_radius, frame.r_star());
   CpsPoint c;
+  // The best rejected candidate, for the error below.
+  CurveCheck closest_rejected;
+  closest_rejected.clearance = -1.0;
+  // Candidates free of the edges but over max_curvature (the cut of
+  // BoundCurvature is exact up to rounding at the cap).
+  uint32_t curvature_rejected = 0;
   while (ranking.Next(&c)) {
     if (absl::Status s = stop.Check(); !s.ok()) return s;
     ++result.stats.candidates_checked;
     const QuadraticBezier curve(start, frame.ControlPoint(c.theta, c.rho), goal);
     const CurveCheck check = CheckCurve(curve, edges);
-    if (check.collides || check.clearance < required) continue;
+    if (check.collides || check.clearance < required) {
+      if (check.clearance > closest_rejected.clearance) closest_rejected = check;
+      continue;
+    }
     if (options.max_curvature.has_value() &&
         !(curve.MaxCurvature() <= *options.max_curvature)) {
+      ++curvature_rejected;
       continue;
     }
     PlannedPath path;
@@ -143,6 +156,64 @@ absl::StatusOr<PlanResult> PlanParabola(const Scene& scene, Point2 start, Point2
     break;
   }
   result.stats.select_seconds = SecondsSince(t0);
+  if (!result.path.has_value() && !result.cps.IsFull()) {
+    // NO_PARABOLIC_PATH is a proof that rests on a full CPS. With clear area
+    // left but no candidate accepted, say why instead of claiming that no
+    // parabola exists.
+    const std::string clear = absl::StrCat("planner: the CPS has clear area (fraction ",
+                                           result.stats.clear_fraction, ") but ");
+    const std::string not_a_proof = "; this is not a proof that no parabola exists";
+    if (result.stats.candidates_checked == 0) {
+      return absl::InternalError(
+          absl::StrCat(clear, "no candidate curve to offer", not_a_proof));
+    }
+    if (curvature_rejected == result.stats.candidates_checked) {
+      return absl::FailedPreconditionError(absl::StrCat(
+          clear, "every one of its ", curvature_rejected,
+          " candidate curves exceeds options.max_curvature (", *options.max_curvature,
+          ") within rounding of the curvature cap", not_a_proof));
+    }
+    const std::string nearest = EdgeOwner(scene, closest_rejected.nearest_edge);
+    const double margin = RequiredClearance(0.0, frame.r_star());
+    // Finding F3 (docs/reliability.md): passages too narrow to verify. Either
+    // every clear rho-interval is narrower than the kernel can resolve (two
+    // edges meeting at a vertex may leave a gap of a few ulps between their
+    // intervals), or every candidate is collision-free but closer to an edge
+    // than the rounding margin. Neither proves or disproves a parabola.
+    double widest = 0.0;
+    for (const CpsSlice& slice : result.cps.slices()) {
+      for (const Interval& iv : slice.clear.intervals()) {
+        widest = std::max(widest, iv.length());
+      }
+    }
+    if (widest < kResolvableClearWidth) {
+      return absl::FailedPreconditionError(absl::StrCat(
+          clear, "its widest clear rho-interval (", widest,
+          ") is narrower than the kernel resolves (", kResolvableClearWidth,
+          "), and none of its ", result.stats.candidates_checked,
+          " candidate curves passed the closed-form check: the only passages are too "
+          "narrow to verify",
+          not_a_proof));
+    }
+    if (!closest_rejected.collides && closest_rejected.clearance < margin) {
+      return absl::FailedPreconditionError(absl::StrCat(
+          clear, "every one of its ", result.stats.candidates_checked,
+          " candidate curves passes closer to an edge than the rounding margin ", margin,
+          " (1e-12 of R*; the best: ", closest_rejected.clearance, " from scene.",
+          nearest, "): the only passages are too narrow to verify", not_a_proof));
+    }
+    // A candidate of the clear area meets an edge, or keeps a clearance above
+    // the margin but below the robot radius: the kernel (or the robot offset)
+    // and the verifier disagree, which is a bug.
+    return absl::InternalError(absl::StrCat(
+        clear, "none of its ", result.stats.candidates_checked,
+        " candidate curves passed the closed-form check (the best: ",
+        closest_rejected.collides
+            ? absl::StrCat("meets scene.", nearest)
+            : absl::StrCat("clearance ", closest_rejected.clearance, " from scene.",
+                           nearest, " < required ", required),
+        ")", not_a_proof));
+  }
   return result;
 }
 

@@ -8,8 +8,17 @@
 //   5. Return the first candidate that passes the closed-form check against
 //      every original edge with clearance >= RequiredClearance (path_verifier.h).
 //
-// FOUND and NO_PARABOLIC_PATH are answers, not errors. Errors are only bad
-// input (INVALID_ARGUMENT) and stopping (CANCELLED, DEADLINE_EXCEEDED).
+// FOUND and NO_PARABOLIC_PATH are answers, not errors; NO_PARABOLIC_PATH is
+// returned only with a full CPS (the proof). Errors are bad input
+// (INVALID_ARGUMENT), stopping (CANCELLED, DEADLINE_EXCEEDED), and, when the
+// CPS has clear area but no candidate from it passes step 5 (reported as such
+// rather than as a false proof):
+//  - FAILED_PRECONDITION when the scene's only passages are too narrow to
+//    verify: every clear rho-interval is narrower than kResolvableClearWidth,
+//    or every candidate is collision-free but closer to an edge than the
+//    rounding margin (RequiredClearance with radius 0);
+//  - INTERNAL otherwise (a candidate from a resolvable clear interval meets
+//    an edge: the kernel and the verifier disagree, a bug).
 //
 // Thread-safe: concurrent calls share only the pool.
 
@@ -55,6 +64,10 @@ struct PathSegment {
   Point2 control;
   Point2 goal;
 };
+// Clear rho-intervals narrower than this may be artefacts of rounding: the
+// kernel computes the rho of a vertex shared by two edges once per edge, and
+// the two values may differ by a few ulps of the largest rho involved.
+inline constexpr double kResolvableClearWidth = 1e-9;
 
 struct PlannedPath {
   Point2 start;

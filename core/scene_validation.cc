@@ -1,7 +1,9 @@
 #include "core/scene_validation.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
 
 #include "absl/strings/str_cat.h"
 
@@ -66,6 +68,13 @@ absl::Status ValidateScene(const Polygon2& workspace,
   if (absl::Status s = CheckPoints(workspace.points, ws, 3, true, limits); !s.ok()) {
     return s;
   }
+  if (const double extent = WorkspaceExtent(workspace); !(extent >= limits.min_extent)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat(ws, ".points: the workspace spans ", extent,
+                     ", below the smallest extent ", limits.min_extent,
+                     " (its products of coordinates would underflow; use larger "
+                     "units)"));
+  }
   size_t e1 = 0;
   size_t e2 = 0;
   if (FindSelfIntersection(workspace, &e1, &e2)) {
@@ -92,7 +101,63 @@ absl::Status ValidateScene(const Polygon2& workspace,
       return s;
     }
   }
+  // Reach: distance of each point from the workspace's bounding box.
+  double x0 = workspace.points[0].x;
+  double x1 = x0;
+  double y0 = workspace.points[0].y;
+  double y1 = y0;
+  for (const Point2& p : workspace.points) {
+    x0 = std::min(x0, p.x);
+    x1 = std::max(x1, p.x);
+    y0 = std::min(y0, p.y);
+    y1 = std::max(y1, p.y);
+  }
+  const double reach = limits.max_reach * std::max(x1 - x0, y1 - y0);
+  auto check_reach = [&](const std::vector<Point2>& points,
+                         const std::string& path) -> absl::Status {
+    for (size_t j = 0; j < points.size(); ++j) {
+      const Point2 p = points[j];
+      const double out = std::max({x0 - p.x, p.x - x1, y0 - p.y, p.y - y1, 0.0});
+      if (out > reach) {
+        return absl::InvalidArgumentError(absl::StrCat(
+            path, ".points[", j, "]: lies ", out,
+            " outside the workspace's bounding box, more than ", limits.max_reach,
+            " times the workspace's extent; nothing that far can meet a path, and it "
+            "would cost the verifier its precision: clip it to the workspace"));
+      }
+    }
+    return absl::OkStatus();
+  };
+  for (size_t i = 0; i < obstacles.size(); ++i) {
+    if (absl::Status s = check_reach(obstacles[i].points,
+                                     Join(field, absl::StrCat("obstacles[", i, "]")));
+        !s.ok()) {
+      return s;
+    }
+  }
+  for (size_t i = 0; i < walls.size(); ++i) {
+    if (absl::Status s =
+            check_reach(walls[i].points, Join(field, absl::StrCat("walls[", i, "]")));
+        !s.ok()) {
+      return s;
+    }
+  }
   return absl::OkStatus();
+}
+
+double WorkspaceExtent(const Polygon2& workspace) {
+  if (workspace.points.empty()) return 0.0;
+  double x0 = workspace.points[0].x;
+  double x1 = x0;
+  double y0 = workspace.points[0].y;
+  double y1 = y0;
+  for (const Point2& p : workspace.points) {
+    x0 = std::min(x0, p.x);
+    x1 = std::max(x1, p.x);
+    y0 = std::min(y0, p.y);
+    y1 = std::max(y1, p.y);
+  }
+  return std::max(x1 - x0, y1 - y0);
 }
 
 std::string EdgeOwner(const Scene& scene, size_t edge_index) {
@@ -146,6 +211,13 @@ absl::Status ValidateEndpoint(const Scene& scene, Point2 p, absl::string_view fi
       best = d;
       best_edge = i;
     }
+  }
+  const double tolerance = kEndpointEdgeTolerance * WorkspaceExtent(scene.workspace());
+  if (best <= tolerance) {
+    return absl::InvalidArgumentError(
+        absl::StrCat(field, ": lies on an edge of ", scene_prefix,
+                     EdgeOwner(scene, best_edge), " (closer than ", tolerance, ", ",
+                     kEndpointEdgeTolerance, " of the workspace's extent)"));
   }
   if (robot_radius > 0.0 && best <= robot_radius) {
     return absl::InvalidArgumentError(absl::StrCat(

@@ -52,3 +52,12 @@ if(OMPL_FOUND OR ompl_FOUND)
 else()
   message(STATUS "OMPL not found (apt-get install libompl-dev): chain_vs_ompl is not built")
 endif()
+# A short soak in the test suite: 20,000 PlanPath calls at concurrency 64
+# against a parapath_server child process. It asserts only that every call
+# succeeds with the first call's answer and that the server's RSS stays within
+# 20% + 32 MiB of its value after warm-up (docs/reliability.md, "Load and
+# soak"); nothing about time. The long run is a command in that document.
+add_test(NAME loadgen_soak_short
+         COMMAND parapath_loadgen --concurrency 64 --calls 20000 --warmup 2000
+                 --max-rss-growth-percent 20 --max-rss-growth-mib 32)
+set_tests_properties(loadgen_soak_short PROPERTIES LABELS soak TIMEOUT 600)

@@ -13,10 +13,12 @@
 //  - an error is INVALID_ARGUMENT or RESOURCE_EXHAUSTED with a message that
 //    starts with a PlanRequest field (convert.h's contract), and
 //    PlanQueryFromProto and InlinePlanQueryFromProto agree on inline scenes;
-//  - a converted query plans without error;
+//  - a converted query plans without error, or with FAILED_PRECONDITION
+//    (every candidate within the rounding margin of an edge; planner.h) and
+//    then a well-formed CPS that is not full;
 //  - the CPS: one slice per theta_k = 2 pi k / N, each clear set finite,
-//    sorted, disjoint and inside [0, 1]; ClearFraction in [0, 1]; a full CPS
-//    answers NO_PARABOLIC_PATH;
+//    sorted, disjoint and inside [0, 1]; ClearFraction in [0, 1];
+//    NO_PARABOLIC_PATH exactly when the CPS is full (no false proofs);
 //  - a FOUND path: its start and goal are the query's, its control point is
 //    C + rho d(theta), CheckCurve (core/path_verifier.h) finds no collision
 //    and a clearance >= RequiredClearance equal to the reported one, the
@@ -163,12 +165,6 @@ void SpotCheckClear(const Cps& cps, const Scene& scene) {
                            frame.goal()};
       for (size_t i = 0; i < edges.num_edges(); ++i) {
         const Segment2 e = edges.edge(i);
-        // Known finding F2 (fuzz_util.h): edges within rounding of S or T.
-        const double near = kKnownNearEndpoint * frame.r_star();
-        if (RefPointSegmentDistance(frame.start(), e.a, e.b) < near ||
-            RefPointSegmentDistance(frame.goal(), e.a, e.b) < near) {
-          continue;
-        }
         PARAPATH_FUZZ_CHECK(!DefinitelyCrosses(curve, e.a, e.b),
                             "theta %.17g rho %.17g in clear [%.17g, %.17g] crosses edge "
                             "%zu (%.17g, %.17g)-(%.17g, %.17g)",
@@ -182,13 +178,13 @@ void SpotCheckClear(const Cps& cps, const Scene& scene) {
 // Outcome counts, printed at exit when PARAPATH_FUZZ_STATS is set (to see
 // how much of a corpus gets past parsing and validation).
 struct Outcomes {
-  size_t unparsed = 0, scene_id = 0, invalid = 0, found = 0, no_path = 0;
+  size_t unparsed = 0, scene_id = 0, invalid = 0, found = 0, no_path = 0, too_narrow = 0;
   ~Outcomes() {
     if (std::getenv("PARAPATH_FUZZ_STATS") == nullptr) return;
     std::fprintf(stderr,
                  "outcomes: %zu unparsed, %zu scene_id, %zu invalid, %zu FOUND, %zu "
-                 "NO_PARABOLIC_PATH\n",
-                 unparsed, scene_id, invalid, found, no_path);
+                 "NO_PARABOLIC_PATH, %zu too narrow to verify\n",
+                 unparsed, scene_id, invalid, found, no_path, too_narrow);
   }
 };
 Outcomes outcomes;
@@ -252,15 +248,33 @@ void CheckOne(const uint8_t* data, size_t size) {
   }
   absl::StatusOr<PlanResult> result =
       Plan(*query->scene, query->start, query->goal, options, /*pool=*/nullptr);
+  if (absl::IsFailedPrecondition(result.status())) {
+    // Finding F3 (planner.h): every candidate lies within the rounding margin
+    // of an edge. Allowed, with a CPS that is well formed and not full.
+    ++outcomes.too_narrow;
+    PARAPATH_FUZZ_CHECK(
+        absl::StartsWith(result.status().message(), "planner: the CPS has clear area"),
+        "%s", result.status().ToString().c_str());
+    absl::StatusOr<Cps> cps =
+        MapQuery(*query->scene, query->start, query->goal, options, /*pool=*/nullptr);
+    PARAPATH_FUZZ_CHECK(cps.ok(), "MapQuery: %s", cps.status().ToString().c_str());
+    CheckCps(*cps, options.theta_slices);
+    PARAPATH_FUZZ_CHECK(!cps->IsFull(), "FAILED_PRECONDITION with a full CPS");
+    if (options.robot_radius == 0.0) SpotCheckClear(*cps, *query->scene);
+    return;
+  }
   PARAPATH_FUZZ_CHECK(result.ok(), "Plan failed on a validated query: %s",
                       result.status().ToString().c_str());
 
   ++(result->path.has_value() ? outcomes.found : outcomes.no_path);
   CheckCps(result->cps, options.theta_slices);
-  if (result->cps.IsFull()) {
-    PARAPATH_FUZZ_CHECK(result->status == PlanStatus::kNoParabolicPath,
-                        "a full CPS, but a path was found");
-  }
+  // NO_PARABOLIC_PATH exactly when the CPS is full (the proof; planner.h).
+  PARAPATH_FUZZ_CHECK(
+      result->cps.IsFull() == (result->status == PlanStatus::kNoParabolicPath),
+      "CPS full: %d, but status %s (clear fraction %.17g)",
+      static_cast<int>(result->cps.IsFull()),
+      result->status == PlanStatus::kFound ? "FOUND" : "NO_PARABOLIC_PATH",
+      result->cps.ClearFraction());
   PARAPATH_FUZZ_CHECK((result->status == PlanStatus::kFound) == result->path.has_value(),
                       "status and path disagree");
   if (result->path.has_value()) CheckPath(*result->path, *query, result->cps);

@@ -20,3 +20,4 @@ target_link_libraries(parapath_reference3 PUBLIC parapath_core PRIVATE parapath_
 parapath_test(planner3_agreement_test.cc LIBS parapath_reference3 parapath_core parapath_convert)
 parapath_test(heading_agreement_test.cc LIBS parapath_reference parapath_core)
 parapath_test(curvature_agreement_test.cc LIBS parapath_reference parapath_core)
+parapath_test(fuzz_findings_test.cc LIBS parapath_reference parapath_convert parapath_core)
