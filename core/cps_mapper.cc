@@ -51,6 +51,11 @@ absl::StatusOr<Cps> CpsMapper::Map(const EdgeArrays& edges, const QueryFrame& fr
                                    const StopToken& stop) const {
   const uint32_t n = options.theta_slices;
   const EdgeArrays local = frame.ToFrame(edges);
+  // The kernel's layout, once per query: the chains are frame-independent
+  // (a stored scene carries them), only the coordinates are the frame's.
+  const SliceEdges slice_edges = edges.chains.vertex.empty() && edges.num_edges() > 0
+                                     ? SliceEdges::Build(local, EdgeChains::Build(edges))
+                                     : SliceEdges::Build(local, edges.chains);
   const double k = frame.k();
   const std::shared_ptr<const std::vector<SliceTrig>> trig = TrigTable(n);
   std::vector<CpsSlice> slices(n);
@@ -69,7 +74,7 @@ absl::StatusOr<Cps> CpsMapper::Map(const EdgeArrays& edges, const QueryFrame& fr
       const SliceTrig& t = (*trig)[i];
       const SliceParams p = SliceParams::FromTrig(t.theta, t.sin, t.cos, k);
       slices[i].theta = p.theta;
-      slices[i].clear = MapSlice(local, p, &scratch);
+      slices[i].clear = MapSlice(slice_edges, p, &scratch);
     }
     if (options.on_slices) options.on_slices(slices.data(), begin, end);
   };

@@ -91,6 +91,16 @@ class ClearSetBuilder {
       middle_.push_back(blocked);
     }
   }
+  // The three branches of Add, for a caller that has classified a non-empty
+  // interval itself (the vectorised kernel): lo <= 0 <= hi, 0 < lo <= 1 <= hi,
+  // and 0 < lo <= hi < 1. Each has exactly the effect of Add on such an interval.
+  void AddToZeroCap(double hi) {
+    if (hi > zero_cap_) zero_cap_ = hi;
+  }
+  void AddToOneCap(double lo) {
+    if (lo < one_cap_) one_cap_ = lo;
+  }
+  void AddMiddle(Interval blocked) { middle_.push_back(blocked); }
   // [0, 1] minus the union of everything added since Reset().
   [[nodiscard]] IntervalSet ClearSet();
 

@@ -1,5 +1,7 @@
 #include "core/scene.h"
 
+#include <bit>
+#include <unordered_map>
 #include <utility>
 
 namespace parapath {
@@ -30,6 +32,78 @@ void EdgeArrays::AppendChain(const std::vector<Point2>& points) {
 
 void EdgeArrays::AppendSegment(Point2 a, Point2 b) { AppendChain({a, b}); }
 
+EdgeChains EdgeChains::Build(const EdgeArrays& edges) {
+  const size_t nv = edges.num_vertices();
+  const size_t ne = edges.num_edges();
+  // Weld vertices with bit-identical coordinates (the same bits give the same
+  // transform, so welding never changes a result).
+  struct Key {
+    uint64_t x, y;
+    bool operator==(const Key&) const = default;
+  };
+  struct KeyHash {
+    size_t operator()(const Key& k) const {
+      return std::hash<uint64_t>()(k.x * 0x9E3779B97F4A7C15ull ^ k.y);
+    }
+  };
+  std::unordered_map<Key, uint32_t, KeyHash> ids;
+  ids.reserve(nv);
+  std::vector<uint32_t> welded(nv);
+  for (size_t v = 0; v < nv; ++v) {
+    const Key key{std::bit_cast<uint64_t>(edges.x[v]),
+                  std::bit_cast<uint64_t>(edges.y[v])};
+    welded[v] = ids.try_emplace(key, static_cast<uint32_t>(ids.size())).first->second;
+  }
+  // Outgoing edges per welded vertex (CSR), in edge order.
+  const size_t nw = ids.size();
+  std::vector<uint32_t> start(nw + 1, 0);
+  for (size_t i = 0; i < ne; ++i) ++start[welded[edges.from[i]] + 1];
+  for (size_t w = 0; w < nw; ++w) start[w + 1] += start[w];
+  std::vector<uint32_t> out(ne);
+  std::vector<uint32_t> fill(start.begin(), start.end() - 1);
+  for (size_t i = 0; i < ne; ++i)
+    out[fill[welded[edges.from[i]]]++] = static_cast<uint32_t>(i);
+  // Greedy walk: start a chain at the first unused edge and follow unused
+  // outgoing edges of its head. `next` skips used edges, so the walk is O(E).
+  std::vector<uint8_t> used(ne, 0);
+  std::vector<uint32_t> next(start.begin(), start.end() - 1);
+  EdgeChains c;
+  c.vertex.reserve(ne + ne / 4 + 1);
+  c.link.reserve(ne + ne / 4 + 1);
+  // In-degrees: a chain should start where more edges leave than arrive
+  // (every other start splits a path that could have been one chain).
+  std::vector<int64_t> excess(nw, 0);  // out-degree - in-degree
+  for (size_t i = 0; i < ne; ++i) {
+    ++excess[welded[edges.from[i]]];
+    --excess[welded[edges.to[i]]];
+  }
+  auto walk = [&](size_t e) {
+    c.vertex.push_back(edges.from[e]);
+    for (;;) {
+      used[e] = 1;
+      c.link.push_back(1);
+      c.vertex.push_back(edges.to[e]);
+      const uint32_t head = welded[edges.to[e]];
+      uint32_t& k = next[head];
+      while (k < start[head + 1] && used[out[k]]) ++k;
+      if (k == start[head + 1]) break;
+      e = out[k];
+    }
+    c.link.push_back(0);
+  };
+  for (size_t first = 0; first < ne; ++first) {
+    const uint32_t tail = welded[edges.from[first]];
+    if (!used[first] && excess[tail] > 0) {
+      --excess[tail];
+      walk(first);
+    }
+  }
+  for (size_t first = 0; first < ne; ++first) {
+    if (!used[first]) walk(first);
+  }
+  return c;
+}
+
 Scene Scene::Build(Polygon2 workspace, std::vector<Polygon2> obstacles,
                    std::vector<Polyline2> walls) {
   Scene scene;
@@ -39,6 +113,7 @@ Scene Scene::Build(Polygon2 workspace, std::vector<Polygon2> obstacles,
   scene.edges_.AppendRing(scene.workspace_.points);
   for (const Polygon2& o : scene.obstacles_) scene.edges_.AppendRing(o.points);
   for (const Polyline2& w : scene.walls_) scene.edges_.AppendChain(w.points);
+  scene.edges_.chains = EdgeChains::Build(scene.edges_);
   return scene;
 }
 
@@ -49,6 +124,7 @@ size_t Scene::ByteSize() const {
   return sizeof(Scene) + points * sizeof(Point2) +
          edges_.num_vertices() * 2 * sizeof(double) +
          edges_.num_edges() * 2 * sizeof(uint32_t) +
+         edges_.chains.size() * (sizeof(uint32_t) + sizeof(uint8_t)) +
          (obstacles_.size() + walls_.size()) * sizeof(Polygon2);
 }
 

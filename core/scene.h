@@ -19,6 +19,25 @@
 
 namespace parapath {
 
+struct EdgeArrays;
+
+// The edges of an EdgeArrays walked as chains, for the slice kernel: position j
+// of the stream holds vertex `vertex[j]`, and positions j and j + 1 form an edge
+// when `link[j]` is 1. Every edge appears once, in its own direction, so a
+// kernel that transforms each stream vertex once per slice shares the result
+// between the vertex's two edges and reads both ends of an edge from adjacent
+// slots (no gathers). Vertices at bit-identical coordinates are welded: in
+// OMPL's worlds every wall is its own 2-point chain, but the walls meet end to
+// end, and welding turns 2 transforms per edge into about 1.
+struct EdgeChains {
+  std::vector<uint32_t> vertex;
+  std::vector<uint8_t> link;  // link.size() == vertex.size()
+
+  // REQUIRES: every from/to index is a valid vertex.
+  [[nodiscard]] static EdgeChains Build(const EdgeArrays& edges);
+  [[nodiscard]] size_t size() const { return vertex.size(); }
+};
+
 // Flat edge arrays: vertex coordinates and, per edge, the indices of its ends.
 struct EdgeArrays {
   std::vector<double> x;
@@ -35,6 +54,11 @@ struct EdgeArrays {
   void AppendRing(const std::vector<Point2>& points);
   void AppendChain(const std::vector<Point2>& points);
   void AppendSegment(Point2 a, Point2 b);
+
+  // Optional: the chain order of these edges (EdgeChains::Build), computed once
+  // per stored scene by Scene::Build. Empty means "not computed"; the mapper
+  // then builds it per call. Must be rebuilt (or cleared) if the edges change.
+  EdgeChains chains;
 };
 
 class Scene {

@@ -1,9 +1,14 @@
 #include "core/slice_kernel.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <limits>
 #include <numbers>
+
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
 
 namespace parapath {
 namespace {
@@ -168,41 +173,375 @@ Interval EdgeBlockedInterval(Point2 a, Point2 b, const SliceParams& p) {
       p.g);
 }
 
-IntervalSet MapSlice(const EdgeArrays& e, const SliceParams& p, SliceScratch* scratch) {
+SliceEdges SliceEdges::Build(const EdgeArrays& frame_edges) {
+  if (!frame_edges.chains.vertex.empty() || frame_edges.num_edges() == 0) {
+    return Build(frame_edges, frame_edges.chains);
+  }
+  return Build(frame_edges, EdgeChains::Build(frame_edges));
+}
+
+SliceEdges SliceEdges::Build(const EdgeArrays& frame_edges, const EdgeChains& chains) {
+  // Split the chains: lone edges go to the segment section.
+  const size_t n = chains.size();
+  std::vector<uint32_t> lone;  // stream positions of lone edges
+  std::vector<uint8_t> is_lone(n, 0);
+  for (size_t j = 0; j < n; ++j) {
+    if (chains.link[j] != 0 && (j == 0 || chains.link[j - 1] == 0) &&
+        (j + 1 >= n || chains.link[j + 1] == 0)) {
+      lone.push_back(static_cast<uint32_t>(j));
+      is_lone[j] = 1;
+      if (j + 1 < n) is_lone[j + 1] = 1;
+    }
+  }
+  auto round_up = [](size_t v) { return (v + kPad - 1) / kPad * kPad; };
+  SliceEdges out;
+  size_t chain_slots = 0;
+  for (size_t j = 0; j < n; ++j) chain_slots += is_lone[j] == 0 ? 1 : 0;
+  out.chain_pairs = round_up(chain_slots);
+  out.seg_begin = out.chain_pairs + kPad;
+  out.seg_pairs = round_up(lone.size());
+  const size_t slots = out.seg_begin + 2 * out.seg_pairs + kPad;
+  out.x.assign(slots, 2.0);
+  out.y.assign(slots, 0.0);
+  out.link.assign(slots, 0);
+  size_t c = 0;
+  for (size_t j = 0; j < n; ++j) {
+    if (is_lone[j] != 0) continue;
+    out.x[c] = frame_edges.x[chains.vertex[j]];
+    out.y[c] = frame_edges.y[chains.vertex[j]];
+    if (chains.link[j] != 0) {
+      out.link[c] = ~uint64_t{0};
+      ++out.num_edges;
+    }
+    ++c;
+  }
+  for (size_t i = 0; i < lone.size(); ++i) {
+    const size_t a = out.seg_begin + i;
+    const size_t b = a + out.seg_pairs;
+    out.x[a] = frame_edges.x[chains.vertex[lone[i]]];
+    out.y[a] = frame_edges.y[chains.vertex[lone[i]]];
+    out.x[b] = frame_edges.x[chains.vertex[lone[i] + 1]];
+    out.y[b] = frame_edges.y[chains.vertex[lone[i] + 1]];
+    out.link[a] = ~uint64_t{0};
+    ++out.num_edges;
+  }
+  return out;
+}
+
+namespace {
+
+// Margin of the triangle test: an end counts as outside a side of the
+// triangle S, Q_max, T only when it is outside by a relative 1e-9, so that
+// every culled edge blocks only rho >= 1 + 1e-9, far beyond rounding.
+constexpr double kTriangleMargin = 1.0 + 1e-9;
+
+// The exact path for the pair starting at slot j (both ends' s and f already
+// in the scratch).
+void AddHardPair(const SliceEdges& e, size_t j, const SliceParams& p, const double* s,
+                 const double* f, ClearSetBuilder* blocked) {
+  const size_t k = e.far_end(j);
+  blocked->Add(FToRho(
+      EdgeBlockedF({e.x[j], e.y[j], s[j], f[j]}, {e.x[k], e.y[k], s[k], f[k]}, p), p.g));
+}
+
+// The scalar form of the vectorised kernel: the same operations in the same
+// order, lane by lane, so the two give the same results bit for bit.
+void MapPairsScalar(const SliceEdges& e, const SliceParams& p, SliceScratch* scratch) {
+  ClearSetBuilder& blocked = scratch->blocked;
+  double* s = scratch->s.data();
+  double* f = scratch->f.data();
+  const double cot = p.cot;
+  for (size_t v = 0; v < e.x.size(); ++v) {
+    s[v] = e.x[v] - e.y[v] * cot;
+    f[v] = e.y[v] / (s[v] * (1.0 - s[v]));
+  }
+  const bool upper = p.g > 0.0;
+  const double g = p.g;
+  auto pairs = [&](size_t begin, size_t end, size_t off) {
+    for (size_t j = begin; j < end; ++j) {
+      if (e.link[j] == 0) continue;
+      const double ya = e.y[j];
+      const double yb = e.y[j + off];
+      if (upper ? (ya < 0.0 && yb < 0.0) : (ya > 0.0 && yb > 0.0)) continue;
+      const double sa = s[j];
+      const double sb = s[j + off];
+      if ((sa <= 0.0 && sb <= 0.0) || (sa >= 1.0 && sb >= 1.0)) continue;
+      const double wa = g * ya;
+      const double wb = g * yb;
+      if ((wa > sa * kTriangleMargin && wb > sb * kTriangleMargin) ||
+          (wa > (1.0 - sa) * kTriangleMargin && wb > (1.0 - sb) * kTriangleMargin)) {
+        continue;
+      }
+      const bool inside = sa > 0.0 && sa < 1.0 && sb > 0.0 && sb < 1.0;
+      if (!inside) {
+        AddHardPair(e, j, p, s, f, &blocked);
+        continue;
+      }
+      const double fa = f[j];
+      const double fb = f[j + off];
+      const double ds = sb - sa;
+      const double dy = yb - ya;
+      const double d0 = dy * sa * (1.0 - sa) - ds * ya * (1.0 - 2.0 * sa);
+      const double d1 = dy * sb * (1.0 - sb) - ds * yb * (1.0 - 2.0 * sb);
+      if (ds != 0.0 && d0 * d1 < 0.0) {
+        AddHardPair(e, j, p, s, f, &blocked);
+        continue;
+      }
+      const double lo = fb < fa ? fb : fa;
+      const double hi = fb > fa ? fb : fa;
+      const double ra = g * lo;
+      const double rb = g * hi;
+      const bool le = ra <= rb;
+      const double rlo = le ? ra : rb;
+      const double rhi = le ? rb : ra;
+      if (!(rlo <= rhi) || rhi < 0.0 || rlo > 1.0) continue;
+      if (rlo <= 0.0) {
+        blocked.AddToZeroCap(rhi);
+      } else if (rhi >= 1.0) {
+        blocked.AddToOneCap(rlo);
+      } else {
+        blocked.AddMiddle({rlo, rhi});
+      }
+    }
+  };
+  pairs(0, e.chain_pairs, 1);
+  pairs(e.seg_begin, e.seg_begin + e.seg_pairs, e.seg_pairs);
+}
+
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#define PARAPATH_KERNEL_AVX2 1
+
+// AVX2, 4 edges a step. Compiled for AVX2 through the target attribute alone
+// (the rest of the build stays baseline x86-64) and called only when the CPU
+// reports AVX2. No FMA: products and sums round exactly as in MapPairsScalar.
+class Avx2Kernel {
+ public:
+  __attribute__((target("avx2")))
+  Avx2Kernel(const SliceEdges& e, const SliceParams& p, SliceScratch* scratch)
+      : e_(e),
+        p_(p),
+        scratch_(scratch),
+        s_(scratch->s.data()),
+        f_(scratch->f.data()),
+        link_(reinterpret_cast<const double*>(e.link.data())),
+        upper_(p.g > 0.0) {}
+
+  __attribute__((target("avx2"))) void Run() {
+    scratch_->hard.clear();
+    __m256d zero_cap = _mm256_set1_pd(-1.0);
+    __m256d one_cap = _mm256_set1_pd(2.0);
+    // Blocks small enough that a block's s and f stay in L1 between the
+    // vertex pass and the edge pass; every vertex is transformed once.
+    constexpr size_t kBlock = 512;
+    // Chains: the vertex pass covers [t, end + 4), the block's pairs read up
+    // to slot end.
+    size_t t = 0;
+    for (size_t b = 0; b < e_.chain_pairs; b += kBlock) {
+      const size_t end = std::min(e_.chain_pairs, b + kBlock);
+      Transform(t, end + 4);
+      t = end + 4;
+      Pairs(b, end, 1, &zero_cap, &one_cap);
+    }
+    // Segments: both ends of the block's pairs.
+    const size_t seg_end = e_.seg_begin + e_.seg_pairs;
+    for (size_t b = e_.seg_begin; b < seg_end; b += kBlock) {
+      const size_t end = std::min(seg_end, b + kBlock);
+      Transform(b, end);
+      Transform(b + e_.seg_pairs, end + e_.seg_pairs);
+      Pairs(b, end, e_.seg_pairs, &zero_cap, &one_cap);
+    }
+    ClearSetBuilder& blocked = scratch_->blocked;
+    alignas(32) double caps[4];
+    _mm256_store_pd(caps, zero_cap);
+    for (double c : caps) blocked.AddToZeroCap(c);
+    _mm256_store_pd(caps, one_cap);
+    for (double c : caps) blocked.AddToOneCap(c);
+    for (uint32_t j : scratch_->hard) AddHardPair(e_, j, p_, s_, f_, &blocked);
+  }
+
+ private:
+  // s and f of vertex slots [begin, end), a multiple of 4 apart.
+  __attribute__((target("avx2"))) void Transform(size_t begin, size_t end) {
+    const __m256d cot = _mm256_set1_pd(p_.cot);
+    const __m256d one = _mm256_set1_pd(1.0);
+    const double* x = e_.x.data();
+    const double* y = e_.y.data();
+    for (size_t v = begin; v < end; v += 4) {
+      const __m256d yv = _mm256_loadu_pd(y + v);
+      const __m256d sv = _mm256_sub_pd(_mm256_loadu_pd(x + v), _mm256_mul_pd(yv, cot));
+      _mm256_storeu_pd(s_ + v, sv);
+      _mm256_storeu_pd(f_ + v,
+                       _mm256_div_pd(yv, _mm256_mul_pd(sv, _mm256_sub_pd(one, sv))));
+    }
+  }
+
+  // The pairs starting at slots [begin, end), far ends `off` slots on.
+  __attribute__((target("avx2"))) void Pairs(size_t begin, size_t end, size_t off,
+                                             __m256d* zero_cap_io, __m256d* one_cap_io) {
+    const __m256d g = _mm256_set1_pd(p_.g);
+    const __m256d one = _mm256_set1_pd(1.0);
+    const __m256d two = _mm256_set1_pd(2.0);
+    const __m256d zero = _mm256_setzero_pd();
+    const __m256d margin = _mm256_set1_pd(kTriangleMargin);
+    const double* y = e_.y.data();
+    std::vector<uint32_t>& hard = scratch_->hard;
+    ClearSetBuilder& blocked = scratch_->blocked;
+    __m256d zero_cap = *zero_cap_io;
+    __m256d one_cap = *one_cap_io;
+    alignas(32) double lo_out[4];
+    alignas(32) double hi_out[4];
+    for (size_t j = begin; j < end; j += 4) {
+      const __m256d valid = _mm256_loadu_pd(link_ + j);
+      const __m256d ya = _mm256_loadu_pd(y + j);
+      const __m256d yb = _mm256_loadu_pd(y + j + off);
+      const __m256d side = upper_ ? _mm256_and_pd(_mm256_cmp_pd(ya, zero, _CMP_LT_OQ),
+                                                  _mm256_cmp_pd(yb, zero, _CMP_LT_OQ))
+                                  : _mm256_and_pd(_mm256_cmp_pd(ya, zero, _CMP_GT_OQ),
+                                                  _mm256_cmp_pd(yb, zero, _CMP_GT_OQ));
+      const __m256d sa = _mm256_loadu_pd(s_ + j);
+      const __m256d sb = _mm256_loadu_pd(s_ + j + off);
+      const __m256d strip =
+          _mm256_or_pd(_mm256_and_pd(_mm256_cmp_pd(sa, zero, _CMP_LE_OQ),
+                                     _mm256_cmp_pd(sb, zero, _CMP_LE_OQ)),
+                       _mm256_and_pd(_mm256_cmp_pd(sa, one, _CMP_GE_OQ),
+                                     _mm256_cmp_pd(sb, one, _CMP_GE_OQ)));
+      const __m256d wa = _mm256_mul_pd(g, ya);
+      const __m256d wb = _mm256_mul_pd(g, yb);
+      const __m256d left =
+          _mm256_and_pd(_mm256_cmp_pd(wa, _mm256_mul_pd(sa, margin), _CMP_GT_OQ),
+                        _mm256_cmp_pd(wb, _mm256_mul_pd(sb, margin), _CMP_GT_OQ));
+      const __m256d right = _mm256_and_pd(
+          _mm256_cmp_pd(wa, _mm256_mul_pd(_mm256_sub_pd(one, sa), margin), _CMP_GT_OQ),
+          _mm256_cmp_pd(wb, _mm256_mul_pd(_mm256_sub_pd(one, sb), margin), _CMP_GT_OQ));
+      const __m256d live = _mm256_andnot_pd(
+          _mm256_or_pd(_mm256_or_pd(side, strip), _mm256_or_pd(left, right)), valid);
+      if (_mm256_movemask_pd(live) == 0) continue;
+      const __m256d inside =
+          _mm256_and_pd(_mm256_and_pd(_mm256_cmp_pd(sa, zero, _CMP_GT_OQ),
+                                      _mm256_cmp_pd(sa, one, _CMP_LT_OQ)),
+                        _mm256_and_pd(_mm256_cmp_pd(sb, zero, _CMP_GT_OQ),
+                                      _mm256_cmp_pd(sb, one, _CMP_LT_OQ)));
+      const __m256d ds = _mm256_sub_pd(sb, sa);
+      const __m256d dy = _mm256_sub_pd(yb, ya);
+      const __m256d d0 =
+          _mm256_sub_pd(_mm256_mul_pd(_mm256_mul_pd(dy, sa), _mm256_sub_pd(one, sa)),
+                        _mm256_mul_pd(_mm256_mul_pd(ds, ya),
+                                      _mm256_sub_pd(one, _mm256_mul_pd(two, sa))));
+      const __m256d d1 =
+          _mm256_sub_pd(_mm256_mul_pd(_mm256_mul_pd(dy, sb), _mm256_sub_pd(one, sb)),
+                        _mm256_mul_pd(_mm256_mul_pd(ds, yb),
+                                      _mm256_sub_pd(one, _mm256_mul_pd(two, sb))));
+      const __m256d tangent =
+          _mm256_and_pd(_mm256_cmp_pd(ds, zero, _CMP_NEQ_UQ),
+                        _mm256_cmp_pd(_mm256_mul_pd(d0, d1), zero, _CMP_LT_OQ));
+      // easy: inside and not tangent; the rest of live takes the exact path.
+      const __m256d easy = _mm256_and_pd(live, _mm256_andnot_pd(tangent, inside));
+      const int hard_bits = _mm256_movemask_pd(_mm256_andnot_pd(easy, live));
+      for (int m = hard_bits; m != 0; m &= m - 1) {
+        hard.push_back(
+            static_cast<uint32_t>(j + std::countr_zero(static_cast<unsigned>(m))));
+      }
+      if (_mm256_movemask_pd(easy) == 0) continue;
+      const __m256d fa = _mm256_loadu_pd(f_ + j);
+      const __m256d fb = _mm256_loadu_pd(f_ + j + off);
+      // min_pd(a, b) is a < b ? a : b: the scalar fb < fa ? fb : fa.
+      const __m256d lo = _mm256_min_pd(fb, fa);
+      const __m256d hi = _mm256_max_pd(fb, fa);
+      const __m256d ra = _mm256_mul_pd(g, lo);
+      const __m256d rb = _mm256_mul_pd(g, hi);
+      const __m256d le = _mm256_cmp_pd(ra, rb, _CMP_LE_OQ);
+      const __m256d rlo = _mm256_blendv_pd(rb, ra, le);
+      const __m256d rhi = _mm256_blendv_pd(ra, rb, le);
+      // Add's classification.
+      const __m256d keep =
+          _mm256_andnot_pd(_mm256_or_pd(_mm256_cmp_pd(rhi, zero, _CMP_LT_OQ),
+                                        _mm256_cmp_pd(rlo, one, _CMP_GT_OQ)),
+                           _mm256_and_pd(easy, _mm256_cmp_pd(rlo, rhi, _CMP_LE_OQ)));
+      const __m256d at_zero = _mm256_and_pd(keep, _mm256_cmp_pd(rlo, zero, _CMP_LE_OQ));
+      const __m256d rest = _mm256_andnot_pd(at_zero, keep);
+      const __m256d at_one = _mm256_and_pd(rest, _mm256_cmp_pd(rhi, one, _CMP_GE_OQ));
+      const __m256d middle = _mm256_andnot_pd(at_one, rest);
+      // max_pd(a, b) is a > b ? a : b: Add's `if (hi > cap) cap = hi`.
+      zero_cap = _mm256_blendv_pd(zero_cap, _mm256_max_pd(rhi, zero_cap), at_zero);
+      one_cap = _mm256_blendv_pd(one_cap, _mm256_min_pd(rlo, one_cap), at_one);
+      const int mid_bits = _mm256_movemask_pd(middle);
+      if (mid_bits != 0) {
+        _mm256_store_pd(lo_out, rlo);
+        _mm256_store_pd(hi_out, rhi);
+        for (int m = mid_bits; m != 0; m &= m - 1) {
+          const int lane = std::countr_zero(static_cast<unsigned>(m));
+          blocked.AddMiddle({lo_out[lane], hi_out[lane]});
+        }
+      }
+    }
+    *zero_cap_io = zero_cap;
+    *one_cap_io = one_cap;
+  }
+
+  const SliceEdges& e_;
+  const SliceParams& p_;
+  SliceScratch* scratch_;
+  double* s_;
+  double* f_;
+  const double* link_;
+  bool upper_;
+};
+
+bool CpuHasAvx2() {
+  static const bool has = __builtin_cpu_supports("avx2");
+  return has;
+}
+#endif
+
+}  // namespace
+
+namespace internal {
+
+KernelIsa DefaultKernelIsa() {
+#ifdef PARAPATH_KERNEL_AVX2
+  if (CpuHasAvx2()) return KernelIsa::kAvx2;
+#endif
+  return KernelIsa::kScalar;
+}
+
+IntervalSet MapSliceWith(KernelIsa isa, const SliceEdges& e, const SliceParams& p,
+                         SliceScratch* scratch) {
   ClearSetBuilder& blocked = scratch->blocked;
   blocked.Reset();
-  const size_t ne = e.num_edges();
   if (p.kind != SliceKind::kRegular) {
-    for (size_t i = 0; i < ne; ++i) {
-      blocked.Add(DegenerateEdgeInterval({e.x[e.from[i]], e.y[e.from[i]]},
-                                         {e.x[e.to[i]], e.y[e.to[i]]}, p));
+    for (size_t j = 0; j < e.link.size(); ++j) {
+      if (e.link[j] == 0) continue;
+      const size_t k = e.far_end(j);
+      blocked.Add(DegenerateEdgeInterval({e.x[j], e.y[j]}, {e.x[k], e.y[k]}, p));
     }
     return blocked.ClearSet();
   }
-  // Each vertex is transformed once and shared by its edges.
-  std::vector<double>& s = scratch->s;
-  std::vector<double>& f = scratch->f;
-  const size_t nv = e.num_vertices();
-  s.resize(nv);
-  f.resize(nv);
-  const double cot = p.cot;
-  for (size_t v = 0; v < nv; ++v) {
-    s[v] = e.x[v] - e.y[v] * cot;
-    f[v] = VertexF(s[v], e.y[v]);
+  if (scratch->s.size() < e.x.size()) {
+    scratch->s.resize(e.x.size());
+    scratch->f.resize(e.x.size());
   }
-  // Curves with rho in [0, 1] lie on the side of ST where sign(y') = sign(g);
-  // an edge strictly on the other side blocks only rho < 0.
-  const bool upper = p.g > 0.0;
-  for (size_t i = 0; i < ne; ++i) {
-    const uint32_t a = e.from[i];
-    const uint32_t b = e.to[i];
-    const double ya = e.y[a];
-    const double yb = e.y[b];
-    if (upper ? (ya < 0.0 && yb < 0.0) : (ya > 0.0 && yb > 0.0)) continue;
-    blocked.Add(
-        FToRho(EdgeBlockedF({e.x[a], ya, s[a], f[a]}, {e.x[b], yb, s[b], f[b]}, p), p.g));
+#ifdef PARAPATH_KERNEL_AVX2
+  if (isa == KernelIsa::kAvx2) {
+    Avx2Kernel(e, p, scratch).Run();
+    return blocked.ClearSet();
   }
+#endif
+  MapPairsScalar(e, p, scratch);
   return blocked.ClearSet();
+}
+
+}  // namespace internal
+
+IntervalSet MapSlice(const SliceEdges& edges, const SliceParams& p,
+                     SliceScratch* scratch) {
+  static const internal::KernelIsa isa = internal::DefaultKernelIsa();
+  return internal::MapSliceWith(isa, edges, p, scratch);
+}
+
+IntervalSet MapSlice(const EdgeArrays& frame_edges, const SliceParams& p,
+                     SliceScratch* scratch) {
+  scratch->edges = SliceEdges::Build(frame_edges);
+  return MapSlice(scratch->edges, p, scratch);
 }
 
 }  // namespace parapath

@@ -81,16 +81,79 @@ struct SliceParams {
 // edge blocks no curve of the slice.
 [[nodiscard]] Interval EdgeBlockedInterval(Point2 a, Point2 b, const SliceParams& p);
 
-// Reusable buffers for MapSlice; one per thread.
-struct SliceScratch {
-  std::vector<double> s;  // Per-vertex oblique coordinate s.
-  std::vector<double> f;  // Per-vertex y' / (s (1 - s)), used when 0 < s < 1.
-  ClearSetBuilder blocked;
+// One query's edges in the normalised frame, laid out for MapSlice: the
+// vertices of EdgeChains (scene.h) as structure-of-arrays coordinates, so a
+// slice transforms each vertex once and reads an edge's two ends from two
+// contiguous arrays (no gathers). Two sections:
+//   chains    vertex slots [0, chain_pairs]; pair j joins slots j and j + 1
+//             (chains of two or more edges: inner vertices serve two edges);
+//   segments  lone edges: first ends in slots [seg_begin, seg_begin + seg_pairs),
+//             second ends seg_pairs slots further on.
+// link[j] is all ones when the pair starting at slot j is an edge. The
+// sections are padded (link 0, vertices at s = 2, y' = 0) so that vector code
+// may read whole blocks. A plain value; const use is thread-safe.
+struct SliceEdges {
+  // Lanes of the widest vector code; section sizes are multiples of it.
+  static constexpr size_t kPad = 8;
+
+  std::vector<double> x;
+  std::vector<double> y;
+  std::vector<uint64_t> link;  // one per vertex slot
+  size_t chain_pairs = 0;
+  size_t seg_begin = 0;
+  size_t seg_pairs = 0;
+  size_t num_edges = 0;
+
+  // The slot of the far end of the pair starting at slot j.
+  [[nodiscard]] size_t far_end(size_t j) const {
+    return j < seg_begin ? j + 1 : j + seg_pairs;
+  }
+
+  // `frame_edges` in the frame, walked by `chains` (EdgeChains::Build of the
+  // same edges, or of the world edges it was transformed from: same indices).
+  [[nodiscard]] static SliceEdges Build(const EdgeArrays& frame_edges,
+                                        const EdgeChains& chains);
+  // The same with frame_edges.chains, or chains built here when it has none.
+  [[nodiscard]] static SliceEdges Build(const EdgeArrays& frame_edges);
 };
 
-// The clear rho-set of slice p for edges in the normalised frame.
+// Reusable buffers for MapSlice; one per thread.
+struct SliceScratch {
+  std::vector<double> s;       // Per-vertex oblique coordinate s.
+  std::vector<double> f;       // Per-vertex y' / (s (1 - s)), used when 0 < s < 1.
+  std::vector<uint32_t> hard;  // Pairs left to the scalar path.
+  ClearSetBuilder blocked;
+  SliceEdges edges;  // For the EdgeArrays overload of MapSlice only.
+};
+
+// The clear rho-set of slice p for edges in the normalised frame. Each edge
+// goes through, in order: the side of ST (an edge wholly on the side away from
+// the slice's curves blocks only rho < 0), the strip 0 < s < 1, and the
+// triangle S, Q_max, T (design.md section 1: the curves with rho in [0, 1]
+// lie inside it, so an edge wholly outside one of its sides blocks only
+// rho > 1; the test keeps a relative margin of 1e-9 so that it never drops an
+// edge whose computed interval would reach 1). An edge with both ends inside
+// the strip and no stationary point of rho between them (the common case,
+// decided without division) blocks [min, max] of its ends' rho; that part is
+// vectorised (AVX2 when the CPU has it, chosen at run time; otherwise the
+// same operations one edge at a time, with the same results bit for bit).
+// Every other edge takes EdgeBlockedInterval's exact path.
+[[nodiscard]] IntervalSet MapSlice(const SliceEdges& edges, const SliceParams& p,
+                                   SliceScratch* scratch);
+// The same for EdgeArrays in the frame (builds SliceEdges per call: for tests
+// and one-off slices; the mapper builds them once per query).
 [[nodiscard]] IntervalSet MapSlice(const EdgeArrays& frame_edges, const SliceParams& p,
                                    SliceScratch* scratch);
+
+namespace internal {
+enum class KernelIsa { kScalar, kAvx2 };
+// The instruction set MapSlice uses on this CPU.
+[[nodiscard]] KernelIsa DefaultKernelIsa();
+// MapSlice with the given instruction set, for tests that compare them.
+// REQUIRES: the CPU supports `isa`.
+[[nodiscard]] IntervalSet MapSliceWith(KernelIsa isa, const SliceEdges& edges,
+                                       const SliceParams& p, SliceScratch* scratch);
+}  // namespace internal
 
 }  // namespace parapath
 

@@ -104,12 +104,13 @@ void SetRates(benchmark::State& state, size_t edges, int threads) {
 void BM_Kernel(benchmark::State& state, const BenchScene* b) {
   const QueryFrame frame = QueryFrame::Create(b->start, b->goal, b->scene->workspace());
   const EdgeArrays local = frame.ToFrame(b->scene->edges());
+  const SliceEdges edges = SliceEdges::Build(local, b->scene->edges().chains);
   SliceScratch scratch;
   size_t intervals = 0;
   for (auto _ : state) {
     for (uint32_t i = 0; i < kSlices; ++i) {
       const IntervalSet clear =
-          MapSlice(local, SliceParams::ForIndex(i, kSlices, frame.k()), &scratch);
+          MapSlice(edges, SliceParams::ForIndex(i, kSlices, frame.k()), &scratch);
       intervals += clear.size();
     }
     benchmark::DoNotOptimize(intervals);

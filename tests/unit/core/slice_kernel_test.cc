@@ -4,9 +4,13 @@
 
 #include "core/slice_kernel.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <numbers>
+#include <random>
+#include <vector>
 
 #include "gtest/gtest.h"
 
@@ -93,6 +97,108 @@ TEST(MapSlice, ComplementsTheUnionOfTheEdges) {
   const IntervalSet below =
       MapSlice(e, SliceParams::ForTheta(3 * kPi / 2, 1.0), &scratch);
   EXPECT_EQ(below, IntervalSet::Unit());
+}
+
+// Random edges in the frame: lone segments of many lengths, open chains and
+// rings, some sharing vertices, a few through S or T and along the axis.
+EdgeArrays RandomFrameEdges(uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> pos(-1.5, 2.5);
+  std::uniform_real_distribution<double> len(-0.3, 0.3);
+  EdgeArrays e;
+  for (int i = 0; i < 150; ++i) {
+    const Point2 a{pos(rng), pos(rng)};
+    const double scale = (i % 3 == 0) ? 8.0 : 1.0;
+    e.AppendSegment(a, {a.x + scale * len(rng), a.y + scale * len(rng)});
+  }
+  for (int c = 0; c < 20; ++c) {
+    std::vector<Point2> pts{{pos(rng), pos(rng)}};
+    for (int i = 0; i < 6; ++i)
+      pts.push_back({pts.back().x + len(rng), pts.back().y + len(rng)});
+    if (c % 2 == 0) {
+      e.AppendRing(pts);
+    } else {
+      e.AppendChain(pts);
+    }
+  }
+  // Walls meeting end to end (welded by EdgeChains), and special cases.
+  e.AppendSegment({0.2, 0.3}, {0.4, 0.5});
+  e.AppendSegment({0.4, 0.5}, {0.7, 0.2});
+  e.AppendSegment({0.7, 0.2}, {0.4, 0.5});
+  e.AppendSegment({-0.5, -0.5}, {0.5, 0.5});  // Through S.
+  e.AppendSegment({1.0, -0.2}, {1.0, 0.2});   // Through T.
+  e.AppendSegment({0.25, 0.0}, {0.75, 0.0});  // On ST.
+  return e;
+}
+
+// The reference way of mapping a slice: every edge's interval on its own.
+IntervalSet ClearSetOfEveryEdge(const EdgeArrays& e, const SliceParams& p) {
+  ClearSetBuilder b;
+  b.Reset();
+  for (size_t i = 0; i < e.num_edges(); ++i) {
+    const Segment2 s = e.edge(i);
+    b.Add(EdgeBlockedInterval(s.a, s.b, p));
+  }
+  return b.ClearSet();
+}
+
+TEST(EdgeChains, WalksEveryEdgeOnceInItsOwnDirection) {
+  const EdgeArrays e = RandomFrameEdges(7);
+  const EdgeChains c = EdgeChains::Build(e);
+  ASSERT_EQ(c.vertex.size(), c.link.size());
+  std::vector<int> seen(e.num_edges(), 0);
+  size_t links = 0;
+  for (size_t j = 0; j + 1 < c.size(); ++j) {
+    if (c.link[j] == 0) continue;
+    ++links;
+    const Point2 a{e.x[c.vertex[j]], e.y[c.vertex[j]]};
+    const Point2 b{e.x[c.vertex[j + 1]], e.y[c.vertex[j + 1]]};
+    // Find the edge with exactly these ends, in this direction.
+    bool found = false;
+    for (size_t i = 0; i < e.num_edges() && !found; ++i) {
+      const Segment2 s = e.edge(i);
+      if (seen[i] == 0 && s.a.x == a.x && s.a.y == a.y && s.b.x == b.x && s.b.y == b.y) {
+        seen[i] = 1;
+        found = true;
+      }
+    }
+    EXPECT_TRUE(found) << "link " << j;
+  }
+  EXPECT_EQ(links, e.num_edges());
+  EXPECT_EQ(c.link.back(), 0);
+  // Rings and welded walls share vertices: fewer stream slots than 2 per edge.
+  EXPECT_LT(c.size(), 2 * e.num_edges());
+}
+
+TEST(MapSlice, EqualsTheClearSetOfEveryEdgeBitForBit) {
+  for (uint32_t seed = 1; seed <= 20; ++seed) {
+    const EdgeArrays e = RandomFrameEdges(seed);
+    const SliceEdges se = SliceEdges::Build(e);
+    EXPECT_EQ(se.num_edges, e.num_edges());
+    SliceScratch scratch;
+    for (uint32_t i = 0; i < 720; ++i) {
+      const SliceParams p = SliceParams::ForIndex(i, 720, 1.0 + seed * 0.37);
+      EXPECT_TRUE(MapSlice(se, p, &scratch) == ClearSetOfEveryEdge(e, p))
+          << "seed " << seed << " slice " << i;
+    }
+  }
+}
+
+TEST(MapSlice, ScalarAndVectorCodeAgreeBitForBit) {
+  if (internal::DefaultKernelIsa() == internal::KernelIsa::kScalar) {
+    GTEST_SKIP() << "this CPU has no AVX2: only the scalar kernel runs";
+  }
+  for (uint32_t seed = 1; seed <= 20; ++seed) {
+    const SliceEdges se = SliceEdges::Build(RandomFrameEdges(seed));
+    SliceScratch a;
+    SliceScratch b;
+    for (uint32_t i = 0; i < 720; ++i) {
+      const SliceParams p = SliceParams::ForIndex(i, 720, 1.0 + seed * 0.37);
+      EXPECT_TRUE(internal::MapSliceWith(internal::KernelIsa::kScalar, se, p, &a) ==
+                  internal::MapSliceWith(internal::KernelIsa::kAvx2, se, p, &b))
+          << "seed " << seed << " slice " << i;
+    }
+  }
 }
 
 }  // namespace
