@@ -116,21 +116,30 @@ IntervalSet ClearSetBuilder::ClearSet() {
   const double lo =
       zero_cap_ > 0.0 ? zero_cap_ : 0.0;  // Clear area starts at or after lo.
   const double hi = one_cap_ <= 1.0 ? one_cap_ : 1.0;  // ... and ends at or before hi.
-  // Keep the middle intervals that poke out of the caps.
+  // Keep the middle intervals that poke out of the caps. Branch-free: in a
+  // dense slice the outcome is close to random, and a mispredicted branch per
+  // interval would cost more than the copy.
   size_t kept = 0;
   for (const Interval& i : middle_) {
-    if (i.hi > lo && i.lo < hi) middle_[kept++] = i;
+    middle_[kept] = i;
+    kept += static_cast<size_t>(i.hi > lo) & static_cast<size_t>(i.lo < hi);
   }
   middle_.resize(kept);
   SortMiddle();
   // Sweep: the gaps between the blocked intervals are the clear components.
-  std::vector<Interval> clear;
+  // Branch-free too: every step writes a candidate gap and keeps it only when
+  // it is one.
+  std::vector<Interval> clear(kept + 1);
+  size_t n = 0;
   double cursor = lo;
   for (const Interval& i : middle_) {
-    if (i.lo > cursor) clear.push_back({cursor, i.lo});
-    cursor = std::max(cursor, i.hi);
+    clear[n] = {cursor, i.lo};
+    n += static_cast<size_t>(i.lo > cursor);
+    cursor = i.hi > cursor ? i.hi : cursor;
   }
-  if (hi > cursor) clear.push_back({cursor, hi});
+  clear[n] = {cursor, hi};
+  n += static_cast<size_t>(hi > cursor);
+  clear.resize(n);
   return IntervalSet(std::move(clear));
 }
 

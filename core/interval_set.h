@@ -101,6 +101,9 @@ class ClearSetBuilder {
     if (lo < one_cap_) one_cap_ = lo;
   }
   void AddMiddle(Interval blocked) { middle_.push_back(blocked); }
+  void AddMiddle(const Interval* blocked, size_t n) {
+    middle_.insert(middle_.end(), blocked, blocked + n);
+  }
   // [0, 1] minus the union of everything added since Reset().
   [[nodiscard]] IntervalSet ClearSet();
 

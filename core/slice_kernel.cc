@@ -327,7 +327,10 @@ class Avx2Kernel {
         upper_(p.g > 0.0) {}
 
   __attribute__((target("avx2"))) void Run() {
-    scratch_->hard.clear();
+    // Every pair may land in one of the two lists; one lane step of slack.
+    const size_t pairs = e_.chain_pairs + e_.seg_pairs + 4;
+    if (scratch_->hard.size() < pairs) scratch_->hard.resize(pairs);
+    if (scratch_->middle.size() < pairs) scratch_->middle.resize(pairs);
     __m256d zero_cap = _mm256_set1_pd(-1.0);
     __m256d one_cap = _mm256_set1_pd(2.0);
     // Blocks small enough that a block's s and f stay in L1 between the
@@ -356,7 +359,10 @@ class Avx2Kernel {
     for (double c : caps) blocked.AddToZeroCap(c);
     _mm256_store_pd(caps, one_cap);
     for (double c : caps) blocked.AddToOneCap(c);
-    for (uint32_t j : scratch_->hard) AddHardPair(e_, j, p_, s_, f_, &blocked);
+    blocked.AddMiddle(scratch_->middle.data(), num_mid_);
+    for (size_t i = 0; i < num_hard_; ++i) {
+      AddHardPair(e_, scratch_->hard[i], p_, s_, f_, &blocked);
+    }
   }
 
  private:
@@ -384,12 +390,13 @@ class Avx2Kernel {
     const __m256d zero = _mm256_setzero_pd();
     const __m256d margin = _mm256_set1_pd(kTriangleMargin);
     const double* y = e_.y.data();
-    std::vector<uint32_t>& hard = scratch_->hard;
-    ClearSetBuilder& blocked = scratch_->blocked;
+    // Room for every pair of the range plus one lane step.
+    uint32_t* hard = scratch_->hard.data();
+    size_t num_hard = num_hard_;
+    Interval* mid = scratch_->middle.data();
+    size_t num_mid = num_mid_;
     __m256d zero_cap = *zero_cap_io;
     __m256d one_cap = *one_cap_io;
-    alignas(32) double lo_out[4];
-    alignas(32) double hi_out[4];
     for (size_t j = begin; j < end; j += 4) {
       const __m256d valid = _mm256_loadu_pd(link_ + j);
       const __m256d ya = _mm256_loadu_pd(y + j);
@@ -436,10 +443,14 @@ class Avx2Kernel {
                         _mm256_cmp_pd(_mm256_mul_pd(d0, d1), zero, _CMP_LT_OQ));
       // easy: inside and not tangent; the rest of live takes the exact path.
       const __m256d easy = _mm256_and_pd(live, _mm256_andnot_pd(tangent, inside));
-      const int hard_bits = _mm256_movemask_pd(_mm256_andnot_pd(easy, live));
-      for (int m = hard_bits; m != 0; m &= m - 1) {
-        hard.push_back(
-            static_cast<uint32_t>(j + std::countr_zero(static_cast<unsigned>(m))));
+      // Branch-free appends: write every lane, advance past the ones kept.
+      const auto hard_bits =
+          static_cast<unsigned>(_mm256_movemask_pd(_mm256_andnot_pd(easy, live)));
+      if (hard_bits != 0) {
+        for (unsigned lane = 0; lane < 4; ++lane) {
+          hard[num_hard] = static_cast<uint32_t>(j + lane);
+          num_hard += (hard_bits >> lane) & 1u;
+        }
       }
       if (_mm256_movemask_pd(easy) == 0) continue;
       const __m256d fa = _mm256_loadu_pd(f_ + j);
@@ -464,18 +475,25 @@ class Avx2Kernel {
       // max_pd(a, b) is a > b ? a : b: Add's `if (hi > cap) cap = hi`.
       zero_cap = _mm256_blendv_pd(zero_cap, _mm256_max_pd(rhi, zero_cap), at_zero);
       one_cap = _mm256_blendv_pd(one_cap, _mm256_min_pd(rlo, one_cap), at_one);
-      const int mid_bits = _mm256_movemask_pd(middle);
+      const auto mid_bits = static_cast<unsigned>(_mm256_movemask_pd(middle));
       if (mid_bits != 0) {
-        _mm256_store_pd(lo_out, rlo);
-        _mm256_store_pd(hi_out, rhi);
-        for (int m = mid_bits; m != 0; m &= m - 1) {
-          const int lane = std::countr_zero(static_cast<unsigned>(m));
-          blocked.AddMiddle({lo_out[lane], hi_out[lane]});
-        }
+        // (lo, hi) of lanes 0 and 2, and of lanes 1 and 3.
+        const __m256d even = _mm256_unpacklo_pd(rlo, rhi);
+        const __m256d odd = _mm256_unpackhi_pd(rlo, rhi);
+        _mm_storeu_pd(&mid[num_mid].lo, _mm256_castpd256_pd128(even));
+        num_mid += mid_bits & 1u;
+        _mm_storeu_pd(&mid[num_mid].lo, _mm256_castpd256_pd128(odd));
+        num_mid += (mid_bits >> 1) & 1u;
+        _mm_storeu_pd(&mid[num_mid].lo, _mm256_extractf128_pd(even, 1));
+        num_mid += (mid_bits >> 2) & 1u;
+        _mm_storeu_pd(&mid[num_mid].lo, _mm256_extractf128_pd(odd, 1));
+        num_mid += (mid_bits >> 3) & 1u;
       }
     }
     *zero_cap_io = zero_cap;
     *one_cap_io = one_cap;
+    num_hard_ = num_hard;
+    num_mid_ = num_mid;
   }
 
   const SliceEdges& e_;
@@ -485,6 +503,8 @@ class Avx2Kernel {
   double* f_;
   const double* link_;
   bool upper_;
+  size_t num_hard_ = 0;
+  size_t num_mid_ = 0;
 };
 
 bool CpuHasAvx2() {

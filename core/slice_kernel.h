@@ -119,9 +119,10 @@ struct SliceEdges {
 
 // Reusable buffers for MapSlice; one per thread.
 struct SliceScratch {
-  std::vector<double> s;       // Per-vertex oblique coordinate s.
-  std::vector<double> f;       // Per-vertex y' / (s (1 - s)), used when 0 < s < 1.
-  std::vector<uint32_t> hard;  // Pairs left to the scalar path.
+  std::vector<double> s;         // Per-vertex oblique coordinate s.
+  std::vector<double> f;         // Per-vertex y' / (s (1 - s)), used when 0 < s < 1.
+  std::vector<uint32_t> hard;    // Pairs left to the exact scalar path.
+  std::vector<Interval> middle;  // Blocked intervals inside (0, 1).
   ClearSetBuilder blocked;
   SliceEdges edges;  // For the EdgeArrays overload of MapSlice only.
 };
