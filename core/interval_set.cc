@@ -81,31 +81,51 @@ void ClearSetBuilder::Reset() {
 
 void ClearSetBuilder::SortMiddle() {
   const size_t n = middle_.size();
+  auto by_lo = [](const Interval& a, const Interval& b) { return a.lo < b.lo; };
   if (n < 32) {
-    std::sort(middle_.begin(), middle_.end(),
-              [](const Interval& a, const Interval& b) { return a.lo < b.lo; });
+    std::sort(middle_.begin(), middle_.end(), by_lo);
     return;
   }
-  // Counting sort into n buckets of lo (every lo lies in (0, 1)).
+  // Counting sort into n buckets of lo over [min lo, max lo]: the ends of a
+  // dense slice crowd into part of (0, 1), and buckets over the range actually
+  // used keep them about one per bucket.
+  double min_lo = middle_[0].lo;
+  double max_lo = middle_[0].lo;
+  for (const Interval& i : middle_) {
+    min_lo = std::min(min_lo, i.lo);
+    max_lo = std::max(max_lo, i.lo);
+  }
   const auto buckets = static_cast<uint32_t>(n);
+  const double scale = max_lo > min_lo ? buckets / (max_lo - min_lo) : 0.0;
   auto bucket_of = [&](double lo) {
-    const auto b = static_cast<uint32_t>(lo * buckets);
+    const auto b = static_cast<uint32_t>((lo - min_lo) * scale);
     return b < buckets ? b : buckets - 1;
   };
   bucket_start_.assign(buckets + 1, 0);
   for (const Interval& i : middle_) ++bucket_start_[bucket_of(i.lo) + 1];
   for (uint32_t b = 0; b < buckets; ++b) bucket_start_[b + 1] += bucket_start_[b];
   sorted_.resize(n);
+  // bucket_start_[b] ends up at the end of bucket b, i.e. the start of b + 1.
   for (const Interval& i : middle_) sorted_[bucket_start_[bucket_of(i.lo)]++] = i;
-  // Insertion sort: elements are out of order only within a bucket.
-  for (size_t i = 1; i < n; ++i) {
-    const Interval v = sorted_[i];
-    size_t j = i;
-    while (j > 0 && sorted_[j - 1].lo > v.lo) {
-      sorted_[j] = sorted_[j - 1];
-      --j;
+  // Elements are out of order only within a bucket: sort the buckets holding
+  // more than one (insertion sort when small, std::sort when crowded).
+  uint32_t begin = 0;
+  for (uint32_t b = 0; b < buckets; ++b) {
+    const uint32_t end = bucket_start_[b];
+    if (end - begin > 16) {
+      std::sort(sorted_.begin() + begin, sorted_.begin() + end, by_lo);
+    } else {
+      for (uint32_t i = begin + 1; i < end; ++i) {
+        const Interval v = sorted_[i];
+        uint32_t j = i;
+        while (j > begin && sorted_[j - 1].lo > v.lo) {
+          sorted_[j] = sorted_[j - 1];
+          --j;
+        }
+        sorted_[j] = v;
+      }
     }
-    sorted_[j] = v;
+    begin = end;
   }
   middle_.swap(sorted_);
 }

@@ -1,5 +1,6 @@
 #include "core/scene.h"
 
+#include <algorithm>
 #include <bit>
 #include <unordered_map>
 #include <utility>
@@ -31,6 +32,64 @@ void EdgeArrays::AppendChain(const std::vector<Point2>& points) {
 }
 
 void EdgeArrays::AppendSegment(Point2 a, Point2 b) { AppendChain({a, b}); }
+
+namespace {
+
+// Interleaves the low 16 bits of x and y (a Morton code).
+uint32_t Interleave(uint32_t x, uint32_t y) {
+  auto spread = [](uint32_t v) {
+    v &= 0xFFFF;
+    v = (v | (v << 8)) & 0x00FF00FF;
+    v = (v | (v << 4)) & 0x0F0F0F0F;
+    v = (v | (v << 2)) & 0x33333333;
+    v = (v | (v << 1)) & 0x55555555;
+    return v;
+  };
+  return spread(x) | (spread(y) << 1);
+}
+
+// The chains of `c` reordered along a Morton curve of their first vertices,
+// so that consecutive edges lie close together and a block of them has a
+// small bounding box (the kernel culls whole blocks by it).
+EdgeChains SortedSpatially(const EdgeArrays& edges, const EdgeChains& c) {
+  struct Chain {
+    uint32_t key;
+    uint32_t begin;
+    uint32_t end;  // one past the last vertex
+  };
+  std::vector<Chain> chains;
+  double x0 = 0.0, x1 = 0.0, y0 = 0.0, y1 = 0.0;
+  if (edges.num_vertices() > 0) {
+    const auto [xa, xb] = std::minmax_element(edges.x.begin(), edges.x.end());
+    const auto [ya, yb] = std::minmax_element(edges.y.begin(), edges.y.end());
+    x0 = *xa, x1 = *xb, y0 = *ya, y1 = *yb;
+  }
+  const double sx = x1 > x0 ? 65535.0 / (x1 - x0) : 0.0;
+  const double sy = y1 > y0 ? 65535.0 / (y1 - y0) : 0.0;
+  for (size_t j = 0; j < c.size();) {
+    size_t k = j;
+    while (c.link[k] != 0) ++k;
+    const uint32_t v = c.vertex[j];
+    const auto qx = static_cast<uint32_t>((edges.x[v] - x0) * sx);
+    const auto qy = static_cast<uint32_t>((edges.y[v] - y0) * sy);
+    chains.push_back(
+        {Interleave(qx, qy), static_cast<uint32_t>(j), static_cast<uint32_t>(k + 1)});
+    j = k + 1;
+  }
+  std::stable_sort(chains.begin(), chains.end(),
+                   [](const Chain& a, const Chain& b) { return a.key < b.key; });
+  EdgeChains out;
+  out.vertex.reserve(c.size());
+  out.link.reserve(c.size());
+  for (const Chain& ch : chains) {
+    out.vertex.insert(out.vertex.end(), c.vertex.begin() + ch.begin,
+                      c.vertex.begin() + ch.end);
+    out.link.insert(out.link.end(), c.link.begin() + ch.begin, c.link.begin() + ch.end);
+  }
+  return out;
+}
+
+}  // namespace
 
 EdgeChains EdgeChains::Build(const EdgeArrays& edges) {
   const size_t nv = edges.num_vertices();
@@ -101,7 +160,7 @@ EdgeChains EdgeChains::Build(const EdgeArrays& edges) {
   for (size_t first = 0; first < ne; ++first) {
     if (!used[first]) walk(first);
   }
-  return c;
+  return SortedSpatially(edges, c);
 }
 
 Scene Scene::Build(Polygon2 workspace, std::vector<Polygon2> obstacles,

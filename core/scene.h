@@ -28,7 +28,10 @@ struct EdgeArrays;
 // between the vertex's two edges and reads both ends of an edge from adjacent
 // slots (no gathers). Vertices at bit-identical coordinates are welded: in
 // OMPL's worlds every wall is its own 2-point chain, but the walls meet end to
-// end, and welding turns 2 transforms per edge into about 1.
+// end, and welding turns 2 transforms per edge into about 1. The chains are
+// ordered along a Morton curve of their first vertices, so that a run of
+// consecutive edges is spatially compact (the kernel culls runs by their
+// bounding boxes).
 struct EdgeChains {
   std::vector<uint32_t> vertex;
   std::vector<uint8_t> link;  // link.size() == vertex.size()

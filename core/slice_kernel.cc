@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <numbers>
+#include <string_view>
 
 #if defined(__x86_64__)
 #include <immintrin.h>
@@ -225,6 +227,24 @@ SliceEdges SliceEdges::Build(const EdgeArrays& frame_edges, const EdgeChains& ch
     out.link[a] = ~uint64_t{0};
     ++out.num_edges;
   }
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  auto add_boxes = [&](size_t begin, size_t end) {
+    for (size_t b = begin; b < end; b += kBlock) {
+      double box[4] = {kInf, -kInf, kInf, -kInf};
+      for (size_t j = b; j < std::min(end, b + kBlock); ++j) {
+        if (out.link[j] == 0) continue;
+        for (const size_t v : {j, out.far_end(j)}) {
+          box[0] = std::min(box[0], out.x[v]);
+          box[1] = std::max(box[1], out.x[v]);
+          box[2] = std::min(box[2], out.y[v]);
+          box[3] = std::max(box[3], out.y[v]);
+        }
+      }
+      out.boxes.insert(out.boxes.end(), box, box + 4);
+    }
+  };
+  add_boxes(0, out.chain_pairs);
+  add_boxes(out.seg_begin, out.seg_begin + out.seg_pairs);
   return out;
 }
 
@@ -234,6 +254,38 @@ namespace {
 // triangle S, Q_max, T only when it is outside by a relative 1e-9, so that
 // every culled edge blocks only rho >= 1 + 1e-9, far beyond rounding.
 constexpr double kTriangleMargin = 1.0 + 1e-9;
+
+// True when every edge of the block with bounding box `box` would be culled
+// by the side test or the strip test (SliceEdges::kBlock).
+bool BlockCulled(const double* box, const SliceParams& p) {
+  const double x_min = box[0];
+  const double x_max = box[1];
+  const double y_min = box[2];
+  const double y_max = box[3];
+  if (p.g > 0.0 ? y_max < 0.0 : y_min > 0.0) return true;
+  // s = x' - y' cot: largest at (x_max, y_min) when cot > 0, else at
+  // (x_max, y_max); rounding is monotone, so the computed bound holds for
+  // every vertex's computed s.
+  const double s_max = x_max - (p.cot > 0.0 ? y_min : y_max) * p.cot;
+  const double s_min = x_min - (p.cot > 0.0 ? y_max : y_min) * p.cot;
+  return s_max <= 0.0 || s_min >= 1.0;
+}
+
+// Calls body(begin, end, off) for the pair range of every block that
+// survives BlockCulled, chains first.
+template <typename Body>
+void ForLiveBlocks(const SliceEdges& e, const SliceParams& p, Body&& body) {
+  const double* box = e.boxes.data();
+  for (size_t b = 0; b < e.chain_pairs; b += SliceEdges::kBlock, box += 4) {
+    if (!BlockCulled(box, p)) body(b, std::min(e.chain_pairs, b + SliceEdges::kBlock), 1);
+  }
+  const size_t seg_end = e.seg_begin + e.seg_pairs;
+  for (size_t b = e.seg_begin; b < seg_end; b += SliceEdges::kBlock, box += 4) {
+    if (!BlockCulled(box, p)) {
+      body(b, std::min(seg_end, b + SliceEdges::kBlock), e.seg_pairs);
+    }
+  }
+}
 
 // The exact path for the pair starting at slot j (both ends' s and f already
 // in the scratch).
@@ -304,8 +356,7 @@ void MapPairsScalar(const SliceEdges& e, const SliceParams& p, SliceScratch* scr
       }
     }
   };
-  pairs(0, e.chain_pairs, 1);
-  pairs(e.seg_begin, e.seg_begin + e.seg_pairs, e.seg_pairs);
+  ForLiveBlocks(e, p, pairs);
 }
 
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
@@ -333,26 +384,21 @@ class Avx2Kernel {
     if (scratch_->middle.size() < pairs) scratch_->middle.resize(pairs);
     __m256d zero_cap = _mm256_set1_pd(-1.0);
     __m256d one_cap = _mm256_set1_pd(2.0);
-    // Blocks small enough that a block's s and f stay in L1 between the
-    // vertex pass and the edge pass; every vertex is transformed once.
-    constexpr size_t kBlock = 512;
-    // Chains: the vertex pass covers [t, end + 4), the block's pairs read up
-    // to slot end.
+    // Block by block, so that a block's s and f are still in L1 for its
+    // pairs; every vertex of a live block is transformed once. A chain
+    // block's pairs read up to slot end, so its vertex pass covers
+    // [max(t, begin), end + 4) with t the end of the last pass.
     size_t t = 0;
-    for (size_t b = 0; b < e_.chain_pairs; b += kBlock) {
-      const size_t end = std::min(e_.chain_pairs, b + kBlock);
-      Transform(t, end + 4);
-      t = end + 4;
-      Pairs(b, end, 1, &zero_cap, &one_cap);
-    }
-    // Segments: both ends of the block's pairs.
-    const size_t seg_end = e_.seg_begin + e_.seg_pairs;
-    for (size_t b = e_.seg_begin; b < seg_end; b += kBlock) {
-      const size_t end = std::min(seg_end, b + kBlock);
-      Transform(b, end);
-      Transform(b + e_.seg_pairs, end + e_.seg_pairs);
-      Pairs(b, end, e_.seg_pairs, &zero_cap, &one_cap);
-    }
+    ForLiveBlocks(e_, p_, [&](size_t begin, size_t end, size_t off) {
+      if (off == 1) {
+        Transform(std::max(t, begin), end + 4);
+        t = end + 4;
+      } else {
+        Transform(begin, end);
+        Transform(begin + off, end + off);
+      }
+      Pairs(begin, end, off, &zero_cap, &one_cap);
+    });
     ClearSetBuilder& blocked = scratch_->blocked;
     alignas(32) double caps[4];
     _mm256_store_pd(caps, zero_cap);
@@ -507,8 +553,201 @@ class Avx2Kernel {
   size_t num_mid_ = 0;
 };
 
+// AVX-512 (F only), 8 edges a step: the same operations as Avx2Kernel with
+// mask registers, and the middle intervals written by register compress.
+class Avx512Kernel {
+ public:
+  __attribute__((target("avx512f")))
+  Avx512Kernel(const SliceEdges& e, const SliceParams& p, SliceScratch* scratch)
+      : e_(e),
+        p_(p),
+        scratch_(scratch),
+        s_(scratch->s.data()),
+        f_(scratch->f.data()),
+        upper_(p.g > 0.0) {}
+
+  __attribute__((target("avx512f"))) void Run() {
+    const size_t pairs = e_.chain_pairs + e_.seg_pairs + 8;
+    if (scratch_->hard.size() < pairs) scratch_->hard.resize(pairs);
+    if (scratch_->middle.size() < pairs) scratch_->middle.resize(pairs);
+    __m512d zero_cap = _mm512_set1_pd(-1.0);
+    __m512d one_cap = _mm512_set1_pd(2.0);
+    size_t t = 0;
+    ForLiveBlocks(e_, p_, [&](size_t begin, size_t end, size_t off) {
+      if (off == 1) {
+        Transform(std::max(t, begin), end + 8);
+        t = end + 8;
+      } else {
+        Transform(begin, end);
+        Transform(begin + off, end + off);
+      }
+      Pairs(begin, end, off, &zero_cap, &one_cap);
+    });
+    ClearSetBuilder& blocked = scratch_->blocked;
+    alignas(64) double caps[8];
+    _mm512_store_pd(caps, zero_cap);
+    for (double c : caps) blocked.AddToZeroCap(c);
+    _mm512_store_pd(caps, one_cap);
+    for (double c : caps) blocked.AddToOneCap(c);
+    blocked.AddMiddle(scratch_->middle.data(), num_mid_);
+    for (size_t i = 0; i < num_hard_; ++i) {
+      AddHardPair(e_, scratch_->hard[i], p_, s_, f_, &blocked);
+    }
+  }
+
+ private:
+  __attribute__((target("avx512f"))) void Transform(size_t begin, size_t end) {
+    const __m512d cot = _mm512_set1_pd(p_.cot);
+    const __m512d one = _mm512_set1_pd(1.0);
+    const double* x = e_.x.data();
+    const double* y = e_.y.data();
+    for (size_t v = begin; v < end; v += 8) {
+      const __m512d yv = _mm512_loadu_pd(y + v);
+      const __m512d sv = _mm512_sub_pd(_mm512_loadu_pd(x + v), _mm512_mul_pd(yv, cot));
+      _mm512_storeu_pd(s_ + v, sv);
+      _mm512_storeu_pd(f_ + v,
+                       _mm512_div_pd(yv, _mm512_mul_pd(sv, _mm512_sub_pd(one, sv))));
+    }
+  }
+
+  __attribute__((target("avx512f"))) void Pairs(size_t begin, size_t end, size_t off,
+                                                __m512d* zero_cap_io,
+                                                __m512d* one_cap_io) {
+    const __m512d g = _mm512_set1_pd(p_.g);
+    const __m512d one = _mm512_set1_pd(1.0);
+    const __m512d two = _mm512_set1_pd(2.0);
+    const __m512d zero = _mm512_setzero_pd();
+    const __m512d margin = _mm512_set1_pd(kTriangleMargin);
+    // (lo, hi) interleaved: lanes 0-3 of rlo and rhi, then lanes 4-7.
+    const __m512i first_half = _mm512_set_epi64(11, 3, 10, 2, 9, 1, 8, 0);
+    const __m512i second_half = _mm512_set_epi64(15, 7, 14, 6, 13, 5, 12, 4);
+    const double* y = e_.y.data();
+    const uint64_t* link = e_.link.data();
+    uint32_t* hard = scratch_->hard.data();
+    size_t num_hard = num_hard_;
+    Interval* mid = scratch_->middle.data();
+    size_t num_mid = num_mid_;
+    __m512d zero_cap = *zero_cap_io;
+    __m512d one_cap = *one_cap_io;
+    for (size_t j = begin; j < end; j += 8) {
+      const __mmask8 valid =
+          _mm512_test_epi64_mask(_mm512_loadu_si512(link + j), _mm512_set1_epi64(-1));
+      const __m512d ya = _mm512_loadu_pd(y + j);
+      const __m512d yb = _mm512_loadu_pd(y + j + off);
+      const __mmask8 side = upper_ ? (_mm512_cmp_pd_mask(ya, zero, _CMP_LT_OQ) &
+                                      _mm512_cmp_pd_mask(yb, zero, _CMP_LT_OQ))
+                                   : (_mm512_cmp_pd_mask(ya, zero, _CMP_GT_OQ) &
+                                      _mm512_cmp_pd_mask(yb, zero, _CMP_GT_OQ));
+      const __m512d sa = _mm512_loadu_pd(s_ + j);
+      const __m512d sb = _mm512_loadu_pd(s_ + j + off);
+      const __mmask8 strip = (_mm512_cmp_pd_mask(sa, zero, _CMP_LE_OQ) &
+                              _mm512_cmp_pd_mask(sb, zero, _CMP_LE_OQ)) |
+                             (_mm512_cmp_pd_mask(sa, one, _CMP_GE_OQ) &
+                              _mm512_cmp_pd_mask(sb, one, _CMP_GE_OQ));
+      const __m512d wa = _mm512_mul_pd(g, ya);
+      const __m512d wb = _mm512_mul_pd(g, yb);
+      const __mmask8 left =
+          _mm512_cmp_pd_mask(wa, _mm512_mul_pd(sa, margin), _CMP_GT_OQ) &
+          _mm512_cmp_pd_mask(wb, _mm512_mul_pd(sb, margin), _CMP_GT_OQ);
+      const __mmask8 right =
+          _mm512_cmp_pd_mask(wa, _mm512_mul_pd(_mm512_sub_pd(one, sa), margin),
+                             _CMP_GT_OQ) &
+          _mm512_cmp_pd_mask(wb, _mm512_mul_pd(_mm512_sub_pd(one, sb), margin),
+                             _CMP_GT_OQ);
+      const auto live = static_cast<__mmask8>(valid & ~(side | strip | left | right));
+      if (live == 0) continue;
+      const __mmask8 inside = _mm512_cmp_pd_mask(sa, zero, _CMP_GT_OQ) &
+                              _mm512_cmp_pd_mask(sa, one, _CMP_LT_OQ) &
+                              _mm512_cmp_pd_mask(sb, zero, _CMP_GT_OQ) &
+                              _mm512_cmp_pd_mask(sb, one, _CMP_LT_OQ);
+      const __m512d ds = _mm512_sub_pd(sb, sa);
+      const __m512d dy = _mm512_sub_pd(yb, ya);
+      const __m512d d0 =
+          _mm512_sub_pd(_mm512_mul_pd(_mm512_mul_pd(dy, sa), _mm512_sub_pd(one, sa)),
+                        _mm512_mul_pd(_mm512_mul_pd(ds, ya),
+                                      _mm512_sub_pd(one, _mm512_mul_pd(two, sa))));
+      const __m512d d1 =
+          _mm512_sub_pd(_mm512_mul_pd(_mm512_mul_pd(dy, sb), _mm512_sub_pd(one, sb)),
+                        _mm512_mul_pd(_mm512_mul_pd(ds, yb),
+                                      _mm512_sub_pd(one, _mm512_mul_pd(two, sb))));
+      const __mmask8 tangent =
+          _mm512_cmp_pd_mask(ds, zero, _CMP_NEQ_UQ) &
+          _mm512_cmp_pd_mask(_mm512_mul_pd(d0, d1), zero, _CMP_LT_OQ);
+      const auto easy = static_cast<__mmask8>(live & inside & ~tangent);
+      const unsigned hard_bits = static_cast<unsigned>(live & ~easy) & 0xFFu;
+      if (hard_bits != 0) {
+        for (unsigned lane = 0; lane < 8; ++lane) {
+          hard[num_hard] = static_cast<uint32_t>(j + lane);
+          num_hard += (hard_bits >> lane) & 1u;
+        }
+      }
+      if (easy == 0) continue;
+      const __m512d fa = _mm512_loadu_pd(f_ + j);
+      const __m512d fb = _mm512_loadu_pd(f_ + j + off);
+      const __m512d lo = _mm512_min_pd(fb, fa);
+      const __m512d hi = _mm512_max_pd(fb, fa);
+      const __m512d ra = _mm512_mul_pd(g, lo);
+      const __m512d rb = _mm512_mul_pd(g, hi);
+      const __mmask8 le = _mm512_cmp_pd_mask(ra, rb, _CMP_LE_OQ);
+      // blend(k, a, b) takes b where k is set.
+      const __m512d rlo = _mm512_mask_blend_pd(le, rb, ra);
+      const __m512d rhi = _mm512_mask_blend_pd(le, ra, rb);
+      const auto keep =
+          static_cast<__mmask8>(easy & _mm512_cmp_pd_mask(rlo, rhi, _CMP_LE_OQ) &
+                                ~(_mm512_cmp_pd_mask(rhi, zero, _CMP_LT_OQ) |
+                                  _mm512_cmp_pd_mask(rlo, one, _CMP_GT_OQ)));
+      const auto at_zero =
+          static_cast<__mmask8>(keep & _mm512_cmp_pd_mask(rlo, zero, _CMP_LE_OQ));
+      const auto rest = static_cast<__mmask8>(keep & ~at_zero);
+      const auto at_one =
+          static_cast<__mmask8>(rest & _mm512_cmp_pd_mask(rhi, one, _CMP_GE_OQ));
+      const auto middle = static_cast<__mmask8>(rest & ~at_one);
+      zero_cap = _mm512_mask_max_pd(zero_cap, at_zero, rhi, zero_cap);
+      one_cap = _mm512_mask_min_pd(one_cap, at_one, rlo, one_cap);
+      if (middle != 0) {
+        // Each lane's bit twice: the mask of its (lo, hi) in the interleaved
+        // vectors.
+        const unsigned m = middle;
+        const auto lo_mask = static_cast<__mmask8>(kDoubledBits[m & 0xFu]);
+        const auto hi_mask = static_cast<__mmask8>(kDoubledBits[m >> 4]);
+        _mm512_storeu_pd(&mid[num_mid].lo,
+                         _mm512_maskz_compress_pd(
+                             lo_mask, _mm512_permutex2var_pd(rlo, first_half, rhi)));
+        num_mid += static_cast<size_t>(std::popcount(m & 0xFu));
+        _mm512_storeu_pd(&mid[num_mid].lo,
+                         _mm512_maskz_compress_pd(
+                             hi_mask, _mm512_permutex2var_pd(rlo, second_half, rhi)));
+        num_mid += static_cast<size_t>(std::popcount(m >> 4));
+      }
+    }
+    *zero_cap_io = zero_cap;
+    *one_cap_io = one_cap;
+    num_hard_ = num_hard;
+    num_mid_ = num_mid;
+  }
+
+  // kDoubledBits[b] has bits 2i and 2i + 1 set for each bit i of b.
+  static constexpr uint8_t kDoubledBits[16] = {0x00, 0x03, 0x0C, 0x0F, 0x30, 0x33,
+                                               0x3C, 0x3F, 0xC0, 0xC3, 0xCC, 0xCF,
+                                               0xF0, 0xF3, 0xFC, 0xFF};
+
+  const SliceEdges& e_;
+  const SliceParams& p_;
+  SliceScratch* scratch_;
+  double* s_;
+  double* f_;
+  bool upper_;
+  size_t num_hard_ = 0;
+  size_t num_mid_ = 0;
+};
+
 bool CpuHasAvx2() {
   static const bool has = __builtin_cpu_supports("avx2");
+  return has;
+}
+
+bool CpuHasAvx512() {
+  static const bool has = __builtin_cpu_supports("avx512f");
   return has;
 }
 #endif
@@ -517,10 +756,29 @@ bool CpuHasAvx2() {
 
 namespace internal {
 
-KernelIsa DefaultKernelIsa() {
+bool KernelIsaSupported(KernelIsa isa) {
+  switch (isa) {
+    case KernelIsa::kScalar:
+      return true;
 #ifdef PARAPATH_KERNEL_AVX2
-  if (CpuHasAvx2()) return KernelIsa::kAvx2;
+    case KernelIsa::kAvx2:
+      return CpuHasAvx2();
+    case KernelIsa::kAvx512:
+      return CpuHasAvx512();
 #endif
+    default:
+      return false;
+  }
+}
+
+KernelIsa DefaultKernelIsa() {
+  // PARAPATH_KERNEL_ISA=scalar|avx2|avx512 caps the choice (for comparisons).
+  const char* cap = std::getenv("PARAPATH_KERNEL_ISA");
+  const std::string_view want = cap == nullptr ? "" : cap;
+  if (want != "scalar" && want != "avx2" && KernelIsaSupported(KernelIsa::kAvx512)) {
+    return KernelIsa::kAvx512;
+  }
+  if (want != "scalar" && KernelIsaSupported(KernelIsa::kAvx2)) return KernelIsa::kAvx2;
   return KernelIsa::kScalar;
 }
 
@@ -541,6 +799,10 @@ IntervalSet MapSliceWith(KernelIsa isa, const SliceEdges& e, const SliceParams& 
     scratch->f.resize(e.x.size());
   }
 #ifdef PARAPATH_KERNEL_AVX2
+  if (isa == KernelIsa::kAvx512) {
+    Avx512Kernel(e, p, scratch).Run();
+    return blocked.ClearSet();
+  }
   if (isa == KernelIsa::kAvx2) {
     Avx2Kernel(e, p, scratch).Run();
     return blocked.ClearSet();

@@ -95,6 +95,11 @@ struct SliceParams {
 struct SliceEdges {
   // Lanes of the widest vector code; section sizes are multiples of it.
   static constexpr size_t kPad = 8;
+  // Pairs per culling block: each block of a section has a bounding box, and
+  // a slice skips every block wholly on the far side of ST or wholly outside
+  // the strip 0 < s < 1 (exact tests: s = x' - y' cot is monotone in x' and
+  // y' also after rounding, so the box's bound holds for every vertex).
+  static constexpr size_t kBlock = 64;
 
   std::vector<double> x;
   std::vector<double> y;
@@ -103,6 +108,9 @@ struct SliceEdges {
   size_t seg_begin = 0;
   size_t seg_pairs = 0;
   size_t num_edges = 0;
+  // Per block (chains' blocks first, then the segments'): x' min, x' max,
+  // y' min, y' max over the ends of its edges (+-inf when it has none).
+  std::vector<double> boxes;
 
   // The slot of the far end of the pair starting at slot j.
   [[nodiscard]] size_t far_end(size_t j) const {
@@ -136,8 +144,9 @@ struct SliceScratch {
 // edge whose computed interval would reach 1). An edge with both ends inside
 // the strip and no stationary point of rho between them (the common case,
 // decided without division) blocks [min, max] of its ends' rho; that part is
-// vectorised (AVX2 when the CPU has it, chosen at run time; otherwise the
-// same operations one edge at a time, with the same results bit for bit).
+// vectorised (AVX-512 or AVX2 when the CPU has it, chosen at run time;
+// otherwise the same operations one edge at a time, with the same results bit
+// for bit: no FMA, and every operation is IEEE-rounded alike).
 // Every other edge takes EdgeBlockedInterval's exact path.
 [[nodiscard]] IntervalSet MapSlice(const SliceEdges& edges, const SliceParams& p,
                                    SliceScratch* scratch);
@@ -147,8 +156,10 @@ struct SliceScratch {
                                    SliceScratch* scratch);
 
 namespace internal {
-enum class KernelIsa { kScalar, kAvx2 };
-// The instruction set MapSlice uses on this CPU.
+enum class KernelIsa { kScalar, kAvx2, kAvx512 };
+[[nodiscard]] bool KernelIsaSupported(KernelIsa isa);
+// The instruction set MapSlice uses on this CPU: the widest supported, capped
+// by the environment variable PARAPATH_KERNEL_ISA (scalar, avx2) when set.
 [[nodiscard]] KernelIsa DefaultKernelIsa();
 // MapSlice with the given instruction set, for tests that compare them.
 // REQUIRES: the CPU supports `isa`.

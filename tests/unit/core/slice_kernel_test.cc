@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <limits>
 #include <numbers>
 #include <random>
@@ -185,18 +186,24 @@ TEST(MapSlice, EqualsTheClearSetOfEveryEdgeBitForBit) {
 }
 
 TEST(MapSlice, ScalarAndVectorCodeAgreeBitForBit) {
-  if (internal::DefaultKernelIsa() == internal::KernelIsa::kScalar) {
-    GTEST_SKIP() << "this CPU has no AVX2: only the scalar kernel runs";
-  }
-  for (uint32_t seed = 1; seed <= 20; ++seed) {
-    const SliceEdges se = SliceEdges::Build(RandomFrameEdges(seed));
-    SliceScratch a;
-    SliceScratch b;
-    for (uint32_t i = 0; i < 720; ++i) {
-      const SliceParams p = SliceParams::ForIndex(i, 720, 1.0 + seed * 0.37);
-      EXPECT_TRUE(internal::MapSliceWith(internal::KernelIsa::kScalar, se, p, &a) ==
-                  internal::MapSliceWith(internal::KernelIsa::kAvx2, se, p, &b))
-          << "seed " << seed << " slice " << i;
+  using internal::KernelIsa;
+  for (const KernelIsa isa : {KernelIsa::kAvx2, KernelIsa::kAvx512}) {
+    SCOPED_TRACE(isa == KernelIsa::kAvx2 ? "AVX2" : "AVX-512");
+    if (!internal::KernelIsaSupported(isa)) {
+      std::printf("this CPU lacks %s: not compared\n",
+                  isa == KernelIsa::kAvx2 ? "AVX2" : "AVX-512");
+      continue;
+    }
+    for (uint32_t seed = 1; seed <= 20; ++seed) {
+      const SliceEdges se = SliceEdges::Build(RandomFrameEdges(seed));
+      SliceScratch a;
+      SliceScratch b;
+      for (uint32_t i = 0; i < 720; ++i) {
+        const SliceParams p = SliceParams::ForIndex(i, 720, 1.0 + seed * 0.37);
+        EXPECT_TRUE(internal::MapSliceWith(KernelIsa::kScalar, se, p, &a) ==
+                    internal::MapSliceWith(isa, se, p, &b))
+            << "seed " << seed << " slice " << i;
+      }
     }
   }
 }
