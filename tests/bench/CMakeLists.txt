@@ -9,6 +9,15 @@ target_compile_definitions(kernel_benchmark PRIVATE
 set_target_properties(kernel_benchmark PROPERTIES
   RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
 
+# Geometry Mapping against CPS sampling, on the shared OMPL worlds.
+add_executable(brute_force_comparison brute_force_comparison.cc)
+target_link_libraries(brute_force_comparison PRIVATE parapath_core parapath_convert
+                      parapath_warnings)
+target_compile_definitions(brute_force_comparison PRIVATE
+  PARAPATH_SHARED_SCENES="${PARAPATH_SHARED_SCENES}")
+set_target_properties(brute_force_comparison PROPERTIES
+  RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+
 # parapath_loadgen: closed-loop PlanPath load against parapath_server (which it
 # starts itself unless given --target).
 find_package(gRPC CONFIG REQUIRED)

@@ -1,0 +1,61 @@
+// Benchmark helper: one of OMPL's planar worlds from the shared scenes
+// (../shared/scenes/ompl: NAME.scene.json, NAME.request.json for the world's
+// own problem, NAME.queries.json for 40 random free query pairs).
+
+#ifndef PARAPATH_TESTS_BENCH_OMPL_WORLD_H_
+#define PARAPATH_TESTS_BENCH_OMPL_WORLD_H_
+
+#include <string>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "core/planner.h"
+#include "core/scene.h"
+#include "parapath/v1/plan.pb.h"
+#include "parapath/v1/queries.pb.h"
+#include "proto/convert.h"
+#include "proto/json.h"
+
+namespace parapath::bench {
+
+struct OmplWorld {
+  std::string name;
+  Scene scene;
+  Endpoints own;                  // The world's own start and goal.
+  std::vector<Endpoints> queries; // The shared random queries.
+};
+
+[[nodiscard]] inline std::string OmplDir() {
+  return std::string(PARAPATH_SHARED_SCENES) + "/ompl";
+}
+
+[[nodiscard]] inline absl::StatusOr<OmplWorld> LoadOmplWorld(const std::string& name) {
+  const std::string prefix = OmplDir() + "/" + name;
+  v1::Scene scene_proto;
+  if (absl::Status s = ReadJsonFile(prefix + ".scene.json", &scene_proto); !s.ok()) return s;
+  absl::StatusOr<Scene> scene = SceneFromProto(scene_proto);
+  if (!scene.ok()) return scene.status();
+  v1::PlanRequest own;
+  if (absl::Status s = ReadJsonFile(prefix + ".request.json", &own); !s.ok()) return s;
+  v1::QuerySet set;
+  if (absl::Status s = ReadJsonFile(prefix + ".queries.json", &set); !s.ok()) return s;
+  OmplWorld w{name, *std::move(scene), {}, {}};
+  const PlanOptions options;
+  v1::Query own_query;
+  *own_query.mutable_start() = own.start();
+  *own_query.mutable_goal() = own.goal();
+  absl::StatusOr<Endpoints> e = QueryFromProto(own_query, w.scene, options, "request");
+  if (!e.ok()) return e.status();
+  w.own = *e;
+  for (int i = 0; i < set.queries_size(); ++i) {
+    absl::StatusOr<Endpoints> q =
+        QueryFromProto(set.queries(i), w.scene, options, "queries[" + std::to_string(i) + "]");
+    if (!q.ok()) return q.status();
+    w.queries.push_back(*q);
+  }
+  return w;
+}
+
+}  // namespace parapath::bench
+
+#endif  // PARAPATH_TESTS_BENCH_OMPL_WORLD_H_
