@@ -27,6 +27,7 @@ if [ "${1:-}" != "--build-only" ]; then
     libgtest-dev libgmock-dev googletest libbenchmark-dev
     python3-grpcio python3-protobuf
     libexpat1-dev  # tests/unit/render parse the SVG drawings as XML
+    libompl-dev    # tests/bench/ompl_comparison (optional: skipped when absent)
   )
   # Node.js and npm for the sample Node client and buf (scripts/install-node-deps.sh):
   # whatever `node` and `npm` are on PATH (e.g. a newer Node from elsewhere) are

@@ -9,6 +9,11 @@ target_compile_definitions(kernel_benchmark PRIVATE
 set_target_properties(kernel_benchmark PROPERTIES
   RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
 
+# Mapping time against edges x slices (CSV for scripts/bench_charts.py).
+add_executable(cost_model cost_model.cc)
+target_link_libraries(cost_model PRIVATE parapath_core parapath_warnings)
+set_target_properties(cost_model PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+
 # Geometry Mapping against CPS sampling, on the shared OMPL worlds.
 add_executable(brute_force_comparison brute_force_comparison.cc)
 target_link_libraries(brute_force_comparison PRIVATE parapath_core parapath_convert
@@ -17,6 +22,26 @@ target_compile_definitions(brute_force_comparison PRIVATE
   PARAPATH_SHARED_SCENES="${PARAPATH_SHARED_SCENES}")
 set_target_properties(brute_force_comparison PROPERTIES
   RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+
+# Parapath against OMPL's RRT-Connect on the same worlds and queries; only when
+# OMPL is installed (Debian libompl-dev; scripts/install-deps.sh).
+find_package(ompl CONFIG QUIET)
+if(ompl_FOUND OR OMPL_FOUND)
+  # Link libompl alone: Debian's omplConfig.cmake also lists the Boost -dev
+  # .so links and ODE, which libompl-dev does not pull in; libompl.so names
+  # its runtime Boost libraries itself.
+  list(GET OMPL_LIBRARIES 0 PARAPATH_OMPL_LIBRARY)
+  add_executable(ompl_comparison ompl_comparison.cc)
+  target_include_directories(ompl_comparison SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
+  target_link_libraries(ompl_comparison PRIVATE parapath_core parapath_convert
+                        ${PARAPATH_OMPL_LIBRARY} parapath_warnings)
+  target_compile_definitions(ompl_comparison PRIVATE
+    PARAPATH_SHARED_SCENES="${PARAPATH_SHARED_SCENES}")
+  set_target_properties(ompl_comparison PROPERTIES
+    RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+else()
+  message(STATUS "OMPL not found: tests/bench/ompl_comparison is not built")
+endif()
 
 # parapath_loadgen: closed-loop PlanPath load against parapath_server (which it
 # starts itself unless given --target).

@@ -65,8 +65,10 @@ bool OnSegment(Point2 a, Point2 b, Point2 p) {
 
 // Closed segments p-q and a-b touch (shared points count).
 bool Touch(Point2 p, Point2 q, Point2 a, Point2 b) {
-  if (std::max(p.x, q.x) < std::min(a.x, b.x) || std::max(a.x, b.x) < std::min(p.x, q.x) ||
-      std::max(p.y, q.y) < std::min(a.y, b.y) || std::max(a.y, b.y) < std::min(p.y, q.y)) {
+  if (std::max(p.x, q.x) < std::min(a.x, b.x) ||
+      std::max(a.x, b.x) < std::min(p.x, q.x) ||
+      std::max(p.y, q.y) < std::min(a.y, b.y) ||
+      std::max(a.y, b.y) < std::min(p.y, q.y)) {
     return false;
   }
   const double o1 = Orient(p, q, a);
@@ -88,7 +90,8 @@ class Sampler {
     const EdgeArrays& e = scene.edges();
     for (size_t i = 0; i < e.num_edges(); ++i) edges_.push_back(e.edge(i));
     const Point2 c = 0.5 * (start + goal);
-    for (const Point2& w : scene.workspace().points) r_star_ = std::max(r_star_, Norm(w - c));
+    for (const Point2& w : scene.workspace().points)
+      r_star_ = std::max(r_star_, Norm(w - c));
   }
 
   // The clear rho-ranges of slice theta, as the sampler sees them.
@@ -175,10 +178,11 @@ int Run(const Flags& flags) {
   for (int r = 0; r < flags.kernel_repeats; ++r) {
     const auto t0 = Clock::now();
     for (size_t i = 0; i < picked.size(); ++i) {
-      kernel_sets[i] =
-          MapSlice(edges, SliceParams::ForIndex(picked[i], flags.slices, frame.k()), &scratch);
+      kernel_sets[i] = MapSlice(
+          edges, SliceParams::ForIndex(picked[i], flags.slices, frame.k()), &scratch);
     }
-    kernel_times.push_back(Seconds(Clock::now() - t0) / static_cast<double>(picked.size()));
+    kernel_times.push_back(Seconds(Clock::now() - t0) /
+                           static_cast<double>(picked.size()));
   }
   std::nth_element(kernel_times.begin(), kernel_times.begin() + kernel_times.size() / 2,
                    kernel_times.end());
@@ -223,8 +227,8 @@ int Run(const Flags& flags) {
   std::printf("slices where the sampler finds another number of ranges: %d\n",
               count_mismatches);
   std::printf("largest end error where the numbers agree: %.3g\n", max_end_error);
-  std::printf("kernel:  %.3f us per slice (median of %d repeats)\n", kernel_per_slice * 1e6,
-              flags.kernel_repeats);
+  std::printf("kernel:  %.3f us per slice (median of %d repeats)\n",
+              kernel_per_slice * 1e6, flags.kernel_repeats);
   std::printf("sampler: %.3f ms per slice\n", sampler_per_slice * 1e3);
   std::printf("ratio sampler / kernel: %.0f\n", sampler_per_slice / kernel_per_slice);
   return 0;

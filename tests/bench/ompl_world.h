@@ -21,8 +21,8 @@ namespace parapath::bench {
 struct OmplWorld {
   std::string name;
   Scene scene;
-  Endpoints own;                  // The world's own start and goal.
-  std::vector<Endpoints> queries; // The shared random queries.
+  Endpoints own;                   // The world's own start and goal.
+  std::vector<Endpoints> queries;  // The shared random queries.
 };
 
 [[nodiscard]] inline std::string OmplDir() {
@@ -32,7 +32,8 @@ struct OmplWorld {
 [[nodiscard]] inline absl::StatusOr<OmplWorld> LoadOmplWorld(const std::string& name) {
   const std::string prefix = OmplDir() + "/" + name;
   v1::Scene scene_proto;
-  if (absl::Status s = ReadJsonFile(prefix + ".scene.json", &scene_proto); !s.ok()) return s;
+  if (absl::Status s = ReadJsonFile(prefix + ".scene.json", &scene_proto); !s.ok())
+    return s;
   absl::StatusOr<Scene> scene = SceneFromProto(scene_proto);
   if (!scene.ok()) return scene.status();
   v1::PlanRequest own;
@@ -48,8 +49,8 @@ struct OmplWorld {
   if (!e.ok()) return e.status();
   w.own = *e;
   for (int i = 0; i < set.queries_size(); ++i) {
-    absl::StatusOr<Endpoints> q =
-        QueryFromProto(set.queries(i), w.scene, options, "queries[" + std::to_string(i) + "]");
+    absl::StatusOr<Endpoints> q = QueryFromProto(set.queries(i), w.scene, options,
+                                                 "queries[" + std::to_string(i) + "]");
     if (!q.ok()) return q.status();
     w.queries.push_back(*q);
   }
