@@ -149,18 +149,20 @@ IntervalSet ClearSetBuilder::ClearSet() {
   // Sweep: the gaps between the blocked intervals are the clear components.
   // Branch-free too: every step writes a candidate gap and keeps it only when
   // it is one.
-  std::vector<Interval> clear(kept + 1);
+  // The gaps go to a reused buffer first: the result then allocates exactly
+  // its size (a mapper keeps one result per slice).
+  if (gaps_.size() < kept + 1) gaps_.resize(kept + 1);
+  Interval* gap = gaps_.data();
   size_t n = 0;
   double cursor = lo;
   for (const Interval& i : middle_) {
-    clear[n] = {cursor, i.lo};
+    gap[n] = {cursor, i.lo};
     n += static_cast<size_t>(i.lo > cursor);
     cursor = i.hi > cursor ? i.hi : cursor;
   }
-  clear[n] = {cursor, hi};
+  gap[n] = {cursor, hi};
   n += static_cast<size_t>(hi > cursor);
-  clear.resize(n);
-  return IntervalSet(std::move(clear));
+  return IntervalSet(std::vector<Interval>(gap, gap + n));
 }
 
 }  // namespace parapath

@@ -117,6 +117,7 @@ class ClearSetBuilder {
   std::vector<Interval> middle_;
   std::vector<Interval> sorted_;        // Scratch for SortMiddle.
   std::vector<uint32_t> bucket_start_;  // Scratch for SortMiddle.
+  std::vector<Interval> gaps_;          // Scratch for ClearSet.
 };
 
 }  // namespace parapath

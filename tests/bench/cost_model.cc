@@ -3,12 +3,14 @@
 // kernel benchmark's Synthetic10k (walls of length <= 0.7 in a square whose
 // side grows as sqrt(E), so a wall meets the same neighbourhood at every E).
 //
-// Prints CSV: edges, slices, edge_slices, seconds (median thread CPU time of
-// the repeats), wall_seconds (median), repeats. scripts/bench_charts.py turns
-// it into docs/images/cost_model.svg and fits the slope.
+// Prints CSV: edges, slices, edge_slices, seconds (median user CPU time of the
+// thread over the repeats), cpu_seconds (user + system), wall_seconds, repeats.
+// scripts/bench_charts.py turns it into docs/images/cost_model.svg and fits the slope.
 //
 // Run: build/tests/cost_model [--edges 100,1000,...] [--slices 90,360,...]
 //          [--min-seconds S] > docs/bench/cost_model.csv
+
+#include <sys/resource.h>
 
 #include <algorithm>
 #include <chrono>
@@ -31,6 +33,17 @@ double ThreadCpuSeconds() {
   timespec ts{};
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+// User-mode CPU time of the calling thread. On this project's virtual machine
+// every preemption costs kernel time that is charged to the preempted thread,
+// so under load the thread's CPU time grows with the run's length; its user
+// part does not.
+double ThreadUserSeconds() {
+  rusage u{};
+  getrusage(RUSAGE_THREAD, &u);
+  return static_cast<double>(u.ru_utime.tv_sec) +
+         1e-6 * static_cast<double>(u.ru_utime.tv_usec);
 }
 
 double Median(std::vector<double> v) {
@@ -97,7 +110,7 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  std::printf("edges,slices,edge_slices,seconds,wall_seconds,repeats\n");
+  std::printf("edges,slices,edge_slices,seconds,cpu_seconds,wall_seconds,repeats\n");
   const CpsMapper mapper(nullptr);  // One thread: the caller's.
   for (const size_t e : edges) {
     const Synthetic s = MakeScene(e - 4);
@@ -105,24 +118,28 @@ int main(int argc, char** argv) {
     for (const size_t n : slices) {
       CpsMapperOptions options;
       options.theta_slices = static_cast<uint32_t>(n);
+      std::vector<double> user;
       std::vector<double> cpu;
       std::vector<double> wall;
       double total = 0.0;
       while (cpu.empty() || (total < min_seconds && cpu.size() < 5)) {
+        const double u0 = ThreadUserSeconds();
         const double c0 = ThreadCpuSeconds();
         const auto t0 = std::chrono::steady_clock::now();
         absl::StatusOr<Cps> cps = mapper.Map(s.scene.edges(), frame, options);
         wall.push_back(
             std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
         cpu.push_back(ThreadCpuSeconds() - c0);
+        user.push_back(ThreadUserSeconds() - u0);
         total += cpu.back();
         if (!cps.ok()) {
           std::fprintf(stderr, "%s\n", std::string(cps.status().message()).c_str());
           return 1;
         }
       }
-      std::printf("%zu,%zu,%zu,%.6g,%.6g,%zu\n", s.scene.num_edges(), n,
-                  s.scene.num_edges() * n, Median(cpu), Median(wall), cpu.size());
+      std::printf("%zu,%zu,%zu,%.6g,%.6g,%.6g,%zu\n", s.scene.num_edges(), n,
+                  s.scene.num_edges() * n, Median(user), Median(cpu), Median(wall),
+                  cpu.size());
       std::fflush(stdout);
     }
   }
