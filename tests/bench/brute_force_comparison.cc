@@ -27,6 +27,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -42,6 +43,14 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 double Seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
+
+// CPU time of the calling thread (both sides run on it): on a shared machine
+// steadier than wall time, which also counts waiting for a core.
+double ThreadCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
 
 struct Flags {
   std::string world = "RandomPolygons";
@@ -176,12 +185,12 @@ int Run(const Flags& flags) {
   std::vector<IntervalSet> kernel_sets(picked.size());
   std::vector<double> kernel_times;
   for (int r = 0; r < flags.kernel_repeats; ++r) {
-    const auto t0 = Clock::now();
+    const double t0 = ThreadCpuSeconds();
     for (size_t i = 0; i < picked.size(); ++i) {
       kernel_sets[i] = MapSlice(
           edges, SliceParams::ForIndex(picked[i], flags.slices, frame.k()), &scratch);
     }
-    kernel_times.push_back(Seconds(Clock::now() - t0) /
+    kernel_times.push_back((ThreadCpuSeconds() - t0) /
                            static_cast<double>(picked.size()));
   }
   std::nth_element(kernel_times.begin(), kernel_times.begin() + kernel_times.size() / 2,
@@ -193,14 +202,17 @@ int Run(const Flags& flags) {
   int count_mismatches = 0;
   double max_end_error = 0.0;
   size_t kernel_ranges = 0;
-  const auto t0 = Clock::now();
+  const double t0 = ThreadCpuSeconds();
+  const auto w0 = Clock::now();
   std::vector<std::vector<Interval>> sampled(picked.size());
   for (size_t i = 0; i < picked.size(); ++i) {
     const double theta = 2.0 * std::numbers::pi * picked[i] / flags.slices;
     sampled[i] = sampler.ClearSet(theta);
   }
   const double sampler_per_slice =
-      Seconds(Clock::now() - t0) / static_cast<double>(picked.size());
+      (ThreadCpuSeconds() - t0) / static_cast<double>(picked.size());
+  const double sampler_wall_per_slice =
+      Seconds(Clock::now() - w0) / static_cast<double>(picked.size());
   for (size_t i = 0; i < picked.size(); ++i) {
     // The kernel's clear sets are closures; drop its zero-length components
     // (single clear rho values), which no sampler can see.
@@ -227,9 +239,10 @@ int Run(const Flags& flags) {
   std::printf("slices where the sampler finds another number of ranges: %d\n",
               count_mismatches);
   std::printf("largest end error where the numbers agree: %.3g\n", max_end_error);
-  std::printf("kernel:  %.3f us per slice (median of %d repeats)\n",
+  std::printf("kernel:  %.3f us per slice (thread CPU time, median of %d repeats)\n",
               kernel_per_slice * 1e6, flags.kernel_repeats);
-  std::printf("sampler: %.3f ms per slice\n", sampler_per_slice * 1e3);
+  std::printf("sampler: %.3f ms per slice (thread CPU time; wall %.3f ms)\n",
+              sampler_per_slice * 1e3, sampler_wall_per_slice * 1e3);
   std::printf("ratio sampler / kernel: %.0f\n", sampler_per_slice / kernel_per_slice);
   return 0;
 }
