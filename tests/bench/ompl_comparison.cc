@@ -7,7 +7,8 @@
 // and on no wall; a motion is valid when the straight segment touches no edge
 // of the scene (workspace boundary included), tested exactly with the same
 // closed-segment predicate Parapath's own checks use (core/geometry.h). RRT-
-// Connect with its default range, a 1 s limit per query, a fixed seed; its
+// Connect with its default range, a 1 s limit per query (a time condition
+// checked in the planner's loop, no polling thread), a fixed seed; its
 // first path is measured as found, then again after
 // og::PathSimplifier::simplifyMax (whose time is reported apart).
 //
@@ -38,6 +39,7 @@
 #include "core/planner.h"
 #include "core/thread_pool.h"
 #include "ompl/base/MotionValidator.h"
+#include "ompl/base/PlannerTerminationCondition.h"
 #include "ompl/base/SpaceInformation.h"
 #include "ompl/base/spaces/RealVectorStateSpace.h"
 #include "ompl/geometric/PathSimplifier.h"
@@ -323,7 +325,11 @@ int Run(const Flags& flags) {
       ss.setStartAndGoalStates(start, goal);
       const double c0 = ThreadCpuSeconds();
       const auto t0 = Clock::now();
-      const ob::PlannerStatus status = ss.solve(flags.time_limit);
+      // A time condition checked in the planner's own loop: ss.solve(1.0) would
+      // start a thread that polls every 10 ms and is joined at the end, which
+      // adds up to 10 ms of wall time to every query.
+      const ob::PlannerStatus status =
+          ss.solve(ob::timedPlannerTerminationCondition(flags.time_limit));
       r.ompl_s = Seconds(Clock::now() - t0);
       r.ompl_cpu_s = ThreadCpuSeconds() - c0;
       r.ompl_solved = status == ob::PlannerStatus::EXACT_SOLUTION;
