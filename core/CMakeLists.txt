@@ -20,3 +20,7 @@ target_include_directories(parapath_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(parapath_core
   PUBLIC absl::status absl::statusor absl::strings Eigen3::Eigen Threads::Threads
   PRIVATE parapath_warnings)
+# The slice kernel's AVX2 and AVX-512 code (target attributes) must round like
+# its scalar code, bit for bit: GCC would otherwise fuse a multiply and an add
+# into one FMA (one rounding instead of two) inside those functions.
+set_source_files_properties(slice_kernel.cc PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")

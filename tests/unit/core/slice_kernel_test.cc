@@ -101,35 +101,49 @@ TEST(MapSlice, ComplementsTheUnionOfTheEdges) {
 }
 
 // Random edges in the frame: lone segments of many lengths, open chains and
-// rings, some sharing vertices, a few through S or T and along the axis.
+// rings, denser as the seed grows (from a few edges, where most slices keep
+// clear ranges, to a few hundred), and for every fourth seed walls meeting end
+// to end and edges through S, through T and along ST.
 EdgeArrays RandomFrameEdges(uint32_t seed) {
   std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> pos(-1.5, 2.5);
+  std::uniform_real_distribution<double> pos(-2.0, 3.0);
   std::uniform_real_distribution<double> len(-0.3, 0.3);
   EdgeArrays e;
-  for (int i = 0; i < 150; ++i) {
+  const int segments = 2 + 6 * static_cast<int>(seed);
+  for (int i = 0; i < segments; ++i) {
     const Point2 a{pos(rng), pos(rng)};
     const double scale = (i % 3 == 0) ? 8.0 : 1.0;
     e.AppendSegment(a, {a.x + scale * len(rng), a.y + scale * len(rng)});
   }
-  for (int c = 0; c < 20; ++c) {
+  for (uint32_t c = 0; c < seed / 2; ++c) {
     std::vector<Point2> pts{{pos(rng), pos(rng)}};
-    for (int i = 0; i < 6; ++i)
+    for (int i = 0; i < 6; ++i) {
       pts.push_back({pts.back().x + len(rng), pts.back().y + len(rng)});
+    }
     if (c % 2 == 0) {
       e.AppendRing(pts);
     } else {
       e.AppendChain(pts);
     }
   }
-  // Walls meeting end to end (welded by EdgeChains), and special cases.
-  e.AppendSegment({0.2, 0.3}, {0.4, 0.5});
-  e.AppendSegment({0.4, 0.5}, {0.7, 0.2});
-  e.AppendSegment({0.7, 0.2}, {0.4, 0.5});
-  e.AppendSegment({-0.5, -0.5}, {0.5, 0.5});  // Through S.
-  e.AppendSegment({1.0, -0.2}, {1.0, 0.2});   // Through T.
-  e.AppendSegment({0.25, 0.0}, {0.75, 0.0});  // On ST.
+  if (seed % 4 == 0) {
+    e.AppendSegment({0.2, 0.3}, {0.4, 0.5});
+    e.AppendSegment({0.4, 0.5}, {0.7, 0.2});
+    e.AppendSegment({0.7, 0.2}, {0.4, 0.5});
+    e.AppendSegment({-0.5, -0.5}, {0.5, 0.5});  // Through S.
+    e.AppendSegment({1.0, -0.2}, {1.0, 0.2});   // Through T.
+    e.AppendSegment({0.25, 0.0}, {0.75, 0.0});  // On ST.
+  }
   return e;
+}
+
+// True when some end of the clear set lies strictly inside (0, 1): the slice
+// tells wrong interval ends apart.
+bool HasInteriorEnd(const IntervalSet& clear) {
+  for (const Interval& i : clear.intervals()) {
+    if ((i.lo > 0.0 && i.lo < 1.0) || (i.hi > 0.0 && i.hi < 1.0)) return true;
+  }
+  return false;
 }
 
 // The reference way of mapping a slice: every edge's interval on its own.
@@ -172,6 +186,7 @@ TEST(EdgeChains, WalksEveryEdgeOnceInItsOwnDirection) {
 }
 
 TEST(MapSlice, EqualsTheClearSetOfEveryEdgeBitForBit) {
+  int interior = 0;
   for (uint32_t seed = 1; seed <= 20; ++seed) {
     const EdgeArrays e = RandomFrameEdges(seed);
     const SliceEdges se = SliceEdges::Build(e);
@@ -179,10 +194,15 @@ TEST(MapSlice, EqualsTheClearSetOfEveryEdgeBitForBit) {
     SliceScratch scratch;
     for (uint32_t i = 0; i < 720; ++i) {
       const SliceParams p = SliceParams::ForIndex(i, 720, 1.0 + seed * 0.37);
-      EXPECT_TRUE(MapSlice(se, p, &scratch) == ClearSetOfEveryEdge(e, p))
+      const IntervalSet clear = MapSlice(se, p, &scratch);
+      EXPECT_TRUE(clear == ClearSetOfEveryEdge(e, p))
           << "seed " << seed << " slice " << i;
+      interior += HasInteriorEnd(clear) ? 1 : 0;
     }
   }
+  // Many slices (a quarter here) must have ends inside (0, 1), or the
+  // comparison proves little.
+  EXPECT_GT(interior, 20 * 720 / 5);
 }
 
 TEST(MapSlice, ScalarAndVectorCodeAgreeBitForBit) {
@@ -194,17 +214,20 @@ TEST(MapSlice, ScalarAndVectorCodeAgreeBitForBit) {
                   isa == KernelIsa::kAvx2 ? "AVX2" : "AVX-512");
       continue;
     }
+    int interior = 0;
     for (uint32_t seed = 1; seed <= 20; ++seed) {
       const SliceEdges se = SliceEdges::Build(RandomFrameEdges(seed));
       SliceScratch a;
       SliceScratch b;
       for (uint32_t i = 0; i < 720; ++i) {
         const SliceParams p = SliceParams::ForIndex(i, 720, 1.0 + seed * 0.37);
-        EXPECT_TRUE(internal::MapSliceWith(KernelIsa::kScalar, se, p, &a) ==
-                    internal::MapSliceWith(isa, se, p, &b))
+        const IntervalSet scalar = internal::MapSliceWith(KernelIsa::kScalar, se, p, &a);
+        EXPECT_TRUE(scalar == internal::MapSliceWith(isa, se, p, &b))
             << "seed " << seed << " slice " << i;
+        interior += HasInteriorEnd(scalar) ? 1 : 0;
       }
     }
+    EXPECT_GT(interior, 20 * 720 / 5);
   }
 }
 
