@@ -1,9 +1,16 @@
 #include "core/slice_kernel.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <numbers>
+#include <string_view>
+
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
 
 namespace parapath {
 namespace {
@@ -168,41 +175,655 @@ Interval EdgeBlockedInterval(Point2 a, Point2 b, const SliceParams& p) {
       p.g);
 }
 
-IntervalSet MapSlice(const EdgeArrays& e, const SliceParams& p, SliceScratch* scratch) {
+SliceEdges SliceEdges::Build(const EdgeArrays& frame_edges) {
+  if (!frame_edges.chains.vertex.empty() || frame_edges.num_edges() == 0) {
+    return Build(frame_edges, frame_edges.chains);
+  }
+  return Build(frame_edges, EdgeChains::Build(frame_edges));
+}
+
+SliceEdges SliceEdges::Build(const EdgeArrays& frame_edges, const EdgeChains& chains) {
+  // Split the chains: lone edges go to the segment section.
+  const size_t n = chains.size();
+  std::vector<uint32_t> lone;  // stream positions of lone edges
+  std::vector<uint8_t> is_lone(n, 0);
+  for (size_t j = 0; j < n; ++j) {
+    if (chains.link[j] != 0 && (j == 0 || chains.link[j - 1] == 0) &&
+        (j + 1 >= n || chains.link[j + 1] == 0)) {
+      lone.push_back(static_cast<uint32_t>(j));
+      is_lone[j] = 1;
+      if (j + 1 < n) is_lone[j + 1] = 1;
+    }
+  }
+  auto round_up = [](size_t v) { return (v + kPad - 1) / kPad * kPad; };
+  SliceEdges out;
+  size_t chain_slots = 0;
+  for (size_t j = 0; j < n; ++j) chain_slots += is_lone[j] == 0 ? 1 : 0;
+  out.chain_pairs = round_up(chain_slots);
+  out.seg_begin = out.chain_pairs + kPad;
+  out.seg_pairs = round_up(lone.size());
+  const size_t slots = out.seg_begin + 2 * out.seg_pairs + kPad;
+  out.x.assign(slots, 2.0);
+  out.y.assign(slots, 0.0);
+  out.link.assign(slots, 0);
+  size_t c = 0;
+  for (size_t j = 0; j < n; ++j) {
+    if (is_lone[j] != 0) continue;
+    out.x[c] = frame_edges.x[chains.vertex[j]];
+    out.y[c] = frame_edges.y[chains.vertex[j]];
+    if (chains.link[j] != 0) {
+      out.link[c] = ~uint64_t{0};
+      ++out.num_edges;
+    }
+    ++c;
+  }
+  for (size_t i = 0; i < lone.size(); ++i) {
+    const size_t a = out.seg_begin + i;
+    const size_t b = a + out.seg_pairs;
+    out.x[a] = frame_edges.x[chains.vertex[lone[i]]];
+    out.y[a] = frame_edges.y[chains.vertex[lone[i]]];
+    out.x[b] = frame_edges.x[chains.vertex[lone[i] + 1]];
+    out.y[b] = frame_edges.y[chains.vertex[lone[i] + 1]];
+    out.link[a] = ~uint64_t{0};
+    ++out.num_edges;
+  }
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  auto add_boxes = [&](size_t begin, size_t end) {
+    for (size_t b = begin; b < end; b += kBlock) {
+      double box[4] = {kInf, -kInf, kInf, -kInf};
+      for (size_t j = b; j < std::min(end, b + kBlock); ++j) {
+        if (out.link[j] == 0) continue;
+        for (const size_t v : {j, out.far_end(j)}) {
+          box[0] = std::min(box[0], out.x[v]);
+          box[1] = std::max(box[1], out.x[v]);
+          box[2] = std::min(box[2], out.y[v]);
+          box[3] = std::max(box[3], out.y[v]);
+        }
+      }
+      out.boxes.insert(out.boxes.end(), box, box + 4);
+    }
+  };
+  add_boxes(0, out.chain_pairs);
+  add_boxes(out.seg_begin, out.seg_begin + out.seg_pairs);
+  return out;
+}
+
+namespace {
+
+// Margin of the triangle test: an end counts as outside a side of the
+// triangle S, Q_max, T only when it is outside by a relative 1e-9, so that
+// every culled edge blocks only rho >= 1 + 1e-9, far beyond rounding.
+constexpr double kTriangleMargin = 1.0 + 1e-9;
+
+// True when every edge of the block with bounding box `box` would be culled
+// by the side test or the strip test (SliceEdges::kBlock).
+bool BlockCulled(const double* box, const SliceParams& p) {
+  const double x_min = box[0];
+  const double x_max = box[1];
+  const double y_min = box[2];
+  const double y_max = box[3];
+  if (p.g > 0.0 ? y_max < 0.0 : y_min > 0.0) return true;
+  // s = x' - y' cot: largest at (x_max, y_min) when cot > 0, else at
+  // (x_max, y_max); rounding is monotone, so the computed bound holds for
+  // every vertex's computed s.
+  const double s_max = x_max - (p.cot > 0.0 ? y_min : y_max) * p.cot;
+  const double s_min = x_min - (p.cot > 0.0 ? y_max : y_min) * p.cot;
+  return s_max <= 0.0 || s_min >= 1.0;
+}
+
+// Calls body(begin, end, off) for the pair range of every block that
+// survives BlockCulled, chains first.
+template <typename Body>
+void ForLiveBlocks(const SliceEdges& e, const SliceParams& p, Body&& body) {
+  const double* box = e.boxes.data();
+  for (size_t b = 0; b < e.chain_pairs; b += SliceEdges::kBlock, box += 4) {
+    if (!BlockCulled(box, p)) body(b, std::min(e.chain_pairs, b + SliceEdges::kBlock), 1);
+  }
+  const size_t seg_end = e.seg_begin + e.seg_pairs;
+  for (size_t b = e.seg_begin; b < seg_end; b += SliceEdges::kBlock, box += 4) {
+    if (!BlockCulled(box, p)) {
+      body(b, std::min(seg_end, b + SliceEdges::kBlock), e.seg_pairs);
+    }
+  }
+}
+
+// The exact path for the pair starting at slot j (both ends' s and f already
+// in the scratch).
+void AddHardPair(const SliceEdges& e, size_t j, const SliceParams& p, const double* s,
+                 const double* f, ClearSetBuilder* blocked) {
+  const size_t k = e.far_end(j);
+  blocked->Add(FToRho(
+      EdgeBlockedF({e.x[j], e.y[j], s[j], f[j]}, {e.x[k], e.y[k], s[k], f[k]}, p), p.g));
+}
+
+// The scalar form of the vectorised kernel: the same operations in the same
+// order, lane by lane, so the two give the same results bit for bit.
+void MapPairsScalar(const SliceEdges& e, const SliceParams& p, SliceScratch* scratch) {
+  ClearSetBuilder& blocked = scratch->blocked;
+  double* s = scratch->s.data();
+  double* f = scratch->f.data();
+  const double cot = p.cot;
+  for (size_t v = 0; v < e.x.size(); ++v) {
+    s[v] = e.x[v] - e.y[v] * cot;
+    f[v] = e.y[v] / (s[v] * (1.0 - s[v]));
+  }
+  const bool upper = p.g > 0.0;
+  const double g = p.g;
+  auto pairs = [&](size_t begin, size_t end, size_t off) {
+    for (size_t j = begin; j < end; ++j) {
+      if (e.link[j] == 0) continue;
+      const double ya = e.y[j];
+      const double yb = e.y[j + off];
+      if (upper ? (ya < 0.0 && yb < 0.0) : (ya > 0.0 && yb > 0.0)) continue;
+      const double sa = s[j];
+      const double sb = s[j + off];
+      if ((sa <= 0.0 && sb <= 0.0) || (sa >= 1.0 && sb >= 1.0)) continue;
+      const double wa = g * ya;
+      const double wb = g * yb;
+      if ((wa > sa * kTriangleMargin && wb > sb * kTriangleMargin) ||
+          (wa > (1.0 - sa) * kTriangleMargin && wb > (1.0 - sb) * kTriangleMargin)) {
+        continue;
+      }
+      const bool inside = sa > 0.0 && sa < 1.0 && sb > 0.0 && sb < 1.0;
+      if (!inside) {
+        AddHardPair(e, j, p, s, f, &blocked);
+        continue;
+      }
+      const double fa = f[j];
+      const double fb = f[j + off];
+      const double ds = sb - sa;
+      const double dy = yb - ya;
+      const double d0 = dy * sa * (1.0 - sa) - ds * ya * (1.0 - 2.0 * sa);
+      const double d1 = dy * sb * (1.0 - sb) - ds * yb * (1.0 - 2.0 * sb);
+      if (ds != 0.0 && d0 * d1 < 0.0) {
+        AddHardPair(e, j, p, s, f, &blocked);
+        continue;
+      }
+      const double lo = fb < fa ? fb : fa;
+      const double hi = fb > fa ? fb : fa;
+      const double ra = g * lo;
+      const double rb = g * hi;
+      const bool le = ra <= rb;
+      const double rlo = le ? ra : rb;
+      const double rhi = le ? rb : ra;
+      if (!(rlo <= rhi) || rhi < 0.0 || rlo > 1.0) continue;
+      if (rlo <= 0.0) {
+        blocked.AddToZeroCap(rhi);
+      } else if (rhi >= 1.0) {
+        blocked.AddToOneCap(rlo);
+      } else {
+        blocked.AddMiddle({rlo, rhi});
+      }
+    }
+  };
+  ForLiveBlocks(e, p, pairs);
+}
+
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#define PARAPATH_KERNEL_AVX2 1
+
+// AVX2, 4 edges a step. Compiled for AVX2 through the target attribute alone
+// (the rest of the build stays baseline x86-64) and called only when the CPU
+// reports AVX2. No FMA: products and sums round exactly as in MapPairsScalar.
+class Avx2Kernel {
+ public:
+  __attribute__((target("avx2")))
+  Avx2Kernel(const SliceEdges& e, const SliceParams& p, SliceScratch* scratch)
+      : e_(e),
+        p_(p),
+        scratch_(scratch),
+        s_(scratch->s.data()),
+        f_(scratch->f.data()),
+        link_(reinterpret_cast<const double*>(e.link.data())),
+        upper_(p.g > 0.0) {}
+
+  __attribute__((target("avx2"))) void Run() {
+    // Every pair may land in one of the two lists; one lane step of slack.
+    const size_t pairs = e_.chain_pairs + e_.seg_pairs + 4;
+    if (scratch_->hard.size() < pairs) scratch_->hard.resize(pairs);
+    if (scratch_->middle.size() < pairs) scratch_->middle.resize(pairs);
+    __m256d zero_cap = _mm256_set1_pd(-1.0);
+    __m256d one_cap = _mm256_set1_pd(2.0);
+    // Block by block, so that a block's s and f are still in L1 for its
+    // pairs; every vertex of a live block is transformed once. A chain
+    // block's pairs read up to slot end, so its vertex pass covers
+    // [max(t, begin), end + 4) with t the end of the last pass.
+    size_t t = 0;
+    ForLiveBlocks(e_, p_, [&](size_t begin, size_t end, size_t off) {
+      if (off == 1) {
+        Transform(std::max(t, begin), end + 4);
+        t = end + 4;
+      } else {
+        Transform(begin, end);
+        Transform(begin + off, end + off);
+      }
+      Pairs(begin, end, off, &zero_cap, &one_cap);
+    });
+    ClearSetBuilder& blocked = scratch_->blocked;
+    alignas(32) double caps[4];
+    _mm256_store_pd(caps, zero_cap);
+    for (double c : caps) blocked.AddToZeroCap(c);
+    _mm256_store_pd(caps, one_cap);
+    for (double c : caps) blocked.AddToOneCap(c);
+    blocked.AddMiddle(scratch_->middle.data(), num_mid_);
+    for (size_t i = 0; i < num_hard_; ++i) {
+      AddHardPair(e_, scratch_->hard[i], p_, s_, f_, &blocked);
+    }
+  }
+
+ private:
+  // s and f of vertex slots [begin, end), a multiple of 4 apart.
+  __attribute__((target("avx2"))) void Transform(size_t begin, size_t end) {
+    const __m256d cot = _mm256_set1_pd(p_.cot);
+    const __m256d one = _mm256_set1_pd(1.0);
+    const double* x = e_.x.data();
+    const double* y = e_.y.data();
+    for (size_t v = begin; v < end; v += 4) {
+      const __m256d yv = _mm256_loadu_pd(y + v);
+      const __m256d sv = _mm256_sub_pd(_mm256_loadu_pd(x + v), _mm256_mul_pd(yv, cot));
+      _mm256_storeu_pd(s_ + v, sv);
+      _mm256_storeu_pd(f_ + v,
+                       _mm256_div_pd(yv, _mm256_mul_pd(sv, _mm256_sub_pd(one, sv))));
+    }
+  }
+
+  // The pairs starting at slots [begin, end), far ends `off` slots on.
+  __attribute__((target("avx2"))) void Pairs(size_t begin, size_t end, size_t off,
+                                             __m256d* zero_cap_io, __m256d* one_cap_io) {
+    const __m256d g = _mm256_set1_pd(p_.g);
+    const __m256d one = _mm256_set1_pd(1.0);
+    const __m256d two = _mm256_set1_pd(2.0);
+    const __m256d zero = _mm256_setzero_pd();
+    const __m256d margin = _mm256_set1_pd(kTriangleMargin);
+    const double* y = e_.y.data();
+    // Room for every pair of the range plus one lane step.
+    uint32_t* hard = scratch_->hard.data();
+    size_t num_hard = num_hard_;
+    Interval* mid = scratch_->middle.data();
+    size_t num_mid = num_mid_;
+    __m256d zero_cap = *zero_cap_io;
+    __m256d one_cap = *one_cap_io;
+    for (size_t j = begin; j < end; j += 4) {
+      const __m256d valid = _mm256_loadu_pd(link_ + j);
+      const __m256d ya = _mm256_loadu_pd(y + j);
+      const __m256d yb = _mm256_loadu_pd(y + j + off);
+      const __m256d side = upper_ ? _mm256_and_pd(_mm256_cmp_pd(ya, zero, _CMP_LT_OQ),
+                                                  _mm256_cmp_pd(yb, zero, _CMP_LT_OQ))
+                                  : _mm256_and_pd(_mm256_cmp_pd(ya, zero, _CMP_GT_OQ),
+                                                  _mm256_cmp_pd(yb, zero, _CMP_GT_OQ));
+      const __m256d sa = _mm256_loadu_pd(s_ + j);
+      const __m256d sb = _mm256_loadu_pd(s_ + j + off);
+      const __m256d strip =
+          _mm256_or_pd(_mm256_and_pd(_mm256_cmp_pd(sa, zero, _CMP_LE_OQ),
+                                     _mm256_cmp_pd(sb, zero, _CMP_LE_OQ)),
+                       _mm256_and_pd(_mm256_cmp_pd(sa, one, _CMP_GE_OQ),
+                                     _mm256_cmp_pd(sb, one, _CMP_GE_OQ)));
+      const __m256d wa = _mm256_mul_pd(g, ya);
+      const __m256d wb = _mm256_mul_pd(g, yb);
+      const __m256d left =
+          _mm256_and_pd(_mm256_cmp_pd(wa, _mm256_mul_pd(sa, margin), _CMP_GT_OQ),
+                        _mm256_cmp_pd(wb, _mm256_mul_pd(sb, margin), _CMP_GT_OQ));
+      const __m256d right = _mm256_and_pd(
+          _mm256_cmp_pd(wa, _mm256_mul_pd(_mm256_sub_pd(one, sa), margin), _CMP_GT_OQ),
+          _mm256_cmp_pd(wb, _mm256_mul_pd(_mm256_sub_pd(one, sb), margin), _CMP_GT_OQ));
+      const __m256d live = _mm256_andnot_pd(
+          _mm256_or_pd(_mm256_or_pd(side, strip), _mm256_or_pd(left, right)), valid);
+      if (_mm256_movemask_pd(live) == 0) continue;
+      const __m256d inside =
+          _mm256_and_pd(_mm256_and_pd(_mm256_cmp_pd(sa, zero, _CMP_GT_OQ),
+                                      _mm256_cmp_pd(sa, one, _CMP_LT_OQ)),
+                        _mm256_and_pd(_mm256_cmp_pd(sb, zero, _CMP_GT_OQ),
+                                      _mm256_cmp_pd(sb, one, _CMP_LT_OQ)));
+      const __m256d ds = _mm256_sub_pd(sb, sa);
+      const __m256d dy = _mm256_sub_pd(yb, ya);
+      const __m256d d0 =
+          _mm256_sub_pd(_mm256_mul_pd(_mm256_mul_pd(dy, sa), _mm256_sub_pd(one, sa)),
+                        _mm256_mul_pd(_mm256_mul_pd(ds, ya),
+                                      _mm256_sub_pd(one, _mm256_mul_pd(two, sa))));
+      const __m256d d1 =
+          _mm256_sub_pd(_mm256_mul_pd(_mm256_mul_pd(dy, sb), _mm256_sub_pd(one, sb)),
+                        _mm256_mul_pd(_mm256_mul_pd(ds, yb),
+                                      _mm256_sub_pd(one, _mm256_mul_pd(two, sb))));
+      const __m256d tangent =
+          _mm256_and_pd(_mm256_cmp_pd(ds, zero, _CMP_NEQ_UQ),
+                        _mm256_cmp_pd(_mm256_mul_pd(d0, d1), zero, _CMP_LT_OQ));
+      // easy: inside and not tangent; the rest of live takes the exact path.
+      const __m256d easy = _mm256_and_pd(live, _mm256_andnot_pd(tangent, inside));
+      // Branch-free appends: write every lane, advance past the ones kept.
+      const auto hard_bits =
+          static_cast<unsigned>(_mm256_movemask_pd(_mm256_andnot_pd(easy, live)));
+      if (hard_bits != 0) {
+        for (unsigned lane = 0; lane < 4; ++lane) {
+          hard[num_hard] = static_cast<uint32_t>(j + lane);
+          num_hard += (hard_bits >> lane) & 1u;
+        }
+      }
+      if (_mm256_movemask_pd(easy) == 0) continue;
+      const __m256d fa = _mm256_loadu_pd(f_ + j);
+      const __m256d fb = _mm256_loadu_pd(f_ + j + off);
+      // min_pd(a, b) is a < b ? a : b: the scalar fb < fa ? fb : fa.
+      const __m256d lo = _mm256_min_pd(fb, fa);
+      const __m256d hi = _mm256_max_pd(fb, fa);
+      const __m256d ra = _mm256_mul_pd(g, lo);
+      const __m256d rb = _mm256_mul_pd(g, hi);
+      const __m256d le = _mm256_cmp_pd(ra, rb, _CMP_LE_OQ);
+      const __m256d rlo = _mm256_blendv_pd(rb, ra, le);
+      const __m256d rhi = _mm256_blendv_pd(ra, rb, le);
+      // Add's classification.
+      const __m256d keep =
+          _mm256_andnot_pd(_mm256_or_pd(_mm256_cmp_pd(rhi, zero, _CMP_LT_OQ),
+                                        _mm256_cmp_pd(rlo, one, _CMP_GT_OQ)),
+                           _mm256_and_pd(easy, _mm256_cmp_pd(rlo, rhi, _CMP_LE_OQ)));
+      const __m256d at_zero = _mm256_and_pd(keep, _mm256_cmp_pd(rlo, zero, _CMP_LE_OQ));
+      const __m256d rest = _mm256_andnot_pd(at_zero, keep);
+      const __m256d at_one = _mm256_and_pd(rest, _mm256_cmp_pd(rhi, one, _CMP_GE_OQ));
+      const __m256d middle = _mm256_andnot_pd(at_one, rest);
+      // max_pd(a, b) is a > b ? a : b: Add's `if (hi > cap) cap = hi`.
+      zero_cap = _mm256_blendv_pd(zero_cap, _mm256_max_pd(rhi, zero_cap), at_zero);
+      one_cap = _mm256_blendv_pd(one_cap, _mm256_min_pd(rlo, one_cap), at_one);
+      const auto mid_bits = static_cast<unsigned>(_mm256_movemask_pd(middle));
+      if (mid_bits != 0) {
+        // (lo, hi) of lanes 0 and 2, and of lanes 1 and 3.
+        const __m256d even = _mm256_unpacklo_pd(rlo, rhi);
+        const __m256d odd = _mm256_unpackhi_pd(rlo, rhi);
+        _mm_storeu_pd(&mid[num_mid].lo, _mm256_castpd256_pd128(even));
+        num_mid += mid_bits & 1u;
+        _mm_storeu_pd(&mid[num_mid].lo, _mm256_castpd256_pd128(odd));
+        num_mid += (mid_bits >> 1) & 1u;
+        _mm_storeu_pd(&mid[num_mid].lo, _mm256_extractf128_pd(even, 1));
+        num_mid += (mid_bits >> 2) & 1u;
+        _mm_storeu_pd(&mid[num_mid].lo, _mm256_extractf128_pd(odd, 1));
+        num_mid += (mid_bits >> 3) & 1u;
+      }
+    }
+    *zero_cap_io = zero_cap;
+    *one_cap_io = one_cap;
+    num_hard_ = num_hard;
+    num_mid_ = num_mid;
+  }
+
+  const SliceEdges& e_;
+  const SliceParams& p_;
+  SliceScratch* scratch_;
+  double* s_;
+  double* f_;
+  const double* link_;
+  bool upper_;
+  size_t num_hard_ = 0;
+  size_t num_mid_ = 0;
+};
+
+// AVX-512 (F only), 8 edges a step: the same operations as Avx2Kernel with
+// mask registers, and the middle intervals written by register compress.
+class Avx512Kernel {
+ public:
+  __attribute__((target("avx512f")))
+  Avx512Kernel(const SliceEdges& e, const SliceParams& p, SliceScratch* scratch)
+      : e_(e),
+        p_(p),
+        scratch_(scratch),
+        s_(scratch->s.data()),
+        f_(scratch->f.data()),
+        upper_(p.g > 0.0) {}
+
+  __attribute__((target("avx512f"))) void Run() {
+    const size_t pairs = e_.chain_pairs + e_.seg_pairs + 8;
+    if (scratch_->hard.size() < pairs) scratch_->hard.resize(pairs);
+    if (scratch_->middle.size() < pairs) scratch_->middle.resize(pairs);
+    __m512d zero_cap = _mm512_set1_pd(-1.0);
+    __m512d one_cap = _mm512_set1_pd(2.0);
+    size_t t = 0;
+    ForLiveBlocks(e_, p_, [&](size_t begin, size_t end, size_t off) {
+      if (off == 1) {
+        Transform(std::max(t, begin), end + 8);
+        t = end + 8;
+      } else {
+        Transform(begin, end);
+        Transform(begin + off, end + off);
+      }
+      Pairs(begin, end, off, &zero_cap, &one_cap);
+    });
+    ClearSetBuilder& blocked = scratch_->blocked;
+    alignas(64) double caps[8];
+    _mm512_store_pd(caps, zero_cap);
+    for (double c : caps) blocked.AddToZeroCap(c);
+    _mm512_store_pd(caps, one_cap);
+    for (double c : caps) blocked.AddToOneCap(c);
+    blocked.AddMiddle(scratch_->middle.data(), num_mid_);
+    for (size_t i = 0; i < num_hard_; ++i) {
+      AddHardPair(e_, scratch_->hard[i], p_, s_, f_, &blocked);
+    }
+  }
+
+ private:
+  __attribute__((target("avx512f"))) void Transform(size_t begin, size_t end) {
+    const __m512d cot = _mm512_set1_pd(p_.cot);
+    const __m512d one = _mm512_set1_pd(1.0);
+    const double* x = e_.x.data();
+    const double* y = e_.y.data();
+    for (size_t v = begin; v < end; v += 8) {
+      const __m512d yv = _mm512_loadu_pd(y + v);
+      const __m512d sv = _mm512_sub_pd(_mm512_loadu_pd(x + v), _mm512_mul_pd(yv, cot));
+      _mm512_storeu_pd(s_ + v, sv);
+      _mm512_storeu_pd(f_ + v,
+                       _mm512_div_pd(yv, _mm512_mul_pd(sv, _mm512_sub_pd(one, sv))));
+    }
+  }
+
+  __attribute__((target("avx512f"))) void Pairs(size_t begin, size_t end, size_t off,
+                                                __m512d* zero_cap_io,
+                                                __m512d* one_cap_io) {
+    const __m512d g = _mm512_set1_pd(p_.g);
+    const __m512d one = _mm512_set1_pd(1.0);
+    const __m512d two = _mm512_set1_pd(2.0);
+    const __m512d zero = _mm512_setzero_pd();
+    const __m512d margin = _mm512_set1_pd(kTriangleMargin);
+    // (lo, hi) interleaved: lanes 0-3 of rlo and rhi, then lanes 4-7.
+    const __m512i first_half = _mm512_set_epi64(11, 3, 10, 2, 9, 1, 8, 0);
+    const __m512i second_half = _mm512_set_epi64(15, 7, 14, 6, 13, 5, 12, 4);
+    const double* y = e_.y.data();
+    const uint64_t* link = e_.link.data();
+    uint32_t* hard = scratch_->hard.data();
+    size_t num_hard = num_hard_;
+    Interval* mid = scratch_->middle.data();
+    size_t num_mid = num_mid_;
+    __m512d zero_cap = *zero_cap_io;
+    __m512d one_cap = *one_cap_io;
+    for (size_t j = begin; j < end; j += 8) {
+      const __mmask8 valid =
+          _mm512_test_epi64_mask(_mm512_loadu_si512(link + j), _mm512_set1_epi64(-1));
+      const __m512d ya = _mm512_loadu_pd(y + j);
+      const __m512d yb = _mm512_loadu_pd(y + j + off);
+      const __mmask8 side = upper_ ? (_mm512_cmp_pd_mask(ya, zero, _CMP_LT_OQ) &
+                                      _mm512_cmp_pd_mask(yb, zero, _CMP_LT_OQ))
+                                   : (_mm512_cmp_pd_mask(ya, zero, _CMP_GT_OQ) &
+                                      _mm512_cmp_pd_mask(yb, zero, _CMP_GT_OQ));
+      const __m512d sa = _mm512_loadu_pd(s_ + j);
+      const __m512d sb = _mm512_loadu_pd(s_ + j + off);
+      const __mmask8 strip = (_mm512_cmp_pd_mask(sa, zero, _CMP_LE_OQ) &
+                              _mm512_cmp_pd_mask(sb, zero, _CMP_LE_OQ)) |
+                             (_mm512_cmp_pd_mask(sa, one, _CMP_GE_OQ) &
+                              _mm512_cmp_pd_mask(sb, one, _CMP_GE_OQ));
+      const __m512d wa = _mm512_mul_pd(g, ya);
+      const __m512d wb = _mm512_mul_pd(g, yb);
+      const __mmask8 left =
+          _mm512_cmp_pd_mask(wa, _mm512_mul_pd(sa, margin), _CMP_GT_OQ) &
+          _mm512_cmp_pd_mask(wb, _mm512_mul_pd(sb, margin), _CMP_GT_OQ);
+      const __mmask8 right =
+          _mm512_cmp_pd_mask(wa, _mm512_mul_pd(_mm512_sub_pd(one, sa), margin),
+                             _CMP_GT_OQ) &
+          _mm512_cmp_pd_mask(wb, _mm512_mul_pd(_mm512_sub_pd(one, sb), margin),
+                             _CMP_GT_OQ);
+      const auto live = static_cast<__mmask8>(valid & ~(side | strip | left | right));
+      if (live == 0) continue;
+      const __mmask8 inside = _mm512_cmp_pd_mask(sa, zero, _CMP_GT_OQ) &
+                              _mm512_cmp_pd_mask(sa, one, _CMP_LT_OQ) &
+                              _mm512_cmp_pd_mask(sb, zero, _CMP_GT_OQ) &
+                              _mm512_cmp_pd_mask(sb, one, _CMP_LT_OQ);
+      const __m512d ds = _mm512_sub_pd(sb, sa);
+      const __m512d dy = _mm512_sub_pd(yb, ya);
+      const __m512d d0 =
+          _mm512_sub_pd(_mm512_mul_pd(_mm512_mul_pd(dy, sa), _mm512_sub_pd(one, sa)),
+                        _mm512_mul_pd(_mm512_mul_pd(ds, ya),
+                                      _mm512_sub_pd(one, _mm512_mul_pd(two, sa))));
+      const __m512d d1 =
+          _mm512_sub_pd(_mm512_mul_pd(_mm512_mul_pd(dy, sb), _mm512_sub_pd(one, sb)),
+                        _mm512_mul_pd(_mm512_mul_pd(ds, yb),
+                                      _mm512_sub_pd(one, _mm512_mul_pd(two, sb))));
+      const __mmask8 tangent =
+          _mm512_cmp_pd_mask(ds, zero, _CMP_NEQ_UQ) &
+          _mm512_cmp_pd_mask(_mm512_mul_pd(d0, d1), zero, _CMP_LT_OQ);
+      const auto easy = static_cast<__mmask8>(live & inside & ~tangent);
+      const unsigned hard_bits = static_cast<unsigned>(live & ~easy) & 0xFFu;
+      if (hard_bits != 0) {
+        for (unsigned lane = 0; lane < 8; ++lane) {
+          hard[num_hard] = static_cast<uint32_t>(j + lane);
+          num_hard += (hard_bits >> lane) & 1u;
+        }
+      }
+      if (easy == 0) continue;
+      const __m512d fa = _mm512_loadu_pd(f_ + j);
+      const __m512d fb = _mm512_loadu_pd(f_ + j + off);
+      const __m512d lo = _mm512_min_pd(fb, fa);
+      const __m512d hi = _mm512_max_pd(fb, fa);
+      const __m512d ra = _mm512_mul_pd(g, lo);
+      const __m512d rb = _mm512_mul_pd(g, hi);
+      const __mmask8 le = _mm512_cmp_pd_mask(ra, rb, _CMP_LE_OQ);
+      // blend(k, a, b) takes b where k is set.
+      const __m512d rlo = _mm512_mask_blend_pd(le, rb, ra);
+      const __m512d rhi = _mm512_mask_blend_pd(le, ra, rb);
+      const auto keep =
+          static_cast<__mmask8>(easy & _mm512_cmp_pd_mask(rlo, rhi, _CMP_LE_OQ) &
+                                ~(_mm512_cmp_pd_mask(rhi, zero, _CMP_LT_OQ) |
+                                  _mm512_cmp_pd_mask(rlo, one, _CMP_GT_OQ)));
+      const auto at_zero =
+          static_cast<__mmask8>(keep & _mm512_cmp_pd_mask(rlo, zero, _CMP_LE_OQ));
+      const auto rest = static_cast<__mmask8>(keep & ~at_zero);
+      const auto at_one =
+          static_cast<__mmask8>(rest & _mm512_cmp_pd_mask(rhi, one, _CMP_GE_OQ));
+      const auto middle = static_cast<__mmask8>(rest & ~at_one);
+      zero_cap = _mm512_mask_max_pd(zero_cap, at_zero, rhi, zero_cap);
+      one_cap = _mm512_mask_min_pd(one_cap, at_one, rlo, one_cap);
+      if (middle != 0) {
+        // Each lane's bit twice: the mask of its (lo, hi) in the interleaved
+        // vectors.
+        const unsigned m = middle;
+        const auto lo_mask = static_cast<__mmask8>(kDoubledBits[m & 0xFu]);
+        const auto hi_mask = static_cast<__mmask8>(kDoubledBits[m >> 4]);
+        _mm512_storeu_pd(&mid[num_mid].lo,
+                         _mm512_maskz_compress_pd(
+                             lo_mask, _mm512_permutex2var_pd(rlo, first_half, rhi)));
+        num_mid += static_cast<size_t>(std::popcount(m & 0xFu));
+        _mm512_storeu_pd(&mid[num_mid].lo,
+                         _mm512_maskz_compress_pd(
+                             hi_mask, _mm512_permutex2var_pd(rlo, second_half, rhi)));
+        num_mid += static_cast<size_t>(std::popcount(m >> 4));
+      }
+    }
+    *zero_cap_io = zero_cap;
+    *one_cap_io = one_cap;
+    num_hard_ = num_hard;
+    num_mid_ = num_mid;
+  }
+
+  // kDoubledBits[b] has bits 2i and 2i + 1 set for each bit i of b.
+  static constexpr uint8_t kDoubledBits[16] = {0x00, 0x03, 0x0C, 0x0F, 0x30, 0x33,
+                                               0x3C, 0x3F, 0xC0, 0xC3, 0xCC, 0xCF,
+                                               0xF0, 0xF3, 0xFC, 0xFF};
+
+  const SliceEdges& e_;
+  const SliceParams& p_;
+  SliceScratch* scratch_;
+  double* s_;
+  double* f_;
+  bool upper_;
+  size_t num_hard_ = 0;
+  size_t num_mid_ = 0;
+};
+
+bool CpuHasAvx2() {
+  static const bool has = __builtin_cpu_supports("avx2");
+  return has;
+}
+
+bool CpuHasAvx512() {
+  static const bool has = __builtin_cpu_supports("avx512f");
+  return has;
+}
+#endif
+
+}  // namespace
+
+namespace internal {
+
+bool KernelIsaSupported(KernelIsa isa) {
+  switch (isa) {
+    case KernelIsa::kScalar:
+      return true;
+#ifdef PARAPATH_KERNEL_AVX2
+    case KernelIsa::kAvx2:
+      return CpuHasAvx2();
+    case KernelIsa::kAvx512:
+      return CpuHasAvx512();
+#endif
+    default:
+      return false;
+  }
+}
+
+KernelIsa DefaultKernelIsa() {
+  // PARAPATH_KERNEL_ISA=scalar|avx2|avx512 caps the choice (for comparisons).
+  const char* cap = std::getenv("PARAPATH_KERNEL_ISA");
+  const std::string_view want = cap == nullptr ? "" : cap;
+  if (want != "scalar" && want != "avx2" && KernelIsaSupported(KernelIsa::kAvx512)) {
+    return KernelIsa::kAvx512;
+  }
+  if (want != "scalar" && KernelIsaSupported(KernelIsa::kAvx2)) return KernelIsa::kAvx2;
+  return KernelIsa::kScalar;
+}
+
+IntervalSet MapSliceWith(KernelIsa isa, const SliceEdges& e, const SliceParams& p,
+                         SliceScratch* scratch) {
   ClearSetBuilder& blocked = scratch->blocked;
   blocked.Reset();
-  const size_t ne = e.num_edges();
   if (p.kind != SliceKind::kRegular) {
-    for (size_t i = 0; i < ne; ++i) {
-      blocked.Add(DegenerateEdgeInterval({e.x[e.from[i]], e.y[e.from[i]]},
-                                         {e.x[e.to[i]], e.y[e.to[i]]}, p));
+    for (size_t j = 0; j < e.link.size(); ++j) {
+      if (e.link[j] == 0) continue;
+      const size_t k = e.far_end(j);
+      blocked.Add(DegenerateEdgeInterval({e.x[j], e.y[j]}, {e.x[k], e.y[k]}, p));
     }
     return blocked.ClearSet();
   }
-  // Each vertex is transformed once and shared by its edges.
-  std::vector<double>& s = scratch->s;
-  std::vector<double>& f = scratch->f;
-  const size_t nv = e.num_vertices();
-  s.resize(nv);
-  f.resize(nv);
-  const double cot = p.cot;
-  for (size_t v = 0; v < nv; ++v) {
-    s[v] = e.x[v] - e.y[v] * cot;
-    f[v] = VertexF(s[v], e.y[v]);
+  if (scratch->s.size() < e.x.size()) {
+    scratch->s.resize(e.x.size());
+    scratch->f.resize(e.x.size());
   }
-  // Curves with rho in [0, 1] lie on the side of ST where sign(y') = sign(g);
-  // an edge strictly on the other side blocks only rho < 0.
-  const bool upper = p.g > 0.0;
-  for (size_t i = 0; i < ne; ++i) {
-    const uint32_t a = e.from[i];
-    const uint32_t b = e.to[i];
-    const double ya = e.y[a];
-    const double yb = e.y[b];
-    if (upper ? (ya < 0.0 && yb < 0.0) : (ya > 0.0 && yb > 0.0)) continue;
-    blocked.Add(
-        FToRho(EdgeBlockedF({e.x[a], ya, s[a], f[a]}, {e.x[b], yb, s[b], f[b]}, p), p.g));
+#ifdef PARAPATH_KERNEL_AVX2
+  if (isa == KernelIsa::kAvx512) {
+    Avx512Kernel(e, p, scratch).Run();
+    return blocked.ClearSet();
   }
+  if (isa == KernelIsa::kAvx2) {
+    Avx2Kernel(e, p, scratch).Run();
+    return blocked.ClearSet();
+  }
+#endif
+  MapPairsScalar(e, p, scratch);
   return blocked.ClearSet();
+}
+
+}  // namespace internal
+
+IntervalSet MapSlice(const SliceEdges& edges, const SliceParams& p,
+                     SliceScratch* scratch) {
+  static const internal::KernelIsa isa = internal::DefaultKernelIsa();
+  return internal::MapSliceWith(isa, edges, p, scratch);
+}
+
+IntervalSet MapSlice(const EdgeArrays& frame_edges, const SliceParams& p,
+                     SliceScratch* scratch) {
+  scratch->edges = SliceEdges::Build(frame_edges);
+  return MapSlice(scratch->edges, p, scratch);
 }
 
 }  // namespace parapath

@@ -27,7 +27,7 @@ if [ "${1:-}" != "--build-only" ]; then
     libgtest-dev libgmock-dev googletest libbenchmark-dev
     python3-grpcio python3-protobuf
     libexpat1-dev  # tests/unit/render parse the SVG drawings as XML
-    libompl-dev    # tests/bench/chain_vs_ompl (built only when present)
+    libompl-dev    # tests/bench/ompl_comparison, chain_vs_ompl (built only when present)
     openssl  # tests/integration make their TLS certificates at run time
   )
   # Node.js and npm for the sample Node client and buf (scripts/install-node-deps.sh):
