@@ -39,8 +39,18 @@ if(ompl_FOUND OR OMPL_FOUND)
     PARAPATH_SHARED_SCENES="${PARAPATH_SHARED_SCENES}")
   set_target_properties(ompl_comparison PROPERTIES
     RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  # G1 chains against RRT-Connect, with and without its simplifier.
+  add_executable(chain_vs_ompl chain_vs_ompl.cc)
+  target_include_directories(chain_vs_ompl SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
+  target_link_libraries(chain_vs_ompl PRIVATE parapath_core parapath_convert
+                        ${PARAPATH_OMPL_LIBRARY} parapath_warnings)
+  target_compile_definitions(chain_vs_ompl PRIVATE
+    PARAPATH_SHARED_SCENES="${PARAPATH_SHARED_SCENES}")
+  set_target_properties(chain_vs_ompl PROPERTIES
+    RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
 else()
-  message(STATUS "OMPL not found: tests/bench/ompl_comparison is not built")
+  message(STATUS "OMPL not found (apt-get install libompl-dev): "
+                 "ompl_comparison and chain_vs_ompl are not built")
 endif()
 
 # parapath_loadgen: closed-loop PlanPath load against parapath_server (which it
@@ -60,32 +70,13 @@ set_target_properties(parapath_loadgen PROPERTIES
 
 # ompl3d_worlds: 3D planning on every shared 3D world, FOUND counts checked by
 # the brute-force 3D reference, and mapping time per query.
-add_executable(ompl3d_worlds worlds3d_benchmark.cc ../reference/brute_force3d.cc)
-target_link_libraries(ompl3d_worlds PRIVATE parapath_core parapath_convert parapath_warnings)
+add_executable(ompl3d_worlds worlds3d_benchmark.cc)
+target_link_libraries(ompl3d_worlds PRIVATE parapath_reference3 parapath_core
+                      parapath_convert parapath_warnings)
 target_compile_definitions(ompl3d_worlds PRIVATE
   PARAPATH_SHARED_SCENES="${PARAPATH_SHARED_SCENES}")
 set_target_properties(ompl3d_worlds PROPERTIES
   RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
-# chain_vs_ompl: G1 chains against OMPL's RRT-Connect (with and without its
-# simplifier) on the OMPL worlds; built only when OMPL is installed (Debian
-# libompl-dev).
-find_package(ompl CONFIG QUIET PATHS /usr/share/ompl/cmake)
-if(OMPL_FOUND OR ompl_FOUND)
-  # libompl itself only: OMPL_LIBRARIES also names Boost's development
-  # symlinks, which libompl-dev does not install; libompl.so brings its own
-  # Boost runtime dependencies.
-  list(GET OMPL_LIBRARIES 0 PARAPATH_OMPL_LIBRARY)
-  add_executable(chain_vs_ompl chain_vs_ompl.cc)
-  target_include_directories(chain_vs_ompl SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
-  target_link_libraries(chain_vs_ompl PRIVATE parapath_core parapath_convert
-                        ${PARAPATH_OMPL_LIBRARY} parapath_warnings)
-  target_compile_definitions(chain_vs_ompl PRIVATE
-    PARAPATH_SHARED_SCENES="${PARAPATH_SHARED_SCENES}")
-  set_target_properties(chain_vs_ompl PROPERTIES
-    RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
-else()
-  message(STATUS "OMPL not found (apt-get install libompl-dev): chain_vs_ompl is not built")
-endif()
 # A short soak in the test suite: 20,000 PlanPath calls at concurrency 64
 # against a parapath_server child process. It asserts only that every call
 # succeeds with the first call's answer and that the server's RSS stays within
