@@ -36,7 +36,9 @@ ASAN_CORE_TESTS=(geometry_test interval_set_test polynomial_test quadratic_bezie
   thread_pool_test query_frame_test robot_offset_test path_verifier_test
   scene_validation_test cps_test planner_test scene_test slice_kernel_test
   cps_mapper_test convert_test json_test kernel_agreement_test paper_formulas_test
-  metamorphic_test determinism_test degenerate_geometry_test fuzz_findings_test)
+  metamorphic_test determinism_test degenerate_geometry_test fuzz_findings_test
+  chain_planner_test heading_agreement_test curvature_agreement_test planner3_test
+  planner3_agreement_test convert3_test)
 
 # ^(a|b|...)$ for ctest -R.
 exact_regex() {
