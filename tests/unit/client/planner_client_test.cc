@@ -82,8 +82,10 @@ TEST(StatusFromGrpc, KeepsCodeAndMessage) {
             absl::StatusCode::kInvalidArgument);
   EXPECT_EQ(StatusFromGrpc(grpc::Status(grpc::StatusCode::NOT_FOUND, "m")).code(),
             absl::StatusCode::kNotFound);
-  // A code outside the known ones.
-  EXPECT_EQ(StatusFromGrpc(grpc::Status(static_cast<grpc::StatusCode>(42), "m")).code(),
+  // A code outside the known ones (20: inside the range of values that
+  // grpc::StatusCode can hold, -32 to 31, so that making it is not undefined
+  // behaviour, which UBSan reported for 42).
+  EXPECT_EQ(StatusFromGrpc(grpc::Status(static_cast<grpc::StatusCode>(20), "m")).code(),
             absl::StatusCode::kUnknown);
 }
 
