@@ -1,7 +1,6 @@
 # parapath_client_lib: the C++ client of the parapath.v1.Planner service
 # (client/planner_client.h), with its scene-id cache.
 find_package(gRPC CONFIG REQUIRED)
-find_package(OpenSSL REQUIRED)  # SHA-256 of scenes for the scene-id cache.
 find_package(CLI11 CONFIG REQUIRED)
 
 add_library(parapath_client_lib
@@ -12,8 +11,8 @@ add_library(parapath_client_lib
 target_include_directories(parapath_client_lib PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(parapath_client_lib
   PUBLIC parapath_grpc parapath_convert gRPC::grpc++ absl::status absl::statusor
-         absl::synchronization absl::flat_hash_map
-  PRIVATE OpenSSL::Crypto absl::strings parapath_warnings)
+         absl::flat_hash_map
+  PRIVATE absl::strings parapath_warnings)
 
 # parapath_render: draws a query's scene, path and CPS as SVG
 # (client/render/svg_render.h), from the parapath.v1 messages alone.

@@ -2,13 +2,13 @@
 // gave for a scene, so that a client uploads a scene once and then refers to
 // it by id (design.md section 2, "Scenes can be sent inline or stored once").
 //
-// A scene is keyed by the SHA-256 digest of its deterministic binary
-// serialization (KeyOf), so equal scenes share an entry whatever message
-// object holds them, and an entry costs about 100 bytes however large the
-// scene is. The cache keeps at most max_entries entries and drops the least
-// recently used one when full. An id in the cache is a hint, not a promise:
-// the server may have evicted the scene, or another replica may answer, and
-// PlannerClient then uploads the scene again (planner_client.h).
+// A scene is keyed by its content id, the SHA-256 of its deterministic binary
+// serialization (KeyOf: proto/content_id.h, as the server's SceneId), so equal scenes
+// share an entry whatever message object holds them, and an entry costs a few hundred
+// bytes however large the scene is. The cache keeps at most max_entries entries and drops
+// the least recently used one when full. An id in the cache is a hint, not a promise: the
+// server may have evicted the scene, or another replica may answer, and PlannerClient
+// then uploads the scene again (planner_client.h).
 //
 // Thread-safe: one cache may be shared by several PlannerClients and threads
 // (pass it in ClientOptions::scene_cache).
@@ -18,13 +18,13 @@
 
 #include <cstddef>
 #include <list>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <utility>
 
 #include "absl/base/thread_annotations.h"
 #include "absl/container/flat_hash_map.h"
-#include "absl/synchronization/mutex.h"
 #include "parapath/v1/scene.pb.h"
 
 namespace parapath {
@@ -66,9 +66,11 @@ class SceneIdCache {
   // Constant after construction.
   const size_t max_entries_;
 
-  mutable absl::Mutex mutex_;
-  Entries entries_ ABSL_GUARDED_BY(mutex_);
-  absl::flat_hash_map<Key, Entries::iterator> index_ ABSL_GUARDED_BY(mutex_);
+  // A std::mutex (pthreads) rather than absl::Mutex: ThreadSanitizer sees
+  // its locking, and Debian's Abseil is not built for TSan.
+  mutable std::mutex mutex_;
+  Entries entries_;                                    // GUARDED_BY(mutex_)
+  absl::flat_hash_map<Key, Entries::iterator> index_;  // GUARDED_BY(mutex_)
 };
 
 }  // namespace parapath

@@ -70,11 +70,12 @@ add_library(parapath_proto ${message_srcs} ${message_hdrs})
 target_include_directories(parapath_proto SYSTEM PUBLIC ${PARAPATH_PROTO_GEN_DIR})
 target_link_libraries(parapath_proto PUBLIC protobuf::libprotobuf)
 
-add_library(parapath_convert convert.cc convert3.cc json.cc)
+find_package(OpenSSL REQUIRED)  # SHA-256 for content ids (content_id.h).
+add_library(parapath_convert content_id.cc convert.cc convert3.cc json.cc)
 target_include_directories(parapath_convert PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(parapath_convert
   PUBLIC parapath_proto parapath_core absl::status absl::statusor absl::strings
-  PRIVATE parapath_warnings)
+  PRIVATE OpenSSL::Crypto parapath_warnings)
 
 # The gRPC service: messages plus the generated stubs (parapath_grpc).
 find_package(gRPC CONFIG REQUIRED)

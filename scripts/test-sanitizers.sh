@@ -12,7 +12,7 @@
 #   asan  the same build: every CTest test except those labelled
 #         "container" (unit, reference, integration, CLI, polyglot clients).
 #   tsan  build-tsan, -DPARAPATH_SANITIZE=thread (ThreadSanitizer): the tests
-#         of the thread pool, the mapper and the server, TSAN_TESTS below.
+#         of the project's own concurrency, TSAN_TESTS below.
 #
 # The compiler is the build's usual one (g++). Debian's gRPC, protobuf and
 # Abseil are not instrumented: races inside them are invisible, and the
@@ -31,7 +31,14 @@ for m in "${modes[@]}"; do
   esac
 done
 
-TSAN_TESTS=(thread_pool_test cps_mapper_test determinism_test service_test client_test)
+# The project's own concurrency: the pool, the mapper, plans on a pool, the
+# metrics, the scene store and the client's scene-id cache. Not the gRPC
+# server and client tests: Debian's gRPC is not built with TSan, and its
+# threads hand memory to each other through synchronisation TSan cannot see
+# (docs/reliability.md, "Sanitizers": thousands of reports, none in the
+# project's own synchronisation).
+TSAN_TESTS=(thread_pool_test cps_mapper_test determinism_test planner_test planner3_test
+  metrics_test lru_store_test scene_id_cache_test)
 ASAN_CORE_TESTS=(geometry_test interval_set_test polynomial_test quadratic_bezier_test
   thread_pool_test query_frame_test robot_offset_test path_verifier_test
   scene_validation_test cps_test planner_test scene_test slice_kernel_test
@@ -57,7 +64,8 @@ build_and_test() {
   local t0 t1 t2
   t0=$(date +%s)
   cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPARAPATH_SANITIZE="$sanitize" \
-    -DPARAPATH_BUILD_BENCHMARKS=OFF >/dev/null
+    -DPARAPATH_BUILD_BENCHMARKS=OFF -DCMAKE_C_COMPILER_LAUNCHER=ccache \
+    -DCMAKE_CXX_COMPILER_LAUNCHER=ccache >/dev/null
   # shellcheck disable=SC2086  # a list of targets
   cmake --build "$dir" -j"$jobs" --target $targets
   t1=$(date +%s)

@@ -65,8 +65,6 @@ add_library(parapath_server_lib
   auth.cc
   planner_service.cc
   read_file.cc
-  scene_store.cc
-  scene3_store.cc
   server.cc
   tls.cc
 )

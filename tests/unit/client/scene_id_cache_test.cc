@@ -29,9 +29,11 @@ v1::Scene Square(double size) {
   return scene;
 }
 
-TEST(SceneIdCacheKey, IsASha256Digest) {
-  EXPECT_EQ(SceneIdCache::KeyOf(Square(10)).size(), 32u);
-  EXPECT_EQ(SceneIdCache::KeyOf(v1::Scene()).size(), 32u);
+TEST(SceneIdCacheKey, IsTheSha256ContentId) {
+  EXPECT_EQ(SceneIdCache::KeyOf(Square(10)).size(), 7u + 64u);  // "sha256:" + hex.
+  // An empty scene serializes to no bytes: SHA-256 of the empty string.
+  EXPECT_EQ(SceneIdCache::KeyOf(v1::Scene()),
+            "sha256:e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
 }
 
 TEST(SceneIdCacheKey, EqualScenesHaveEqualKeys) {
