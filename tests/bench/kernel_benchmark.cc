@@ -12,6 +12,8 @@
 //                             kernel alone (vertex transform, per-edge interval,
 //                             union and complement).
 //   BM_Mapper/<scene>/<T>     CpsMapper::Map with a pool of T threads (real time).
+//   BM_MapperChunk/<scene>/threads:<T>/chunk:<C>
+//                             the same with C slices per chunk (0: default).
 //   BM_Plan/<scene>           the whole SHORTEST plan on two threads.
 // Counters: edge_slices_per_s (edges x slices per second of real time) and
 // edge_slices_per_s_per_thread.
@@ -131,6 +133,22 @@ void BM_Mapper(benchmark::State& state, const BenchScene* b) {
   SetRates(state, b->scene->num_edges(), threads);
 }
 
+// CpsMapper::Map on `threads` threads with a given number of slices per chunk
+// (0: the default, about kEdgeSlicesPerChunk edge-slices a chunk).
+void BM_MapperChunk(benchmark::State& state, const BenchScene* b) {
+  const int threads = static_cast<int>(state.range(0));
+  ThreadPool pool(threads);
+  const QueryFrame frame = QueryFrame::Create(b->start, b->goal, b->scene->workspace());
+  CpsMapperOptions options;
+  options.theta_slices = kSlices;
+  options.slices_per_chunk = static_cast<uint32_t>(state.range(1));
+  for (auto _ : state) {
+    absl::StatusOr<Cps> cps = CpsMapper(&pool).Map(b->scene->edges(), frame, options);
+    benchmark::DoNotOptimize(cps);
+  }
+  SetRates(state, b->scene->num_edges(), threads);
+}
+
 void BM_Plan(benchmark::State& state, const BenchScene* b) {
   ThreadPool pool(2);
   PlanOptions options;
@@ -159,6 +177,12 @@ int main(int argc, char** argv) {
     benchmark::RegisterBenchmark(("BM_Mapper/" + b->name).c_str(), parapath::BM_Mapper, b)
         ->Arg(1)
         ->Arg(2)
+        ->UseRealTime()
+        ->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark(("BM_MapperChunk/" + b->name).c_str(),
+                                 parapath::BM_MapperChunk, b)
+        ->ArgsProduct({{1, 2}, {0, 1, 2, 4, 8, 16}})
+        ->ArgNames({"threads", "chunk"})
         ->UseRealTime()
         ->Unit(benchmark::kMillisecond);
     benchmark::RegisterBenchmark(("BM_Plan/" + b->name).c_str(), parapath::BM_Plan, b)
