@@ -4,6 +4,7 @@ add_library(parapath_core
   cps.cc
   cps_mapper.cc
   curvature_bound.cc
+  first_found.cc
   geometry.cc
   geometry3.cc
   heading_kernel.cc

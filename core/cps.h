@@ -53,7 +53,9 @@ class Cps {
   }
 
   // True when no slice has any clear rho: no parabola joins S and T (at this
-  // theta resolution).
+  // theta resolution). A Cps without slices (a plan with a heading, or a
+  // FIRST_FOUND plan that stopped early: planner.h) is full vacuously and
+  // proves nothing.
   [[nodiscard]] bool IsFull() const;
   // Fraction of the (theta, rho) unit area that is clear.
   [[nodiscard]] double ClearFraction() const;

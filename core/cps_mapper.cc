@@ -10,15 +10,18 @@
 #include "core/slice_kernel.h"
 
 namespace parapath {
-namespace {
 
 // theta_k, sin and cos of every slice of an n-slice CPS, as
 // SliceParams::ForIndex computes them.
-struct SliceTrig {
+struct QuerySlices::Trig {
   double theta;
   double sin;
   double cos;
 };
+
+namespace {
+
+using SliceTrig = QuerySlices::Trig;
 
 // The trigonometry of n slices depends on n alone, so it is computed once per
 // n and shared by every query (a few n kept; thread-safe).
@@ -46,18 +49,32 @@ std::shared_ptr<const std::vector<SliceTrig>> TrigTable(uint32_t n) {
 
 }  // namespace
 
+QuerySlices::QuerySlices(const EdgeArrays& edges, const QueryFrame& frame,
+                         uint32_t theta_slices)
+    : n_(theta_slices), k_(frame.k()), trig_(TrigTable(theta_slices)) {
+  const EdgeArrays local = frame.ToFrame(edges);
+  // The kernel's layout, once per query: the chains are frame-independent
+  // (a stored scene carries them), only the coordinates are the frame's.
+  slice_edges_ = edges.chains.vertex.empty() && edges.num_edges() > 0
+                     ? SliceEdges::Build(local, EdgeChains::Build(edges))
+                     : SliceEdges::Build(local, edges.chains);
+  // rho = 0 is the segment ST, (0, 0)-(1, 0) in the frame, in every slice.
+  for (size_t i = 0; i < local.num_edges() && straight_clear_; ++i) {
+    straight_clear_ = !SegmentsIntersect({{0.0, 0.0}, {1.0, 0.0}}, local.edge(i));
+  }
+}
+
+CpsSlice QuerySlices::Map(uint32_t index, SliceScratch* scratch) const {
+  const Trig& t = (*trig_)[index];
+  const SliceParams p = SliceParams::FromTrig(t.theta, t.sin, t.cos, k_);
+  return {p.theta, MapSlice(slice_edges_, p, scratch)};
+}
+
 absl::StatusOr<Cps> CpsMapper::Map(const EdgeArrays& edges, const QueryFrame& frame,
                                    const CpsMapperOptions& options,
                                    const StopToken& stop) const {
   const uint32_t n = options.theta_slices;
-  const EdgeArrays local = frame.ToFrame(edges);
-  // The kernel's layout, once per query: the chains are frame-independent
-  // (a stored scene carries them), only the coordinates are the frame's.
-  const SliceEdges slice_edges = edges.chains.vertex.empty() && edges.num_edges() > 0
-                                     ? SliceEdges::Build(local, EdgeChains::Build(edges))
-                                     : SliceEdges::Build(local, edges.chains);
-  const double k = frame.k();
-  const std::shared_ptr<const std::vector<SliceTrig>> trig = TrigTable(n);
+  const QuerySlices query(edges, frame, n);
   std::vector<CpsSlice> slices(n);
   std::atomic<bool> stopped{false};
 
@@ -71,10 +88,7 @@ absl::StatusOr<Cps> CpsMapper::Map(const EdgeArrays& edges, const QueryFrame& fr
     // largest scene seen and are not reallocated (or page-faulted) per chunk.
     thread_local SliceScratch scratch;
     for (size_t i = begin; i < end; ++i) {
-      const SliceTrig& t = (*trig)[i];
-      const SliceParams p = SliceParams::FromTrig(t.theta, t.sin, t.cos, k);
-      slices[i].theta = p.theta;
-      slices[i].clear = MapSlice(slice_edges, p, &scratch);
+      slices[i] = query.Map(static_cast<uint32_t>(i), &scratch);
     }
     if (options.on_slices) options.on_slices(slices.data(), begin, end);
   };
@@ -92,12 +106,7 @@ absl::StatusOr<Cps> CpsMapper::Map(const EdgeArrays& edges, const QueryFrame& fr
     absl::Status s = stop.Check();
     return s.ok() ? absl::CancelledError("mapping stopped") : s;
   }
-  // rho = 0 is the segment ST, (0, 0)-(1, 0) in the frame, in every slice.
-  bool straight_clear = true;
-  for (size_t i = 0; i < local.num_edges() && straight_clear; ++i) {
-    straight_clear = !SegmentsIntersect({{0.0, 0.0}, {1.0, 0.0}}, local.edge(i));
-  }
-  return Cps(frame, std::move(slices), straight_clear);
+  return Cps(frame, std::move(slices), query.straight_clear());
 }
 
 }  // namespace parapath

@@ -12,11 +12,14 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <memory>
+#include <vector>
 
 #include "absl/status/statusor.h"
 #include "core/cps.h"
 #include "core/query_frame.h"
 #include "core/scene.h"
+#include "core/slice_kernel.h"
 #include "core/stop_token.h"
 #include "core/thread_pool.h"
 
@@ -38,6 +41,34 @@ struct CpsMapperOptions {
 
 // Work per chunk when CpsMapperOptions::slices_per_chunk is 0: about 0.1 ms.
 inline constexpr size_t kEdgeSlicesPerChunk = 16384;
+
+// One query's edges laid out for the kernel (SliceEdges in the query's frame,
+// built once) and the slice parameters of an N-slice CPS: maps any one slice
+// on its own, bit for bit as CpsMapper::Map maps it (Map uses this class).
+// For planners that map slices lazily (first_found.h).
+// Immutable after construction; const methods are thread-safe (each thread
+// passes its own scratch).
+class QuerySlices {
+ public:
+  // `edges` in world coordinates. REQUIRES: theta_slices > 0.
+  QuerySlices(const EdgeArrays& edges, const QueryFrame& frame, uint32_t theta_slices);
+
+  [[nodiscard]] uint32_t theta_slices() const { return n_; }
+  // True when rho = 0, the segment ST, touches no edge (Cps::straight_clear).
+  [[nodiscard]] bool straight_clear() const { return straight_clear_; }
+  // Slice `index` (theta = 2 pi index / N) and its clear rho-set.
+  // REQUIRES: index < theta_slices().
+  [[nodiscard]] CpsSlice Map(uint32_t index, SliceScratch* scratch) const;
+
+  struct Trig;  // Per-slice theta, sin and cos (shared between queries).
+
+ private:
+  uint32_t n_;
+  double k_;
+  bool straight_clear_ = true;
+  SliceEdges slice_edges_;
+  std::shared_ptr<const std::vector<Trig>> trig_;
+};
 
 class CpsMapper {
  public:

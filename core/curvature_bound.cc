@@ -1,7 +1,9 @@
 #include "core/curvature_bound.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <utility>
 #include <vector>
 
 namespace parapath {
@@ -30,22 +32,26 @@ double CurvatureRhoCap(double sin_theta, double cos_theta, double k, double leng
   return lo / (2.0 * k);
 }
 
+CpsSlice BoundSliceCurvature(const CpsSlice& slice, const QueryFrame& frame,
+                             double kappa) {
+  const bool degenerate = slice.theta == 0.0 || slice.theta == std::numbers::pi;
+  const double cap = CurvatureRhoCap(degenerate ? 0.0 : std::sin(slice.theta),
+                                     degenerate ? 1.0 : std::cos(slice.theta), frame.k(),
+                                     frame.length(), kappa);
+  std::vector<Interval> kept;
+  for (const Interval& iv : slice.clear.intervals()) {
+    if (iv.lo >= cap) break;
+    kept.push_back({iv.lo, std::min(iv.hi, cap)});
+  }
+  return {slice.theta, IntervalSet::UnionOf(&kept)};
+}
+
 Cps BoundCurvature(const Cps& cps, double kappa) {
   const QueryFrame& frame = cps.frame();
   std::vector<CpsSlice> slices;
   slices.reserve(cps.slices().size());
-  std::vector<Interval> kept;
   for (const CpsSlice& slice : cps.slices()) {
-    const bool degenerate = slice.theta == 0.0 || slice.theta == std::numbers::pi;
-    const double cap = CurvatureRhoCap(degenerate ? 0.0 : std::sin(slice.theta),
-                                       degenerate ? 1.0 : std::cos(slice.theta),
-                                       frame.k(), frame.length(), kappa);
-    kept.clear();
-    for (const Interval& iv : slice.clear.intervals()) {
-      if (iv.lo >= cap) break;
-      kept.push_back({iv.lo, std::min(iv.hi, cap)});
-    }
-    slices.push_back({slice.theta, IntervalSet::UnionOf(&kept)});
+    slices.push_back(BoundSliceCurvature(slice, frame, kappa));
   }
   return Cps(frame, std::move(slices), cps.straight_clear());
 }

@@ -44,6 +44,12 @@ namespace parapath {
 [[nodiscard]] double CurvatureRhoCap(double sin_theta, double cos_theta, double k,
                                      double length, double kappa);
 
+// One slice of `frame`'s CPS with its clear set cut to rho <= CurvatureRhoCap
+// (what BoundCurvature does to every slice).
+// REQUIRES: kappa > 0.
+[[nodiscard]] CpsSlice BoundSliceCurvature(const CpsSlice& slice, const QueryFrame& frame,
+                                           double kappa);
+
 // The CPS with each slice's clear set cut to rho <= CurvatureRhoCap.
 // REQUIRES: kappa > 0.
 [[nodiscard]] Cps BoundCurvature(const Cps& cps, double kappa);

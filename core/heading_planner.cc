@@ -59,6 +59,7 @@ std::optional<QuadraticBezier> BestOnRay(const HeadingRay& ray, const IntervalSe
       Candidate c{mu, 0.0};
       switch (objective) {
         case Objective::kShortest:
+        case Objective::kFirstFound:  // The ray is mapped at once: its shortest.
           c.score = curve_at(mu).ArcLength();
           break;
         case Objective::kSafest:

@@ -14,7 +14,8 @@
 // Along a ray the objectives are met on a sample of each clear interval
 // (kHeadingCandidatesPerInterval points, inset from the ends): SHORTEST by
 // exact arc length, SAFEST by exact clearance; CPS_CENTER and WIDEST_RANGE
-// take the middle of the widest interval first.
+// take the middle of the widest interval first. FIRST_FOUND ranks as SHORTEST:
+// a ray's clear set is mapped at once in closed form, nothing is left to skip.
 //
 // Pure functions; thread-safe.
 

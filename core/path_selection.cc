@@ -16,13 +16,13 @@ constexpr double kPi = std::numbers::pi;
 
 constexpr int kGoldenIterations = 40;
 
-bool Offered(const CpsSlice& s) { return s.theta != 0.0 && s.theta != kPi; }
-
 QuadraticBezier CurveAt(const QueryFrame& f, double theta, double rho) {
   return {f.start(), f.ControlPoint(theta, rho), f.goal()};
 }
 
 double Inset(const Interval& iv) { return std::min(kEndInset, 0.25 * iv.length()); }
+
+bool Offered(const CpsSlice& s) { return IsOfferedSlice(s); }
 
 // Maximises f on [a, b] by golden-section search; returns the best argument
 // seen and writes its value.
@@ -146,6 +146,17 @@ class BlockedDistance {
 
 }  // namespace
 
+bool IsOfferedSlice(const CpsSlice& slice) {
+  return slice.theta != 0.0 && slice.theta != kPi;
+}
+
+bool ShortestCandidateRho(const Interval& clear, bool straight_clear, double* rho) {
+  if (clear.length() <= 0.0) return false;
+  if (straight_clear && clear.lo == 0.0) return false;  // ST itself is shorter.
+  *rho = clear.lo + Inset(clear);
+  return true;
+}
+
 bool CandidateRanking::Worse(const Entry& a, const Entry& b) {
   if (a.point.score != b.point.score) return a.point.score < b.point.score;
   if (a.point.theta != b.point.theta) return a.point.theta > b.point.theta;
@@ -156,10 +167,8 @@ void CandidateRanking::PushShortest(uint32_t slice, uint32_t interval) {
   const CpsSlice& s = cps_.slices()[slice];
   const std::vector<Interval>& ivs = s.clear.intervals();
   for (; interval < ivs.size(); ++interval) {
-    const Interval& iv = ivs[interval];
-    if (iv.length() <= 0.0) continue;
-    if (cps_.straight_clear() && iv.lo == 0.0) continue;  // ST itself is shorter.
-    const double rho = iv.lo + Inset(iv);
+    double rho = 0.0;
+    if (!ShortestCandidateRho(ivs[interval], cps_.straight_clear(), &rho)) continue;
     const double length = CurveAt(cps_.frame(), s.theta, rho).ArcLength();
     heap_.push_back({{s.theta, rho, -length}, slice, interval});
     std::push_heap(heap_.begin(), heap_.end(), Worse);
@@ -169,10 +178,11 @@ void CandidateRanking::PushShortest(uint32_t slice, uint32_t interval) {
 
 CandidateRanking::CandidateRanking(const Cps& cps, Objective objective,
                                    const EdgeArrays& edges)
-    : cps_(cps), objective_(objective) {
+    : cps_(cps),
+      objective_(objective == Objective::kFirstFound ? Objective::kShortest : objective) {
   const QueryFrame& frame = cps.frame();
   const bool straight = cps.straight_clear();
-  if (objective == Objective::kShortest) {
+  if (objective_ == Objective::kShortest) {
     if (straight) heap_.push_back({{0.0, 0.0, -frame.length()}, 0, 0});
     for (uint32_t k = 0; k < cps.theta_slices(); ++k) {
       if (Offered(cps.slices()[k])) PushShortest(k, 0);
@@ -182,7 +192,7 @@ CandidateRanking::CandidateRanking(const Cps& cps, Objective objective,
   }
   std::vector<IntervalRef> intervals = OfferedIntervals(cps);
   std::vector<CpsPoint> points;
-  if (objective == Objective::kWidestRange) {
+  if (objective_ == Objective::kWidestRange) {
     for (const IntervalRef& r : intervals) {
       points.push_back({r.theta, r.iv.mid(), r.iv.length()});
     }
@@ -196,7 +206,7 @@ CandidateRanking::CandidateRanking(const Cps& cps, Objective objective,
                        });
       intervals.resize(kScoredIntervals);
     }
-    if (objective == Objective::kSafest) {
+    if (objective_ == Objective::kSafest) {
       auto clearance = [&](double theta, double rho) {
         const CurveCheck c = CheckCurve(CurveAt(frame, theta, rho), edges);
         return c.collides ? 0.0 : c.clearance;

@@ -13,6 +13,11 @@
 //                the outer circle rho = 1.
 //   kWidestRange the paper's approximation: the middle of the widest clear
 //                rho-range.
+//   kFirstFound  any verified path, found fast (first_found.h): the planner maps
+//                slices lazily in a fixed order and returns the first of
+//                kShortest's candidates that passes verification. Its
+//                candidates are kShortest's, so CandidateRanking ranks them as
+//                kShortest does (the planner's fallback on a full CPS).
 //
 // The degenerate slices theta = 0 and theta = pi are mapped exactly but not
 // offered as paths (their curves run along ST past the goal or the start and
@@ -32,7 +37,7 @@
 
 namespace parapath {
 
-enum class Objective { kShortest, kSafest, kCpsCenter, kWidestRange };
+enum class Objective { kShortest, kSafest, kCpsCenter, kWidestRange, kFirstFound };
 
 struct CpsPoint {
   double theta = 0.0;
@@ -43,6 +48,18 @@ struct CpsPoint {
 // How far inside a clear interval's blocked end a candidate sits, as a
 // fraction of the rho range, and never more than a quarter of the interval.
 inline constexpr double kEndInset = 1e-5;
+
+// False for the degenerate slices theta = 0 and theta = pi, which are mapped
+// but offer no candidates (see above).
+[[nodiscard]] bool IsOfferedSlice(const CpsSlice& slice);
+
+// kShortest's candidate of one clear interval of an offered slice: just
+// inside its lower end, rho = lo + min(kEndInset, length / 4). False (no
+// candidate) for an empty interval, and for an interval starting at rho = 0
+// when the straight segment is clear (ST itself is shorter). Along a slice
+// the candidates' lengths grow with rho.
+[[nodiscard]] bool ShortestCandidateRho(const Interval& clear, bool straight_clear,
+                                        double* rho);
 
 // Scored points of the clear area, best first (higher score; ties go to the
 // lower theta, then the lower rho), produced on demand:

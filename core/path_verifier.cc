@@ -50,4 +50,16 @@ double RequiredClearance(double robot_radius, double scene_scale) {
   return std::max(robot_radius, 1e-12 * scene_scale);
 }
 
+CandidateVerdict JudgeCandidate(const QuadraticBezier& curve, const CurveCheck& check,
+                                double required_clearance,
+                                std::optional<double> max_curvature) {
+  if (check.collides || check.clearance < required_clearance) {
+    return CandidateVerdict::kTooClose;
+  }
+  if (max_curvature.has_value() && !(curve.MaxCurvature() <= *max_curvature)) {
+    return CandidateVerdict::kOverCurvature;
+  }
+  return CandidateVerdict::kAccepted;
+}
+
 }  // namespace parapath

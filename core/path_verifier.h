@@ -14,6 +14,7 @@
 #define PARAPATH_CORE_PATH_VERIFIER_H_
 
 #include <cstddef>
+#include <optional>
 
 #include "core/quadratic_bezier.h"
 #include "core/scene.h"
@@ -32,6 +33,18 @@ struct CurveCheck {
 // The clearance required of a returned path: > 0 (with a margin for rounding,
 // relative to the scene's scale) and >= robot_radius.
 [[nodiscard]] double RequiredClearance(double robot_radius, double scene_scale);
+
+// The planner's verdict on one candidate curve (planner.h step 5), given its
+// CheckCurve against the scene's own edges.
+enum class CandidateVerdict {
+  kAccepted,
+  kTooClose,       // It meets an edge, or its clearance is below the required one.
+  kOverCurvature,  // Clear enough, but its MaxCurvature() exceeds the bound.
+};
+[[nodiscard]] CandidateVerdict JudgeCandidate(const QuadraticBezier& curve,
+                                              const CurveCheck& check,
+                                              double required_clearance,
+                                              std::optional<double> max_curvature);
 
 }  // namespace parapath
 

@@ -6,11 +6,13 @@
 #include <cstdint>
 #include <string>
 #include <utility>
+#include <variant>
 
 #include "absl/strings/str_cat.h"
 #include "core/chain_planner.h"
 #include "core/cps_mapper.h"
 #include "core/curvature_bound.h"
+#include "core/first_found.h"
 #include "core/heading_planner.h"
 #include "core/path_verifier.h"
 #include "core/quadratic_bezier.h"
@@ -93,6 +95,68 @@ absl::StatusOr<Cps> MapQuery(
 
 namespace {
 
+PlannedPath MakePath(const QuadraticBezier& curve, const CpsPoint& c,
+                     const CurveCheck& check, const PlanOptions& options) {
+  PlannedPath path;
+  path.start = curve.p0();
+  path.control = curve.p1();
+  path.goal = curve.p2();
+  path.theta = c.theta;
+  path.rho = c.rho;
+  path.length = curve.ArcLength();
+  path.clearance = check.clearance;
+  path.max_curvature = curve.MaxCurvature();
+  if (options.path_samples >= 2) path.samples = curve.Sample(options.path_samples);
+  return path;
+}
+
+// FIRST_FOUND (first_found.h): a PlanResult when a candidate was accepted,
+// otherwise the full CPS for the usual selection.
+absl::StatusOr<std::variant<PlanResult, Cps>> FirstFound(const Scene& scene, Point2 start,
+                                                         Point2 goal,
+                                                         const PlanOptions& options,
+                                                         ThreadPool* pool,
+                                                         const StopToken& stop) {
+  const auto t0 = std::chrono::steady_clock::now();
+  if (absl::Status s = ValidateQuery(scene, start, goal, options); !s.ok()) return s;
+  const QueryFrame frame = QueryFrame::Create(start, goal, scene.workspace());
+  FirstFoundOptions ff_options;
+  ff_options.theta_slices = options.theta_slices;
+  ff_options.required_clearance = RequiredClearance(options.robot_radius, frame.r_star());
+  ff_options.max_curvature = options.max_curvature;
+  ff_options.map_every_slice = options.full_cps;
+  const EdgeArrays& edges = scene.edges();
+  absl::StatusOr<FirstFoundResult> ff =
+      options.robot_radius > 0.0
+          ? FindFirstPath(GrowEdges(edges, options.robot_radius), edges, frame,
+                          ff_options, pool, stop)
+          : FindFirstPath(edges, edges, frame, ff_options, pool, stop);
+  if (!ff.ok()) return ff.status();
+  if (!ff->found) return *std::move(ff->cps);  // Every slice mapped.
+  // An early stop leaves slices unmapped: the CPS then has no slices rather
+  // than claiming anything of them (planner.h).
+  Cps cps = ff->cps.has_value() ? *std::move(ff->cps) : Cps(frame, {}, ff->straight_clear);
+  if (ff->cps.has_value() && options.max_curvature.has_value()) {
+    cps = BoundCurvature(cps, *options.max_curvature);
+  }
+  PlanResult result{PlanStatus::kFound, std::nullopt, std::move(cps), {}};
+  const QuadraticBezier curve(start, frame.ControlPoint(ff->point.theta, ff->point.rho),
+                              goal);
+  result.path = MakePath(curve, ff->point, ff->check, options);
+  result.stats.theta_slices = options.theta_slices;
+  result.stats.slices_mapped = ff->slices_mapped;
+  result.stats.scene_edges = edges.num_edges();
+  result.stats.kernel_edges = options.robot_radius > 0.0
+                                  ? kGrownEdgesPerEdge * edges.num_edges()
+                                  : edges.num_edges();
+  result.stats.clear_fraction = result.cps.theta_slices() == options.theta_slices
+                                    ? result.cps.ClearFraction()
+                                    : ff->mapped_clear_fraction;
+  result.stats.candidates_checked = ff->candidates_checked;
+  result.stats.map_seconds = SecondsSince(t0);
+  return result;
+}
+
 // The single-parabola answer (steps 1-5).
 absl::StatusOr<PlanResult> PlanParabola(const Scene& scene, Point2 start, Point2 goal,
                                         const PlanOptions& options, ThreadPool* pool,
@@ -102,7 +166,18 @@ absl::StatusOr<PlanResult> PlanParabola(const Scene& scene, Point2 start, Point2
     return PlanWithHeadings(scene, start, goal, options, stop);
   }
   auto t0 = std::chrono::steady_clock::now();
-  absl::StatusOr<Cps> cps = MapQuery(scene, start, goal, options, pool, stop);
+  absl::StatusOr<Cps> cps = absl::UnknownError("not mapped");
+  if (options.objective == Objective::kFirstFound) {
+    absl::StatusOr<std::variant<PlanResult, Cps>> ff =
+        FirstFound(scene, start, goal, options, pool, stop);
+    if (!ff.ok()) return ff.status();
+    if (PlanResult* found = std::get_if<PlanResult>(&*ff)) return std::move(*found);
+    // Nothing accepted: the full CPS, on which SHORTEST's ranking (the same
+    // candidates) gives the usual answer: NO_PARABOLIC_PATH or the errors.
+    cps = std::get<Cps>(*std::move(ff));
+  } else {
+    cps = MapQuery(scene, start, goal, options, pool, stop);
+  }
   if (!cps.ok()) return cps.status();
   if (options.max_curvature.has_value())
     *cps = BoundCurvature(*cps, *options.max_curvature);
@@ -110,6 +185,7 @@ absl::StatusOr<PlanResult> PlanParabola(const Scene& scene, Point2 start, Point2
   PlanResult result{PlanStatus::kNoParabolicPath, std::nullopt, *std::move(cps), {}};
   const QueryFrame& frame = result.cps.frame();
   result.stats.theta_slices = options.theta_slices;
+  result.stats.slices_mapped = options.theta_slices;
   result.stats.scene_edges = edges.num_edges();
   result.stats.kernel_edges = options.robot_radius > 0.0
                                   ? kGrownEdgesPerEdge * edges.num_edges()
@@ -132,26 +208,17 @@ absl::StatusOr<PlanResult> PlanParabola(const Scene& scene, Point2 start, Point2
     ++result.stats.candidates_checked;
     const QuadraticBezier curve(start, frame.ControlPoint(c.theta, c.rho), goal);
     const CurveCheck check = CheckCurve(curve, edges);
-    if (check.collides || check.clearance < required) {
+    const CandidateVerdict verdict =
+        JudgeCandidate(curve, check, required, options.max_curvature);
+    if (verdict == CandidateVerdict::kTooClose) {
       if (check.clearance > closest_rejected.clearance) closest_rejected = check;
       continue;
     }
-    if (options.max_curvature.has_value() &&
-        !(curve.MaxCurvature() <= *options.max_curvature)) {
+    if (verdict == CandidateVerdict::kOverCurvature) {
       ++curvature_rejected;
       continue;
     }
-    PlannedPath path;
-    path.start = start;
-    path.control = curve.p1();
-    path.goal = goal;
-    path.theta = c.theta;
-    path.rho = c.rho;
-    path.length = curve.ArcLength();
-    path.clearance = check.clearance;
-    path.max_curvature = curve.MaxCurvature();
-    if (options.path_samples >= 2) path.samples = curve.Sample(options.path_samples);
-    result.path = std::move(path);
+    result.path = MakePath(curve, c, check, options);
     result.status = PlanStatus::kFound;
     break;
   }

@@ -8,6 +8,11 @@
 //   5. Return the first candidate that passes the closed-form check against
 //      every original edge with clearance >= RequiredClearance (path_verifier.h).
 //
+// Objective::kFirstFound (first_found.h) runs steps 3-5 interleaved: slices
+// are mapped lazily in a fixed order and the first verified candidate is
+// returned; when none is, every slice has been mapped and steps 4-5 run on the
+// full CPS as for kShortest (so its NO_PARABOLIC_PATH and errors are the same).
+//
 // FOUND and NO_PARABOLIC_PATH are answers, not errors; NO_PARABOLIC_PATH is
 // returned only with a full CPS (the proof). Errors are bad input
 // (INVALID_ARGUMENT), stopping (CANCELLED, DEADLINE_EXCEEDED), and, when the
@@ -52,6 +57,10 @@ struct PlanOptions {
   std::optional<double> goal_heading;   // Radians, finite: tangent at T.
   std::optional<double> max_curvature;  // 1 / world units, finite, > 0.
   bool allow_chain = false;  // A G1 chain of parabolas when no single one fits.
+  // kFirstFound only: map every slice even after a path is found (the same
+  // path), so that PlanResult.cps is the full CPS (the API's include_cps sets
+  // it). Every other objective always maps every slice.
+  bool full_cps = false;
 };
 
 inline constexpr uint32_t kMinThetaSlices = 4;
@@ -90,10 +99,17 @@ enum class PlanStatus { kFound, kNoParabolicPath, kFoundChain };
 
 struct PlanStats {
   uint32_t theta_slices = 0;
+  // Slices mapped: theta_slices, except for kFirstFound when it stopped early
+  // (fewer, possibly 0 when the straight segment was accepted) and for plans
+  // with a heading (0: no CPS slices).
+  uint32_t slices_mapped = 0;
   size_t scene_edges = 0;   // Edges of the scene as given.
   size_t kernel_edges = 0;  // Edges mapped (8x scene_edges with a robot radius).
+  // Over the slices mapped (kFirstFound stopped early: those it mapped).
   double clear_fraction = 0.0;
   uint32_t candidates_checked = 0;
+  // kFirstFound: mapping and verifying, which it interleaves (select_seconds
+  // is then 0, unless nothing was found and the full CPS was ranked).
   double map_seconds = 0.0;
   double select_seconds = 0.0;
   // Chains: the visibility-graph lower bound on any free path's length
@@ -105,6 +121,11 @@ struct PlanStats {
 struct PlanResult {
   PlanStatus status = PlanStatus::kNoParabolicPath;
   std::optional<PlannedPath> path;  // Set when status == kFound.
+  // Every slice of the CPS, with one exception: kFirstFound that stopped
+  // early (status kFound, options.full_cps false) has mapped only
+  // stats.slices_mapped slices and returns a Cps without slices rather than
+  // one that claims anything of slices never mapped. NO_PARABOLIC_PATH always
+  // comes with all theta_slices slices (the proof).
   Cps cps;
   PlanStats stats;
 };

@@ -88,12 +88,14 @@ absl::StatusOr<Objective> ObjectiveFromProto(v1::Objective objective,
       return Objective::kCpsCenter;
     case v1::WIDEST_RANGE:
       return Objective::kWidestRange;
+    case v1::FIRST_FOUND:
+      return Objective::kFirstFound;
     default:
       break;
   }
   return absl::InvalidArgumentError(
       absl::StrCat(field, ": unknown value ", static_cast<int>(objective),
-                   " (expected SHORTEST, SAFEST, CPS_CENTER or WIDEST_RANGE)"));
+                   " (expected SHORTEST, SAFEST, CPS_CENTER, WIDEST_RANGE or FIRST_FOUND)"));
 }
 
 absl::StatusOr<RequestOptions> OptionsFromProto(const v1::PlanOptions& options) {
@@ -141,6 +143,8 @@ absl::StatusOr<RequestOptions> OptionsFromProto(const v1::PlanOptions& options) 
   }
   out.plan.allow_chain = options.allow_chain();
   out.include_cps = options.include_cps();
+  // FIRST_FOUND stops mapping at its first path unless the CPS is asked for.
+  out.plan.full_cps = out.include_cps;
   out.cps_raster_rho_cells = options.cps_raster_rho_cells();
   if (out.cps_raster_rho_cells > kMaxCpsRasterRhoCells) {
     return absl::InvalidArgumentError(
@@ -281,6 +285,8 @@ v1::Objective ToProto(Objective objective) {
       return v1::CPS_CENTER;
     case Objective::kWidestRange:
       return v1::WIDEST_RANGE;
+    case Objective::kFirstFound:
+      return v1::FIRST_FOUND;
   }
   return v1::SHORTEST;
 }
@@ -345,6 +351,7 @@ v1::PlanStats ToProto(const PlanStats& stats) {
   out.set_select_seconds(stats.select_seconds);
   out.set_route_lower_bound(stats.route_lower_bound);
   out.set_chain_seconds(stats.chain_seconds);
+  out.set_slices_mapped(stats.slices_mapped);
   return out;
 }
 

@@ -102,6 +102,12 @@ absl::StatusOr<RequestOptions3> OptionsFromProto(const v1::PlanOptions3& options
   }
   absl::StatusOr<Objective> objective = ObjectiveFromProto(options.objective());
   if (!objective.ok()) return objective.status();
+  if (*objective == Objective::kFirstFound) {
+    // The 3D planner maps every phi-plane before it ranks; it has no lazy
+    // mapping to stop early.
+    return absl::InvalidArgumentError(
+        "options.objective: FIRST_FOUND is for 2D requests only (use SHORTEST)");
+  }
   out.plan.objective = *objective;
   out.plan.robot_radius = options.robot_radius();
   if (!std::isfinite(out.plan.robot_radius) || out.plan.robot_radius < 0.0) {

@@ -144,7 +144,8 @@ int Main(int argc, char** argv) {
       ->required()
       ->check(CLI::ExistingFile);
   batch->add_option("--objective", objective, "options.objective")
-      ->check(CLI::IsMember({"SHORTEST", "SAFEST", "CPS_CENTER", "WIDEST_RANGE"}))
+      ->check(CLI::IsMember(
+          {"SHORTEST", "SAFEST", "CPS_CENTER", "WIDEST_RANGE", "FIRST_FOUND"}))
       ->capture_default_str();
   batch->add_option("--robot-radius", robot_radius, "options.robot_radius, world units")
       ->capture_default_str();
