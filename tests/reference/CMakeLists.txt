@@ -21,3 +21,4 @@ parapath_test(planner3_agreement_test.cc LIBS parapath_reference3 parapath_core 
 parapath_test(heading_agreement_test.cc LIBS parapath_reference parapath_core)
 parapath_test(curvature_agreement_test.cc LIBS parapath_reference parapath_core)
 parapath_test(fuzz_findings_test.cc LIBS parapath_reference parapath_convert parapath_core)
+parapath_test(first_found_agreement_test.cc LIBS parapath_reference parapath_convert parapath_core)
