@@ -51,7 +51,8 @@ std::vector<uint32_t> FirstFoundSliceOrder(uint32_t n) {
   // floor(r n / m) over r = 0..m-1 takes every value 0..n-1 (n <= m), so the
   // regular slices are all met; the first visit of each is kept.
   for (uint64_t j = 0; j < m; ++j) {
-    const auto index = static_cast<uint32_t>((ReverseBits(j, bits) * n / m + quarter) % n);
+    const auto index =
+        static_cast<uint32_t>((ReverseBits(j, bits) * n / m + quarter) % n);
     if (seen[index] || IsDegenerateIndex(index, n)) continue;
     seen[index] = true;
     order.push_back(index);
@@ -97,8 +98,8 @@ absl::StatusOr<FirstFoundResult> FindFirstPath(const EdgeArrays& kernel_edges,
   // the outcomes in order, and every position before the final value has
   // verified all its candidates.
   std::atomic<size_t> best_position{std::numeric_limits<size_t>::max()};
-  const size_t chunk =
-      std::max<size_t>(1, kEdgeSlicesPerChunk / std::max<size_t>(1, kernel_edges.num_edges()));
+  const size_t chunk = std::max<size_t>(
+      1, kEdgeSlicesPerChunk / std::max<size_t>(1, kernel_edges.num_edges()));
   double clear_sum = 0.0;
 
   size_t done = 0;  // Positions mapped so far.
@@ -115,10 +116,10 @@ absl::StatusOr<FirstFoundResult> FindFirstPath(const EdgeArrays& kernel_edges,
         const uint32_t index = order[pos];
         slices[index] = query.Map(index, &scratch);
         SliceOutcome& out = outcomes[pos - begin];
-        const CpsSlice cut = options.max_curvature.has_value()
-                                 ? BoundSliceCurvature(slices[index], frame,
-                                                       *options.max_curvature)
-                                 : slices[index];
+        const CpsSlice cut =
+            options.max_curvature.has_value()
+                ? BoundSliceCurvature(slices[index], frame, *options.max_curvature)
+                : slices[index];
         out.clear_measure = cut.clear.Measure();
         if (!verify || !IsOfferedSlice(cut)) continue;
         for (const Interval& iv : cut.clear.intervals()) {

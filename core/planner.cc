@@ -135,7 +135,8 @@ absl::StatusOr<std::variant<PlanResult, Cps>> FirstFound(const Scene& scene, Poi
   if (!ff->found) return *std::move(ff->cps);  // Every slice mapped.
   // An early stop leaves slices unmapped: the CPS then has no slices rather
   // than claiming anything of them (planner.h).
-  Cps cps = ff->cps.has_value() ? *std::move(ff->cps) : Cps(frame, {}, ff->straight_clear);
+  Cps cps =
+      ff->cps.has_value() ? *std::move(ff->cps) : Cps(frame, {}, ff->straight_clear);
   if (ff->cps.has_value() && options.max_curvature.has_value()) {
     cps = BoundCurvature(cps, *options.max_curvature);
   }

@@ -93,9 +93,9 @@ absl::StatusOr<Objective> ObjectiveFromProto(v1::Objective objective,
     default:
       break;
   }
-  return absl::InvalidArgumentError(
-      absl::StrCat(field, ": unknown value ", static_cast<int>(objective),
-                   " (expected SHORTEST, SAFEST, CPS_CENTER, WIDEST_RANGE or FIRST_FOUND)"));
+  return absl::InvalidArgumentError(absl::StrCat(
+      field, ": unknown value ", static_cast<int>(objective),
+      " (expected SHORTEST, SAFEST, CPS_CENTER, WIDEST_RANGE or FIRST_FOUND)"));
 }
 
 absl::StatusOr<RequestOptions> OptionsFromProto(const v1::PlanOptions& options) {

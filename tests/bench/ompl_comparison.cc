@@ -13,7 +13,11 @@
 // og::PathSimplifier::simplifyMax (whose time is reported apart).
 //
 // Parapath's side: Plan (SHORTEST, N = 360) on one thread, each query timed
-// --repeats times (median).
+// --repeats times (median), and beside it in the same repeats Plan with
+// FIRST_FOUND (N = 360: it maps slices lazily and returns the first verified
+// parabola; core/first_found.h), whose time is the one to compare with
+// RRT-Connect's time to a first path. FIRST_FOUND must be FOUND exactly when
+// SHORTEST is (the program fails otherwise).
 //
 // Queries: the shared 40 random queries of each world plus the world's own
 // problem, split by Parapath's answer into feasible (FOUND) and infeasible
@@ -22,7 +26,8 @@
 // Parapath's over the same queries), and smoothness as the largest turning
 // angle at a vertex of the path (a parabola has no vertex: 0).
 //
-// Run: build/tests/ompl_comparison [--worlds A,B] [--repeats R] [--csv FILE]
+// Run: build/tests/ompl_comparison [--worlds A,B] [--repeats R] [--time-limit S]
+//                                  [--csv FILE]
 
 #include <algorithm>
 #include <chrono>
@@ -141,6 +146,11 @@ struct QueryResult {
   double parapath_s = 0.0;
   double parapath_cpu_s = 0.0;
   double parapath_length = 0.0;
+  // FIRST_FOUND, timed in the same repeats.
+  double first_s = 0.0;
+  double first_cpu_s = 0.0;
+  double first_length = 0.0;
+  uint32_t first_slices_mapped = 0;
   // Whether the straight segment S-T is free, and the thread CPU time of that
   // one O(edges) check (a what-if: see Summarise).
   bool straight_free = false;
@@ -165,6 +175,8 @@ void Summarise(const std::vector<QueryResult>& all, bool feasible) {
   std::vector<double> pp_cpu, om_cpu;
   std::vector<double> pp_t, om_t, om_len, pp_len_same, om_turn, simp_len, simp_turn,
       simp_t, ratio;
+  std::vector<double> ff_t, ff_cpu, ff_ratio, ff_len_same, ff_len_all, pp_len_all,
+      ff_slices;
   int n = 0;
   int solved = 0;
   for (const QueryResult& r : all) {
@@ -176,6 +188,14 @@ void Summarise(const std::vector<QueryResult>& all, bool feasible) {
     ratio.push_back(r.ompl_s / r.parapath_s);
     pp_cpu.push_back(r.parapath_cpu_s);
     om_cpu.push_back(r.ompl_cpu_s);
+    ff_t.push_back(r.first_s);
+    ff_cpu.push_back(r.first_cpu_s);
+    ff_ratio.push_back(r.ompl_s / r.first_s);
+    ff_slices.push_back(r.first_slices_mapped);
+    if (feasible) {
+      ff_len_all.push_back(r.first_length);
+      pp_len_all.push_back(r.parapath_length);
+    }
     if (!r.ompl_solved) continue;
     ++solved;
     om_len.push_back(r.ompl_raw.length);
@@ -183,13 +203,16 @@ void Summarise(const std::vector<QueryResult>& all, bool feasible) {
     simp_len.push_back(r.ompl_simplified.length);
     simp_turn.push_back(r.ompl_simplified.max_turn_deg);
     simp_t.push_back(r.ompl_s + r.simplify_s);
-    if (feasible) pp_len_same.push_back(r.parapath_length);
+    if (feasible) {
+      pp_len_same.push_back(r.parapath_length);
+      ff_len_same.push_back(r.first_length);
+    }
   }
   std::printf("\n%s queries (%s): %d\n", feasible ? "feasible" : "infeasible",
               feasible ? "Parapath FOUND" : "Parapath NO_PARABOLIC_PATH", n);
   if (n == 0) return;
-  std::printf("  Parapath  median time %.1f us, answered %d / %d\n", Median(pp_t) * 1e6,
-              n, n);
+  std::printf("  Parapath SHORTEST  median time %.1f us, answered %d / %d\n",
+              Median(pp_t) * 1e6, n, n);
   std::printf(
       "  OMPL RRT-Connect  median time to first path %.1f us (unsolved count as "
       "the limit), solved within the limit %d / %d\n",
@@ -200,6 +223,16 @@ void Summarise(const std::vector<QueryResult>& all, bool feasible) {
   std::printf("  thread CPU time, medians: Parapath %.1f us, OMPL %.1f us, ratio %.1f\n",
               Median(pp_cpu) * 1e6, Median(om_cpu) * 1e6,
               Median(om_cpu) / Median(pp_cpu));
+  std::printf(
+      "  Parapath FIRST_FOUND  median time %.1f us (median slices mapped %.0f of 360); "
+      "OMPL / FIRST_FOUND: ratio of medians %.2f, median of per-query ratios %.2f; "
+      "thread CPU medians %.1f us, OMPL / FIRST_FOUND %.2f\n",
+      Median(ff_t) * 1e6, Median(ff_slices), Median(om_t) / Median(ff_t),
+      Median(ff_ratio), Median(ff_cpu) * 1e6, Median(om_cpu) / Median(ff_cpu));
+  if (feasible) {
+    std::printf("  median length over all %d: Parapath SHORTEST %.3f, FIRST_FOUND %.3f\n",
+                n, Median(pp_len_all), Median(ff_len_all));
+  }
   // What-if: a planner that first tests the straight segment (SHORTEST's
   // exact optimum when it is free) and maps the CPS only otherwise.
   int straight = 0;
@@ -217,9 +250,10 @@ void Summarise(const std::vector<QueryResult>& all, bool feasible) {
   if (solved == 0) return;
   if (feasible) {
     std::printf(
-        "  median length: Parapath %.3f, OMPL first path %.3f, OMPL simplified %.3f "
-        "(the %d queries OMPL solved)\n",
-        Median(pp_len_same), Median(om_len), Median(simp_len), solved);
+        "  median length: Parapath %.3f, FIRST_FOUND %.3f, OMPL first path %.3f, OMPL "
+        "simplified %.3f (the %d queries OMPL solved)\n",
+        Median(pp_len_same), Median(ff_len_same), Median(om_len), Median(simp_len),
+        solved);
   } else {
     std::printf("  median length: OMPL first path %.3f, OMPL simplified %.3f\n",
                 Median(om_len), Median(simp_len));
@@ -283,24 +317,47 @@ int Run(const Flags& flags) {
       // Parapath.
       PlanOptions options;
       options.theta_slices = 360;
+      PlanOptions first_options = options;
+      first_options.objective = Objective::kFirstFound;
       std::vector<double> times;
       std::vector<double> cpu_times;
+      std::vector<double> first_times;
+      std::vector<double> first_cpu_times;
       for (int k = 0; k < flags.repeats; ++k) {
-        const double c0 = ThreadCpuSeconds();
-        const auto t0 = Clock::now();
+        // SHORTEST and FIRST_FOUND alternate within each repeat, so that a
+        // slow spell of the machine falls on both.
+        double c0 = ThreadCpuSeconds();
+        auto t0 = Clock::now();
         absl::StatusOr<PlanResult> plan = Plan(scene, q.start, q.goal, options, &pool);
         times.push_back(Seconds(Clock::now() - t0));
         cpu_times.push_back(ThreadCpuSeconds() - c0);
-        if (!plan.ok()) {
-          std::fprintf(stderr, "%s query %d: %s\n", name.c_str(), r.index,
-                       std::string(plan.status().message()).c_str());
-          return 1;
+        c0 = ThreadCpuSeconds();
+        t0 = Clock::now();
+        absl::StatusOr<PlanResult> first =
+            Plan(scene, q.start, q.goal, first_options, &pool);
+        first_times.push_back(Seconds(Clock::now() - t0));
+        first_cpu_times.push_back(ThreadCpuSeconds() - c0);
+        for (const absl::StatusOr<PlanResult>* p : {&plan, &first}) {
+          if (!p->ok()) {
+            std::fprintf(stderr, "%s query %d: %s\n", name.c_str(), r.index,
+                         std::string(p->status().message()).c_str());
+            return 1;
+          }
         }
         r.feasible = plan->status == PlanStatus::kFound;
         if (r.feasible) r.parapath_length = plan->path->length;
+        if (first->status != plan->status) {
+          std::fprintf(stderr, "%s query %d: FIRST_FOUND and SHORTEST disagree\n",
+                       name.c_str(), r.index);
+          return 1;
+        }
+        if (r.feasible) r.first_length = first->path->length;
+        r.first_slices_mapped = first->stats.slices_mapped;
       }
       r.parapath_s = Median(times);
       r.parapath_cpu_s = Median(cpu_times);
+      r.first_s = Median(first_times);
+      r.first_cpu_s = Median(first_cpu_times);
       {
         std::vector<double> check;
         for (int k = 0; k < flags.repeats; ++k) {
@@ -361,15 +418,19 @@ int Run(const Flags& flags) {
     }
     std::fprintf(f,
                  "world,query,feasible,parapath_s,parapath_cpu_s,parapath_length,"
-                 "straight_free,straight_cpu_s,"
+                 "first_found_s,first_found_cpu_s,first_found_length,"
+                 "first_found_slices_mapped,straight_free,straight_cpu_s,"
                  "ompl_solved,ompl_s,ompl_cpu_s,"
                  "ompl_length,ompl_max_turn_deg,simplify_s,simplified_length,"
                  "simplified_max_turn_deg\n");
     for (const QueryResult& r : all) {
       std::fprintf(
-          f, "%s,%d,%d,%.9g,%.9g,%.9g,%d,%.9g,%d,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n",
+          f,
+          "%s,%d,%d,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%u,%d,%.9g,%d,%.9g,%.9g,%.9g,%.9g,"
+          "%.9g,%.9g,%.9g\n",
           r.world.c_str(), r.index, r.feasible ? 1 : 0, r.parapath_s, r.parapath_cpu_s,
-          r.parapath_length, r.straight_free ? 1 : 0, r.straight_cpu_s,
+          r.parapath_length, r.first_s, r.first_cpu_s, r.first_length,
+          r.first_slices_mapped, r.straight_free ? 1 : 0, r.straight_cpu_s,
           r.ompl_solved ? 1 : 0, r.ompl_s, r.ompl_cpu_s, r.ompl_raw.length,
           r.ompl_raw.max_turn_deg, r.simplify_s, r.ompl_simplified.length,
           r.ompl_simplified.max_turn_deg);
@@ -384,8 +445,26 @@ int Run(const Flags& flags) {
 
 int main(int argc, char** argv) {
   parapath::Flags flags;
-  for (int i = 1; i + 1 < argc; i += 2) {
+  for (int i = 1; i < argc; ++i) {
     const std::string f = argv[i];
+    if (f == "--help" || f == "-h") {
+      std::printf(
+          "Usage: ompl_comparison [--worlds A,B,...] [--repeats R] [--time-limit S] "
+          "[--csv FILE]\n"
+          "  --worlds      OMPL worlds of ../shared/scenes/ompl (default: BugTrap, Maze, "
+          "RandomPolygons, UniqueSolutionMaze)\n"
+          "  --repeats     Parapath runs a query, median taken (default 5)\n"
+          "  --time-limit  RRT-Connect's limit a query, seconds (default 1)\n"
+          "  --csv         also write one row a query to FILE\n");
+      return 0;
+    }
+  }
+  for (int i = 1; i < argc; i += 2) {
+    const std::string f = argv[i];
+    if (i + 1 >= argc) {
+      std::fprintf(stderr, "flag %s needs a value (see --help)\n", f.c_str());
+      return 2;
+    }
     const std::string v = argv[i + 1];
     if (f == "--worlds") {
       flags.worlds.clear();

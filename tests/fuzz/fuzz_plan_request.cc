@@ -267,18 +267,32 @@ void CheckOne(const uint8_t* data, size_t size) {
                       result.status().ToString().c_str());
 
   ++(result->path.has_value() ? outcomes.found : outcomes.no_path);
-  CheckCps(result->cps, options.theta_slices);
-  // NO_PARABOLIC_PATH exactly when the CPS is full (the proof; planner.h).
-  PARAPATH_FUZZ_CHECK(
-      result->cps.IsFull() == (result->status == PlanStatus::kNoParabolicPath),
-      "CPS full: %d, but status %s (clear fraction %.17g)",
-      static_cast<int>(result->cps.IsFull()),
-      result->status == PlanStatus::kFound ? "FOUND" : "NO_PARABOLIC_PATH",
-      result->cps.ClearFraction());
+  // FIRST_FOUND that stopped at its first path (without include_cps) maps
+  // only some slices and returns a CPS without slices (planner.h).
+  const bool stopped_early = result->stats.slices_mapped < options.theta_slices;
+  if (stopped_early) {
+    PARAPATH_FUZZ_CHECK(options.objective == Objective::kFirstFound &&
+                            !options.full_cps && result->status == PlanStatus::kFound &&
+                            result->cps.theta_slices() == 0,
+                        "%u of %u slices mapped, objective %d, %u CPS slices",
+                        result->stats.slices_mapped, options.theta_slices,
+                        static_cast<int>(options.objective), result->cps.theta_slices());
+  } else {
+    CheckCps(result->cps, options.theta_slices);
+    // NO_PARABOLIC_PATH exactly when the CPS is full (the proof; planner.h).
+    PARAPATH_FUZZ_CHECK(
+        result->cps.IsFull() == (result->status == PlanStatus::kNoParabolicPath),
+        "CPS full: %d, but status %s (clear fraction %.17g)",
+        static_cast<int>(result->cps.IsFull()),
+        result->status == PlanStatus::kFound ? "FOUND" : "NO_PARABOLIC_PATH",
+        result->cps.ClearFraction());
+  }
   PARAPATH_FUZZ_CHECK((result->status == PlanStatus::kFound) == result->path.has_value(),
                       "status and path disagree");
   if (result->path.has_value()) CheckPath(*result->path, *query, result->cps);
-  if (options.robot_radius == 0.0) SpotCheckClear(result->cps, *query->scene);
+  if (options.robot_radius == 0.0 && !stopped_early) {
+    SpotCheckClear(result->cps, *query->scene);
+  }
 
   const v1::PlanResponse response = ToProto(*result, query->options);
   PARAPATH_FUZZ_CHECK(

@@ -66,7 +66,8 @@ bool WriteSeeds(const fs::path& out_dir, const fs::path& json) {
   // fuzz_plan_request: the request and a few variants of its options.
   bool ok =
       WriteFile(out_dir / "plan_request" / (name + ".pb"), request.SerializeAsString());
-  const v1::Objective objectives[] = {v1::SAFEST, v1::CPS_CENTER, v1::WIDEST_RANGE};
+  const v1::Objective objectives[] = {v1::SAFEST, v1::CPS_CENTER, v1::WIDEST_RANGE,
+                                      v1::FIRST_FOUND};
   for (v1::Objective objective : objectives) {
     v1::PlanRequest variant = request;
     variant.mutable_options()->set_objective(objective);

@@ -355,6 +355,54 @@ TEST(CliBatch, ABadSceneFailsTheBatch) {
       << run.err;
 }
 
+TEST(CliBatch, AcceptsFirstFound) {
+  const std::string scene = WriteTemp("square.scene.json", kSquareScene);
+  const std::string queries = WriteTemp("ff.queries.json", R"({"queries": [
+      {"start": {"x": 1, "y": 1}, "goal": {"x": 9, "y": 1}},
+      {"start": {"x": 1, "y": 5}, "goal": {"x": 9, "y": 5}},
+      {"start": {"x": 5, "y": 1}, "goal": {"x": 5, "y": 9}}]})");
+  for (const bool include_cps : {false, true}) {
+    SCOPED_TRACE(include_cps);
+    std::vector<std::string> args = {"batch", scene, queries, "--objective",
+                                     "FIRST_FOUND"};
+    if (include_cps) args.push_back("--include-cps");
+    const CliRun run = RunCli(args);
+    ASSERT_EQ(run.exit_code, 0) << run.err;
+    const std::vector<std::string> lines = Lines(run.out);
+    ASSERT_EQ(lines.size(), 3u) << run.out;
+    for (size_t i = 0; i < lines.size(); ++i) {
+      SCOPED_TRACE(i);
+      v1::PlanResponse r;
+      ASSERT_TRUE(ParseJson(lines[i], "line", &r).ok()) << lines[i];
+      EXPECT_EQ(r.status(), v1::FOUND);
+      EXPECT_GT(r.path().clearance(), 0.0);
+      EXPECT_EQ(r.stats().theta_slices(), 360u);
+      if (include_cps) {
+        EXPECT_EQ(r.stats().slices_mapped(), 360u);
+        EXPECT_EQ(r.cps().slices_size(), 360);
+      } else {
+        EXPECT_LT(r.stats().slices_mapped(), 360u);  // Stopped at its first path.
+        EXPECT_FALSE(r.has_cps());
+      }
+    }
+  }
+}
+
+TEST(CliPlan, AcceptsFirstFoundInTheRequest) {
+  const std::string request =
+      WriteTemp("ff.request.json", absl::StrCat(R"({"scene": )", kSquareScene,
+                                                R"(, "start": {"x": 1, "y": 5},
+                                                   "goal": {"x": 9, "y": 5},
+                                                   "options": {"objective": "FIRST_FOUND"}})"));
+  const CliRun run = RunCli({"plan", request});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  v1::PlanResponse r;
+  ASSERT_TRUE(ParseJson(run.out, "out", &r).ok()) << run.out;
+  EXPECT_EQ(r.status(), v1::FOUND);
+  EXPECT_GT(r.stats().slices_mapped(), 0u);
+  EXPECT_LT(r.stats().slices_mapped(), 360u);
+}
+
 TEST(CliErrors, BadInputNamesTheFieldAndExitsWithTwo) {
   struct Case {
     std::string name;

@@ -623,7 +623,7 @@ TEST_F(PlannerServiceTest, ServerAnswersEqualEmbeddedOnTheExamples) {
     // The request as written, then with the CPS and each objective.
     std::vector<v1::PlanRequest> variants = {*base};
     for (const v1::Objective objective :
-         {v1::SHORTEST, v1::SAFEST, v1::CPS_CENTER, v1::WIDEST_RANGE}) {
+         {v1::SHORTEST, v1::SAFEST, v1::CPS_CENTER, v1::WIDEST_RANGE, v1::FIRST_FOUND}) {
       v1::PlanRequest variant = *base;
       variant.mutable_options()->set_objective(objective);
       variant.mutable_options()->set_include_cps(true);
@@ -631,6 +631,10 @@ TEST_F(PlannerServiceTest, ServerAnswersEqualEmbeddedOnTheExamples) {
       variant.mutable_options()->set_path_samples(8);
       variants.push_back(variant);
     }
+    // FIRST_FOUND without the CPS: it may stop early.
+    v1::PlanRequest first_found = *base;
+    first_found.mutable_options()->set_objective(v1::FIRST_FOUND);
+    variants.push_back(first_found);
     for (size_t v = 0; v < variants.size(); ++v) {
       SCOPED_TRACE(absl::StrCat(file, " variant ", v));
       absl::StatusOr<v1::PlanResponse> embedded = EmbeddedPlan(variants[v], &pool_);

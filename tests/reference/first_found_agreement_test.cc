@@ -70,7 +70,8 @@ void ExpectVerifiedByReference(const Scene& scene, const PlannedPath& path, uint
     for (const Polygon2& o : scene.obstacles()) {
       ASSERT_FALSE(PointInRing(o.points, p)) << "sample " << i;
     }
-    for (const Segment2& e : edges) min_dist = std::min(min_dist, DistanceToSegment(p, e.a, e.b));
+    for (const Segment2& e : edges)
+      min_dist = std::min(min_dist, DistanceToSegment(p, e.a, e.b));
   }
   EXPECT_GE(min_dist, path.clearance - 1e-9 * scale);
 
@@ -108,7 +109,8 @@ TEST(FirstFoundAgreement, RandomQueries) {
           Plan(q.scene, q.start, q.goal, Options(Objective::kShortest, n), &pool);
       const absl::StatusOr<PlanResult> f =
           Plan(q.scene, q.start, q.goal, Options(Objective::kFirstFound, n), &pool);
-      ASSERT_EQ(s.status().code(), f.status().code()) << s.status() << " / " << f.status();
+      ASSERT_EQ(s.status().code(), f.status().code())
+          << s.status() << " / " << f.status();
       if (!s.ok()) {
         EXPECT_EQ(s.status().message(), f.status().message());
         continue;
@@ -152,14 +154,14 @@ TEST(FirstFoundAgreement, OmplWorldsSharedQueries) {
     for (int i = 0; i < queries.queries_size(); ++i) {
       SCOPED_TRACE(i);
       const PlanOptions shortest_options = Options(Objective::kShortest, 360);
-      absl::StatusOr<Endpoints> q = QueryFromProto(queries.queries(i), *scene,
-                                                   shortest_options,
-                                                   "queries[" + std::to_string(i) + "]");
+      absl::StatusOr<Endpoints> q =
+          QueryFromProto(queries.queries(i), *scene, shortest_options,
+                         "queries[" + std::to_string(i) + "]");
       ASSERT_TRUE(q.ok()) << q.status();
       const absl::StatusOr<PlanResult> s =
           Plan(*scene, q->start, q->goal, shortest_options, &pool);
-      const absl::StatusOr<PlanResult> f = Plan(
-          *scene, q->start, q->goal, Options(Objective::kFirstFound, 360), &pool);
+      const absl::StatusOr<PlanResult> f =
+          Plan(*scene, q->start, q->goal, Options(Objective::kFirstFound, 360), &pool);
       ASSERT_TRUE(s.ok()) << s.status();
       ASSERT_TRUE(f.ok()) << f.status();
       ASSERT_EQ(f->status, s->status);

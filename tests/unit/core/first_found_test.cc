@@ -53,6 +53,20 @@ Scene Comb() {
   return Scene::Build(Polygon2{{{0, 0}, {11, 0}, {11, 10}, {0, 10}}}, {}, walls);
 }
 
+// A 4 x 4 grid of small square pillars: many clear intervals a slice.
+Scene Pillars() {
+  std::vector<Polygon2> pillars;
+  for (int i = 0; i < 4; ++i) {
+    for (int j = 0; j < 4; ++j) {
+      const double x = 2.0 + 2.0 * i;
+      const double y = 2.0 + 2.0 * j;
+      pillars.push_back(
+          Polygon2{{{x, y}, {x + 0.3, y}, {x + 0.3, y + 0.3}, {x, y + 0.3}}});
+    }
+  }
+  return Scene::Build(Polygon2{{{0, 0}, {10, 0}, {10, 10}, {0, 10}}}, pillars, {});
+}
+
 PlanOptions FirstFound() {
   PlanOptions options;
   options.objective = Objective::kFirstFound;
@@ -115,7 +129,8 @@ TEST(FirstFoundSliceOrder, StartsAtTheTwoSidesOfStAndSpreads) {
   std::vector<uint32_t> first(order.begin(), order.begin() + 16);
   std::sort(first.begin(), first.end());
   uint32_t widest = 360 - first.back() + first.front();
-  for (size_t i = 1; i < first.size(); ++i) widest = std::max(widest, first[i] - first[i - 1]);
+  for (size_t i = 1; i < first.size(); ++i)
+    widest = std::max(widest, first[i] - first[i - 1]);
   EXPECT_LE(widest, 45u);
 }
 
@@ -145,11 +160,12 @@ TEST(FirstFound, StopsEarlyWithAVerifiedPathAndAnEmptyCps) {
   EXPECT_LT(r->stats.slices_mapped, 360u);
   EXPECT_EQ(r->stats.theta_slices, 360u);
   EXPECT_EQ(r->cps.theta_slices(), 0u);
-  EXPECT_EQ(r->cps.ClearFraction(), 0.0);  // Defined on an empty Cps.
+  EXPECT_EQ(r->cps.ClearFraction(), 0.0);   // Defined on an empty Cps.
   EXPECT_GT(r->stats.clear_fraction, 0.0);  // Over the slices mapped.
   EXPECT_LE(r->stats.clear_fraction, 1.0);
   // Not shorter than SHORTEST, which ranks the same candidates over all slices.
-  absl::StatusOr<PlanResult> shortest = Plan(scene, {1, 5}, {9, 5}, PlanOptions(), nullptr);
+  absl::StatusOr<PlanResult> shortest =
+      Plan(scene, {1, 5}, {9, 5}, PlanOptions(), nullptr);
   ASSERT_TRUE(shortest.ok()) << shortest.status();
   ASSERT_EQ(shortest->status, PlanStatus::kFound);
   EXPECT_GE(r->path->length, shortest->path->length);
@@ -175,12 +191,12 @@ TEST(FirstFound, FullCpsGivesTheSamePathAndTheMappersCps) {
 }
 
 TEST(FirstFound, MapsEverySliceAsTheMapperDoes) {
-  // Nothing to accept in a blocked scene: every slice is mapped, bit for bit
-  // as CpsMapper::Map maps it.
+  // Nothing can be accepted (an infinite clearance is required): every slice
+  // is mapped, bit for bit as CpsMapper::Map maps it.
   for (const uint32_t n : {7u, 64u, 360u}) {
     SCOPED_TRACE(n);
-    const Scene scene = Comb();
-    const QueryFrame frame = QueryFrame::Create({1, 5}, {10, 5}, scene.workspace());
+    const Scene scene = Pillars();
+    const QueryFrame frame = QueryFrame::Create({1, 5}, {9, 5}, scene.workspace());
     FirstFoundOptions options;
     options.theta_slices = n;
     options.required_clearance = std::numeric_limits<double>::infinity();  // None passes.
@@ -193,9 +209,24 @@ TEST(FirstFound, MapsEverySliceAsTheMapperDoes) {
     ASSERT_TRUE(ff->cps.has_value());
     CpsMapperOptions mapper_options;
     mapper_options.theta_slices = n;
-    absl::StatusOr<Cps> mapped = CpsMapper(nullptr).Map(scene.edges(), frame, mapper_options);
+    absl::StatusOr<Cps> mapped =
+        CpsMapper(nullptr).Map(scene.edges(), frame, mapper_options);
     ASSERT_TRUE(mapped.ok());
     EXPECT_TRUE(*ff->cps == *mapped);
+    // Every one of SHORTEST's candidates was verified (and rejected): ST when
+    // clear, and one per non-empty clear interval of every regular slice
+    // (not one starting at rho = 0 when ST is clear).
+    uint32_t candidates = mapped->straight_clear() ? 1 : 0;
+    for (const CpsSlice& slice : mapped->slices()) {
+      if (slice.theta == 0.0 || slice.theta == std::numbers::pi) continue;
+      for (const Interval& iv : slice.clear.intervals()) {
+        if (iv.length() > 0.0 && !(mapped->straight_clear() && iv.lo == 0.0)) {
+          ++candidates;
+        }
+      }
+    }
+    EXPECT_GT(candidates, n);  // Several clear intervals in many slices.
+    EXPECT_EQ(ff->candidates_checked, candidates);
   }
 }
 
@@ -211,7 +242,7 @@ TEST(FirstFound, BlockedSceneIsNoParabolicPathWithAFullCps) {
 }
 
 TEST(FirstFound, SameAnswerForAnyThreadCount) {
-  const Scene scenes[] = {TwoBoxes(), Comb()};
+  const Scene scenes[] = {TwoBoxes(), Comb(), Pillars()};
   const std::pair<Point2, Point2> queries[] = {
       {{1, 5}, {9, 5}}, {{1, 1}, {9, 9}}, {{3, 4.5}, {7, 5.5}}, {{1, 5}, {10, 5}}};
   ThreadPool pool1(1);
@@ -254,7 +285,7 @@ TEST(FirstFound, SameAnswerForAnyThreadCount) {
 TEST(FirstFound, FoundExactlyWhenShortestIsAndNeverShorter) {
   int found = 0;
   int none = 0;
-  for (const Scene& scene : {TwoBoxes(), Comb()}) {
+  for (const Scene& scene : {TwoBoxes(), Comb(), Pillars()}) {
     for (int i = 0; i < 12; ++i) {
       for (int j = 0; j < 12; ++j) {
         // Starts down the left side, goals down the right side.
@@ -266,10 +297,11 @@ TEST(FirstFound, FoundExactlyWhenShortestIsAndNeverShorter) {
         shortest_options.theta_slices = 90;
         PlanOptions ff_options = FirstFound();
         ff_options.theta_slices = 90;
-        absl::StatusOr<PlanResult> s = Plan(scene, start, goal, shortest_options, nullptr);
+        absl::StatusOr<PlanResult> s =
+            Plan(scene, start, goal, shortest_options, nullptr);
         absl::StatusOr<PlanResult> f = Plan(scene, start, goal, ff_options, nullptr);
-        ASSERT_EQ(s.status().code(), f.status().code()) << s.status() << " / "
-                                                        << f.status();
+        ASSERT_EQ(s.status().code(), f.status().code())
+            << s.status() << " / " << f.status();
         if (!s.ok()) continue;
         ASSERT_EQ(s->status, f->status);
         if (f->status == PlanStatus::kFound) {
@@ -352,8 +384,8 @@ TEST(FirstFound, StopsOnCancelAndDeadline) {
   // mapping a large CPS.
   PlanOptions options = FirstFound();
   options.theta_slices = kMaxThetaSlices;
-  const StopToken soon = StopToken::WithDeadline(StopToken::Clock::now() +
-                                                 std::chrono::milliseconds(5));
+  const StopToken soon =
+      StopToken::WithDeadline(StopToken::Clock::now() + std::chrono::milliseconds(5));
   r = Plan(scene, {2, 5}, {8, 5}, options, &pool, soon);
   EXPECT_EQ(r.status().code(), absl::StatusCode::kDeadlineExceeded) << r.status();
 }

@@ -100,6 +100,11 @@ TEST(Convert3, BadFieldsAreNamed) {
       << Error(r);
 
   r = Request();
+  r.mutable_options()->set_objective(v1::FIRST_FOUND);
+  EXPECT_EQ(Error(r),
+            "options.objective: FIRST_FOUND is for 2D requests only (use SHORTEST)");
+
+  r = Request();
   r.clear_goal();
   EXPECT_EQ(Error(r), "goal: missing");
 

@@ -351,7 +351,8 @@ TEST(ObjectiveFromProto, MapsEveryValueBothWays) {
       {v1::SHORTEST, Objective::kShortest},
       {v1::SAFEST, Objective::kSafest},
       {v1::CPS_CENTER, Objective::kCpsCenter},
-      {v1::WIDEST_RANGE, Objective::kWidestRange}};
+      {v1::WIDEST_RANGE, Objective::kWidestRange},
+      {v1::FIRST_FOUND, Objective::kFirstFound}};
   for (const auto& [proto, core] : pairs) {
     SCOPED_TRACE(v1::Objective_Name(proto));
     const absl::StatusOr<Objective> converted = ObjectiveFromProto(proto);
@@ -518,6 +519,30 @@ TEST(OptionsFromProto, RoundTripsThroughToProto) {
       google::protobuf::util::MessageDifferencer::Equals(ToProto(*options), original));
 }
 
+TEST(OptionsFromProto, IncludeCpsAsksFirstFoundForTheFullCps) {
+  v1::PlanOptions options;
+  options.set_objective(v1::FIRST_FOUND);
+  absl::StatusOr<RequestOptions> converted = OptionsFromProto(options);
+  ASSERT_TRUE(converted.ok()) << converted.status();
+  EXPECT_EQ(converted->plan.objective, Objective::kFirstFound);
+  EXPECT_FALSE(converted->plan.full_cps);
+  options.set_include_cps(true);
+  converted = OptionsFromProto(options);
+  ASSERT_TRUE(converted.ok()) << converted.status();
+  EXPECT_TRUE(converted->plan.full_cps);
+  EXPECT_TRUE(
+      google::protobuf::util::MessageDifferencer::Equals(ToProto(*converted), options));
+}
+
+TEST(ObjectiveFromProto, UnknownValueListsFirstFound) {
+  const absl::StatusOr<Objective> converted =
+      ObjectiveFromProto(static_cast<v1::Objective>(5));
+  ASSERT_FALSE(converted.ok());
+  EXPECT_EQ(converted.status().message(),
+            "options.objective: unknown value 5 (expected SHORTEST, SAFEST, CPS_CENTER, "
+            "WIDEST_RANGE or FIRST_FOUND)");
+}
+
 // Plans the base request with `request_options`, in core.
 PlanResult PlanBase(const v1::PlanRequest& request, PlanQuery* query_out) {
   absl::StatusOr<PlanQuery> query = PlanQueryFromProto(request);
@@ -571,6 +596,7 @@ TEST(ToProto, PlanResponseKeepsTheNumbers) {
   EXPECT_EQ(stats.candidates_checked(), result.stats.candidates_checked);
   EXPECT_EQ(stats.map_seconds(), result.stats.map_seconds);
   EXPECT_EQ(stats.select_seconds(), result.stats.select_seconds);
+  EXPECT_EQ(stats.slices_mapped(), 72u);
 
   ASSERT_TRUE(response.has_cps());
   const v1::CpsGrid& grid = response.cps();
@@ -638,6 +664,45 @@ TEST(ToProto, NoParabolicPathHasNoPath) {
   EXPECT_EQ(response.status(), v1::NO_PARABOLIC_PATH);
   EXPECT_FALSE(response.has_path());
   EXPECT_EQ(response.stats().clear_fraction(), 0.0);
+}
+
+TEST(ToProto, FirstFoundCarriesSlicesMappedAndTheCpsOnlyWhenAsked) {
+  v1::PlanRequest request = BaseRequest();
+  *request.mutable_start() = P(1, 5);
+  *request.mutable_goal() = P(9, 5);  // Through the obstacle: the path must bend.
+  request.mutable_options()->set_objective(v1::FIRST_FOUND);
+  PlanQuery query;
+  const PlanResult early = PlanBase(request, &query);
+  ASSERT_EQ(early.status, PlanStatus::kFound);
+  v1::PlanResponse response = ToProto(early, query.options);
+  EXPECT_EQ(response.status(), v1::FOUND);
+  EXPECT_FALSE(response.has_cps());
+  EXPECT_GT(response.stats().slices_mapped(), 0u);
+  EXPECT_LT(response.stats().slices_mapped(), 360u);
+  EXPECT_EQ(response.stats().theta_slices(), 360u);
+  // Even when asked for (a caller that builds its options by hand), an early
+  // stop's CPS converts to a grid with no slices, not to blocked ones.
+  RequestOptions with_cps = query.options;
+  with_cps.include_cps = true;
+  with_cps.cps_raster_rho_cells = 8;
+  response = ToProto(early, with_cps);
+  ASSERT_TRUE(response.has_cps());
+  EXPECT_EQ(response.cps().slices_size(), 0);
+  EXPECT_EQ(response.cps().theta_slices(), 0u);
+  EXPECT_TRUE(response.cps().raster().empty());
+
+  // include_cps through the conversion: every slice is mapped, the same path.
+  request.mutable_options()->set_include_cps(true);
+  request.mutable_options()->set_cps_raster_rho_cells(8);
+  const PlanResult full = PlanBase(request, &query);
+  ASSERT_EQ(full.status, PlanStatus::kFound);
+  response = ToProto(full, query.options);
+  EXPECT_EQ(response.stats().slices_mapped(), 360u);
+  ASSERT_TRUE(response.has_cps());
+  EXPECT_EQ(response.cps().slices_size(), 360);
+  EXPECT_EQ(response.cps().raster().size(), 360u * 8u);
+  EXPECT_EQ(response.path().control().x(), early.path->control.x);
+  EXPECT_EQ(response.path().control().y(), early.path->control.y);
 }
 
 TEST(ToProto, PlanStatsSaturatesHugeCounts) {
