@@ -1316,7 +1316,10 @@ std::string RenderPlanSvg(const v1::PlanRequest& request,
                           const v1::PlanResponse& response, const SvgOptions& options) {
   Drawing dr;
   dr.request = &request;
-  dr.grid = response.has_cps() ? &response.cps() : nullptr;
+  // A grid without slices (FIRST_FOUND stopped before mapping them) draws as
+  // no CPS: it says nothing of any slice.
+  dr.grid =
+      response.has_cps() && response.cps().slices_size() > 0 ? &response.cps() : nullptr;
   dr.path =
       response.status() == v1::FOUND && response.has_path() ? &response.path() : nullptr;
   if (response.status() == v1::FOUND_CHAIN && response.has_path() &&

@@ -521,6 +521,7 @@ TEST(OptionsFromProto, RoundTripsThroughToProto) {
 
 TEST(OptionsFromProto, IncludeCpsAsksFirstFoundForTheFullCps) {
   v1::PlanOptions options;
+  options.set_theta_slices(360);
   options.set_objective(v1::FIRST_FOUND);
   absl::StatusOr<RequestOptions> converted = OptionsFromProto(options);
   ASSERT_TRUE(converted.ok()) << converted.status();

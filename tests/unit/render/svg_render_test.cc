@@ -691,6 +691,20 @@ TEST(SvgRender, WithoutACpsTheCpsPanelsSaySo) {
   EXPECT_NE(doc.root->AllText().find("no CPS in the response"), std::string::npos);
 }
 
+TEST(SvgRender, AGridWithoutSlicesDrawsAsNoCps) {
+  // What a FIRST_FOUND plan that stopped early converts to when a CpsGrid is
+  // asked of it: the frame and no slice.
+  const v1::PlanRequest request = Request();
+  v1::PlanResponse response = Found(Grid(request, 36, ClearBand), 9, 0.5);
+  response.mutable_cps()->clear_slices();
+  response.mutable_cps()->set_theta_slices(0);
+  const Document doc = Parse(RenderPlanSvg(request, response, {}));
+  ASSERT_NE(doc.root, nullptr);
+  EXPECT_EQ(doc.root->FindById("panel-cps-chart"), nullptr);
+  EXPECT_NE(doc.root->FindById("q-marker-workspace"), nullptr);
+  EXPECT_NE(doc.root->AllText().find("no CPS in the response"), std::string::npos);
+}
+
 TEST(SvgRender, BundleDrawsTheParabolasOfTheChosenTheta) {
   const v1::PlanRequest request = Request();
   const v1::CpsGrid grid = Grid(request, 72, ClearBand);
