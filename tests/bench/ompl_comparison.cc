@@ -151,6 +151,7 @@ struct QueryResult {
   double first_cpu_s = 0.0;
   double first_length = 0.0;
   uint32_t first_slices_mapped = 0;
+  uint32_t first_candidates = 0;  // Candidates verified in closed form.
   // Whether the straight segment S-T is free, and the thread CPU time of that
   // one O(edges) check (a what-if: see Summarise).
   bool straight_free = false;
@@ -176,7 +177,7 @@ void Summarise(const std::vector<QueryResult>& all, bool feasible) {
   std::vector<double> pp_t, om_t, om_len, pp_len_same, om_turn, simp_len, simp_turn,
       simp_t, ratio;
   std::vector<double> ff_t, ff_cpu, ff_ratio, ff_len_same, ff_len_all, pp_len_all,
-      ff_slices;
+      ff_slices, ff_candidates;
   int n = 0;
   int solved = 0;
   for (const QueryResult& r : all) {
@@ -192,6 +193,7 @@ void Summarise(const std::vector<QueryResult>& all, bool feasible) {
     ff_cpu.push_back(r.first_cpu_s);
     ff_ratio.push_back(r.ompl_s / r.first_s);
     ff_slices.push_back(r.first_slices_mapped);
+    ff_candidates.push_back(r.first_candidates);
     if (feasible) {
       ff_len_all.push_back(r.first_length);
       pp_len_all.push_back(r.parapath_length);
@@ -224,11 +226,12 @@ void Summarise(const std::vector<QueryResult>& all, bool feasible) {
               Median(pp_cpu) * 1e6, Median(om_cpu) * 1e6,
               Median(om_cpu) / Median(pp_cpu));
   std::printf(
-      "  Parapath FIRST_FOUND  median time %.1f us (median slices mapped %.0f of 360); "
-      "OMPL / FIRST_FOUND: ratio of medians %.2f, median of per-query ratios %.2f; "
-      "thread CPU medians %.1f us, OMPL / FIRST_FOUND %.2f\n",
-      Median(ff_t) * 1e6, Median(ff_slices), Median(om_t) / Median(ff_t),
-      Median(ff_ratio), Median(ff_cpu) * 1e6, Median(om_cpu) / Median(ff_cpu));
+      "  Parapath FIRST_FOUND  median time %.1f us (medians: %.0f of 360 slices mapped, "
+      "%.0f candidates verified); OMPL / FIRST_FOUND: ratio of medians %.2f, median "
+      "of per-query ratios %.2f; thread CPU medians %.1f us, OMPL / FIRST_FOUND %.2f\n",
+      Median(ff_t) * 1e6, Median(ff_slices), Median(ff_candidates),
+      Median(om_t) / Median(ff_t), Median(ff_ratio), Median(ff_cpu) * 1e6,
+      Median(om_cpu) / Median(ff_cpu));
   if (feasible) {
     std::printf("  median length over all %d: Parapath SHORTEST %.3f, FIRST_FOUND %.3f\n",
                 n, Median(pp_len_all), Median(ff_len_all));
@@ -353,6 +356,7 @@ int Run(const Flags& flags) {
         }
         if (r.feasible) r.first_length = first->path->length;
         r.first_slices_mapped = first->stats.slices_mapped;
+        r.first_candidates = first->stats.candidates_checked;
       }
       r.parapath_s = Median(times);
       r.parapath_cpu_s = Median(cpu_times);
@@ -419,21 +423,22 @@ int Run(const Flags& flags) {
     std::fprintf(f,
                  "world,query,feasible,parapath_s,parapath_cpu_s,parapath_length,"
                  "first_found_s,first_found_cpu_s,first_found_length,"
-                 "first_found_slices_mapped,straight_free,straight_cpu_s,"
+                 "first_found_slices_mapped,first_found_candidates,straight_free,"
+                 "straight_cpu_s,"
                  "ompl_solved,ompl_s,ompl_cpu_s,"
                  "ompl_length,ompl_max_turn_deg,simplify_s,simplified_length,"
                  "simplified_max_turn_deg\n");
     for (const QueryResult& r : all) {
       std::fprintf(
           f,
-          "%s,%d,%d,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%u,%d,%.9g,%d,%.9g,%.9g,%.9g,%.9g,"
+          "%s,%d,%d,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%u,%u,%d,%.9g,%d,%.9g,%.9g,%.9g,%.9g,"
           "%.9g,%.9g,%.9g\n",
           r.world.c_str(), r.index, r.feasible ? 1 : 0, r.parapath_s, r.parapath_cpu_s,
           r.parapath_length, r.first_s, r.first_cpu_s, r.first_length,
-          r.first_slices_mapped, r.straight_free ? 1 : 0, r.straight_cpu_s,
-          r.ompl_solved ? 1 : 0, r.ompl_s, r.ompl_cpu_s, r.ompl_raw.length,
-          r.ompl_raw.max_turn_deg, r.simplify_s, r.ompl_simplified.length,
-          r.ompl_simplified.max_turn_deg);
+          r.first_slices_mapped, r.first_candidates, r.straight_free ? 1 : 0,
+          r.straight_cpu_s, r.ompl_solved ? 1 : 0, r.ompl_s, r.ompl_cpu_s,
+          r.ompl_raw.length, r.ompl_raw.max_turn_deg, r.simplify_s,
+          r.ompl_simplified.length, r.ompl_simplified.max_turn_deg);
     }
     std::fclose(f);
   }
