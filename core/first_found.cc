@@ -4,6 +4,9 @@
 #include <atomic>
 #include <cstddef>
 #include <limits>
+#include <memory>
+#include <mutex>
+#include <optional>
 #include <utility>
 
 #include "core/cps_mapper.h"
@@ -38,6 +41,8 @@ struct SliceOutcome {
   double clear_measure = 0.0;  // After the curvature cut.
 };
 
+std::shared_ptr<const std::vector<uint32_t>> CachedOrder(uint32_t n);
+
 }  // namespace
 
 std::vector<uint32_t> FirstFoundSliceOrder(uint32_t n) {
@@ -61,6 +66,30 @@ std::vector<uint32_t> FirstFoundSliceOrder(uint32_t n) {
   if (n % 2 == 0) order.push_back(n / 2);
   return order;
 }
+
+namespace {
+
+// The order depends on n alone: computed once per n and shared by every query
+// (a few n kept, most recently used first; thread-safe).
+std::shared_ptr<const std::vector<uint32_t>> CachedOrder(uint32_t n) {
+  static std::mutex mu;
+  static std::vector<std::pair<uint32_t, std::shared_ptr<const std::vector<uint32_t>>>>
+      cache;  // GUARDED_BY(mu)
+  std::lock_guard<std::mutex> lock(mu);
+  for (size_t i = 0; i < cache.size(); ++i) {
+    if (cache[i].first == n) {
+      std::rotate(cache.begin(), cache.begin() + static_cast<long>(i),
+                  cache.begin() + static_cast<long>(i) + 1);
+      return cache.front().second;
+    }
+  }
+  auto order = std::make_shared<const std::vector<uint32_t>>(FirstFoundSliceOrder(n));
+  cache.insert(cache.begin(), {n, order});
+  if (cache.size() > 4) cache.pop_back();
+  return order;
+}
+
+}  // namespace
 
 absl::StatusOr<FirstFoundResult> FindFirstPath(const EdgeArrays& kernel_edges,
                                                const EdgeArrays& check_edges,
@@ -90,7 +119,8 @@ absl::StatusOr<FirstFoundResult> FindFirstPath(const EdgeArrays& kernel_edges,
     }
   }
 
-  const std::vector<uint32_t> order = FirstFoundSliceOrder(n);
+  const std::shared_ptr<const std::vector<uint32_t>> order_ptr = CachedOrder(n);
+  const std::vector<uint32_t>& order = *order_ptr;
   std::vector<CpsSlice> slices(n);
   std::vector<SliceOutcome> outcomes;  // The batch's, by position in it.
   // The least position with an accepted candidate so far: positions after it
@@ -116,10 +146,13 @@ absl::StatusOr<FirstFoundResult> FindFirstPath(const EdgeArrays& kernel_edges,
         const uint32_t index = order[pos];
         slices[index] = query.Map(index, &scratch);
         SliceOutcome& out = outcomes[pos - begin];
-        const CpsSlice cut =
-            options.max_curvature.has_value()
-                ? BoundSliceCurvature(slices[index], frame, *options.max_curvature)
-                : slices[index];
+        // The slice as SHORTEST's ranking sees it: cut at the curvature cap
+        // when there is a bound (the mapped slice itself is kept uncut).
+        std::optional<CpsSlice> bounded;
+        if (options.max_curvature.has_value()) {
+          bounded = BoundSliceCurvature(slices[index], frame, *options.max_curvature);
+        }
+        const CpsSlice& cut = bounded.has_value() ? *bounded : slices[index];
         out.clear_measure = cut.clear.Measure();
         if (!verify || !IsOfferedSlice(cut)) continue;
         for (const Interval& iv : cut.clear.intervals()) {
