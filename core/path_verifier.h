@@ -4,9 +4,12 @@
 // Bezier-segment intersection, a quadratic) and its clearance, the least
 // distance from the curve to any edge (quadratic_bezier.h: a cubic per segment
 // end, a curve end per segment, a tangency linear in s), is computed exactly.
-// Edges whose bounding box is farther from the curve's control-triangle box
-// than the best distance so far are skipped; that bound is exact (the curve
-// lies in its control triangle), so the skip never changes the result.
+// Edges whose bounding box is farther than the best distance so far from the
+// curve's control-triangle box, or from every box of the curve's eight pieces
+// (each a quadratic Bezier in its own control triangle), are skipped. The
+// boxes are grown by 1e-12 of the coordinates' magnitude, far more than their
+// rounding, so a skipped edge is farther than the best so far and the skip
+// never changes the result (path_verifier_test compares it with no skipping).
 //
 // Pure functions; thread-safe.
 

@@ -201,14 +201,27 @@ absl::Status ValidateEndpoint(const Scene& scene, Point2 p, absl::string_view fi
   const EdgeArrays& e = scene.edges();
   double best = std::numeric_limits<double>::infinity();
   size_t best_edge = 0;
+  // The squared distance, without PointSegmentDistance's (correctly rounded,
+  // slow) hypot, screens the edges: only one within a relative 1e-6 of the
+  // least square so far can have the least distance, so the result is the
+  // same edge and the same distance as with hypot for every edge.
+  double best_squared = std::numeric_limits<double>::infinity();
   for (size_t i = 0; i < e.num_edges(); ++i) {
-    if (PointOnSegment(p, e.edge(i))) {
+    const Segment2 s = e.edge(i);
+    if (PointOnSegment(p, s)) {
       return absl::InvalidArgumentError(absl::StrCat(field, ": lies on an edge of ",
                                                      scene_prefix, EdgeOwner(scene, i)));
     }
-    const double d = PointSegmentDistance(p, e.edge(i));
-    if (d < best) {
-      best = d;
+    const Point2 d = s.b - s.a;
+    const double len2 = Dot(d, d);
+    const double t = len2 > 0 ? std::clamp(Dot(p - s.a, d) / len2, 0.0, 1.0) : 0.0;
+    const Point2 v = p - (s.a + t * d);
+    const double squared = Dot(v, v);
+    if (squared > best_squared * (1.0 + 1e-6)) continue;
+    best_squared = std::min(best_squared, squared);
+    const double dist = PointSegmentDistance(p, s);
+    if (dist < best) {
+      best = dist;
       best_edge = i;
     }
   }

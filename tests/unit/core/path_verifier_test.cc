@@ -226,6 +226,70 @@ TEST(CheckCurve, BoundingBoxSkipNeverChangesTheResult) {
   }
 }
 
+TEST(CheckCurve, SkippingEdgesGivesExactlyTheResultOfCheckingEveryEdge) {
+  // The skip by boxes (the control triangle's and the eight pieces') must not
+  // change a bit of the result: compare with DistanceToSegment over every
+  // edge, on dense scenes (many edges near every curve, some touching it),
+  // far from the origin too (larger rounding of the boxes).
+  std::mt19937_64 rng(4242);
+  std::uniform_real_distribution<double> u(-10, 10);
+  int collisions = 0;
+  for (int iter = 0; iter < 400; ++iter) {
+    const Point2 offset = iter % 2 == 0 ? Point2{0, 0} : Point2{1e6, -3e5};
+    EdgeArrays edges;
+    const EdgeArrays local = RandomScene(rng, 2 + iter % 30);
+    for (size_t i = 0; i < local.num_edges(); ++i) {
+      edges.AppendSegment(local.edge(i).a + offset, local.edge(i).b + offset);
+    }
+    const Point2 p0 = Point2{u(rng), u(rng)} + offset;
+    const Point2 p1 = Point2{u(rng), u(rng)} + offset;
+    const Point2 p2 = Point2{u(rng), u(rng)} + offset;
+    const QuadraticBezier curve(p0, p1, p2);
+    CurveCheck all;
+    all.clearance = std::numeric_limits<double>::infinity();
+    for (size_t i = 0; i < edges.num_edges(); ++i) {
+      const double d = curve.DistanceToSegment(edges.edge(i));
+      if (d < all.clearance) {
+        all.clearance = d;
+        all.nearest_edge = i;
+      }
+      if (d == 0.0) {
+        all.collides = true;
+        break;
+      }
+    }
+    const CurveCheck got = CheckCurve(curve, edges);
+    SCOPED_TRACE(absl::StrCat("iteration ", iter));
+    EXPECT_EQ(got.collides, all.collides);
+    EXPECT_EQ(got.clearance, all.clearance);
+    EXPECT_EQ(got.nearest_edge, all.nearest_edge);
+    collisions += all.collides ? 1 : 0;
+  }
+  EXPECT_GT(collisions, 50);
+  EXPECT_LT(collisions, 350) << "too few clear curves to compare clearances";
+}
+
+TEST(CheckCurve, AnEdgeOverAPiecesBulgeIsNotSkipped) {
+  // y(t) = 12 t (1 - t) - 10 t^2 peaks at t* = 12 / 44, inside the piece
+  // [1/4, 3/8], whose ends are lower: the arc rises about 0.011 above the box
+  // of the piece's ends. Edge 1 lies 0.001 over the peak; edge 0, listed
+  // first, about 0.005 from the curve's end. A bound without the piece's
+  // control point would skip edge 1 after edge 0.
+  const QuadraticBezier curve({0, 0}, {1, 6}, {8, -10});
+  const double t = 12.0 / 44.0;
+  const Point2 peak = curve.Eval(t);
+  EdgeArrays e;
+  e.AppendSegment({8.005, -10.5}, {8.005, -9.5});
+  e.AppendSegment({peak.x - 0.05, peak.y + 0.001}, {peak.x + 0.05, peak.y + 0.001});
+  const double near_edge = curve.DistanceToSegment(e.edge(1));
+  ASSERT_LT(near_edge, 0.0011);
+  ASSERT_GT(curve.DistanceToSegment(e.edge(0)), 0.004);
+  const CurveCheck check = CheckCurve(curve, e);
+  EXPECT_FALSE(check.collides);
+  EXPECT_EQ(check.clearance, near_edge);
+  EXPECT_EQ(check.nearest_edge, 1u);
+}
+
 TEST(RequiredClearance, IsRobotRadiusOrATinyPositiveMargin) {
   struct Case {
     double radius, scale;
