@@ -38,12 +38,13 @@ done
 # (docs/reliability.md, "Sanitizers": thousands of reports, none in the
 # project's own synchronisation).
 TSAN_TESTS=(thread_pool_test cps_mapper_test determinism_test planner_test planner3_test
-  metrics_test lru_store_test scene_id_cache_test)
+  first_found_test metrics_test lru_store_test scene_id_cache_test)
 ASAN_CORE_TESTS=(geometry_test interval_set_test polynomial_test quadratic_bezier_test
   thread_pool_test query_frame_test robot_offset_test path_verifier_test
   scene_validation_test cps_test planner_test scene_test slice_kernel_test
   cps_mapper_test convert_test json_test kernel_agreement_test paper_formulas_test
   metamorphic_test determinism_test degenerate_geometry_test fuzz_findings_test
+  first_found_test first_found_agreement_test
   chain_planner_test heading_agreement_test curvature_agreement_test planner3_test
   planner3_agreement_test convert3_test)
 

@@ -465,7 +465,9 @@ TEST_F(BadInputMatrix, EveryCaseGetsItsCodeNamingTheFieldAndTheServerKeepsServin
     // A rejected request yields no chunk. Under a deadline, slices mapped
     // before it passed may legitimately arrive first (the client's timer
     // fires late on a busy machine), so only the status is checked there.
-    if (c.code != Code::DEADLINE_EXCEEDED) EXPECT_EQ(chunks, 0);
+    if (c.code != Code::DEADLINE_EXCEEDED) {
+      EXPECT_EQ(chunks, 0);
+    }
     ASSERT_NO_FATAL_FAILURE(ExpectServes());
   }
   // Every call has finished, and health is SERVING.
