@@ -51,11 +51,15 @@ RingSide ClassifyPoint(const Polygon2& ring, Point2 p) {
   for (size_t i = 0, j = n - 1; i < n; j = i++) {
     const Point2 a = ring.points[j];
     const Point2 b = ring.points[i];
+    // Half-open rule on y so that a vertex is counted once.
+    const bool straddles = (a.y > p.y) != (b.y > p.y);
+    // Only an edge whose y-range holds p.y can hold p or be crossed: the
+    // common case skips both tests (the same answer, sooner).
+    if (!straddles && p.y != a.y && p.y != b.y) continue;
     if (Orientation(a, b, p) == 0 && OnCollinearSegment(a, b, p)) {
       return RingSide::kOnBoundary;
     }
-    // Half-open rule on y so that a vertex is counted once.
-    if ((a.y > p.y) != (b.y > p.y)) {
+    if (straddles) {
       const double x_cross = a.x + (p.y - a.y) * (b.x - a.x) / (b.y - a.y);
       if (p.x < x_cross) inside = !inside;
     }

@@ -206,8 +206,22 @@ absl::Status ValidateEndpoint(const Scene& scene, Point2 p, absl::string_view fi
   // least square so far can have the least distance, so the result is the
   // same edge and the same distance as with hypot for every edge.
   double best_squared = std::numeric_limits<double>::infinity();
+  // Only an edge within `reach` of p can fail the query below (p on it,
+  // closer than the tolerance or than the robot radius), and when none does,
+  // the least distance is not needed. An edge whose box is farther than
+  // reach (with a relative slack of 1e-9 over rounding) is skipped: the first
+  // edge that holds p and the nearest edge within reach are the same as over
+  // every edge.
+  const double tolerance = kEndpointEdgeTolerance * WorkspaceExtent(scene.workspace());
+  const double reach = std::max(tolerance, robot_radius) * (1.0 + 1e-9);
   for (size_t i = 0; i < e.num_edges(); ++i) {
     const Segment2 s = e.edge(i);
+    if (std::max({0.0, std::min(s.a.x, s.b.x) - p.x, p.x - std::max(s.a.x, s.b.x)}) >
+            reach ||
+        std::max({0.0, std::min(s.a.y, s.b.y) - p.y, p.y - std::max(s.a.y, s.b.y)}) >
+            reach) {
+      continue;
+    }
     if (PointOnSegment(p, s)) {
       return absl::InvalidArgumentError(absl::StrCat(field, ": lies on an edge of ",
                                                      scene_prefix, EdgeOwner(scene, i)));
@@ -225,7 +239,6 @@ absl::Status ValidateEndpoint(const Scene& scene, Point2 p, absl::string_view fi
       best_edge = i;
     }
   }
-  const double tolerance = kEndpointEdgeTolerance * WorkspaceExtent(scene.workspace());
   if (best <= tolerance) {
     return absl::InvalidArgumentError(
         absl::StrCat(field, ": lies on an edge of ", scene_prefix,

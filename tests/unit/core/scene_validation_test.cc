@@ -7,6 +7,7 @@
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <random>
 #include <string>
 #include <utility>
 #include <vector>
@@ -375,6 +376,92 @@ TEST(ValidateEndpoint, JustMoreThanRobotRadiusIsAccepted) {
   const Scene scene = Build(BoxScene());
   // (3.5, 5) is 0.5 from obstacles[0]'s edge x = 4 and farther from the rest.
   EXPECT_TRUE(ValidateEndpoint(scene, {3.5, 5}, "start", 0.4999).ok());
+}
+
+}  // namespace
+}  // namespace parapath
+
+namespace parapath {
+namespace {
+
+// A plain reference for ValidateEndpoint's checks of a finite point: every
+// ring edge and every scene edge looked at, no early outs, hypot distances.
+absl::Status ReferenceEndpointCheck(const Scene& scene, Point2 p, double robot_radius) {
+  auto cross = [](Point2 a, Point2 b, Point2 c) {
+    return (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
+  };
+  auto on = [&](Point2 a, Point2 b) {
+    return cross(a, b, p) == 0.0 && std::min(a.x, b.x) <= p.x &&
+           p.x <= std::max(a.x, b.x) && std::min(a.y, b.y) <= p.y &&
+           p.y <= std::max(a.y, b.y);
+  };
+  auto side = [&](const Polygon2& ring) {
+    bool inside = false, boundary = false;
+    for (size_t i = 0, j = ring.points.size() - 1; i < ring.points.size(); j = i++) {
+      const Point2 a = ring.points[j], b = ring.points[i];
+      boundary = boundary || on(a, b);
+      if ((a.y > p.y) != (b.y > p.y) &&
+          p.x < a.x + (p.y - a.y) * (b.x - a.x) / (b.y - a.y)) {
+        inside = !inside;
+      }
+    }
+    return boundary ? RingSide::kOnBoundary
+                    : (inside ? RingSide::kInside : RingSide::kOutside);
+  };
+  if (side(scene.workspace()) != RingSide::kInside)
+    return absl::InvalidArgumentError("ws");
+  for (const Polygon2& o : scene.obstacles()) {
+    if (side(o) == RingSide::kInside) return absl::InvalidArgumentError("obstacle");
+  }
+  double best = std::numeric_limits<double>::infinity();
+  for (size_t i = 0; i < scene.edges().num_edges(); ++i) {
+    const Segment2 s = scene.edges().edge(i);
+    if (on(s.a, s.b)) return absl::InvalidArgumentError(absl::StrCat("on ", i));
+    best = std::min(best, PointSegmentDistance(p, s));
+  }
+  if (best <= kEndpointEdgeTolerance * WorkspaceExtent(scene.workspace()) ||
+      (robot_radius > 0.0 && best <= robot_radius)) {
+    return absl::InvalidArgumentError("near");
+  }
+  return absl::OkStatus();
+}
+
+TEST(ValidateEndpoint, AgreesWithAPlainReferenceOnRandomScenesAndPoints) {
+  // Axis-aligned and slanted obstacles and walls on a grid of halves, points
+  // on the grid (many exactly on vertices and edges), near it, and free.
+  std::mt19937_64 rng(99);
+  std::uniform_int_distribution<int> cell(1, 38);
+  std::uniform_real_distribution<double> jitter(-1e-8, 1e-8);
+  int accepted = 0, rejected = 0;
+  for (int iter = 0; iter < 300; ++iter) {
+    std::vector<Polygon2> obstacles;
+    std::vector<Polyline2> walls;
+    for (int k = 0; k < 6; ++k) {
+      const double x = cell(rng) * 0.5, y = cell(rng) * 0.5;
+      obstacles.push_back(Polygon2{{{x, y}, {x + 0.5, y}, {x + 0.25, y + 0.5}}});
+      const double u = cell(rng) * 0.5, v = cell(rng) * 0.5;
+      walls.push_back(Polyline2{{{u, v}, {u + 1.0, v + 0.5}, {u + 1.0, v + 1.5}}});
+    }
+    const Scene scene =
+        Scene::Build(Polygon2{{{0, 0}, {21, 0}, {21, 21}, {0, 21}}}, obstacles, walls);
+    for (int q = 0; q < 20; ++q) {
+      Point2 p{cell(rng) * 0.5 + (q % 3 == 1 ? jitter(rng) : 0.0),
+               cell(rng) * 0.5 + (q % 3 == 2 ? jitter(rng) : 0.0)};
+      if (q % 5 == 0) {  // A point of an edge: its midpoint, exact here.
+        const Segment2 e = scene.edges().edge(rng() % scene.edges().num_edges());
+        p = 0.5 * (e.a + e.b);
+      }
+      const double radius = q % 4 == 0 ? 0.0 : 0.05 * (q % 4);
+      const absl::Status want = ReferenceEndpointCheck(scene, p, radius);
+      const absl::Status got = ValidateEndpoint(scene, p, "start", radius);
+      SCOPED_TRACE(absl::StrCat(iter, ": (", p.x, ", ", p.y, ") r ", radius, ": ",
+                                got.message(), " / ", want.message()));
+      EXPECT_EQ(got.ok(), want.ok());
+      (want.ok() ? accepted : rejected) += 1;
+    }
+  }
+  EXPECT_GT(accepted, 1000);
+  EXPECT_GT(rejected, 1000);
 }
 
 }  // namespace
