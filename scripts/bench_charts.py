@@ -257,13 +257,15 @@ def ompl_chart():
         groups.append(label + f"\n{len(sel)} queries")
         values.append([
             statistics.median(float(r["parapath_cpu_s"]) for r in sel) * 1e6,
+            statistics.median(float(r["first_found_cpu_s"]) for r in sel) * 1e6,
             statistics.median(float(r["ompl_cpu_s"]) for r in sel) * 1e6,
             statistics.median(float(r["ompl_s"]) + float(r["simplify_s"]) for r in solved) *
             1e6 if solved else None,
         ])
     grouped_bars("bench_ompl.svg",
                  "Median time per query: Parapath against OMPL RRT-Connect (log scale)",
-                 groups, ["Parapath Plan (CPU)", "RRT-Connect first path (CPU)",
+                 groups, ["Parapath SHORTEST (CPU)", "Parapath FIRST_FOUND (CPU)",
+                          "RRT-Connect first path (CPU)",
                           "RRT-Connect + simplifyMax (wall)"], values, "microseconds",
                  log=True, fmt="{:.0f}")
     groups, values = [], []
@@ -271,10 +273,11 @@ def ompl_chart():
     if sel:
         groups.append(f"feasible queries\n{len(sel)}")
         values.append([statistics.median(float(r["parapath_length"]) for r in sel),
+                       statistics.median(float(r["first_found_length"]) for r in sel),
                        statistics.median(float(r["ompl_length"]) for r in sel),
                        statistics.median(float(r["simplified_length"]) for r in sel)])
         grouped_bars("bench_ompl_length.svg", "Median path length (world units)", groups,
-                     ["Parapath parabola", "RRT-Connect first path",
+                     ["Parapath SHORTEST", "Parapath FIRST_FOUND", "RRT-Connect first path",
                       "RRT-Connect simplified"], values, "length", fmt="{:.1f}")
 
 
