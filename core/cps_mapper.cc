@@ -52,16 +52,13 @@ std::shared_ptr<const std::vector<SliceTrig>> TrigTable(uint32_t n) {
 QuerySlices::QuerySlices(const EdgeArrays& edges, const QueryFrame& frame,
                          uint32_t theta_slices)
     : n_(theta_slices), k_(frame.k()), trig_(TrigTable(theta_slices)) {
-  const EdgeArrays local = frame.ToFrame(edges);
   // The kernel's layout, once per query: the chains are frame-independent
   // (a stored scene carries them), only the coordinates are the frame's.
   slice_edges_ = edges.chains.vertex.empty() && edges.num_edges() > 0
-                     ? SliceEdges::Build(local, EdgeChains::Build(edges))
-                     : SliceEdges::Build(local, edges.chains);
-  // rho = 0 is the segment ST, (0, 0)-(1, 0) in the frame, in every slice.
-  for (size_t i = 0; i < local.num_edges() && straight_clear_; ++i) {
-    straight_clear_ = !SegmentsIntersect({{0.0, 0.0}, {1.0, 0.0}}, local.edge(i));
-  }
+                     ? SliceEdges::Build(edges, EdgeChains::Build(edges), frame)
+                     : SliceEdges::Build(edges, edges.chains, frame);
+  // rho = 0 is the segment ST in every slice.
+  straight_clear_ = slice_edges_.StraightClear();
 }
 
 CpsSlice QuerySlices::Map(uint32_t index, SliceScratch* scratch) const {

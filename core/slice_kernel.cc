@@ -182,23 +182,31 @@ SliceEdges SliceEdges::Build(const EdgeArrays& frame_edges) {
   return Build(frame_edges, EdgeChains::Build(frame_edges));
 }
 
-SliceEdges SliceEdges::Build(const EdgeArrays& frame_edges, const EdgeChains& chains) {
-  // Split the chains: lone edges go to the segment section.
+namespace {
+
+// SliceEdges::Build's one implementation: `vertex(v)` is vertex v's
+// coordinates in the query's frame.
+template <typename VertexFn>
+SliceEdges BuildSliceEdges(const EdgeChains& chains, VertexFn vertex) {
+  constexpr size_t kPad = SliceEdges::kPad;
+  constexpr size_t kBlock = SliceEdges::kBlock;
+  // Split the chains: a lone edge (a linked position between two unlinked
+  // ones) goes to the segment section; its end is the next position, which
+  // is not linked and so starts no lone edge itself.
   const size_t n = chains.size();
   std::vector<uint32_t> lone;  // stream positions of lone edges
-  std::vector<uint8_t> is_lone(n, 0);
+  size_t chain_slots = 0;
   for (size_t j = 0; j < n; ++j) {
     if (chains.link[j] != 0 && (j == 0 || chains.link[j - 1] == 0) &&
         (j + 1 >= n || chains.link[j + 1] == 0)) {
       lone.push_back(static_cast<uint32_t>(j));
-      is_lone[j] = 1;
-      if (j + 1 < n) is_lone[j + 1] = 1;
+      ++j;  // Its end.
+      continue;
     }
+    ++chain_slots;
   }
   auto round_up = [](size_t v) { return (v + kPad - 1) / kPad * kPad; };
   SliceEdges out;
-  size_t chain_slots = 0;
-  for (size_t j = 0; j < n; ++j) chain_slots += is_lone[j] == 0 ? 1 : 0;
   out.chain_pairs = round_up(chain_slots);
   out.seg_begin = out.chain_pairs + kPad;
   out.seg_pairs = round_up(lone.size());
@@ -207,10 +215,15 @@ SliceEdges SliceEdges::Build(const EdgeArrays& frame_edges, const EdgeChains& ch
   out.y.assign(slots, 0.0);
   out.link.assign(slots, 0);
   size_t c = 0;
-  for (size_t j = 0; j < n; ++j) {
-    if (is_lone[j] != 0) continue;
-    out.x[c] = frame_edges.x[chains.vertex[j]];
-    out.y[c] = frame_edges.y[chains.vertex[j]];
+  for (size_t j = 0, next_lone = 0; j < n; ++j) {
+    if (next_lone < lone.size() && lone[next_lone] == j) {
+      ++next_lone;
+      ++j;  // The lone edge and its end go to the segment section below.
+      continue;
+    }
+    const Point2 p = vertex(chains.vertex[j]);
+    out.x[c] = p.x;
+    out.y[c] = p.y;
     if (chains.link[j] != 0) {
       out.link[c] = ~uint64_t{0};
       ++out.num_edges;
@@ -220,32 +233,69 @@ SliceEdges SliceEdges::Build(const EdgeArrays& frame_edges, const EdgeChains& ch
   for (size_t i = 0; i < lone.size(); ++i) {
     const size_t a = out.seg_begin + i;
     const size_t b = a + out.seg_pairs;
-    out.x[a] = frame_edges.x[chains.vertex[lone[i]]];
-    out.y[a] = frame_edges.y[chains.vertex[lone[i]]];
-    out.x[b] = frame_edges.x[chains.vertex[lone[i] + 1]];
-    out.y[b] = frame_edges.y[chains.vertex[lone[i] + 1]];
+    const Point2 pa = vertex(chains.vertex[lone[i]]);
+    const Point2 pb = vertex(chains.vertex[lone[i] + 1]);
+    out.x[a] = pa.x;
+    out.y[a] = pa.y;
+    out.x[b] = pb.x;
+    out.y[b] = pb.y;
     out.link[a] = ~uint64_t{0};
     ++out.num_edges;
   }
-  constexpr double kInf = std::numeric_limits<double>::infinity();
-  auto add_boxes = [&](size_t begin, size_t end) {
+  // Per block of pairs: the box of its edges' ends (the pair starting at slot
+  // j ends at slot j + far; far is 1 in the chains, seg_pairs in the segments).
+  out.boxes.reserve(4 * (out.chain_pairs + out.seg_pairs) / kBlock + 8);
+  auto add_boxes = [&](size_t begin, size_t end, size_t far) {
     for (size_t b = begin; b < end; b += kBlock) {
-      double box[4] = {kInf, -kInf, kInf, -kInf};
+      double x0 = kInf, x1 = -kInf, y0 = kInf, y1 = -kInf;
       for (size_t j = b; j < std::min(end, b + kBlock); ++j) {
         if (out.link[j] == 0) continue;
-        for (const size_t v : {j, out.far_end(j)}) {
-          box[0] = std::min(box[0], out.x[v]);
-          box[1] = std::max(box[1], out.x[v]);
-          box[2] = std::min(box[2], out.y[v]);
-          box[3] = std::max(box[3], out.y[v]);
-        }
+        x0 = std::min({x0, out.x[j], out.x[j + far]});
+        x1 = std::max({x1, out.x[j], out.x[j + far]});
+        y0 = std::min({y0, out.y[j], out.y[j + far]});
+        y1 = std::max({y1, out.y[j], out.y[j + far]});
       }
-      out.boxes.insert(out.boxes.end(), box, box + 4);
+      out.boxes.insert(out.boxes.end(), {x0, x1, y0, y1});
     }
   };
-  add_boxes(0, out.chain_pairs);
-  add_boxes(out.seg_begin, out.seg_begin + out.seg_pairs);
+  add_boxes(0, out.chain_pairs, 1);
+  add_boxes(out.seg_begin, out.seg_begin + out.seg_pairs, out.seg_pairs);
   return out;
+}
+
+}  // namespace
+
+SliceEdges SliceEdges::Build(const EdgeArrays& frame_edges, const EdgeChains& chains) {
+  return BuildSliceEdges(chains, [&](uint32_t v) {
+    return Point2{frame_edges.x[v], frame_edges.y[v]};
+  });
+}
+
+SliceEdges SliceEdges::Build(const EdgeArrays& world_edges, const EdgeChains& chains,
+                             const QueryFrame& frame) {
+  return BuildSliceEdges(chains, [&](uint32_t v) {
+    return frame.ToFrame(Point2{world_edges.x[v], world_edges.y[v]});
+  });
+}
+
+bool SliceEdges::StraightClear() const {
+  // Every edge once: the chains' pairs (j, j + 1), then the segments' pairs
+  // (j, j + seg_pairs). ST is (0, 0)-(1, 0): an edge with both ends strictly on
+  // one side of the x axis cannot meet it (Orientation against ST is the sign
+  // of y' exactly), so only the others take the exact test.
+  auto clear = [&](size_t begin, size_t end, size_t far) {
+    for (size_t j = begin; j < end; ++j) {
+      if (link[j] == 0) continue;
+      const double ya = y[j];
+      const double yb = y[j + far];
+      if ((ya > 0.0 && yb > 0.0) || (ya < 0.0 && yb < 0.0)) continue;
+      if (SegmentsIntersect({{0.0, 0.0}, {1.0, 0.0}}, {{x[j], ya}, {x[j + far], yb}})) {
+        return false;
+      }
+    }
+    return true;
+  };
+  return clear(0, chain_pairs, 1) && clear(seg_begin, seg_begin + seg_pairs, seg_pairs);
 }
 
 namespace {

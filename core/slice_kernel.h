@@ -43,6 +43,7 @@
 
 #include "core/geometry.h"
 #include "core/interval_set.h"
+#include "core/query_frame.h"
 #include "core/scene.h"
 
 namespace parapath {
@@ -123,6 +124,17 @@ struct SliceEdges {
                                         const EdgeChains& chains);
   // The same with frame_edges.chains, or chains built here when it has none.
   [[nodiscard]] static SliceEdges Build(const EdgeArrays& frame_edges);
+  // The same from edges in world coordinates, each vertex taken to the frame
+  // as it is laid out (QueryFrame::ToFrame, so bit for bit the layout of
+  // Build(frame.ToFrame(world_edges), chains)), without the intermediate
+  // arrays.
+  [[nodiscard]] static SliceEdges Build(const EdgeArrays& world_edges,
+                                        const EdgeChains& chains,
+                                        const QueryFrame& frame);
+
+  // True when no edge meets the segment ST, (0, 0)-(1, 0) in the frame: rho = 0
+  // in every slice (Cps::straight_clear). Exact (SegmentsIntersect).
+  [[nodiscard]] bool StraightClear() const;
 };
 
 // Reusable buffers for MapSlice; one per thread.

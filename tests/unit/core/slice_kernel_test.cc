@@ -5,6 +5,8 @@
 #include "core/slice_kernel.h"
 
 #include <algorithm>
+#include <array>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -13,6 +15,7 @@
 #include <random>
 #include <vector>
 
+#include "core/query_frame.h"
 #include "gtest/gtest.h"
 
 namespace parapath {
@@ -203,6 +206,67 @@ TEST(MapSlice, EqualsTheClearSetOfEveryEdgeBitForBit) {
   // Many slices (a quarter here) must have ends inside (0, 1), or the
   // comparison proves little.
   EXPECT_GT(interior, 20 * 720 / 5);
+}
+
+TEST(SliceEdges, BuildFromWorldEdgesIsTheLayoutOfTheFrameEdges) {
+  // Build(world, chains, frame) transforms each vertex as it lays it out; it
+  // must give bit for bit the layout of Build(frame.ToFrame(world), chains),
+  // every edge exactly once, and the straight test of every edge.
+  const Polygon2 workspace{{{-10, -10}, {10, -10}, {10, 10}, {-10, 10}}};
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> pos(-1.5, 2.5);
+  int straight_clear = 0, straight_blocked = 0;
+  for (uint32_t seed = 1; seed <= 40; ++seed) {
+    const EdgeArrays world = RandomFrameEdges(seed);
+    const EdgeChains chains = EdgeChains::Build(world);
+    // Half the frames along the x axis (the seed-%-4 scenes' edges through S,
+    // T and on ST stay so), half random.
+    const Point2 start = seed % 2 == 0 ? Point2{0, 0} : Point2{pos(rng), pos(rng)};
+    // Every third random frame is short, so that ST is often clear.
+    const Point2 goal = seed % 2 == 0   ? Point2{1, 0}
+                        : seed % 3 == 0 ? start + Point2{0.02, 0.01}
+                                        : Point2{pos(rng), pos(rng)};
+    const QueryFrame frame = QueryFrame::Create(start, goal, workspace);
+    const EdgeArrays local = frame.ToFrame(world);
+    const SliceEdges want = SliceEdges::Build(local, chains);
+    const SliceEdges got = SliceEdges::Build(world, chains, frame);
+    SCOPED_TRACE(seed);
+    ASSERT_EQ(got.x.size(), want.x.size());
+    for (size_t i = 0; i < got.x.size(); ++i) {
+      ASSERT_EQ(std::bit_cast<uint64_t>(got.x[i]), std::bit_cast<uint64_t>(want.x[i]))
+          << i;
+      ASSERT_EQ(std::bit_cast<uint64_t>(got.y[i]), std::bit_cast<uint64_t>(want.y[i]))
+          << i;
+    }
+    EXPECT_EQ(got.link, want.link);
+    EXPECT_EQ(got.boxes, want.boxes);
+    EXPECT_EQ(got.chain_pairs, want.chain_pairs);
+    EXPECT_EQ(got.seg_begin, want.seg_begin);
+    EXPECT_EQ(got.seg_pairs, want.seg_pairs);
+    EXPECT_EQ(got.num_edges, local.num_edges());
+    // Every edge once: the linked pairs, as segments, are the frame's edges.
+    std::vector<std::array<double, 4>> pairs, edges;
+    for (size_t j = 0; j < got.link.size(); ++j) {
+      if (got.link[j] == 0) continue;
+      const size_t k = got.far_end(j);
+      pairs.push_back({got.x[j], got.y[j], got.x[k], got.y[k]});
+    }
+    for (size_t i = 0; i < local.num_edges(); ++i) {
+      const Segment2 e = local.edge(i);
+      edges.push_back({e.a.x, e.a.y, e.b.x, e.b.y});
+    }
+    std::sort(pairs.begin(), pairs.end());
+    std::sort(edges.begin(), edges.end());
+    EXPECT_EQ(pairs, edges);
+    bool clear = true;
+    for (size_t i = 0; i < local.num_edges(); ++i) {
+      clear = clear && !SegmentsIntersect({{0.0, 0.0}, {1.0, 0.0}}, local.edge(i));
+    }
+    EXPECT_EQ(got.StraightClear(), clear);
+    (clear ? straight_clear : straight_blocked) += 1;
+  }
+  EXPECT_GT(straight_clear, 3);
+  EXPECT_GT(straight_blocked, 3);
 }
 
 TEST(MapSlice, ScalarAndVectorCodeAgreeBitForBit) {
