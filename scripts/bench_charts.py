@@ -130,11 +130,22 @@ def grouped_bars(name, title, groups, series, values, unit, log=False, fmt="{:.3
             svg.text(left + gi * gw + gw / 2, height - bottom + 16 + 14 * li, ln, "middle")
     svg.line(left, y_of(lo) if log else y_of(0), width - right,
              y_of(lo) if log else y_of(0), "#333")
-    for si, s in enumerate(series):
-        x = left + si * 170
-        svg.add(f'<rect x="{x}" y="{height - 24}" width="12" height="12" '
-                f'fill="{COLORS[si % len(COLORS)]}"/>')
-        svg.text(x + 16, height - 14, s)
+    # Legend: items left to right, wrapped into a second row when they would
+    # run past the right edge (about 6.5 px a character at font size 12).
+    advances = [16 + 6.5 * len(s) + 24 for s in series]
+    rows, x = [[]], left
+    for si, adv in enumerate(advances):
+        if rows[-1] and x + adv - 24 > width - right:
+            rows.append([])
+            x = left
+        rows[-1].append((si, x))
+        x += adv
+    for ri, row in enumerate(rows):
+        y = height - 24 - 18 * (len(rows) - 1 - ri)
+        for si, x in row:
+            svg.add(f'<rect x="{x:.0f}" y="{y}" width="12" height="12" '
+                    f'fill="{COLORS[si % len(COLORS)]}"/>')
+            svg.text(x + 16, y + 10, series[si])
     svg.save(name)
 
 
