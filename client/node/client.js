@@ -4,6 +4,12 @@
 //   node client/node/client.js --server HOST:PORT plan REQUEST.json   prints the PlanResponse
 //   node client/node/client.js --server HOST:PORT health [--service NAME]
 //
+// Security, as the C++ CLI names it: --tls-ca CA.pem connects over TLS
+// trusting those CAs (--tls-cert and --tls-key add a client certificate for
+// mutual TLS, --tls-server-name the name the server's certificate must carry),
+// and --auth-token-file FILE sends the bearer token on its first line (neither
+// blank nor a '#' comment) with every call.
+//
 // Install its two packages first (pinned in package.json and package-lock.json):
 // `npm ci` in client/node/, which scripts/install-node-deps.sh does. There is
 // no code generation: @grpc/proto-loader reads the protos at start-up from
@@ -24,7 +30,7 @@
 // 0.05 s to 1 s, the same policy as the C++ client library's
 // kRetryServiceConfig. All Planner calls are idempotent.
 //
-// As a module: readRequest(), plan(), checkHealth().
+// As a module: readRequest(), plan(), checkHealth(), connectionFrom().
 
 'use strict';
 
@@ -116,30 +122,67 @@ function deadline(timeoutSeconds) {
   return new Date(Date.now() + timeoutSeconds * 1000);
 }
 
+// How calls reach the server: channel credentials, channel options and call
+// metadata. From the security flags (fields tlsCa, tlsCert, tlsKey,
+// tlsServerName, authTokenFile: file paths and a name, or null); none given:
+// plaintext, no metadata. A file that cannot be read, a token file without a
+// token, or a certificate without its key is an InputError naming the flag.
+function connectionFrom(flags = {}) {
+  const read = (flag, file) => {
+    try {
+      return fs.readFileSync(file);
+    } catch (e) {
+      throw new InputError(`${flag} ${file}: cannot read: ${e.message}`);
+    }
+  };
+  if (!flags.tlsCert !== !flags.tlsKey) {
+    throw new InputError('--tls-cert and --tls-key go together (mutual TLS)');
+  }
+  const options = { ...CHANNEL_OPTIONS };
+  let credentials = grpc.credentials.createInsecure();
+  if (flags.tlsCa || flags.tlsCert || flags.tlsServerName) {
+    credentials = grpc.credentials.createSsl(
+      flags.tlsCa ? read('--tls-ca', flags.tlsCa) : null,
+      flags.tlsKey ? read('--tls-key', flags.tlsKey) : null,
+      flags.tlsCert ? read('--tls-cert', flags.tlsCert) : null);
+    if (flags.tlsServerName) options['grpc.ssl_target_name_override'] = flags.tlsServerName;
+  }
+  const metadata = new grpc.Metadata();
+  if (flags.authTokenFile) {
+    const text = read('--auth-token-file', flags.authTokenFile).toString('utf8');
+    const token = text.split(/\r?\n/).map((l) => l.trim()).find((l) => l && !l.startsWith('#'));
+    if (!token) throw new InputError(`--auth-token-file ${flags.authTokenFile}: holds no token`);
+    metadata.set('authorization', `Bearer ${token}`);
+  }
+  return { credentials, options, metadata };
+}
+
 // Calls Planner.PlanPath with a request object (proto or lowerCamelCase field
 // names, as the JSON files have them); resolves to the PlanResponse object.
-function plan(address, request, timeoutSeconds = 30) {
+function plan(address, request, timeoutSeconds = 30, connection = connectionFrom()) {
   const Planner = loadPlanner();
-  const client = new Planner(address, grpc.credentials.createInsecure(), CHANNEL_OPTIONS);
+  const client = new Planner(address, connection.credentials, connection.options);
   return new Promise((resolve, reject) => {
-    client.PlanPath(request, { deadline: deadline(timeoutSeconds) }, (err, response) => {
-      client.close();
-      if (err) reject(err);
-      else resolve(response);
-    });
+    client.PlanPath(request, connection.metadata, { deadline: deadline(timeoutSeconds) },
+      (err, response) => {
+        client.close();
+        if (err) reject(err);
+        else resolve(response);
+      });
   });
 }
 
 // Calls grpc.health.v1.Health.Check; resolves to the status name, e.g. "SERVING".
-function checkHealth(address, service = '', timeoutSeconds = 30) {
+function checkHealth(address, service = '', timeoutSeconds = 30, connection = connectionFrom()) {
   const Health = loadHealth();
-  const client = new Health(address, grpc.credentials.createInsecure(), CHANNEL_OPTIONS);
+  const client = new Health(address, connection.credentials, connection.options);
   return new Promise((resolve, reject) => {
-    client.Check({ service }, { deadline: deadline(timeoutSeconds) }, (err, response) => {
-      client.close();
-      if (err) reject(err);
-      else resolve(response.status);
-    });
+    client.Check({ service }, connection.metadata, { deadline: deadline(timeoutSeconds) },
+      (err, response) => {
+        client.close();
+        if (err) reject(err);
+        else resolve(response.status);
+      });
   });
 }
 
@@ -175,7 +218,9 @@ function camelCase(name) {
 
 class InputError extends Error {}
 
-const USAGE = `usage: client.js --server HOST:PORT [--timeout SECONDS] COMMAND
+const USAGE = `usage: client.js --server HOST:PORT [--timeout SECONDS] [--tls-ca CA.pem]
+                 [--tls-cert CERT.pem --tls-key KEY.pem] [--tls-server-name NAME]
+                 [--auth-token-file FILE] COMMAND
 
 commands:
   plan REQUEST.json        plan one request; print the PlanResponse JSON
@@ -183,7 +228,9 @@ commands:
 `;
 
 function parseArgs(argv) {
-  const args = { server: null, timeout: 30, service: '', positional: [] };
+  const args = {
+    server: null, timeout: 30, service: '', positional: [], tls: {},
+  };
   for (let i = 0; i < argv.length; ++i) {
     const a = argv[i];
     const value = () => {
@@ -193,6 +240,11 @@ function parseArgs(argv) {
     if (a === '--server') args.server = value();
     else if (a === '--timeout') args.timeout = Number(value());
     else if (a === '--service') args.service = value();
+    else if (a === '--tls-ca') args.tls.tlsCa = value();
+    else if (a === '--tls-cert') args.tls.tlsCert = value();
+    else if (a === '--tls-key') args.tls.tlsKey = value();
+    else if (a === '--tls-server-name') args.tls.tlsServerName = value();
+    else if (a === '--auth-token-file') args.tls.authTokenFile = value();
     else if (a === '-h' || a === '--help') args.help = true;
     else if (a.startsWith('-')) throw new Error(`unknown flag ${a}`);
     else args.positional.push(a);
@@ -219,6 +271,14 @@ async function main(argv) {
     process.stdout.write(USAGE);
     return EXIT_OK;
   }
+  let connection;
+  try {
+    connection = connectionFrom(args.tls);
+  } catch (e) {
+    if (!(e instanceof InputError)) throw e;
+    process.stderr.write(`client.js: ${e.message}\n`);
+    return EXIT_BAD_INPUT;
+  }
   try {
     if (args.command === 'plan') {
       let request;
@@ -232,11 +292,11 @@ async function main(argv) {
         process.stderr.write(`client.js: ${args.request}: ${e.message}\n`);
         return EXIT_ERROR;
       }
-      const response = await plan(args.server, request, args.timeout);
+      const response = await plan(args.server, request, args.timeout, connection);
       process.stdout.write(JSON.stringify(response, null, 1) + '\n');
       return EXIT_OK;
     }
-    const status = await checkHealth(args.server, args.service, args.timeout);
+    const status = await checkHealth(args.server, args.service, args.timeout, connection);
     process.stdout.write(status + '\n');
     return status === 'SERVING' ? EXIT_OK : EXIT_ERROR;
   } catch (e) {
@@ -248,8 +308,8 @@ async function main(argv) {
 }
 
 module.exports = {
-  loadPlanner, loadHealth, readRequest, plan, checkHealth, LOADER_OPTIONS, SERVICE_CONFIG,
-  CHANNEL_OPTIONS,
+  loadPlanner, loadHealth, readRequest, plan, checkHealth, connectionFrom, LOADER_OPTIONS,
+  SERVICE_CONFIG, CHANNEL_OPTIONS,
 };
 
 if (require.main === module) {

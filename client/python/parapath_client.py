@@ -5,6 +5,12 @@
     parapath_client.py --server HOST:PORT health [--service NAME]
     parapath_client.py --server HOST:PORT services            lists services (reflection)
 
+Security, as the C++ CLI names it: --tls-ca CA.pem connects over TLS trusting
+those CAs (--tls-cert and --tls-key add a client certificate for mutual TLS,
+--tls-server-name the name the server's certificate must carry), and
+--auth-token-file FILE sends the bearer token on its first line (neither blank
+nor a '#' comment) with every call.
+
 Run it with Debian's /usr/bin/python3 (packages python3-grpcio and
 python3-protobuf); nothing else is needed. The generated stubs are not in the
 source tree: the build writes them to build/python/ (client/python/CMakeLists.txt):
@@ -18,7 +24,8 @@ grpc, so that they do not shadow the grpc package itself. The stubs folder is
 --stubs DIR, else $PARAPATH_PYTHON_STUBS, else <repo>/build/python.
 
 As a module: call load_stubs(folder) once, then plan(), check_health() and
-list_services() take a grpc.Channel; insecure_channel(address) makes one with
+list_services() take a grpc.Channel (and a bearer token, token=); insecure_channel(address)
+and tls_channel(address, ca, cert, key, server_name) make one with
 SERVICE_CONFIG, which retries every parapath.v1.Planner call that ends
 UNAVAILABLE (a replica behind a load balancer that died or is draining) up to
 5 attempts with backoff from 0.05 s to 1 s, as the C++ client library does
@@ -117,6 +124,57 @@ def insecure_channel(address):
     return grpc.insecure_channel(address, options=CHANNEL_OPTIONS)
 
 
+def tls_channel(address, ca=None, cert=None, key=None, server_name=None):
+    """A TLS channel to address with CHANNEL_OPTIONS: trusting the PEM CA
+    certificates `ca` (bytes; None: the system's roots), with the client
+    certificate chain `cert` and its key `key` for mutual TLS (both or neither),
+    and checking the server's certificate for `server_name` when given."""
+    options = list(CHANNEL_OPTIONS)
+    if server_name:
+        options.append(("grpc.ssl_target_name_override", server_name))
+    credentials = grpc.ssl_channel_credentials(root_certificates=ca, private_key=key,
+                                               certificate_chain=cert)
+    return grpc.secure_channel(address, credentials, options=options)
+
+
+class FlagError(Exception):
+    """A security flag's file cannot be used; the message names the flag."""
+
+
+def read_flag_file(flag, path):
+    """The bytes of the file of `flag`, or FlagError naming the flag and path."""
+    try:
+        with open(path, "rb") as f:
+            return f.read()
+    except OSError as e:
+        raise FlagError(f"{flag} {path}: cannot read: {e.strerror}") from None
+
+
+def read_token_file(path):
+    """The bearer token of a token file: its first line that is neither blank
+    nor a '#' comment, stripped (a server's token file works too)."""
+    text = read_flag_file("--auth-token-file", path).decode("utf-8", "replace")
+    for line in text.splitlines():
+        line = line.strip()
+        if line and not line.startswith("#"):
+            return line
+    raise FlagError(f"--auth-token-file {path}: holds no token")
+
+
+def channel_from_args(args):
+    """The channel the flags ask for: TLS when any --tls-* flag is given."""
+    if (args.tls_cert is None) != (args.tls_key is None):
+        raise FlagError("--tls-cert and --tls-key go together (mutual TLS)")
+    if args.tls_ca or args.tls_cert or args.tls_server_name:
+        return tls_channel(
+            args.server,
+            ca=read_flag_file("--tls-ca", args.tls_ca) if args.tls_ca else None,
+            cert=read_flag_file("--tls-cert", args.tls_cert) if args.tls_cert else None,
+            key=read_flag_file("--tls-key", args.tls_key) if args.tls_key else None,
+            server_name=args.tls_server_name)
+    return insecure_channel(args.server)
+
+
 def read_request(path):
     """Reads a PlanRequest from a JSON file (proto or lowerCamelCase names).
     Raises OSError, or json_format.ParseError naming the file."""
@@ -137,24 +195,32 @@ def to_json(message):
                                      including_default_value_fields=True, indent=1)
 
 
-def plan(channel, request, timeout=None):
+def token_metadata(token):
+    """Call metadata carrying a bearer token (None: no metadata)."""
+    return (("authorization", "Bearer " + token),) if token else None
+
+
+def plan(channel, request, timeout=None, token=None):
     """Calls Planner.PlanPath; returns the PlanResponse or raises grpc.RpcError."""
-    return planner_pb2_grpc.PlannerStub(channel).PlanPath(request, timeout=timeout)
+    return planner_pb2_grpc.PlannerStub(channel).PlanPath(
+        request, timeout=timeout, metadata=token_metadata(token))
 
 
-def check_health(channel, service="", timeout=None):
+def check_health(channel, service="", timeout=None, token=None):
     """Calls grpc.health.v1.Health.Check; returns the status name, e.g. "SERVING"."""
     response = health_pb2_grpc.HealthStub(channel).Check(
-        health_pb2.HealthCheckRequest(service=service), timeout=timeout)
+        health_pb2.HealthCheckRequest(service=service), timeout=timeout,
+        metadata=token_metadata(token))
     return health_pb2.HealthCheckResponse.ServingStatus.Name(response.status)
 
 
-def list_services(channel, timeout=None):
+def list_services(channel, timeout=None, token=None):
     """Lists the server's services through reflection v1alpha, sorted."""
     stub = reflection_pb2_grpc.ServerReflectionStub(channel)
     requests = iter([reflection_pb2.ServerReflectionRequest(list_services="")])
     names = []
-    for response in stub.ServerReflectionInfo(requests, timeout=timeout):
+    for response in stub.ServerReflectionInfo(requests, timeout=timeout,
+                                              metadata=token_metadata(token)):
         if response.HasField("error_response"):
             raise RuntimeError("reflection: " + response.error_response.error_message)
         names.extend(s.name for s in response.list_services_response.service)
@@ -172,6 +238,16 @@ def _parse_args(argv):
                              f"else {DEFAULT_STUBS})")
     parser.add_argument("--timeout", type=float, default=30.0, metavar="SECONDS",
                         help="deadline of each call (default: %(default)s)")
+    parser.add_argument("--tls-ca", default=None, metavar="CA.pem",
+                        help="connect with TLS, trusting the CA certificates in this file")
+    parser.add_argument("--tls-cert", default=None, metavar="CERT.pem",
+                        help="client certificate for mutual TLS (with --tls-key)")
+    parser.add_argument("--tls-key", default=None, metavar="KEY.pem",
+                        help="private key of --tls-cert")
+    parser.add_argument("--tls-server-name", default=None, metavar="NAME",
+                        help="name the server's certificate must carry (implies TLS)")
+    parser.add_argument("--auth-token-file", default=None, metavar="FILE",
+                        help="send the bearer token in this file with every call")
     commands = parser.add_subparsers(dest="command", required=True)
     plan_cmd = commands.add_parser("plan", help="plan one request; print the PlanResponse")
     plan_cmd.add_argument("request", metavar="REQUEST.json", help="PlanRequest JSON file")
@@ -189,7 +265,13 @@ def main(argv=None):
     except StubsNotFound as e:
         print(f"parapath_client: {e}", file=sys.stderr)
         return EXIT_ERROR
-    with insecure_channel(args.server) as channel:
+    try:
+        token = read_token_file(args.auth_token_file) if args.auth_token_file else None
+        channel = channel_from_args(args)
+    except FlagError as e:
+        print(f"parapath_client: {e}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    with channel:
         try:
             if args.command == "plan":
                 try:
@@ -200,13 +282,14 @@ def main(argv=None):
                 except json_format.ParseError as e:
                     print(f"parapath_client: {e}", file=sys.stderr)
                     return EXIT_BAD_INPUT
-                print(to_json(plan(channel, request, timeout=args.timeout)))
+                print(to_json(plan(channel, request, timeout=args.timeout, token=token)))
                 return EXIT_OK
             if args.command == "health":
-                status = check_health(channel, args.service, timeout=args.timeout)
+                status = check_health(channel, args.service, timeout=args.timeout,
+                                      token=token)
                 print(status)
                 return EXIT_OK if status == "SERVING" else EXIT_ERROR
-            for name in list_services(channel, timeout=args.timeout):
+            for name in list_services(channel, timeout=args.timeout, token=token):
                 print(name)
             return EXIT_OK
         except grpc.RpcError as e:

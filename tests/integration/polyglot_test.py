@@ -15,6 +15,11 @@ select_seconds):
 The services seen through reflection must include parapath.v1.Planner,
 grpc.health.v1.Health and grpc.reflection.v1alpha.ServerReflection.
 
+Python and Node then talk to a second server with TLS (--tls-cert, --tls-key)
+and a bearer token (--auth-token-file), certificates made here with openssl:
+with --tls-ca and --auth-token-file the plan must equal the CLI's; without the
+token it must fail UNAUTHENTICATED; trusting another CA it must fail.
+
 Each output is normalised through the Python stubs (json_format.Parse accepts
 proto and lowerCamelCase names, 64-bit integers as strings and null, the forms
 buf curl and proto-loader print) and compared field by field, doubles to a
@@ -67,11 +72,11 @@ def run(argv, what):
 class Server:
     """parapath_server --listen 127.0.0.1:0 as a child; .address once serving."""
 
-    def __init__(self, binary):
+    def __init__(self, binary, extra=()):
         self.log = tempfile.TemporaryFile(mode="w+")
         self.proc = subprocess.Popen(
             [binary, "--listen", "127.0.0.1:0", "--threads", "2", "--log-level", "warn",
-             "--shutdown-grace-ms", "2000"],
+             "--shutdown-grace-ms", "2000", *extra],
             stdout=subprocess.PIPE, stderr=self.log, text=True)
         found = []
 
@@ -184,6 +189,91 @@ def node_plan(args, address, request):
                 "--server", address, "plan", request], "node client plan")
 
 
+def client_argv(args, address, *rest):
+    """The Python or Node sample's command line (security flags in `rest`)."""
+    if args.client == "python":
+        return [sys.executable, os.path.join(args.repo, "client/python/parapath_client.py"),
+                "--stubs", args.stubs, "--server", address, *rest]
+    return [args.node, os.path.join(args.repo, "client/node/client.js"), "--server", address,
+            *rest]
+
+
+def make_certificates(folder):
+    """ca.pem, other_ca.pem, and server.pem/server.key signed by ca for
+    localhost and 127.0.0.1, made with the openssl program; and token.txt."""
+    def openssl(*argv):
+        run(["openssl", *argv], "openssl " + argv[0])
+
+    for ca in ("ca", "other_ca"):
+        openssl("req", "-x509", "-newkey", "ec", "-pkeyopt", "ec_paramgen_curve:prime256v1",
+                "-nodes", "-days", "1", "-keyout", os.path.join(folder, ca + ".key"),
+                "-out", os.path.join(folder, ca + ".pem"), "-subj", "/CN=parapath-test-" + ca,
+                "-addext", "basicConstraints=critical,CA:TRUE",
+                "-addext", "keyUsage=critical,keyCertSign,cRLSign")
+    with open(os.path.join(folder, "server.ext"), "w", encoding="utf-8") as f:
+        f.write("subjectAltName=DNS:localhost,IP:127.0.0.1\nextendedKeyUsage=serverAuth\n")
+    openssl("req", "-newkey", "ec", "-pkeyopt", "ec_paramgen_curve:prime256v1", "-nodes",
+            "-keyout", os.path.join(folder, "server.key"),
+            "-out", os.path.join(folder, "server.csr"), "-subj", "/CN=parapath-test-server")
+    openssl("x509", "-req", "-days", "1", "-in", os.path.join(folder, "server.csr"),
+            "-CA", os.path.join(folder, "ca.pem"), "-CAkey", os.path.join(folder, "ca.key"),
+            "-CAcreateserial", "-out", os.path.join(folder, "server.pem"),
+            "-extfile", os.path.join(folder, "server.ext"))
+    with open(os.path.join(folder, "token.txt"), "w", encoding="utf-8") as f:
+        f.write("# polyglot test token\npolyglot-test-token-0123456789abcdef\n")
+
+
+def secure_test(args, stubs):
+    """The sample against a TLS server that wants a bearer token."""
+    failures = []
+    if not shutil.which("openssl"):
+        print("SKIP secure part: no `openssl` on PATH (scripts/install-deps.sh installs it)")
+        return failures
+    folder = tempfile.mkdtemp(prefix="parapath-polyglot-")
+    try:
+        make_certificates(folder)
+        at = lambda name: os.path.join(folder, name)  # noqa: E731
+        server = Server(args.server_bin, ("--tls-cert", at("server.pem"),
+                                          "--tls-key", at("server.key"),
+                                          "--auth-token-file", at("token.txt")))
+        try:
+            address = server.address
+            request = os.path.join(args.repo, "examples", "two_boxes.request.json")
+            want = normalise(run([args.cli, "plan", request], "parapath plan"), stubs,
+                             "parapath plan two_boxes")
+            tls = ("--tls-ca", at("ca.pem"))
+            token = ("--auth-token-file", at("token.txt"))
+            got = normalise(run(client_argv(args, address, *tls, *token, "plan", request),
+                                f"{args.client} client plan over TLS with a token"),
+                            stubs, f"{args.client} two_boxes over TLS")
+            diff = differences(want, got)
+            if diff:
+                failures.append(f"{args.client} over TLS with a token differs from "
+                                f"`parapath plan`:\n    " + "\n    ".join(diff))
+            else:
+                print(f"ok   {args.client} PlanPath over TLS with a bearer token: "
+                      f"{got['status']}, the same as parapath plan")
+            for what, flags, expect in (
+                    ("without the token", tls, "UNAUTHENTICATED"),
+                    ("trusting another CA", ("--tls-ca", at("other_ca.pem"), *token),
+                     "UNAVAILABLE")):
+                proc = subprocess.run(client_argv(args, address, *flags, "plan", request),
+                                      capture_output=True, text=True,
+                                      timeout=CALL_TIMEOUT_S)
+                if proc.returncode == 0 or expect not in proc.stderr:
+                    failures.append(f"{args.client} {what}: exit {proc.returncode}, stderr "
+                                    f"{proc.stderr.strip()!r}; want a failure with {expect}")
+                else:
+                    print(f"ok   {args.client} {what}: refused ({expect})")
+        finally:
+            code = server.stop()
+        if code != 0:
+            failures.append(f"TLS parapath_server exited {code} on SIGTERM, want 0")
+    finally:
+        shutil.rmtree(folder, ignore_errors=True)
+    return failures
+
+
 def buf_curl(args, address, *rest):
     return run([args.buf, "curl", "--protocol", "grpc", "--http2-prior-knowledge", *rest,
                 f"http://{address}" if "--list-services" in rest else
@@ -281,6 +371,8 @@ def test(args, stubs):
         code = server.stop()
     if code != 0:
         failures.append(f"parapath_server exited {code} on SIGTERM, want 0")
+    if args.client in ("python", "node"):
+        failures.extend(secure_test(args, stubs))
     return failures
 
 
