@@ -291,122 +291,110 @@ class CpsStreamCall final : public StreamCall<v1::CpsChunk> {
   size_t next_ = 0;         // GUARDED_BY(order_mu_): first slice not yet queued.
 };
 
-// PlanBatch: one PlanResponse per query, in input order.
-class BatchCall final : public StreamCall<v1::PlanResponse> {
- public:
-  BatchCall(PlannerService* service, grpc::CallbackServerContext* context,
-            const v1::PlanBatchRequest* request)
-      : StreamCall(service, context, "PlanBatch"), request_(request) {}
+// What PlanBatch and PlanBatch3 differ in: the message and core types, how a
+// query is converted and planned, and what the call record counts.
+struct Batch2D {
+  using Request = v1::PlanBatchRequest;
+  using Response = v1::PlanResponse;
+  using Scene = parapath::Scene;
+  static constexpr const char* kRpc = "PlanBatch";
 
-  void Start() {
-    if (absl::Status s = Admit(); !s.ok()) {
-      Close(s);
-      return;
-    }
-    service_->call_pool()->Schedule([this] { Close(Produce()); });
+  static absl::StatusOr<RequestOptions> Options(const Request& request) {
+    return OptionsFromProto(request.options());
   }
-
- private:
-  absl::Status Produce() {
-    if (absl::Status s = stop().Check(); !s.ok()) return s;
-    const int count = request_->queries_size();
-    record().queries = static_cast<size_t>(count);
-    if (static_cast<size_t>(count) > service_->config().max_batch_queries) {
-      return absl::ResourceExhaustedError(
-          absl::StrCat("queries: ", count, " queries, over this server's limit of ",
-                       service_->config().max_batch_queries, " (--max-batch-queries)"));
-    }
-    absl::StatusOr<RequestOptions> options = OptionsFromProto(request_->options());
-    if (!options.ok()) return options.status();
-    if (options->plan.theta_slices > service_->config().max_slices) {
-      return absl::ResourceExhaustedError(
-          absl::StrCat("options.theta_slices: ", options->plan.theta_slices,
-                       " is over this server's limit of ", service_->config().max_slices,
-                       " (--max-slices)"));
-    }
-    absl::StatusOr<std::shared_ptr<const Scene>> scene =
-        service_->ResolveScene(*request_);
-    if (!scene.ok()) return scene.status();
-    record().edges = (*scene)->num_edges();
-    record().slices = options->plan.theta_slices;
-    for (int i = 0; i < count; ++i) {
-      if (absl::Status s = stop().Check(); !s.ok()) return s;
-      v1::PlanResponse response;
-      absl::Status query_status = PlanOne(**scene, *options, i, &response);
-      if (IsStop(query_status)) return query_status;
-      if (!query_status.ok()) {
-        response.Clear();
-        response.mutable_error()->set_code(static_cast<int>(query_status.code()));
-        response.mutable_error()->set_message(std::string(query_status.message()));
-      }
-      response.set_index(static_cast<uint32_t>(i));
-      if (!Push(std::move(response), /*block=*/true)) return stop().Check();
-    }
-    return absl::OkStatus();
+  static void Count(const Scene& scene, const RequestOptions& options,
+                    PlannerService::CallRecord* record) {
+    record->edges = scene.num_edges();
+    record->slices = options.plan.theta_slices;
   }
-
-  absl::Status PlanOne(const Scene& scene, const RequestOptions& options, int i,
-                       v1::PlanResponse* response) {
-    absl::StatusOr<Endpoints> q = QueryFromProto(
-        request_->queries(i), scene, options.plan, absl::StrCat("queries[", i, "]"));
+  static absl::Status PlanOne(const Request& request, const Scene& scene,
+                              const RequestOptions& options, int i, ThreadPool* pool,
+                              const StopToken& stop, Response* response) {
+    absl::StatusOr<Endpoints> q = QueryFromProto(request.queries(i), scene, options.plan,
+                                                 absl::StrCat("queries[", i, "]"));
     if (!q.ok()) return q.status();
     absl::StatusOr<PlanResult> r =
-        Plan(scene, q->start, q->goal, options.plan, service_->mapper_pool(), stop());
+        Plan(scene, q->start, q->goal, options.plan, pool, stop);
     if (!r.ok()) return r.status();
     *response = ToProto(*r, options);
     return absl::OkStatus();
   }
-
-  static bool IsStop(const absl::Status& s) {
-    return s.code() == absl::StatusCode::kCancelled ||
-           s.code() == absl::StatusCode::kDeadlineExceeded;
-  }
-
-  const v1::PlanBatchRequest* const request_;
 };
 
-// PlanBatch3: one PlanResponse3 per 3D query, in input order.
-class Batch3Call final : public StreamCall<v1::PlanResponse3> {
+struct Batch3D {
+  using Request = v1::PlanBatch3Request;
+  using Response = v1::PlanResponse3;
+  using Scene = Scene3;
+  static constexpr const char* kRpc = "PlanBatch3";
+
+  static absl::StatusOr<RequestOptions3> Options(const Request& request) {
+    return OptionsFromProto(request.options());
+  }
+  static void Count(const Scene& scene, const RequestOptions3& options,
+                    PlannerService::CallRecord* record) {
+    record->edges = scene.num_triangles();
+    record->slices = options.plan.theta_slices * options.plan.phi_slices;
+  }
+  static absl::Status PlanOne(const Request& request, const Scene& scene,
+                              const RequestOptions3& options, int i, ThreadPool* pool,
+                              const StopToken& stop, Response* response) {
+    absl::StatusOr<Endpoints3> q = Query3FromProto(
+        request.queries(i), scene, options.plan, absl::StrCat("queries[", i, "]"));
+    if (!q.ok()) return q.status();
+    absl::StatusOr<Plan3Result> r =
+        Plan3(scene, q->start, q->goal, options.plan, pool, stop);
+    if (!r.ok()) return r.status();
+    *response = ToProto(*r, options);
+    return absl::OkStatus();
+  }
+};
+
+// PlanBatch and PlanBatch3: one response per query, in input order. A query
+// that fails answers with its error in the stream; a stop ends the call.
+template <typename Kind>
+class BatchCall final : public StreamCall<typename Kind::Response> {
  public:
-  Batch3Call(PlannerService* service, grpc::CallbackServerContext* context,
-             const v1::PlanBatch3Request* request)
-      : StreamCall(service, context, "PlanBatch3"), request_(request) {}
+  using Request = typename Kind::Request;
+  using Response = typename Kind::Response;
+
+  BatchCall(PlannerService* service, grpc::CallbackServerContext* context,
+            const Request* request)
+      : StreamCall<Response>(service, context, Kind::kRpc), request_(request) {}
 
   void Start() {
-    if (absl::Status s = Admit(); !s.ok()) {
-      Close(s);
+    if (absl::Status s = this->Admit(); !s.ok()) {
+      this->Close(s);
       return;
     }
-    service_->call_pool()->Schedule([this] { Close(Produce()); });
+    this->service_->call_pool()->Schedule([this] { this->Close(Produce()); });
   }
 
  private:
   absl::Status Produce() {
-    if (absl::Status s = stop().Check(); !s.ok()) return s;
+    PlannerService* const service = this->service_;
+    if (absl::Status s = this->stop().Check(); !s.ok()) return s;
     const int count = request_->queries_size();
-    record().queries = static_cast<size_t>(count);
-    if (static_cast<size_t>(count) > service_->config().max_batch_queries) {
+    this->record().queries = static_cast<size_t>(count);
+    if (static_cast<size_t>(count) > service->config().max_batch_queries) {
       return absl::ResourceExhaustedError(
           absl::StrCat("queries: ", count, " queries, over this server's limit of ",
-                       service_->config().max_batch_queries, " (--max-batch-queries)"));
+                       service->config().max_batch_queries, " (--max-batch-queries)"));
     }
-    absl::StatusOr<RequestOptions3> options = OptionsFromProto(request_->options());
+    auto options = Kind::Options(*request_);
     if (!options.ok()) return options.status();
-    if (options->plan.theta_slices > service_->config().max_slices) {
-      return absl::ResourceExhaustedError(
-          absl::StrCat("options.theta_slices: ", options->plan.theta_slices,
-                       " is over this server's limit of ", service_->config().max_slices,
-                       " (--max-slices)"));
+    if (absl::Status s = service->CheckSliceLimit(options->plan.theta_slices); !s.ok()) {
+      return s;
     }
-    absl::StatusOr<std::shared_ptr<const Scene3>> scene =
-        service_->ResolveScene3(*request_);
+    absl::StatusOr<std::shared_ptr<const typename Kind::Scene>> scene =
+        service->ResolveScene(*request_);
     if (!scene.ok()) return scene.status();
-    record().edges = (*scene)->num_triangles();
-    record().slices = options->plan.theta_slices * options->plan.phi_slices;
+    Kind::Count(**scene, *options, &this->record());
     for (int i = 0; i < count; ++i) {
-      if (absl::Status s = stop().Check(); !s.ok()) return s;
-      v1::PlanResponse3 response;
-      absl::Status query_status = PlanOne(**scene, *options, i, &response);
+      if (absl::Status s = this->stop().Check(); !s.ok()) return s;
+      Response response;
+      absl::Status query_status =
+          Kind::PlanOne(*request_, **scene, *options, i, service->mapper_pool(),
+                        this->stop(), &response);
       if (query_status.code() == absl::StatusCode::kCancelled ||
           query_status.code() == absl::StatusCode::kDeadlineExceeded) {
         return query_status;
@@ -417,24 +405,12 @@ class Batch3Call final : public StreamCall<v1::PlanResponse3> {
         response.mutable_error()->set_message(std::string(query_status.message()));
       }
       response.set_index(static_cast<uint32_t>(i));
-      if (!Push(std::move(response), /*block=*/true)) return stop().Check();
+      if (!this->Push(std::move(response), /*block=*/true)) return this->stop().Check();
     }
     return absl::OkStatus();
   }
 
-  absl::Status PlanOne(const Scene3& scene, const RequestOptions3& options, int i,
-                       v1::PlanResponse3* response) {
-    absl::StatusOr<Endpoints3> q = Query3FromProto(
-        request_->queries(i), scene, options.plan, absl::StrCat("queries[", i, "]"));
-    if (!q.ok()) return q.status();
-    absl::StatusOr<Plan3Result> r =
-        Plan3(scene, q->start, q->goal, options.plan, service_->mapper_pool(), stop());
-    if (!r.ok()) return r.status();
-    *response = ToProto(*r, options);
-    return absl::OkStatus();
-  }
-
-  const v1::PlanBatch3Request* const request_;
+  const Request* const request_;
 };
 
 }  // namespace
@@ -485,6 +461,13 @@ void PlannerService::Record(const CallRecord& record, const absl::Status& status
                status.ok() ? "" : " error=", std::string(status.message()));
 }
 
+absl::Status PlannerService::CheckSliceLimit(uint32_t theta_slices) const {
+  if (theta_slices <= config_.max_slices) return absl::OkStatus();
+  return absl::ResourceExhaustedError(absl::StrCat(
+      "options.theta_slices: ", theta_slices, " is over this server's limit of ",
+      config_.max_slices, " (--max-slices)"));
+}
+
 absl::StatusOr<PlanQuery> PlannerService::ResolveQuery(const v1::PlanRequest& request,
                                                        CallRecord* record) {
   SceneLimits limits;
@@ -492,11 +475,7 @@ absl::StatusOr<PlanQuery> PlannerService::ResolveQuery(const v1::PlanRequest& re
   absl::StatusOr<PlanQuery> q = PlanQueryFromProto(request, limits);
   if (!q.ok()) return q.status();
   record->slices = q->options.plan.theta_slices;
-  if (q->options.plan.theta_slices > config_.max_slices) {
-    return absl::ResourceExhaustedError(absl::StrCat(
-        "options.theta_slices: ", q->options.plan.theta_slices,
-        " is over this server's limit of ", config_.max_slices, " (--max-slices)"));
-  }
+  if (absl::Status s = CheckSliceLimit(q->options.plan.theta_slices); !s.ok()) return s;
   if (q->scene == nullptr) {
     std::shared_ptr<const Scene> scene = store_->Get(q->scene_id);
     if (scene == nullptr) {
@@ -602,7 +581,7 @@ grpc::ServerUnaryReactor* PlannerService::PutScene(grpc::CallbackServerContext* 
 
 grpc::ServerWriteReactor<v1::PlanResponse>* PlannerService::PlanBatch(
     grpc::CallbackServerContext* context, const v1::PlanBatchRequest* request) {
-  auto* call = new BatchCall(this, context, request);
+  auto* call = new BatchCall<Batch2D>(this, context, request);
   call->Start();
   return call;
 }
@@ -616,11 +595,7 @@ absl::StatusOr<PlanQuery3> PlannerService::ResolveQuery3(const v1::PlanRequest3&
   absl::StatusOr<PlanQuery3> q = PlanQuery3FromProto(request, limits);
   if (!q.ok()) return q.status();
   record->slices = q->options.plan.theta_slices * q->options.plan.phi_slices;
-  if (q->options.plan.theta_slices > config_.max_slices) {
-    return absl::ResourceExhaustedError(absl::StrCat(
-        "options.theta_slices: ", q->options.plan.theta_slices,
-        " is over this server's limit of ", config_.max_slices, " (--max-slices)"));
-  }
+  if (absl::Status s = CheckSliceLimit(q->options.plan.theta_slices); !s.ok()) return s;
   if (q->scene == nullptr) {
     std::shared_ptr<const Scene3> scene = store3_.Get(q->scene_id);
     if (scene == nullptr) {
@@ -635,7 +610,7 @@ absl::StatusOr<PlanQuery3> PlannerService::ResolveQuery3(const v1::PlanRequest3&
   return q;
 }
 
-absl::StatusOr<std::shared_ptr<const Scene3>> PlannerService::ResolveScene3(
+absl::StatusOr<std::shared_ptr<const Scene3>> PlannerService::ResolveScene(
     const v1::PlanBatch3Request& request) {
   switch (request.scene_source_case()) {
     case v1::PlanBatch3Request::kScene: {
@@ -719,7 +694,7 @@ grpc::ServerUnaryReactor* PlannerService::PutScene3(grpc::CallbackServerContext*
 
 grpc::ServerWriteReactor<v1::PlanResponse3>* PlannerService::PlanBatch3(
     grpc::CallbackServerContext* context, const v1::PlanBatch3Request* request) {
-  auto* call = new Batch3Call(this, context, request);
+  auto* call = new BatchCall<Batch3D>(this, context, request);
   call->Start();
   return call;
 }

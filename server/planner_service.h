@@ -116,8 +116,11 @@ class PlannerService final : public v1::Planner::CallbackService {
       const v1::PlanBatchRequest& request);
   [[nodiscard]] absl::StatusOr<PlanQuery3> ResolveQuery3(const v1::PlanRequest3& request,
                                                          CallRecord* record);
-  [[nodiscard]] absl::StatusOr<std::shared_ptr<const Scene3>> ResolveScene3(
+  [[nodiscard]] absl::StatusOr<std::shared_ptr<const Scene3>> ResolveScene(
       const v1::PlanBatch3Request& request);
+  // RESOURCE_EXHAUSTED naming options.theta_slices and --max-slices when
+  // theta_slices is over this server's limit.
+  [[nodiscard]] absl::Status CheckSliceLimit(uint32_t theta_slices) const;
   [[nodiscard]] const ServerConfig& config() const { return config_; }
   [[nodiscard]] ThreadPool* mapper_pool() const { return mapper_pool_; }
   [[nodiscard]] ThreadPool* call_pool() const { return call_pool_; }
