@@ -38,16 +38,13 @@ namespace {
 using integration::HealthCheck;
 using integration::HttpGet;
 using integration::MetricValue;
+using integration::StatusText;
 using integration::WaitFor;
 using HealthResponse = grpc::health::v1::HealthCheckResponse;
 using Code = grpc::StatusCode;
 
 constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
-
-std::string StatusText(const grpc::Status& s) {
-  return absl::StrCat("code ", s.error_code(), ": ", s.error_message());
-}
 
 v1::Point2 P(double x, double y) {
   v1::Point2 p;

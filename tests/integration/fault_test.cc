@@ -47,13 +47,10 @@ using integration::HealthCheck;
 using integration::HttpGet;
 using integration::LocalChannel;
 using integration::MetricValue;
+using integration::StatusText;
 using integration::WaitFor;
 using HealthResponse = grpc::health::v1::HealthCheckResponse;
 using Clock = std::chrono::steady_clock;
-
-std::string StatusText(const grpc::Status& s) {
-  return absl::StrCat("code ", s.error_code(), ": ", s.error_message());
-}
 
 // CPU time used by this process (every thread: the server's pools included).
 double ProcessCpuSeconds() {

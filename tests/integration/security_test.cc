@@ -37,16 +37,13 @@ namespace {
 using integration::HealthCheck;
 using integration::HttpGet;
 using integration::MetricValue;
+using integration::StatusText;
 using integration::TestCertificates;
 using integration::WaitFor;
 using HealthResponse = grpc::health::v1::HealthCheckResponse;
 
 constexpr char kToken[] = "3f9c1e0b7a5d4c2e8f6a1b3c5d7e9f0a";
 constexpr char kRotatedToken[] = "new-token-0123456789abcdef";
-
-std::string StatusText(const grpc::Status& s) {
-  return absl::StrCat("code ", s.error_code(), ": ", s.error_message());
-}
 
 v1::Point2 MakePoint(double x, double y) {
   v1::Point2 p;

@@ -64,13 +64,10 @@ using integration::HttpGet;
 using integration::LocalChannel;
 using integration::MetricValue;
 using integration::ReadRequest;
+using integration::StatusText;
 using integration::WaitFor;
 using HealthResponse = grpc::health::v1::HealthCheckResponse;
 using Clock = std::chrono::steady_clock;
-
-std::string StatusText(const grpc::Status& s) {
-  return absl::StrCat("code ", s.error_code(), ": ", s.error_message());
-}
 
 // The port after `prefix` on a line of `text` ("parapath_server listening on
 // 127.0.0.1:PORT"); nullopt before that line is complete.

@@ -145,6 +145,11 @@ inline bool WaitFor(const std::function<bool()>& done,
   }
 }
 
+// "code N: message" of a gRPC status, for test failure messages.
+inline std::string StatusText(const grpc::Status& s) {
+  return absl::StrCat("code ", s.error_code(), ": ", s.error_message());
+}
+
 // A k x k grid of 0.4 x 0.4 square obstacles in the workspace [0, k]^2 (4 k^2
 // + 4 edges), from (0.1, 0.1) to (k - 0.1, k - 0.1) at `theta_slices`. Its
 // CPS is full (the diagonal crosses every diagonal square). On 2 cores, when

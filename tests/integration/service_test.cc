@@ -50,6 +50,7 @@ using integration::HttpGet;
 using integration::MetricValue;
 using integration::OmplDir;
 using integration::ReadRequest;
+using integration::StatusText;
 using integration::WaitFor;
 using HealthResponse = grpc::health::v1::HealthCheckResponse;
 using Clock = std::chrono::steady_clock;
@@ -95,10 +96,6 @@ v1::PlanRequest ExampleRequest(const std::string& name) {
       ReadRequest(ExamplesDir() + "/" + name + ".request.json");
   EXPECT_TRUE(request.ok()) << request.status();
   return request.ok() ? *request : v1::PlanRequest();
-}
-
-std::string StatusText(const grpc::Status& s) {
-  return absl::StrCat("code ", s.error_code(), ": ", s.error_message());
 }
 
 void ClearTimings(v1::PlanResponse* response) {
