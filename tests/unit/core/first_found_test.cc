@@ -23,6 +23,7 @@
 #include "core/query_frame.h"
 #include "core/robot_offset.h"
 #include "gtest/gtest.h"
+#include "tests/unit/core/sampled_path_check.h"
 
 namespace parapath {
 namespace {
@@ -73,26 +74,7 @@ PlanOptions FirstFound() {
   return options;
 }
 
-// Independent of the verifier: every sample strictly inside the workspace,
-// outside every obstacle, and the sampled distance to the edges never below
-// the reported clearance.
-void ExpectFreeBySampling(const Scene& scene, const PlannedPath& path) {
-  const QuadraticBezier curve(path.start, path.control, path.goal);
-  constexpr int kSamples = 20000;
-  double min_dist = std::numeric_limits<double>::infinity();
-  for (int i = 0; i <= kSamples; ++i) {
-    const Point2 p = curve.Eval(static_cast<double>(i) / kSamples);
-    ASSERT_EQ(ClassifyPoint(scene.workspace(), p), RingSide::kInside) << "sample " << i;
-    for (const Polygon2& o : scene.obstacles()) {
-      ASSERT_EQ(ClassifyPoint(o, p), RingSide::kOutside) << "sample " << i;
-    }
-    for (size_t e = 0; e < scene.edges().num_edges(); ++e) {
-      min_dist = std::min(min_dist, PointSegmentDistance(p, scene.edges().edge(e)));
-    }
-  }
-  EXPECT_GT(path.clearance, 0.0);
-  EXPECT_GE(min_dist, path.clearance - 1e-12);
-}
+using test::ExpectFreeBySampling;  // Independent of the verifier.
 
 void ExpectVerified(const Scene& scene, const PlannedPath& path) {
   const QuadraticBezier curve(path.start, path.control, path.goal);

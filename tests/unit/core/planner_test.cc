@@ -14,6 +14,7 @@
 #include "core/path_selection.h"
 #include "core/quadratic_bezier.h"
 #include "gtest/gtest.h"
+#include "tests/unit/core/sampled_path_check.h"
 
 namespace parapath {
 namespace {
@@ -32,27 +33,10 @@ Scene Blocked() {
                       {Polyline2{{{5, 0}, {5, 10}}}});
 }
 
-// Independent check by dense sampling: every sample strictly inside the
-// workspace, outside every obstacle, and the sampled least distance to the
-// edges is at least the reported clearance (minus rounding) and close to it.
+// Independent check by dense sampling, the sampled least distance also close
+// to the reported clearance.
 void ExpectFreeBySampling(const Scene& scene, const PlannedPath& path) {
-  const QuadraticBezier curve(path.start, path.control, path.goal);
-  constexpr int kSamples = 20000;
-  double min_dist = std::numeric_limits<double>::infinity();
-  for (int i = 0; i <= kSamples; ++i) {
-    const Point2 p = curve.Eval(static_cast<double>(i) / kSamples);
-    ASSERT_EQ(ClassifyPoint(scene.workspace(), p), RingSide::kInside) << "sample " << i;
-    for (const Polygon2& o : scene.obstacles()) {
-      ASSERT_EQ(ClassifyPoint(o, p), RingSide::kOutside) << "sample " << i;
-    }
-    for (size_t e = 0; e < scene.edges().num_edges(); ++e) {
-      min_dist = std::min(min_dist, PointSegmentDistance(p, scene.edges().edge(e)));
-    }
-  }
-  EXPECT_GT(path.clearance, 0.0);
-  EXPECT_GE(min_dist, path.clearance - 1e-12);
-  // Sampling at 1/20000 can overshoot the true minimum only slightly.
-  EXPECT_LE(min_dist, path.clearance + 1e-3);
+  test::ExpectFreeBySampling(scene, path, /*max_overshoot=*/1e-3);
 }
 
 TEST(Planner, EveryObjectiveFindsAVerifiedPathAroundTwoBoxes) {
