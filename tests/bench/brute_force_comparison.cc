@@ -35,7 +35,7 @@
 #include "core/cps_mapper.h"
 #include "core/query_frame.h"
 #include "core/slice_kernel.h"
-#include "tests/bench/ompl_world.h"
+#include "tests/ompl_world.h"
 
 namespace parapath {
 namespace {
@@ -161,7 +161,7 @@ class Sampler {
 };
 
 int Run(const Flags& flags) {
-  absl::StatusOr<bench::OmplWorld> world = bench::LoadOmplWorld(flags.world);
+  absl::StatusOr<worlds::OmplWorld> world = worlds::LoadOmplWorld(flags.world);
   if (!world.ok()) {
     std::fprintf(stderr, "%s (the shared scenes are needed)\n",
                  std::string(world.status().message()).c_str());

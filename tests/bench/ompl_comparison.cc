@@ -52,7 +52,7 @@
 #include "ompl/geometric/planners/rrt/RRTConnect.h"
 #include "ompl/util/Console.h"
 #include "ompl/util/RandomNumbers.h"
-#include "tests/bench/ompl_world.h"
+#include "tests/ompl_world.h"
 
 namespace parapath {
 namespace {
@@ -274,7 +274,7 @@ int Run(const Flags& flags) {
   ThreadPool pool(1);
   std::vector<QueryResult> all;
   for (const std::string& name : flags.worlds) {
-    absl::StatusOr<bench::OmplWorld> world = bench::LoadOmplWorld(name);
+    absl::StatusOr<worlds::OmplWorld> world = worlds::LoadOmplWorld(name);
     if (!world.ok()) {
       std::fprintf(stderr, "%s (the shared scenes are needed)\n",
                    std::string(world.status().message()).c_str());

@@ -20,16 +20,12 @@
 #include "core/quadratic_bezier.h"
 #include "gtest/gtest.h"
 #include "parapath/v1/plan.pb.h"
-#include "parapath/v1/queries.pb.h"
 #include "proto/convert.h"
 #include "proto/json.h"
+#include "tests/ompl_world.h"
 
 namespace parapath {
 namespace {
-
-const char* const kWorlds[] = {"BugTrap", "Maze", "RandomPolygons", "UniqueSolutionMaze"};
-
-std::string OmplDir() { return std::string(PARAPATH_SHARED_SCENES) + "/ompl"; }
 
 void ExpectFreeBySampling(const Scene& scene, const PlannedPath& path) {
   const QuadraticBezier curve(path.start, path.control, path.goal);
@@ -46,29 +42,25 @@ void ExpectFreeBySampling(const Scene& scene, const PlannedPath& path) {
 }
 
 TEST(OmplWorlds, EveryFoundPathIsVerifiedFree) {
-  if (!std::filesystem::exists(OmplDir())) {
-    GTEST_SKIP() << OmplDir() << " is absent; the OMPL worlds are not bundled";
+  if (!std::filesystem::exists(worlds::OmplDir())) {
+    GTEST_SKIP() << worlds::OmplDir() << " is absent; the OMPL worlds are not bundled";
   }
   ThreadPool pool(ThreadPool::HardwareThreads());
   int found_total = 0;
   int queries_total = 0;
-  for (const char* world : kWorlds) {
-    SCOPED_TRACE(world);
-    v1::Scene scene_proto;
-    ASSERT_TRUE(ReadJsonFile(OmplDir() + "/" + world + ".scene.json", &scene_proto).ok());
-    absl::StatusOr<Scene> scene = SceneFromProto(scene_proto);
-    ASSERT_TRUE(scene.ok()) << scene.status();
-    v1::QuerySet queries;
-    ASSERT_TRUE(ReadJsonFile(OmplDir() + "/" + world + ".queries.json", &queries).ok());
+  for (const char* name : worlds::kOmplWorlds) {
+    SCOPED_TRACE(name);
+    absl::StatusOr<worlds::OmplWorld> world = worlds::LoadOmplWorld(name);
+    ASSERT_TRUE(world.ok()) << world.status();
+    const Scene* const scene = &world->scene;
+    const int num_queries = static_cast<int>(world->queries.size());
     int found = 0;
     double map_seconds = 0.0;
-    for (int i = 0; i < queries.queries_size(); ++i) {
+    for (int i = 0; i < num_queries; ++i) {
       SCOPED_TRACE(i);
       PlanOptions options;
       options.theta_slices = 360;
-      absl::StatusOr<Endpoints> q = QueryFromProto(queries.queries(i), *scene, options,
-                                                   "queries[" + std::to_string(i) + "]");
-      ASSERT_TRUE(q.ok()) << q.status();
+      const Endpoints* const q = &world->queries[static_cast<size_t>(i)];
       absl::StatusOr<PlanResult> r = Plan(*scene, q->start, q->goal, options, &pool);
       ASSERT_TRUE(r.ok()) << r.status();
       map_seconds += r->stats.map_seconds;
@@ -85,10 +77,10 @@ TEST(OmplWorlds, EveryFoundPathIsVerifiedFree) {
       EXPECT_EQ(check.clearance, r->path->clearance);
       ExpectFreeBySampling(*scene, *r->path);
     }
-    std::printf("%-20s FOUND %2d / %d   mean map time %.3f ms\n", world, found,
-                queries.queries_size(), 1e3 * map_seconds / queries.queries_size());
+    std::printf("%-20s FOUND %2d / %d   mean map time %.3f ms\n", name, found,
+                num_queries, 1e3 * map_seconds / num_queries);
     found_total += found;
-    queries_total += queries.queries_size();
+    queries_total += num_queries;
   }
   std::printf("all worlds: FOUND %d / %d queries at N = 360\n", found_total,
               queries_total);
@@ -96,14 +88,15 @@ TEST(OmplWorlds, EveryFoundPathIsVerifiedFree) {
 }
 
 TEST(OmplWorlds, OwnProblemsHaveNoSingleParabola) {
-  if (!std::filesystem::exists(OmplDir())) {
-    GTEST_SKIP() << OmplDir() << " is absent; the OMPL worlds are not bundled";
+  if (!std::filesystem::exists(worlds::OmplDir())) {
+    GTEST_SKIP() << worlds::OmplDir() << " is absent; the OMPL worlds are not bundled";
   }
   ThreadPool pool(ThreadPool::HardwareThreads());
-  for (const char* world : kWorlds) {
+  for (const char* world : worlds::kOmplWorlds) {
     SCOPED_TRACE(world);
     v1::PlanRequest request;
-    ASSERT_TRUE(ReadJsonFile(OmplDir() + "/" + world + ".request.json", &request).ok());
+    ASSERT_TRUE(
+        ReadJsonFile(worlds::OmplDir() + "/" + world + ".request.json", &request).ok());
     absl::StatusOr<PlanQuery> q = InlinePlanQueryFromProto(request);
     ASSERT_TRUE(q.ok()) << q.status();
     absl::StatusOr<PlanResult> r =

@@ -24,19 +24,12 @@
 #include "core/planner.h"
 #include "core/quadratic_bezier.h"
 #include "gtest/gtest.h"
-#include "parapath/v1/queries.pb.h"
-#include "parapath/v1/scene.pb.h"
-#include "proto/convert.h"
-#include "proto/json.h"
+#include "tests/ompl_world.h"
 #include "tests/reference/brute_force_mapper.h"
 #include "tests/reference/random_scene.h"
 
 namespace parapath::reference {
 namespace {
-
-const char* const kWorlds[] = {"BugTrap", "Maze", "RandomPolygons", "UniqueSolutionMaze"};
-
-std::string OmplDir() { return std::string(PARAPATH_SHARED_SCENES) + "/ompl"; }
 
 // The independent check of one FOUND path of an n-slice plan.
 // `check_slice`: also map the path's slice by brute force (slow on big scenes).
@@ -134,30 +127,25 @@ TEST(FirstFoundAgreement, RandomQueries) {
 }
 
 TEST(FirstFoundAgreement, OmplWorldsSharedQueries) {
-  if (!std::filesystem::exists(OmplDir())) {
-    GTEST_SKIP() << OmplDir() << " is absent; the OMPL worlds are not bundled";
+  if (!std::filesystem::exists(worlds::OmplDir())) {
+    GTEST_SKIP() << worlds::OmplDir() << " is absent; the OMPL worlds are not bundled";
   }
   ThreadPool pool(ThreadPool::HardwareThreads());
   int found_total = 0;
   int queries_total = 0;
-  for (const char* world : kWorlds) {
-    SCOPED_TRACE(world);
-    v1::Scene scene_proto;
-    ASSERT_TRUE(ReadJsonFile(OmplDir() + "/" + world + ".scene.json", &scene_proto).ok());
-    absl::StatusOr<Scene> scene = SceneFromProto(scene_proto);
-    ASSERT_TRUE(scene.ok()) << scene.status();
-    v1::QuerySet queries;
-    ASSERT_TRUE(ReadJsonFile(OmplDir() + "/" + world + ".queries.json", &queries).ok());
+  for (const char* name : worlds::kOmplWorlds) {
+    SCOPED_TRACE(name);
+    absl::StatusOr<worlds::OmplWorld> world = worlds::LoadOmplWorld(name);
+    ASSERT_TRUE(world.ok()) << world.status();
+    const Scene* const scene = &world->scene;
+    const int num_queries = static_cast<int>(world->queries.size());
     int found = 0;
     double slices_mapped = 0.0;
     double length_ratio = 0.0;
-    for (int i = 0; i < queries.queries_size(); ++i) {
+    for (int i = 0; i < num_queries; ++i) {
       SCOPED_TRACE(i);
       const PlanOptions shortest_options = Options(Objective::kShortest, 360);
-      absl::StatusOr<Endpoints> q =
-          QueryFromProto(queries.queries(i), *scene, shortest_options,
-                         "queries[" + std::to_string(i) + "]");
-      ASSERT_TRUE(q.ok()) << q.status();
+      const Endpoints* const q = &world->queries[static_cast<size_t>(i)];
       const absl::StatusOr<PlanResult> s =
           Plan(*scene, q->start, q->goal, shortest_options, &pool);
       const absl::StatusOr<PlanResult> f =
@@ -181,10 +169,10 @@ TEST(FirstFoundAgreement, OmplWorldsSharedQueries) {
     std::printf(
         "%-20s FOUND %2d / %d (FIRST_FOUND = SHORTEST); FIRST_FOUND mean slices "
         "mapped %.1f, mean length / SHORTEST's %.4f\n",
-        world, found, queries.queries_size(), found > 0 ? slices_mapped / found : 0.0,
+        name, found, num_queries, found > 0 ? slices_mapped / found : 0.0,
         found > 0 ? length_ratio / found : 0.0);
     found_total += found;
-    queries_total += queries.queries_size();
+    queries_total += num_queries;
   }
   std::printf("all worlds: FOUND %d / %d queries at N = 360\n", found_total,
               queries_total);

@@ -1,9 +1,9 @@
-// Benchmark helper: one of OMPL's planar worlds from the shared scenes
+// For tests and benchmarks: one of OMPL's planar worlds from the shared scenes
 // (../shared/scenes/ompl: NAME.scene.json, NAME.request.json for the world's
 // own problem, NAME.queries.json for 40 random free query pairs).
 
-#ifndef PARAPATH_TESTS_BENCH_OMPL_WORLD_H_
-#define PARAPATH_TESTS_BENCH_OMPL_WORLD_H_
+#ifndef PARAPATH_TESTS_OMPL_WORLD_H_
+#define PARAPATH_TESTS_OMPL_WORLD_H_
 
 #include <string>
 #include <vector>
@@ -16,7 +16,7 @@
 #include "proto/convert.h"
 #include "proto/json.h"
 
-namespace parapath::bench {
+namespace parapath::worlds {
 
 struct OmplWorld {
   std::string name;
@@ -24,6 +24,10 @@ struct OmplWorld {
   Endpoints own;                   // The world's own start and goal.
   std::vector<Endpoints> queries;  // The shared random queries.
 };
+
+// The planar worlds of ../shared/scenes/ompl.
+inline constexpr const char* kOmplWorlds[] = {"BugTrap", "Maze", "RandomPolygons",
+                                              "UniqueSolutionMaze"};
 
 [[nodiscard]] inline std::string OmplDir() {
   return std::string(PARAPATH_SHARED_SCENES) + "/ompl";
@@ -57,6 +61,6 @@ struct OmplWorld {
   return w;
 }
 
-}  // namespace parapath::bench
+}  // namespace parapath::worlds
 
-#endif  // PARAPATH_TESTS_BENCH_OMPL_WORLD_H_
+#endif  // PARAPATH_TESTS_OMPL_WORLD_H_
