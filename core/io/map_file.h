@@ -1,0 +1,71 @@
+// ROS map_server maps: a YAML file and an image, read as nav2_map_server's
+// map_io reads them (docs/maps.md).
+//
+// YAML fields: image (a relative path is relative to the YAML's folder),
+// resolution (metres per cell), origin [x, y, yaw], negate (0/1),
+// occupied_thresh, free_thresh, mode (trinary | scale | raw; default
+// trinary). For each pixel x (0..255; a 16-bit image is scaled to 8 bits):
+//   p = x / 255 when negate, else 1 - x / 255;
+//   trinary: p >= occupied_thresh -> 100, p <= free_thresh -> 0, else -1;
+//   scale:   as trinary, but between the thresholds the occupancy scales
+//            linearly, rint(99 * (p - free) / (occupied - free));
+//   raw:     x itself when 0..100, else -1;
+//   a pixel whose alpha is below 255 is unknown (-1) in every mode.
+// Image rows run top to bottom, so the image's last row is grid row 0.
+// Images are decoded by GraphicsMagick (PGM 8/16-bit, PNG, BMP, ...).
+//
+// Errors are status values naming the field or file: a missing or ill-typed
+// YAML field ("map.yaml: resolution: missing"), a threshold outside [0, 1] or
+// free_thresh >= occupied_thresh, a NaN origin, a resolution <= 0, an image
+// that does not exist or does not decode (NOT_FOUND / INVALID_ARGUMENT).
+//
+// Pure functions apart from reading files; thread-safe.
+
+#ifndef PARAPATH_CORE_IO_MAP_FILE_H_
+#define PARAPATH_CORE_IO_MAP_FILE_H_
+
+#include <string>
+
+#include "absl/status/statusor.h"
+#include "absl/strings/string_view.h"
+#include "core/map/occupancy_grid.h"
+
+namespace parapath {
+
+enum class MapMode { kTrinary, kScale, kRaw };
+
+// The YAML's fields, as map_server names them.
+struct MapMetadata {
+  std::string image;  // As written in the YAML (maybe relative).
+  double resolution = 0.0;
+  GridPose origin;
+  bool negate = false;
+  double occupied_thresh = 0.65;
+  double free_thresh = 0.196;
+  MapMode mode = MapMode::kTrinary;
+};
+
+// Checks the fields' values (resolution > 0 and finite, origin finite,
+// thresholds in [0, 1] with free < occupied). Messages name the field below
+// `field`.
+[[nodiscard]] absl::Status ValidateMapMetadata(const MapMetadata& meta,
+                                               absl::string_view field);
+
+// Parses and validates map_server YAML text. `field` prefixes messages (e.g.
+// the file name "office.yaml").
+[[nodiscard]] absl::StatusOr<MapMetadata> ParseMapYaml(absl::string_view yaml,
+                                                       absl::string_view field);
+
+// Decodes an image file's bytes (any format GraphicsMagick reads) into an
+// occupancy grid by `meta`'s rules. `field` names the image in messages.
+[[nodiscard]] absl::StatusOr<OccupancyGrid> DecodeMapImage(
+    const std::string& image_bytes, const MapMetadata& meta,
+    const GridLimits& limits = GridLimits(), absl::string_view field = "image");
+
+// Reads a map_server YAML file and its image.
+[[nodiscard]] absl::StatusOr<OccupancyGrid> LoadMapFile(
+    const std::string& yaml_path, const GridLimits& limits = GridLimits());
+
+}  // namespace parapath
+
+#endif  // PARAPATH_CORE_IO_MAP_FILE_H_
