@@ -36,3 +36,8 @@ target_link_libraries(parapath_core
 # its scalar code, bit for bit: GCC would otherwise fuse a multiply and an add
 # into one FMA (one rounding instead of two) inside those functions.
 set_source_files_properties(slice_kernel.cc PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
+
+# Occupancy grids and their polygons (parapath_map), and the map and mesh
+# file readers (parapath_io).
+add_subdirectory(map)
+add_subdirectory(io)

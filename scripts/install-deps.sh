@@ -18,6 +18,8 @@ PACKAGES=(
   grpc-proto libabsl-dev
   libeigen3-dev libspdlog-dev libfmt-dev libcli11-dev
   libssl-dev libcivetweb-dev
+  # core/io: map_server images (as nav2_map_server reads them), map YAML, meshes
+  libgraphicsmagick++1-dev libyaml-cpp-dev libassimp-dev
   ccache  # docker/Dockerfile's builder compiles through it (a build cache mount)
 )
 if [ "${1:-}" != "--build-only" ]; then

@@ -23,16 +23,24 @@ namespace parapath {
 enum class UpAxis { kZ, kY, kX };
 
 struct MeshImportOptions {
-  double scale = 1.0;           // Multiplies every coordinate (e.g. 0.001 for mm files).
-  UpAxis up_axis = UpAxis::kZ;  // The file's up axis; it becomes +z.
+  double scale = 1.0;  // Multiplies every coordinate (e.g. 0.001 for mm files); > 0.
+  // The file's up axis; it becomes +z by the smallest rotation: kY maps
+  // (x, y, z) to (x, -z, y), kX maps it to (-z, y, x). A COLLADA file's own
+  // <up_axis> is not applied (its <unit> is).
+  UpAxis up_axis = UpAxis::kZ;
 };
 
 struct MeshFile {
-  Mesh3 mesh;               // All of the file's triangles, in the file's node frames.
+  // All of the file's triangles, each mesh once per node that places it,
+  // through that node's transform (composed with its ancestors'), then
+  // scaled and turned to z-up.
+  Mesh3 mesh;
   Aabb3 bounds;             // Of mesh.vertices.
-  size_t source_faces = 0;  // Faces in the file before triangulation.
+  size_t source_faces = 0;  // Polygons (3+ corners) in the file before triangulation.
 };
 
+// Also INVALID_ARGUMENT "options.scale: ..." for a scale that is not
+// positive and finite.
 [[nodiscard]] absl::StatusOr<MeshFile> LoadMeshFile(
     const std::string& path, const MeshImportOptions& options = {});
 

@@ -38,7 +38,9 @@ struct GridPolygonOptions {
   // World units; 0 keeps the exact cell boundaries (collinear runs merged).
   double simplify_tolerance = 0.0;
   // Cells (0 < corner_join < 0.5): how far the ring cuts across a free corner
-  // where two blocked cells touch only at that corner.
+  // where two blocked cells touch only at that corner. Rings are built in
+  // fixed point (2^-20 cells), so it is rounded down to a multiple of 2^-20
+  // (and must be at least that).
   double corner_join = 0.05;
 };
 
