@@ -7,6 +7,10 @@ find_package(GTest CONFIG REQUIRED)
 set(PARAPATH_SHARED_SCENES "${PROJECT_SOURCE_DIR}/../shared/scenes" CACHE PATH
     "Folder of shared scenes (basic/, ompl/, ompl3d/); optional")
 get_filename_component(PARAPATH_SHARED_SCENES "${PARAPATH_SHARED_SCENES}" ABSOLUTE)
+# The shared real maps (map_server YAML + image), likewise optional.
+set(PARAPATH_SHARED_MAPS "${PROJECT_SOURCE_DIR}/../shared/maps" CACHE PATH
+    "Folder of shared map_server maps (*.yaml + image); optional")
+get_filename_component(PARAPATH_SHARED_MAPS "${PARAPATH_SHARED_MAPS}" ABSOLUTE)
 
 # parapath_test(<source.cc> LIBS <libs...>)
 function(parapath_test source)

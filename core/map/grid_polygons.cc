@@ -285,6 +285,7 @@ struct Slit {
   FPoint top;         // Midpoint of the bottom edge of the first unblocked cell above.
   uint32_t parent = std::numeric_limits<uint32_t>::max();  // Ring that `top` lies on.
   size_t parent_pos = 0;
+  size_t parent_order = 0;  // Tracing order, for tops on one straight run.
 };
 
 // A point inserted into a traced ring before its vertex `pos`.
@@ -307,23 +308,22 @@ std::vector<OutputRing> SpliceRings(const Tracer& tracer,
                                     const std::vector<Slit>& slits) {
   const size_t num_rings = tracer.rings.size();
   std::vector<std::vector<Insertion>> inserts(num_rings);
-  // West edges were recorded in tracing order, so each ring's slit tops come
-  // out sorted by position; the hole's own bottom is merged in after.
+  // Slit tops in tracing order (several may lie on one straight run); each
+  // hole's own bottom is merged in after.
   std::vector<uint32_t> slit_of_hole(num_rings, std::numeric_limits<uint32_t>::max());
   for (size_t s = 0; s < slits.size(); ++s) {
     slit_of_hole[slits[s].hole] = static_cast<uint32_t>(s);
   }
   std::vector<std::vector<std::pair<size_t, uint32_t>>> tops(num_rings);
   for (size_t s = 0; s < slits.size(); ++s) {
-    tops[slits[s].parent].push_back({slits[s].parent_pos, static_cast<uint32_t>(s)});
+    tops[slits[s].parent].push_back({slits[s].parent_order, static_cast<uint32_t>(s)});
   }
   std::vector<size_t> bottom_index(num_rings, 0);
   for (size_t r = 0; r < num_rings; ++r) {
-    std::stable_sort(tops[r].begin(), tops[r].end(),
-                     [](const auto& a, const auto& b) { return a.first < b.first; });
+    std::sort(tops[r].begin(), tops[r].end());
     std::vector<Insertion>& list = inserts[r];
     list.reserve(tops[r].size() + 1);
-    for (const auto& [pos, s] : tops[r]) list.push_back({pos, s, true});
+    for (const auto& [order, s] : tops[r]) list.push_back({slits[s].parent_pos, s, true});
     if (tracer.rings[r].hole) {
       const Insertion bottom{tracer.rings[r].top_pos, slit_of_hole[r], false};
       auto at = std::upper_bound(
@@ -688,11 +688,13 @@ absl::StatusOr<GridScene> GridToPolygons(const OccupancyGrid& grid,
     slit_of_edge[edge] = static_cast<uint32_t>(slits.size());
     slits.push_back(slit);
   }
-  for (const WestEdge& w : tracer.west_edges) {
+  for (size_t i = 0; i < tracer.west_edges.size(); ++i) {
+    const WestEdge& w = tracer.west_edges[i];
     if (!tracer.IsPortal(w.edge)) continue;
     Slit& slit = slits[slit_of_edge[w.edge]];
     slit.parent = w.ring;
     slit.parent_pos = w.pos;
+    slit.parent_order = i;
   }
   for (const Slit& slit : slits) {
     if (slit.parent == std::numeric_limits<uint32_t>::max()) {
