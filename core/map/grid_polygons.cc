@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <numbers>
 #include <string>
 #include <unordered_map>
 #include <utility>
@@ -28,6 +29,11 @@ constexpr int64_t kHalfCell = kCell / 2;
 // The longest run of ring vertices one simplification chord may replace; it
 // bounds the (quadratic) cost of checking a chord.
 constexpr size_t kMaxRun = 128;
+// How many of the longest allowed chords from one vertex are checked against
+// the other edges before the vertex's own edge is kept.
+constexpr size_t kMaxTries = 16;
+constexpr double kHalfPi = std::numbers::pi / 2;
+constexpr double kSlack = 1e-9;  // Radians.
 
 __extension__ typedef __int128 Wide;  // NOLINT: GCC/Clang builtin, pedantic-safe.
 
@@ -503,7 +509,18 @@ class Simplifier {
     for (size_t i = 0; i < n; ++i) {
       if (ring.fixed[i] != 0) anchors.push_back(i);
     }
-    if (anchors.empty()) anchors = {0, n / 2};
+    if (anchors.empty()) {
+      // The lexicographically first and last vertices: convex corners that
+      // any containing ring keeps.
+      size_t first = 0;
+      size_t last = 0;
+      auto less = [](FPoint p, FPoint q) { return p.x != q.x ? p.x < q.x : p.y < q.y; };
+      for (size_t i = 1; i < n; ++i) {
+        if (less(p[i], p[first])) first = i;
+        if (less(p[last], p[i])) last = i;
+      }
+      anchors = {std::min(first, last), std::max(first, last)};
+    }
     std::vector<FPoint> out;
     out.reserve(n);
     for (size_t k = 0; k < anchors.size(); ++k) {
@@ -527,15 +544,13 @@ class Simplifier {
     size_t i = 0;
     while (i < m) {
       out->push_back(run_[i]);
-      size_t longest = i + 1;
-      for (size_t j = i + 2; j <= m && j - i <= kMaxRun; ++j) {
-        if (!FitsTolerance(i, j)) break;
-        longest = j;
-      }
+      Candidates(i);
       size_t chosen = i + 1;
-      for (size_t j = longest; j >= i + 2; --j) {
-        if (IsClear(i, j)) {
-          chosen = j;
+      size_t tries = 0;
+      for (auto it = candidates_.rbegin(); it != candidates_.rend() && tries < kMaxTries;
+           ++it, ++tries) {
+        if (FitsTolerance(i, *it) && IsClear(i, *it)) {
+          chosen = *it;
           break;
         }
       }
@@ -545,6 +560,49 @@ class Simplifier {
       }
       i = chosen;
     }
+  }
+
+  // The ends j > i + 1 of chords from run_[i] whose direction the run allows,
+  // found by narrowing the cone of allowed directions vertex by vertex (in
+  // floating point, with a little slack: FitsTolerance decides exactly).
+  // Every vertex before j must lie left of the chord and within the
+  // tolerance of its line, and every edge before j must not point backwards
+  // along it; each of these allows an arc of directions, and the arcs only
+  // narrow the cone as j grows, so the scan stops when it is empty.
+  void Candidates(size_t i) {
+    candidates_.clear();
+    const size_t m = run_.size() - 1;
+    const FPoint a = run_[i];
+    const double ref = Angle(a, run_[i + 1]);
+    double lo = -kHalfPi;  // Relative to ref: the first edge's own arc.
+    double hi = kHalfPi;
+    for (size_t j = i + 2; j <= m && j - i <= kMaxRun; ++j) {
+      const FPoint w = run_[j - 1];
+      const double len =
+          std::hypot(static_cast<double>(w.x - a.x), static_cast<double>(w.y - a.y));
+      if (len > 0) {
+        const double phi = Near(Angle(a, w) - ref, 0.5 * (lo + hi));
+        const double alpha = len <= tolerance_ ? kHalfPi : std::asin(tolerance_ / len);
+        lo = std::max(lo, phi - alpha);
+        hi = std::min(hi, phi);
+      }
+      const double psi = Near(Angle(run_[j - 1], run_[j]) - ref, 0.5 * (lo + hi));
+      lo = std::max(lo, psi - kHalfPi);
+      hi = std::min(hi, psi + kHalfPi);
+      if (lo > hi + kSlack) break;
+      if (run_[j] == a) continue;
+      const double theta = Near(Angle(a, run_[j]) - ref, 0.5 * (lo + hi));
+      if (theta >= lo - kSlack && theta <= hi + kSlack) candidates_.push_back(j);
+    }
+  }
+
+  static double Angle(FPoint from, FPoint to) {
+    return std::atan2(static_cast<double>(to.y - from.y),
+                      static_cast<double>(to.x - from.x));
+  }
+  // x + 2 pi k nearest to c.
+  static double Near(double x, double c) {
+    return x - 2 * std::numbers::pi * std::round((x - c) / (2 * std::numbers::pi));
   }
 
   bool FitsTolerance(size_t i, size_t j) const {
@@ -621,6 +679,7 @@ class Simplifier {
   std::vector<std::vector<uint32_t>> edge_ids_;
   std::vector<FPoint> run_;
   std::vector<uint32_t> run_edges_;
+  std::vector<size_t> candidates_;
   std::vector<FPoint> region_;
 };
 

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "core/map/grid_polygons.h"
 #include "core/map/occupancy_grid.h"
@@ -286,6 +287,70 @@ TEST(GridPolygonsProperty, RandomGridsPassTheIndependentChecks) {
     absl::StrAppend(&summary, ", at ", tolerances[t], " cells ", edges_at[t]);
   }
   std::printf("%s\n", summary.c_str());
+}
+
+// The checker itself can fail: it catches an uncovered cell, free space
+// taken far from any non-free cell, a crossing, and a ring shared by two
+// components.
+TEST(GridPolygonsProperty, CheckerRejectsBrokenPolygons) {
+  RawGrid raw;
+  raw.width = 5;
+  raw.height = 3;
+  raw.blocked = {1, 0, 0, 0, 1,  //
+                 0, 0, 0, 0, 0,  //
+                 0, 0, 0, 0, 0};
+  const std::vector<LPoint> left = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+  const std::vector<LPoint> right = {{4, 0}, {5, 0}, {5, 1}, {4, 1}};
+  const GridCounts counts = CountGrid(raw);
+  {
+    const std::vector<std::vector<LPoint>> rings = {left, right};
+    const RingLocator locator(rings, 1e-9);
+    EXPECT_EQ(CheckCoverage(raw, locator, 0.05), "");
+    EXPECT_EQ(CheckComponents(raw, counts, locator), "");
+  }
+  {
+    const std::vector<std::vector<LPoint>> rings = {left};
+    const RingLocator locator(rings, 1e-9);
+    EXPECT_TRUE(absl::StartsWith(CheckCoverage(raw, locator, 0.05), "(a)"));
+    EXPECT_NE(CheckComponents(raw, counts, locator), "");
+  }
+  {
+    // A ring a hair smaller than its cell.
+    const std::vector<std::vector<LPoint>> rings = {
+        {{0, 0}, {1 - 1e-5, 0}, {1 - 1e-5, 1}, {0, 1}}, right};
+    const RingLocator locator(rings, 1e-9);
+    EXPECT_TRUE(absl::StartsWith(CheckCoverage(raw, locator, 0.05), "(a)"));
+  }
+  {
+    // One ring over both cells takes the free cells between them.
+    const std::vector<std::vector<LPoint>> rings = {{{0, 0}, {5, 0}, {5, 1}, {0, 1}}};
+    const RingLocator locator(rings, 1e-9);
+    EXPECT_TRUE(absl::StartsWith(CheckCoverage(raw, locator, 0.05), "(b)"));
+    EXPECT_NE(CheckComponents(raw, counts, locator), "");
+    // Unless the free distance allows it.
+    EXPECT_EQ(CheckCoverage(raw, locator, 3.5), "");
+  }
+  {
+    // A bow tie crosses itself; a slit (one segment twice, reversed) does not.
+    const std::vector<std::vector<IPoint>> bow = {{{0, 0}, {4, 4}, {4, 0}, {0, 4}}};
+    EXPECT_NE(CheckSimple(bow), "");
+    const std::vector<std::vector<IPoint>> slit = {{{0, 0},
+                                                    {8, 0},
+                                                    {8, 8},
+                                                    {5, 8},
+                                                    {5, 6},
+                                                    {6, 6},
+                                                    {6, 2},
+                                                    {2, 2},
+                                                    {2, 6},
+                                                    {5, 6},
+                                                    {5, 8},
+                                                    {0, 8}}};
+    EXPECT_EQ(CheckSimple(slit), "");
+    const std::vector<std::vector<IPoint>> touching = {{{0, 0}, {2, 0}, {2, 2}, {0, 2}},
+                                                       {{2, 2}, {3, 2}, {3, 3}}};
+    EXPECT_NE(CheckSimple(touching), "");
+  }
 }
 
 }  // namespace
