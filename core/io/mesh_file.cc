@@ -8,6 +8,8 @@
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
+#include <fstream>
+#include <string_view>
 #include <system_error>
 #include <utility>
 #include <vector>
@@ -31,6 +33,28 @@ Point3 ToZUp(Point3 p, UpAxis up) {
   return p;
 }
 
+// assimp 5.2's PLY reader never returns on a header without an
+// "end_header" line (it loops at the end of the file), so such a file is
+// refused before assimp sees it.
+bool IsPlyWithoutHeaderEnd(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  char magic[4] = {};
+  in.read(magic, 4);
+  if (in.gcount() < 4 || std::string_view(magic, 3) != "ply" ||
+      (magic[3] != '\n' && magic[3] != '\r')) {
+    return false;
+  }
+  constexpr std::string_view kEnd = "end_header";
+  std::string window;
+  char buffer[4096];
+  while (in.read(buffer, sizeof(buffer)) || in.gcount() > 0) {
+    window.append(buffer, static_cast<size_t>(in.gcount()));
+    if (window.find(kEnd) != std::string::npos) return false;
+    window.erase(0, window.size() - (kEnd.size() - 1));
+  }
+  return true;
+}
+
 }  // namespace
 
 absl::StatusOr<MeshFile> LoadMeshFile(const std::string& path,
@@ -49,6 +73,10 @@ absl::StatusOr<MeshFile> LoadMeshFile(const std::string& path,
         absl::StrCat(path, ": is a directory, not a mesh file"));
   }
 
+  if (IsPlyWithoutHeaderEnd(path)) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        path, ": not a PLY file assimp can read: its header has no end_header"));
+  }
   Assimp::Importer importer;
   // Keep the file's own coordinates: assimp would otherwise turn a COLLADA
   // file's declared up axis into +y. options.up_axis says which axis is up.

@@ -3,3 +3,9 @@
 # real maps (../shared/maps) are read when present and skipped otherwise.
 parapath_test(grid_polygons_property_test.cc LIBS parapath_map)
 parapath_test(grid_polygons_test.cc LIBS parapath_map)
+parapath_test(occupancy_grid_test.cc LIBS parapath_map)
+parapath_test(map_file_test.cc LIBS parapath_io PkgConfig::GraphicsMagickPP)
+parapath_test(mesh_file_test.cc LIBS parapath_io)
+parapath_test(shared_maps_test.cc LIBS parapath_io parapath_map)
+target_compile_definitions(shared_maps_test PRIVATE
+  PARAPATH_SHARED_MAPS="${PARAPATH_SHARED_MAPS}")

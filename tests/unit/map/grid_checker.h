@@ -173,13 +173,16 @@ inline const std::vector<double>& SampleOffsets() {
   return offsets;
 }
 
-// (a) and (b). Returns "" or the first failure.
-inline std::string CheckCoverage(const RawGrid& grid, const RingLocator& locator,
-                                 double free_distance) {
+// (a) and (b), on the cells that `which` selects (all by default). Returns
+// "" or the first failure.
+inline std::string CheckCoverage(
+    const RawGrid& grid, const RingLocator& locator, double free_distance,
+    const std::function<bool(int64_t row, int64_t col)>& which = nullptr) {
   const auto& offsets = SampleOffsets();
   const auto reach = static_cast<int64_t>(std::ceil(free_distance)) + 1;
   for (int64_t row = 0; row < grid.height; ++row) {
     for (int64_t col = 0; col < grid.width; ++col) {
+      if (which && !which(row, col)) continue;
       if (grid.At(row, col)) {
         for (const double du : offsets) {
           for (const double dv : offsets) {
