@@ -10,13 +10,16 @@
 // read stops the start-up with exit code 2 and a message naming the flag.
 //
 // Prints "parapath_server listening on HOST:PORT" on stdout once serving.
-// SIGTERM or SIGINT: stop accepting, finish calls in flight within the grace
-// period, exit 0.
+// SIGTERM or SIGINT: health NOT_SERVING, then (after --drain-delay-ms) new
+// calls are refused UNAVAILABLE while the calls in flight finish within
+// --shutdown-grace-ms (those still running then end UNAVAILABLE); exit 0.
+// No call ends CANCELLED.
 
 #include <pthread.h>
 #include <signal.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 #include <string>
 
@@ -135,6 +138,15 @@ int main(int argc, char** argv) {
   int signal = 0;
   sigwait(&stop_signals, &signal);
   spdlog::info("signal {}: shutting down", signal);
-  (*server)->Shutdown();
-  return 0;
+  (*server)->Drain();
+  // Exit without stopping gRPC: every admitted call has been answered and
+  // every later one refused UNAVAILABLE, and closing the sockets ends the
+  // calls still arriving UNAVAILABLE as well, where gRPC 1.51's own
+  // Server::Shutdown would answer them CANCELLED (grpc/grpc#41785), which
+  // retrying clients do not retry.
+  spdlog::info("stopped");
+  spdlog::shutdown();
+  std::fflush(stdout);
+  std::fflush(stderr);
+  std::_Exit(0);
 }

@@ -77,7 +77,7 @@ class CallBase {
         !s.ok()) {
       return s;
     }
-    absl::Status s = service_->Admit();
+    absl::Status s = service_->Admit(&cancelled_);
     admitted_ = s.ok();
     return s;
   }
@@ -98,7 +98,19 @@ class CallBase {
   // From OnDone, once gRPC has sent the status: only then may a drain that
   // waits for unfinished calls stop gRPC without cancelling this one.
   void Leave() {
-    if (admitted_) service_->Leave();
+    if (admitted_) service_->Leave(&cancelled_);
+  }
+
+  // The status the call ends with: `status`, except that a call stopped at
+  // the end of a drain's grace (PlannerService::AbortAdmitted) ends
+  // UNAVAILABLE, which clients retry, instead of CANCELLED.
+  [[nodiscard]] absl::Status Outcome(const absl::Status& status) const {
+    if (status.code() == absl::StatusCode::kCancelled && service_->aborting()) {
+      return absl::UnavailableError(
+          "the server is shutting down and its shutdown grace ended before this call "
+          "did; retry on another replica");
+    }
+    return status;
   }
 
   PlannerService* const service_;
@@ -137,8 +149,9 @@ class UnaryCall final : public grpc::ServerUnaryReactor, public CallBase {
 
  private:
   void Complete(const absl::Status& s) {
-    Account(s);
-    Finish(ToGrpc(s));
+    const absl::Status outcome = Outcome(s);
+    Account(outcome);
+    Finish(ToGrpc(outcome));
   }
 };
 
@@ -209,7 +222,7 @@ class StreamCall : public grpc::ServerWriteReactor<Message>, public CallBase {
     }
     if (!closed_) return;
     finished_ = true;
-    const absl::Status status = status_;
+    const absl::Status status = this->Outcome(status_);
     lock->unlock();
     Account(status);
     this->Finish(ToGrpc(status));
@@ -431,7 +444,7 @@ absl::Status PlannerService::Authenticate(const std::string* authorization) cons
   return tokens_->Check(authorization);
 }
 
-absl::Status PlannerService::Admit() {
+absl::Status PlannerService::Admit(std::atomic<bool>* cancel) {
   if (draining_.load(std::memory_order_acquire)) {
     return absl::UnavailableError(
         "the server is shutting down; retry on another replica");
@@ -443,12 +456,27 @@ absl::Status PlannerService::Admit() {
                      " calls in flight, the limit (--max-concurrent-calls)"));
   }
   unfinished_.fetch_add(1, std::memory_order_acq_rel);
+  std::lock_guard<std::mutex> lock(admitted_mu_);
+  admitted_.insert(cancel);
+  if (aborting_.load(std::memory_order_relaxed)) cancel->store(true);
   return absl::OkStatus();
 }
 
 void PlannerService::BeginDrain() { draining_.store(true, std::memory_order_release); }
 
-void PlannerService::Leave() { unfinished_.fetch_sub(1, std::memory_order_acq_rel); }
+void PlannerService::AbortAdmitted() {
+  std::lock_guard<std::mutex> lock(admitted_mu_);
+  aborting_.store(true, std::memory_order_release);
+  for (std::atomic<bool>* cancel : admitted_) cancel->store(true);
+}
+
+void PlannerService::Leave(std::atomic<bool>* cancel) {
+  {
+    std::lock_guard<std::mutex> lock(admitted_mu_);
+    admitted_.erase(cancel);
+  }
+  unfinished_.fetch_sub(1, std::memory_order_acq_rel);
+}
 
 void PlannerService::Record(const CallRecord& record, const absl::Status& status,
                             double seconds, bool admitted) {

@@ -20,7 +20,9 @@
 
 #include <atomic>
 #include <cstdint>
+#include <mutex>
 #include <string>
+#include <unordered_set>
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
@@ -95,6 +97,13 @@ class PlannerService final : public v1::Planner::CallbackService {
   // From now on, new calls are refused with UNAVAILABLE; calls in flight go
   // on. For a drain: then wait for unfinished() to reach 0.
   void BeginDrain();
+  // Stops every admitted call (through its stop token), and any admitted
+  // later; each ends UNAVAILABLE instead of CANCELLED. For the end of a
+  // drain's grace, after BeginDrain; then wait for unfinished() to reach 0.
+  void AbortAdmitted();
+  [[nodiscard]] bool aborting() const {
+    return aborting_.load(std::memory_order_acquire);
+  }
 
   // Internal: used by the per-call reactors. Authenticates a call, given the
   // value of its `authorization` metadata (nullptr when absent): OK when the
@@ -103,10 +112,11 @@ class PlannerService final : public v1::Planner::CallbackService {
   // Whether calls need a bearer token.
   [[nodiscard]] bool authenticates() const { return tokens_ != nullptr; }
   // Admits a call, or says why not (UNAVAILABLE while draining,
-  // RESOURCE_EXHAUSTED over the limit).
-  [[nodiscard]] absl::Status Admit();
+  // RESOURCE_EXHAUSTED over the limit). `cancel` is the call's stop flag,
+  // which AbortAdmitted sets; it must stay valid until Leave(cancel).
+  [[nodiscard]] absl::Status Admit(std::atomic<bool>* cancel);
   // An admitted call is done: gRPC has sent its status.
-  void Leave();
+  void Leave(std::atomic<bool>* cancel);
   // Logs and records a finished call; frees its place when it was `admitted`.
   void Record(const CallRecord& record, const absl::Status& status, double seconds,
               bool admitted);
@@ -139,6 +149,10 @@ class PlannerService final : public v1::Planner::CallbackService {
   std::atomic<int> inflight_{0};
   std::atomic<int> unfinished_{0};
   std::atomic<bool> draining_{false};
+  std::atomic<bool> aborting_{false};
+  std::mutex admitted_mu_;
+  // The stop flags of the admitted calls.
+  std::unordered_set<std::atomic<bool>*> admitted_;  // GUARDED_BY(admitted_mu_)
 };
 
 }  // namespace parapath

@@ -77,24 +77,36 @@ class PlannerServer::Impl {
     return absl::OkStatus();
   }
 
-  void Shutdown() {
-    std::call_once(shutdown_once_, [this] {
+  void Drain() {
+    std::call_once(drain_once_, [this] {
       spdlog::info("draining: health NOT_SERVING, delay {} ms, grace {} ms",
                    config_.drain_delay.count(), config_.shutdown_grace.count());
       server_->GetHealthCheckService()->SetServingStatus(kServiceName, false);
       server_->GetHealthCheckService()->SetServingStatus(false);
       std::this_thread::sleep_for(config_.drain_delay);
       // Refuse new calls ourselves (UNAVAILABLE, which clients retry) and let
-      // the calls in flight finish within the grace; only then shut gRPC
-      // down, at once, so that idle connections cannot hold the exit up.
+      // the calls in flight finish within the grace; stop the ones still
+      // running after it (they end UNAVAILABLE too).
       service_.BeginDrain();
       const auto give_up = std::chrono::steady_clock::now() + config_.shutdown_grace;
-      while (service_.unfinished() > 0 && std::chrono::steady_clock::now() < give_up) {
-        std::this_thread::sleep_for(std::chrono::milliseconds(5));
-      }
+      WaitUnfinished(give_up);
       if (service_.unfinished() > 0) {
-        spdlog::warn("grace over: cancelling {} calls in flight", service_.unfinished());
+        spdlog::warn("grace over: stopping {} calls in flight (they end UNAVAILABLE)",
+                     service_.unfinished());
+        service_.AbortAdmitted();
+        // A stopped call ends at its next stop-token check: promptly.
+        WaitUnfinished(std::chrono::steady_clock::now() + kAbortWait);
       }
+      spdlog::info("drained: no call in flight");
+    });
+  }
+
+  void Shutdown() {
+    Drain();
+    std::call_once(shutdown_once_, [this] {
+      // At once, so that idle connections cannot hold the exit up. (gRPC
+      // 1.51 answers CANCELLED to calls that reach it from here on: the
+      // parapath_server binary exits after Drain instead, see main.cc.)
       server_->Shutdown(std::chrono::system_clock::now());
       metrics_http_.reset();
       {
@@ -115,6 +127,16 @@ class PlannerServer::Impl {
   int metrics_port() const { return metrics_http_ ? metrics_http_->port() : 0; }
 
  private:
+  // How long calls stopped at the end of the grace get to end.
+  static constexpr std::chrono::seconds kAbortWait{5};
+
+  // Until no admitted call is left, or `until`.
+  void WaitUnfinished(std::chrono::steady_clock::time_point until) const {
+    while (service_.unfinished() > 0 && std::chrono::steady_clock::now() < until) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+  }
+
   const ServerConfig config_;
   const std::optional<BearerTokens> tokens_;  // Unset: no authentication.
   ThreadPool mapper_pool_;
@@ -126,6 +148,7 @@ class PlannerServer::Impl {
   std::unique_ptr<MetricsHttpServer> metrics_http_;
   int port_ = 0;
 
+  std::once_flag drain_once_;
   std::once_flag shutdown_once_;
   std::mutex mu_;
   std::condition_variable stopped_cv_;
@@ -161,6 +184,7 @@ PlannerServer::~PlannerServer() { impl_->Shutdown(); }
 
 int PlannerServer::port() const { return impl_->port(); }
 int PlannerServer::metrics_port() const { return impl_->metrics_port(); }
+void PlannerServer::Drain() { impl_->Drain(); }
 void PlannerServer::Shutdown() { impl_->Shutdown(); }
 void PlannerServer::Wait() { impl_->Wait(); }
 

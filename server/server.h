@@ -80,7 +80,14 @@ class PlannerServer {
 
   // Health turns NOT_SERVING; after config.drain_delay new calls are refused
   // with UNAVAILABLE, and calls in flight get up to config.shutdown_grace to
-  // finish; then gRPC stops at once, cancelling any call still running.
+  // finish; the ones still running then are stopped and end UNAVAILABLE.
+  // Returns when no admitted call is left; gRPC still runs (refusing every
+  // call), so that no call is answered CANCELLED. Idempotent.
+  void Drain();
+
+  // Drain, then gRPC stops at once. gRPC 1.51 answers CANCELLED to a call
+  // that reaches it from that moment on (grpc/grpc#41785), so a process
+  // under load should exit after Drain instead (parapath_server does).
   // Returns when the server has stopped. Idempotent.
   void Shutdown();
 

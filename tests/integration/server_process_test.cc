@@ -27,6 +27,7 @@
 #include <condition_variable>
 #include <cstdio>
 #include <cstdlib>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -421,8 +422,9 @@ TEST(ServerProcess, SigintLetsTheCallInFlightCompleteAndExitsZero) {
   ExpectDrainOn(SIGINT);
 }
 
-// A call longer than --shutdown-grace-ms is cancelled when the grace ends, its
-// mapping stops, and the process still exits 0 promptly.
+// A call longer than --shutdown-grace-ms is stopped when the grace ends and
+// answered UNAVAILABLE (which clients retry; gRPC's own cancel would be
+// CANCELLED), its mapping stops, and the process still exits 0 promptly.
 TEST(ServerProcess, ShutdownGraceCancelsLongerCalls) {
   ServerProcess server;
   ASSERT_NO_FATAL_FAILURE(
@@ -444,7 +446,9 @@ TEST(ServerProcess, ShutdownGraceCancelsLongerCalls) {
   const Clock::time_point signalled = Clock::now();
   server.Signal(SIGTERM);
   slow.join();
-  EXPECT_FALSE(status.ok());
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::UNAVAILABLE) << StatusText(status);
+  EXPECT_TRUE(absl::StrContains(status.error_message(), "shutdown grace"))
+      << StatusText(status);
   channel.reset();
   EXPECT_LT(Clock::now() - signalled, std::chrono::seconds(3)) << StatusText(status);
   ExpectExitedZero(&server, std::chrono::seconds(5));
@@ -501,10 +505,8 @@ TEST(ServerProcess, SigtermWithAnIdleConnectionExitsPromptly) {
 // Calls that reach the server while it drains are refused with UNAVAILABLE
 // (which clients may retry), never CANCELLED: a slow call keeps the drain open
 // while four clients, two of them on new connections each time, call across
-// the signal. (Calls still in transit at the very end, when gRPC itself stops,
-// can be CANCELLED by gRPC 1.51; that moment comes only once the calls in
-// flight are done, and a drain delay with health checks keeps balanced
-// traffic away from it.)
+// the signal. (DrainsUnderLoadEndEveryCallOkOrUnavailable below also covers
+// the very end, when the process exits.)
 TEST(ServerProcess, CallsDuringTheDrainAreUnavailableNotCancelled) {
   for (int round = 0; round < 3; ++round) {
     SCOPED_TRACE(absl::StrCat("round ", round));
@@ -683,6 +685,136 @@ TEST(ServerProcess, SigtermDuringLoadCompletesEveryAcceptedCall) {
   }
   channel.reset();
   ExpectExitedZero(&server, std::chrono::seconds(10));
+}
+
+// ---- Drains under load, counted ----
+
+// What the callers of DrainsUnderLoadEndEveryCallOkOrUnavailable saw.
+struct CallCounts {
+  std::mutex mu;
+  std::map<grpc::StatusCode, int> codes;  // GUARDED_BY(mu)
+  int refused = 0;     // GUARDED_BY(mu): UNAVAILABLE from the draining service.
+  std::string others;  // GUARDED_BY(mu): the first few codes that are neither.
+};
+
+// One caller: calls in a loop until `exited`, on a new connection for every
+// call when `fresh_connections`, and counts every call's status. `kind` 0 is
+// PlanPath, 1 StreamCps, 2 PlanBatch.
+void CallUntilExited(int port, int kind, bool fresh_connections,
+                     const v1::PlanRequest& request, const std::atomic<bool>& exited,
+                     std::atomic<int>* ok_calls, CallCounts* counts) {
+  v1::PlanBatchRequest batch;
+  *batch.mutable_scene() = request.scene();
+  *batch.mutable_options() = request.options();
+  for (int i = 0; i < 2; ++i) {
+    v1::Query* q = batch.add_queries();
+    *q->mutable_start() = request.start();
+    *q->mutable_goal() = request.goal();
+  }
+  std::shared_ptr<grpc::Channel> channel = LocalChannel(port);
+  while (!exited) {
+    if (fresh_connections) channel = LocalChannel(port);
+    auto stub = v1::Planner::NewStub(channel);
+    grpc::ClientContext context;
+    context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(30));
+    grpc::Status s;
+    if (kind == 0) {
+      v1::PlanResponse response;
+      s = stub->PlanPath(&context, request, &response);
+    } else if (kind == 1) {
+      auto reader = stub->StreamCps(&context, request);
+      v1::CpsChunk chunk;
+      while (reader->Read(&chunk)) {
+      }
+      s = reader->Finish();
+    } else {
+      auto reader = stub->PlanBatch(&context, batch);
+      v1::PlanResponse response;
+      while (reader->Read(&response)) {
+      }
+      s = reader->Finish();
+    }
+    if (s.ok()) ++*ok_calls;
+    std::lock_guard<std::mutex> lock(counts->mu);
+    ++counts->codes[s.error_code()];
+    if (s.error_code() == grpc::StatusCode::UNAVAILABLE &&
+        absl::StrContains(s.error_message(), "shutting down")) {
+      ++counts->refused;
+    }
+    if (!s.ok() && s.error_code() != grpc::StatusCode::UNAVAILABLE &&
+        counts->others.size() < 2000) {
+      absl::StrAppend(&counts->others, "\n  ", StatusText(s));
+    }
+  }
+}
+
+// The lines of a server's log that record a call that ended OK.
+int LoggedOkCalls(const std::string& log) {
+  int n = 0;
+  for (size_t at = log.find(" status=OK "); at != std::string::npos;
+       at = log.find(" status=OK ", at + 1)) {
+    ++n;
+  }
+  return n;
+}
+
+// 20 drains of a parapath_server process (no drain delay, the default 10 s
+// grace) under 8 callers that keep calling across the SIGTERM until the
+// process has exited: 5 PlanPath callers (2 of them on a new connection for
+// every call), 2 StreamCps and 1 PlanBatch, on a small scene (a few ms a
+// call). Every call must end OK or UNAVAILABLE (what a retrying client or
+// balancer retries), none CANCELLED or anything else; every call the server
+// logged as OK must have reached its caller as OK; and every drain exits 0.
+// The signal goes once 40 calls of the round were answered, so that calls
+// are running and queued at that moment. (gRPC 1.51's Server::Shutdown
+// answered 2-11 calls of most drains CANCELLED.)
+TEST(ServerProcess, DrainsUnderLoadEndEveryCallOkOrUnavailable) {
+  constexpr int kRounds = 20;
+  constexpr int kCallers = 8;
+  const v1::PlanRequest request = GridRequest(10, 720);  // 404 edges.
+  std::map<grpc::StatusCode, int> total;
+  int total_refused = 0;
+  std::vector<int> exit_codes;
+  for (int round = 0; round < kRounds; ++round) {
+    SCOPED_TRACE(absl::StrCat("drain ", round));
+    ServerProcess server;
+    ASSERT_NO_FATAL_FAILURE(server.Start({"--log-level", "info"}));
+    std::atomic<bool> exited{false};
+    std::atomic<int> ok_calls{0};
+    CallCounts counts;
+    std::vector<std::thread> callers;
+    for (int c = 0; c < kCallers; ++c) {
+      const int kind = c < 5 ? 0 : c < 7 ? 1 : 2;
+      callers.emplace_back(CallUntilExited, server.port(), kind, c < 2,
+                           std::cref(request), std::cref(exited), &ok_calls, &counts);
+    }
+    const bool loaded = WaitFor([&] { return ok_calls >= 40; }, std::chrono::seconds(20));
+    server.Signal(SIGTERM);
+    const std::optional<int> status = server.WaitExit(std::chrono::seconds(30));
+    exited = true;
+    for (std::thread& caller : callers) caller.join();
+    ASSERT_TRUE(loaded) << "fewer than 40 calls answered in 20 s";
+    ASSERT_TRUE(status.has_value()) << "still running 30 s after SIGTERM";
+    ASSERT_TRUE(WIFEXITED(*status)) << "status " << *status;
+    exit_codes.push_back(WEXITSTATUS(*status));
+    EXPECT_EQ(WEXITSTATUS(*status), 0);
+    std::lock_guard<std::mutex> lock(counts.mu);
+    EXPECT_TRUE(counts.others.empty())
+        << "calls ended neither OK nor UNAVAILABLE:" << counts.others;
+    EXPECT_EQ(counts.codes[grpc::StatusCode::OK], LoggedOkCalls(server.output()))
+        << "calls the server answered OK did not reach their callers as OK";
+    for (const auto& [code, count] : counts.codes) total[code] += count;
+    total_refused += counts.refused;
+  }
+  std::string text;
+  for (const auto& [code, count] : total)
+    absl::StrAppend(&text, " code ", code, ": ", count, ";");
+  std::printf(
+      "%d drains under %d callers:%s (UNAVAILABLE: %d refused by the draining server, "
+      "the rest refused connections after the exit); exit codes %s\n",
+      kRounds, kCallers, text.c_str(), total_refused,
+      absl::StrJoin(exit_codes, ",").c_str());
+  EXPECT_EQ(total[grpc::StatusCode::CANCELLED], 0);
 }
 
 // ---- Security: TLS, tokens and start-up errors ----
