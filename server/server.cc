@@ -1,11 +1,20 @@
 #include "server/server.h"
 
+#include <netdb.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
 #include <condition_variable>
+#include <cstring>
 #include <mutex>
 #include <optional>
 #include <thread>
 #include <utility>
 
+#include "absl/strings/ascii.h"
+#include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "core/thread_pool.h"
 #include "grpcpp/ext/proto_server_reflection_plugin.h"
@@ -21,7 +30,70 @@
 
 namespace parapath {
 
+namespace {
+
 constexpr char kServiceName[] = "parapath.v1.Planner";
+
+// The host and port of a "HOST:PORT" listening address, where HOST is a name,
+// an IPv4 address or a bracketed IPv6 address ("[::1]"); INVALID_ARGUMENT
+// naming `flag` when it is not one (gRPC would take "127.0.0.1" to mean port
+// 443).
+absl::Status SplitListen(absl::string_view flag, absl::string_view address,
+                         std::string* host, std::string* port) {
+  const auto invalid = [&](absl::string_view why) {
+    return absl::InvalidArgumentError(absl::StrCat(flag, " ", address, ": ", why));
+  };
+  if (address.empty()) return invalid("empty; want HOST:PORT, e.g. 0.0.0.0:50051");
+  const size_t colon = address.rfind(':');
+  const size_t bracket = address.rfind(']');
+  if (colon == absl::string_view::npos ||
+      (bracket != absl::string_view::npos && colon < bracket)) {
+    return invalid("no port; want HOST:PORT, e.g. 0.0.0.0:50051 (port 0: any free port)");
+  }
+  const absl::string_view h = address.substr(0, colon);
+  const absl::string_view p = address.substr(colon + 1);
+  if (h.empty()) return invalid("no host; want HOST:PORT, e.g. 0.0.0.0:50051");
+  if (h.find(':') != absl::string_view::npos && (h.front() != '[' || h.back() != ']')) {
+    return invalid("an IPv6 host needs brackets, e.g. [::1]:50051");
+  }
+  uint32_t number = 0;
+  if (p.empty()) return invalid("the port is empty; want HOST:PORT, e.g. 0.0.0.0:50051");
+  if (p.size() > 5 || !std::all_of(p.begin(), p.end(), absl::ascii_isdigit) ||
+      !absl::SimpleAtoi(p, &number) || number > 65535) {
+    return invalid(absl::StrCat("the port \"", p, "\" is not a number from 0 to 65535"));
+  }
+  *host = std::string(h.front() == '[' ? h.substr(1, h.size() - 2) : h);
+  *port = std::string(p);
+  return absl::OkStatus();
+}
+
+// Why binding host:port fails, as the system says it ("Address already in
+// use"), by trying it as gRPC does (SO_REUSEADDR, no SO_REUSEPORT); empty
+// when the probe binds.
+std::string BindError(const std::string& host, const std::string& port) {
+  addrinfo hints{};
+  hints.ai_family = AF_UNSPEC;
+  hints.ai_socktype = SOCK_STREAM;
+  hints.ai_flags = AI_PASSIVE;
+  addrinfo* found = nullptr;
+  if (const int e = getaddrinfo(host.c_str(), port.c_str(), &hints, &found); e != 0) {
+    return gai_strerror(e);
+  }
+  std::string error;
+  const int fd = socket(found->ai_family, found->ai_socktype, found->ai_protocol);
+  if (fd < 0) {
+    error = std::strerror(errno);
+  } else {
+    const int on = 1;
+    setsockopt(fd, SOL_SOCKET, SO_REUSEADDR, &on, sizeof(on));
+    if (bind(fd, found->ai_addr, found->ai_addrlen) != 0) error = std::strerror(errno);
+    close(fd);
+  }
+  freeaddrinfo(found);
+  return error;
+}
+
+}  // namespace
 
 class PlannerServer::Impl {
  public:
@@ -52,15 +124,24 @@ class PlannerServer::Impl {
     grpc::EnableDefaultHealthCheckService(true);
     grpc::reflection::InitProtoReflectionServerBuilderPlugin();
     grpc::ServerBuilder builder;
+    // gRPC sets SO_REUSEPORT by default: a second server on a busy port would
+    // then start and take half of its calls.
+    builder.AddChannelArgument(GRPC_ARG_ALLOW_REUSEPORT, 0);
     builder.AddListeningPort(config_.listen, credentials, &port_);
     builder.RegisterService(&service_);
     builder.SetMaxReceiveMessageSize(static_cast<int>(config_.max_message_bytes));
     server_ = builder.BuildAndStart();
     if (server_ == nullptr || port_ == 0) {
-      return absl::UnavailableError(
-          absl::StrCat("--listen ", config_.listen,
-                       ": cannot listen there (in use, or not a "
-                       "local address)"));
+      std::string host;
+      std::string port;
+      std::string why;
+      if (SplitListen("--listen", config_.listen, &host, &port).ok()) {
+        why = BindError(host, port);
+      }
+      return absl::UnavailableError(absl::StrCat(
+          "--listen ", config_.listen,
+          ": cannot listen there: ", why.empty() ? "in use, or not a local address" : why,
+          why == std::strerror(EADDRINUSE) ? " (another server has this port)" : ""));
     }
     server_->GetHealthCheckService()->SetServingStatus(kServiceName, true);
     server_->GetHealthCheckService()->SetServingStatus(true);
@@ -162,6 +243,11 @@ absl::StatusOr<std::unique_ptr<PlannerServer>> PlannerServer::Start(
     return absl::InvalidArgumentError(
         "limits: --max-concurrent-calls >= 1, --max-slices >= 4, --max-edges >= 3 and "
         "--max-message-bytes in [1024, 2^31 - 1] are required");
+  }
+  std::string host;
+  std::string port;
+  if (absl::Status s = SplitListen("--listen", config.listen, &host, &port); !s.ok()) {
+    return s;
   }
   absl::StatusOr<std::shared_ptr<grpc::ServerCredentials>> credentials =
       ServerCredentialsFromFiles(

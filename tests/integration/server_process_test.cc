@@ -861,6 +861,44 @@ std::pair<int, std::string> RunToExit(std::vector<std::string> flags) {
   return {status, output};
 }
 
+// A second server on a port that one already serves, and --listen without a
+// port, stop the start-up with a message naming the address and a non-zero
+// exit code: 1 for an address it cannot listen on, 2 for one that is not
+// HOST:PORT. (gRPC's default SO_REUSEPORT once let the second server share
+// the port and half its calls, and "127.0.0.1" meant port 443.)
+TEST(ServerProcess, BusyPortOrNoPortStopsTheStartNamingTheAddress) {
+  ServerProcess first;
+  ASSERT_NO_FATAL_FAILURE(first.Start({"--log-level", "warn"}));
+  const std::string busy = absl::StrCat("127.0.0.1:", first.port());
+  {
+    const auto [status, output] = RunToExit({"--listen", busy, "--log-level", "warn"});
+    ASSERT_TRUE(WIFEXITED(status)) << "status " << status << ":\n" << output;
+    EXPECT_EQ(WEXITSTATUS(status), 1) << output;
+    EXPECT_TRUE(absl::StrContains(
+        output, "--listen " + busy + ": cannot listen there: Address already in use"))
+        << output;
+    EXPECT_FALSE(absl::StrContains(output, "listening on")) << output;
+  }
+  v1::PlanResponse response;
+  const grpc::Status s =
+      PlanPathOn(LocalChannel(first.port()), EmptyRoomRequest(), &response);
+  EXPECT_TRUE(s.ok()) << "the first server stopped serving: " << StatusText(s);
+
+  for (const auto& [address, why] :
+       {std::pair<std::string, std::string>{"127.0.0.1", "no port"},
+        {"localhost:", "the port is empty"},
+        {"::1:50051", "an IPv6 host needs brackets"},
+        {"[::1]", "no port"},
+        {"127.0.0.1:65536", "the port \"65536\" is not a number from 0 to 65535"},
+        {":50051", "no host"}}) {
+    SCOPED_TRACE(address);
+    const auto [status, output] = RunToExit({"--listen", address});
+    ASSERT_TRUE(WIFEXITED(status)) << "status " << status << ":\n" << output;
+    EXPECT_EQ(WEXITSTATUS(status), 2) << output;
+    EXPECT_TRUE(absl::StrContains(output, "--listen " + address + ": " + why)) << output;
+  }
+}
+
 class ServerProcessSecurity : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
