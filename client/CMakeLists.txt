@@ -7,6 +7,7 @@ add_library(parapath_client_lib
   credentials.cc
   planner_client.cc
   scene_id_cache.cc
+  server_target.cc
 )
 target_include_directories(parapath_client_lib PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(parapath_client_lib

@@ -15,15 +15,6 @@
 namespace parapath {
 namespace {
 
-std::shared_ptr<grpc::Channel> MakeChannel(const std::string& target,
-                                           const ClientOptions& options) {
-  std::shared_ptr<grpc::ChannelCredentials> credentials =
-      options.credentials != nullptr ? options.credentials
-                                     : grpc::InsecureChannelCredentials();
-  return grpc::CreateCustomChannel(target, credentials,
-                                   MakePlannerChannelArguments(options));
-}
-
 // The request with its inline scene replaced by `scene_id`, everything else
 // copied (the scene itself is not).
 v1::PlanRequest WithSceneId(const v1::PlanRequest& request, const std::string& scene_id) {
@@ -61,6 +52,24 @@ grpc::ChannelArguments MakePlannerChannelArguments(const ClientOptions& options)
   return args;
 }
 
+std::shared_ptr<grpc::Channel> MakePlannerChannel(const std::string& target,
+                                                  const ClientOptions& options) {
+  std::shared_ptr<grpc::ChannelCredentials> credentials =
+      options.credentials != nullptr ? options.credentials
+                                     : grpc::InsecureChannelCredentials();
+  return grpc::CreateCustomChannel(target, credentials,
+                                   MakePlannerChannelArguments(options));
+}
+
+void PreparePlannerCall(const ClientOptions& options, grpc::ClientContext* context) {
+  if (options.deadline.count() > 0) {
+    context->set_deadline(std::chrono::system_clock::now() + options.deadline);
+  }
+  if (!options.auth_token.empty()) {
+    context->AddMetadata("authorization", absl::StrCat("Bearer ", options.auth_token));
+  }
+}
+
 absl::Status StatusFromGrpc(const grpc::Status& status) {
   if (status.ok()) return absl::OkStatus();
   const int code = static_cast<int>(status.error_code());
@@ -72,10 +81,10 @@ absl::Status StatusFromGrpc(const grpc::Status& status) {
 }
 
 // `options` is copied, not moved: the two arguments may be evaluated in either
-// order, and a move first would hand MakeChannel moved-from credentials and
-// service config.
+// order, and a move first would hand MakePlannerChannel moved-from
+// credentials and service config.
 PlannerClient::PlannerClient(const std::string& target, ClientOptions options)
-    : PlannerClient(MakeChannel(target, options), options) {}
+    : PlannerClient(MakePlannerChannel(target, options), options) {}
 
 PlannerClient::PlannerClient(std::shared_ptr<grpc::Channel> channel,
                              ClientOptions options)
@@ -86,12 +95,7 @@ PlannerClient::PlannerClient(std::shared_ptr<grpc::Channel> channel,
                                                    : std::make_shared<SceneIdCache>()) {}
 
 void PlannerClient::Prepare(grpc::ClientContext* context) const {
-  if (options_.deadline.count() > 0) {
-    context->set_deadline(std::chrono::system_clock::now() + options_.deadline);
-  }
-  if (!options_.auth_token.empty()) {
-    context->AddMetadata("authorization", absl::StrCat("Bearer ", options_.auth_token));
-  }
+  PreparePlannerCall(options_, context);
 }
 
 absl::StatusOr<std::string> PlannerClient::Upload(const v1::Scene& scene,

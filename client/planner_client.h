@@ -103,6 +103,18 @@ struct ClientOptions {
 [[nodiscard]] grpc::ChannelArguments MakePlannerChannelArguments(
     const ClientOptions& options);
 
+// The channel PlannerClient(target, options) calls on: to `target` with
+// options.credentials (plaintext when null) and
+// MakePlannerChannelArguments(options). Every client of the Planner service
+// (PlannerClient, the CLI's 3D backend) makes its channel here.
+[[nodiscard]] std::shared_ptr<grpc::Channel> MakePlannerChannel(
+    const std::string& target, const ClientOptions& options);
+
+// Prepares one call attempt as PlannerClient does for each: the deadline
+// options.deadline from now (none when zero) and the bearer token
+// options.auth_token (none when empty).
+void PreparePlannerCall(const ClientOptions& options, grpc::ClientContext* context);
+
 class PlannerClient {
  public:
   using ChunkCallback = std::function<void(const v1::CpsChunk& chunk)>;

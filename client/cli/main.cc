@@ -15,8 +15,10 @@
 // (client/cli/server_backend.h); the output is the same either way, apart
 // from PlanStats timings. With --server, --tls-ca (and --tls-cert/--tls-key
 // for mutual TLS) connect over TLS and --auth-token-file sends a bearer token
-// (client/credentials.h); a file that cannot be read exits 1. Exit codes and error
-// output: client/cli/commands.h.
+// (client/credentials.h), for 2D and 3D files alike (one ClientOptions,
+// ServerClientOptions); a file that cannot be read exits 1. The --server
+// target is checked first (client/server_target.h): one gRPC cannot use is a
+// usage error, exit 2. Exit codes and error output: client/cli/commands.h.
 // --svg draws the answer (scene, path, CPS) from the response messages
 // (client/render/svg_render.h), so it draws the same in both modes.
 
@@ -35,6 +37,7 @@
 #include "client/cli/embedded_backend.h"
 #include "client/cli/server_backend.h"
 #include "client/credentials.h"
+#include "client/server_target.h"
 #include "core/thread_pool.h"
 #include "parapath/v1/plan.pb.h"
 
@@ -168,11 +171,33 @@ int Main(int argc, char** argv) {
   Request3Overrides overrides3;
   if (slices_flag->count() > 0) overrides3.theta_slices = slices;
   if (phi_flag->count() > 0) overrides3.phi_slices = phi_slices;
+  // --server: one ClientOptions for the 2D and the 3D backend alike.
+  ClientOptions server_options;
+  if (server_flag->count() > 0) {
+    if (absl::Status s = CheckServerTarget(server); !s.ok()) {
+      std::cerr << "parapath: --server " << server << ": " << s.message() << '\n';
+      return kExitBadInput;
+    }
+    ServerFlags flags;
+    flags.tls = tls;
+    flags.tls_server_name = tls_server_name;
+    flags.use_tls = tls_ca_flag->count() > 0 || tls_cert_flag->count() > 0 ||
+                    tls_name_flag->count() > 0;
+    flags.token_file = token_file;
+    absl::StatusOr<ClientOptions> options = ServerClientOptions(flags);
+    if (!options.ok()) {
+      std::cerr << "parapath: " << options.status().message() << '\n';
+      return kExitError;
+    }
+    server_options = *std::move(options);
+  }
+
   const bool is3d = (plan->parsed() || cps->parsed()) ? IsPlanRequest3File(request_path)
                                                       : IsScene3File(scene_path);
   if (is3d) {
     std::unique_ptr<Planner3Backend> backend3 =
-        server.empty() ? MakeEmbedded3Backend(threads) : MakeServer3Backend(server);
+        server.empty() ? MakeEmbedded3Backend(threads)
+                       : MakeServer3Backend(server, server_options);
     if (plan->parsed()) {
       return RunPlan3(*backend3, request_path, overrides3, std::cout, std::cerr,
                       {svg.path, html_path});
@@ -207,28 +232,7 @@ int Main(int argc, char** argv) {
   if (server.empty()) {
     backend = std::make_unique<EmbeddedBackend>(threads);
   } else {
-    ClientOptions options = ServerBackend::DefaultOptions();
-    const bool use_tls = tls_ca_flag->count() > 0 || tls_cert_flag->count() > 0 ||
-                         tls_name_flag->count() > 0;
-    if (use_tls) {
-      absl::StatusOr<std::shared_ptr<grpc::ChannelCredentials>> credentials =
-          TlsChannelCredentialsFromFiles(tls);
-      if (!credentials.ok()) {
-        std::cerr << "parapath: " << credentials.status().message() << '\n';
-        return kExitError;
-      }
-      options.credentials = *std::move(credentials);
-      options.tls_server_name = tls_server_name;
-    }
-    if (!token_file.empty()) {
-      absl::StatusOr<std::string> token = ReadTokenFile(token_file);
-      if (!token.ok()) {
-        std::cerr << "parapath: " << token.status().message() << '\n';
-        return kExitError;
-      }
-      options.auth_token = *std::move(token);
-    }
-    backend = std::make_unique<ServerBackend>(server, std::move(options));
+    backend = std::make_unique<ServerBackend>(server, server_options);
   }
   RequestOverrides overrides;
   if (slices_flag->count() > 0) overrides.theta_slices = slices;

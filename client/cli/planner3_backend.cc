@@ -78,11 +78,14 @@ absl::Status FromGrpc(const grpc::Status& s, const std::string& target) {
 
 class Server3Backend final : public Planner3Backend {
  public:
-  explicit Server3Backend(std::string target)
-      : target_(std::move(target)), stub_(v1::Planner::NewStub(Channel(target_))) {}
+  Server3Backend(std::string target, ClientOptions options)
+      : target_(std::move(target)),
+        options_(std::move(options)),
+        stub_(v1::Planner::NewStub(MakePlannerChannel(target_, options_))) {}
 
   absl::StatusOr<v1::PlanResponse3> Plan(const v1::PlanRequest3& request) override {
     grpc::ClientContext context;
+    PreparePlannerCall(options_, &context);
     v1::PlanResponse3 response;
     if (absl::Status s =
             FromGrpc(stub_->PlanPath3(&context, request, &response), target_);
@@ -94,6 +97,7 @@ class Server3Backend final : public Planner3Backend {
 
   absl::StatusOr<v1::Cps3Grid> ComputeCps(const v1::PlanRequest3& request) override {
     grpc::ClientContext context;
+    PreparePlannerCall(options_, &context);
     v1::Cps3Grid response;
     if (absl::Status s =
             FromGrpc(stub_->ComputeCps3(&context, request, &response), target_);
@@ -106,6 +110,7 @@ class Server3Backend final : public Planner3Backend {
   absl::Status PlanBatch(const v1::PlanBatch3Request& request,
                          const BatchSink& sink) override {
     grpc::ClientContext context;
+    PreparePlannerCall(options_, &context);
     auto reader = stub_->PlanBatch3(&context, request);
     v1::PlanResponse3 response;
     int next = 0;
@@ -130,14 +135,8 @@ class Server3Backend final : public Planner3Backend {
   }
 
  private:
-  static std::shared_ptr<grpc::Channel> Channel(const std::string& target) {
-    grpc::ChannelArguments args;
-    args.SetMaxReceiveMessageSize(-1);
-    args.SetMaxSendMessageSize(-1);
-    return grpc::CreateCustomChannel(target, grpc::InsecureChannelCredentials(), args);
-  }
-
   const std::string target_;
+  const ClientOptions options_;
   std::unique_ptr<v1::Planner::Stub> stub_;
 };
 
@@ -147,8 +146,9 @@ std::unique_ptr<Planner3Backend> MakeEmbedded3Backend(int threads) {
   return std::make_unique<Embedded3Backend>(threads);
 }
 
-std::unique_ptr<Planner3Backend> MakeServer3Backend(const std::string& target) {
-  return std::make_unique<Server3Backend>(target);
+std::unique_ptr<Planner3Backend> MakeServer3Backend(const std::string& target,
+                                                    ClientOptions options) {
+  return std::make_unique<Server3Backend>(target, std::move(options));
 }
 
 }  // namespace parapath::cli

@@ -1,7 +1,11 @@
 // What answers the CLI's subcommands for 3D files: PlanPath3, ComputeCps3 and
 // PlanBatch3 in parapath.v1 messages, in-process (Embedded3Backend) or on a
-// parapath_server (Server3Backend, a plain gRPC stub). Statuses are the
-// service's, messages starting with the field path.
+// parapath_server (Server3Backend: a gRPC stub on the channel that
+// MakePlannerChannel makes from the same ClientOptions as the 2D
+// ServerBackend's, so TLS, mutual TLS, the token, the deadline and the retry
+// policy are the same for 2D and 3D). Statuses are the service's, messages
+// starting with the field path; a server that cannot be reached is
+// UNAVAILABLE "cannot reach server at TARGET: ...".
 //
 // Thread-compatible: one call at a time per backend.
 
@@ -15,6 +19,7 @@
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
+#include "client/planner_client.h"
 #include "core/thread_pool.h"
 #include "parapath/v1/plan3.pb.h"
 #include "parapath/v1/planner.grpc.pb.h"
@@ -37,9 +42,12 @@ class Planner3Backend {
 
 // Plans in-process on its own pool of `threads` threads.
 [[nodiscard]] std::unique_ptr<Planner3Backend> MakeEmbedded3Backend(int threads);
-// Calls the parapath_server at `target` ("HOST:PORT"), no deadline.
+// Calls the parapath_server at `target` ("HOST:PORT", or a gRPC target URI)
+// with `options` (credentials, token, deadline, service config and message
+// size, as PlannerClient; scene_cache and scenes_by_id are not used: 3D
+// scenes go inline).
 [[nodiscard]] std::unique_ptr<Planner3Backend> MakeServer3Backend(
-    const std::string& target);
+    const std::string& target, ClientOptions options);
 
 }  // namespace parapath::cli
 

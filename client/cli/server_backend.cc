@@ -20,6 +20,23 @@ absl::Status QueryErrorStatus(const v1::QueryError& error) {
 
 }  // namespace
 
+absl::StatusOr<ClientOptions> ServerClientOptions(const ServerFlags& flags) {
+  ClientOptions options = ServerBackend::DefaultOptions();
+  if (flags.use_tls) {
+    absl::StatusOr<std::shared_ptr<grpc::ChannelCredentials>> credentials =
+        TlsChannelCredentialsFromFiles(flags.tls);
+    if (!credentials.ok()) return credentials.status();
+    options.credentials = *std::move(credentials);
+    options.tls_server_name = flags.tls_server_name;
+  }
+  if (!flags.token_file.empty()) {
+    absl::StatusOr<std::string> token = ReadTokenFile(flags.token_file);
+    if (!token.ok()) return token.status();
+    options.auth_token = *std::move(token);
+  }
+  return options;
+}
+
 ClientOptions ServerBackend::DefaultOptions() {
   ClientOptions options;
   options.deadline = std::chrono::milliseconds(0);

@@ -19,10 +19,27 @@
 
 #include <string>
 
+#include "absl/status/statusor.h"
 #include "client/cli/planner_backend.h"
+#include "client/credentials.h"
 #include "client/planner_client.h"
 
 namespace parapath::cli {
+
+// The CLI's flags for reaching a server (client/cli/main.cc).
+struct ServerFlags {
+  TlsClientFiles tls;           // --tls-ca, --tls-cert, --tls-key
+  std::string tls_server_name;  // --tls-server-name
+  bool use_tls = false;         // Any of the four TLS flags was given.
+  std::string token_file;       // --auth-token-file; empty: no token.
+};
+
+// The one ClientOptions that both server backends, ServerBackend (2D) and
+// MakeServer3Backend (3D, planner3_backend.h), are built with, so that they
+// reach the server alike: ServerBackend::DefaultOptions() with TLS
+// credentials when flags.use_tls and the bearer token of flags.token_file.
+// INVALID_ARGUMENT naming the flag for a file that cannot be read.
+[[nodiscard]] absl::StatusOr<ClientOptions> ServerClientOptions(const ServerFlags& flags);
 
 class ServerBackend final : public PlannerBackend {
  public:

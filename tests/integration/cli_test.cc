@@ -813,8 +813,41 @@ TEST(CliServerErrors, UnreachableServerExitsWithOne) {
 }
 
 // --- TLS and bearer tokens (--tls-ca, --tls-cert, --tls-key, --auth-token-file)
+// and --server addresses, for 2D and 3D files alike: the 2D and the 3D
+// backends are built with the same client options (ServerClientOptions).
 
-class CliServerSecurity : public testing::Test {
+// The files of one dimension: a plan request, a scene and queries for batch.
+struct Files {
+  std::string request;
+  std::string scene;
+  std::string queries;
+};
+
+// A cube in a 10^3 room (3D files are recognised by their content).
+constexpr char kCubeScene3[] = R"({"workspace": {"min": {"x": 0, "y": 0, "z": 0},
+  "max": {"x": 10, "y": 10, "z": 10}},
+  "boxes": [{"min": {"x": 4, "y": 4, "z": 4}, "max": {"x": 6, "y": 6, "z": 6}}]})";
+
+Files FilesOf(bool three_d) {
+  if (!three_d) {
+    return {
+        Example("two_boxes.request.json"), WriteTemp("tls.scene.json", kSquareScene),
+        WriteTemp(
+            "tls.queries.json",
+            R"({"queries": [{"start": {"x": 1, "y": 1}, "goal": {"x": 9, "y": 1}}]})")};
+  }
+  return {
+      WriteTemp("tls.request3.json", absl::StrCat(R"({"scene": )", kCubeScene3,
+                                                  R"(, "start": {"x": 1, "y": 5, "z": 5},
+                                 "goal": {"x": 9, "y": 5, "z": 5},
+                                 "options": {"phi_slices": 6, "theta_slices": 90}})")),
+      WriteTemp("tls.scene3.json", kCubeScene3),
+      WriteTemp("tls.queries3.json",
+                R"({"queries": [{"start": {"x": 1, "y": 2, "z": 5},
+                                     "goal": {"x": 9, "y": 8, "z": 5}}]})")};
+}
+
+class CliServerSecurity : public testing::TestWithParam<bool> {
  protected:
   static void SetUpTestSuite() {
     absl::StatusOr<integration::TestCertificates> made =
@@ -834,21 +867,28 @@ class CliServerSecurity : public testing::Test {
   void SetUp() override {
     ASSERT_NE(certs_, nullptr) << "making the test certificates failed: "
                                << (error_ != nullptr ? *error_ : "");
+    files_ = FilesOf(GetParam());
   }
   static integration::TestCertificates* certs_;
   static std::string* error_;
+  Files files_;
 };
 
 integration::TestCertificates* CliServerSecurity::certs_ = nullptr;
 std::string* CliServerSecurity::error_ = nullptr;
 
-TEST_F(CliServerSecurity, PlansOverTlsWithATokenAndFailsWithoutEither) {
+INSTANTIATE_TEST_SUITE_P(TwoAndThreeD, CliServerSecurity, testing::Values(false, true),
+                         [](const testing::TestParamInfo<bool>& param) {
+                           return param.param ? "Files3D" : "Files2D";
+                         });
+
+TEST_P(CliServerSecurity, PlansOverTlsWithATokenAndFailsWithoutEither) {
   const std::string token_file =
       certs_->Write("cli-token", "# the fleet's token\ncli-token-0123456789abcdef\n");
   ServerProcess server({"--tls-cert", certs_->Path("server.pem"), "--tls-key",
                         certs_->Path("server.key"), "--auth-token-file", token_file});
   ASSERT_FALSE(server.target().empty()) << server.first_line();
-  const std::string request = Example("two_boxes.request.json");
+  const std::string& request = files_.request;
   const CliRun embedded = RunCli({"plan", request});
   ASSERT_EQ(embedded.exit_code, 0) << embedded.err;
 
@@ -857,17 +897,13 @@ TEST_F(CliServerSecurity, PlansOverTlsWithATokenAndFailsWithoutEither) {
   EXPECT_EQ(served.exit_code, 0) << served.err;
   EXPECT_EQ(WithoutTimings(served.out), WithoutTimings(embedded.out));
 
-  // StreamCps and PlanBatch (with its PutScene) carry the token too.
+  // The CPS call and the batch (with its PutScene in 2D) carry the token too.
   const CliRun cps = RunCli({"cps", request, "--server", server.target(), "--tls-ca",
                              certs_->Path("ca.pem"), "--auth-token-file", token_file});
   EXPECT_EQ(cps.exit_code, 0) << cps.err;
-  const CliRun batch = RunCli(
-      {"batch", WriteTemp("tls.scene.json", kSquareScene),
-       WriteTemp(
-           "tls.queries.json",
-           R"({"queries": [{"start": {"x": 1, "y": 1}, "goal": {"x": 9, "y": 1}}]})"),
-       "--server", server.target(), "--tls-ca", certs_->Path("ca.pem"),
-       "--auth-token-file", token_file});
+  const CliRun batch =
+      RunCli({"batch", files_.scene, files_.queries, "--server", server.target(),
+              "--tls-ca", certs_->Path("ca.pem"), "--auth-token-file", token_file});
   EXPECT_EQ(batch.exit_code, 0) << batch.err;
   EXPECT_EQ(Lines(batch.out).size(), 1u) << batch.out;
 
@@ -876,11 +912,18 @@ TEST_F(CliServerSecurity, PlansOverTlsWithATokenAndFailsWithoutEither) {
   EXPECT_EQ(no_token.exit_code, 1);
   EXPECT_TRUE(absl::StrContains(no_token.err, "[UNAUTHENTICATED]")) << no_token.err;
   EXPECT_TRUE(no_token.out.empty()) << no_token.out;
+  const CliRun wrong_token = RunCli(
+      {"plan", request, "--server", server.target(), "--tls-ca", certs_->Path("ca.pem"),
+       "--auth-token-file", certs_->Write("wrong-token", "not-the-token\n")});
+  EXPECT_EQ(wrong_token.exit_code, 1);
+  EXPECT_TRUE(absl::StrContains(wrong_token.err, "[UNAUTHENTICATED]")) << wrong_token.err;
 
   const CliRun no_tls = RunCli(
       {"plan", request, "--server", server.target(), "--auth-token-file", token_file});
   EXPECT_EQ(no_tls.exit_code, 1);
   EXPECT_TRUE(absl::StrContains(no_tls.err, "[UNAVAILABLE]")) << no_tls.err;
+  EXPECT_TRUE(absl::StrContains(no_tls.err, "cannot reach server at " + server.target()))
+      << no_tls.err;
 
   const CliRun wrong_ca =
       RunCli({"plan", request, "--server", server.target(), "--tls-ca",
@@ -889,12 +932,12 @@ TEST_F(CliServerSecurity, PlansOverTlsWithATokenAndFailsWithoutEither) {
   EXPECT_TRUE(absl::StrContains(wrong_ca.err, "[UNAVAILABLE]")) << wrong_ca.err;
 }
 
-TEST_F(CliServerSecurity, PresentsAClientCertificateForMutualTls) {
+TEST_P(CliServerSecurity, PresentsAClientCertificateForMutualTls) {
   ServerProcess server({"--tls-cert", certs_->Path("server.pem"), "--tls-key",
                         certs_->Path("server.key"), "--tls-client-ca",
                         certs_->Path("ca.pem")});
   ASSERT_FALSE(server.target().empty()) << server.first_line();
-  const std::string request = Example("two_boxes.request.json");
+  const std::string& request = files_.request;
   const CliRun with_cert =
       RunCli({"plan", request, "--server", server.target(), "--tls-ca",
               certs_->Path("ca.pem"), "--tls-cert", certs_->Path("client.pem"),
@@ -906,8 +949,8 @@ TEST_F(CliServerSecurity, PresentsAClientCertificateForMutualTls) {
   EXPECT_TRUE(absl::StrContains(without.err, "[UNAVAILABLE]")) << without.err;
 }
 
-TEST_F(CliServerSecurity, CredentialFlagErrors) {
-  const std::string request = Example("two_boxes.request.json");
+TEST_P(CliServerSecurity, CredentialFlagErrors) {
+  const std::string& request = files_.request;
   const std::string missing = certs_->Path("missing.pem");
   // A file that cannot be read: exit 1, naming the flag.
   CliRun run = RunCli({"plan", request, "--server", "127.0.0.1:1", "--tls-ca", missing});
@@ -924,6 +967,36 @@ TEST_F(CliServerSecurity, CredentialFlagErrors) {
   run = RunCli({"plan", request, "--server", "127.0.0.1:1", "--tls-cert",
                 certs_->Path("client.pem")});
   EXPECT_EQ(run.exit_code, 2) << "--tls-cert without --tls-key: " << run.err;
+}
+
+// A --server address that gRPC cannot use is a usage error (exit 2) saying
+// what is wrong with it, before any connection; gRPC's other target forms
+// reach the server.
+TEST_P(CliServerSecurity, ServerAddressesAreCheckedBeforeConnecting) {
+  const std::string& request = files_.request;
+  for (const auto& [target, why] :
+       {std::pair<std::string, std::string>{"127.0.0.1", "no port"},
+        {"localhost:", "the port is empty"},
+        {"http://127.0.0.1:50051", "gRPC targets take no http:// scheme"},
+        {"::1", "an IPv6 address needs brackets and a port"},
+        {"", "empty"}}) {
+    SCOPED_TRACE(target);
+    const CliRun run = RunCli({"plan", request, "--server", target});
+    EXPECT_EQ(run.exit_code, 2) << run.err;
+    EXPECT_TRUE(run.out.empty()) << run.out;
+    EXPECT_TRUE(absl::StrContains(run.err, "parapath: --server " + target + ": " + why))
+        << run.err;
+  }
+  ServerProcess server;
+  ASSERT_FALSE(server.target().empty()) << server.first_line();
+  const CliRun embedded = RunCli({"plan", request});
+  for (const std::string& target : {absl::StrCat("dns:///127.0.0.1:", server.port()),
+                                    absl::StrCat("ipv4:127.0.0.1:", server.port())}) {
+    SCOPED_TRACE(target);
+    const CliRun run = RunCli({"plan", request, "--server", target});
+    EXPECT_EQ(run.exit_code, 0) << run.err;
+    EXPECT_EQ(WithoutTimings(run.out), WithoutTimings(embedded.out));
+  }
 }
 
 // --- --svg: the drawing (client/render/svg_render.h) -------------------------
