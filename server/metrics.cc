@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <tuple>
 #include <utility>
 
 #include "absl/strings/str_cat.h"
@@ -154,19 +155,45 @@ uint64_t Metrics::CallCount(absl::string_view method, absl::string_view code) co
   return code_it == method_it->second.end() ? 0 : code_it->second.count;
 }
 
-void Metrics::AddGauge(std::string name, std::string help, std::function<double()> read) {
-  if (!IsValidMetricName(name)) GaugeBug(name, "not a valid metric name");
-  if (IsCallFamilyName(name)) GaugeBug(name, "the name of a call metric");
-  if (!read) GaugeBug(name, "empty read function");
+void Metrics::AddGauge(std::string name, std::string help, std::function<double()> read,
+                       Labels labels) {
+  AddSeries(Gauge{std::move(name), std::move(help), std::move(read), std::move(labels),
+                  /*counter=*/false});
+}
 
-  auto gauge = std::make_shared<const Gauge>(
-      Gauge{std::move(name), std::move(help), std::move(read)});
+void Metrics::AddCounter(std::string name, std::string help, std::function<double()> read,
+                         Labels labels) {
+  AddSeries(Gauge{std::move(name), std::move(help), std::move(read), std::move(labels),
+                  /*counter=*/true});
+}
+
+void Metrics::AddSeries(Gauge series) {
+  if (!IsValidMetricName(series.name)) GaugeBug(series.name, "not a valid metric name");
+  if (IsCallFamilyName(series.name)) GaugeBug(series.name, "the name of a call metric");
+  if (!series.read) GaugeBug(series.name, "empty read function");
+  for (const auto& [label, value] : series.labels) {
+    if (!IsValidMetricName(label) || label.find(':') != std::string::npos) {
+      GaugeBug(series.name, absl::StrCat("not a valid label name: ", label));
+    }
+  }
+
   std::lock_guard<std::mutex> lock(gauges_mu_);
-  const auto it = std::lower_bound(gauges_.begin(), gauges_.end(), gauge->name,
-                                   [](const std::shared_ptr<const Gauge>& g,
-                                      const std::string& n) { return g->name < n; });
-  if (it != gauges_.end() && (*it)->name == gauge->name) {
-    GaugeBug(gauge->name, "a gauge of that name exists");
+  for (const auto& other : gauges_) {
+    if (other->name != series.name) continue;
+    if (other->counter != series.counter) {
+      GaugeBug(series.name, "a gauge and a counter of that name");
+    }
+    series.help = other->help;  // The family's, from its first series added.
+  }
+  auto gauge = std::make_shared<const Gauge>(std::move(series));
+  const auto key = [](const Gauge& g) { return std::tie(g.name, g.labels); };
+  const auto it = std::lower_bound(
+      gauges_.begin(), gauges_.end(), gauge,
+      [&](const std::shared_ptr<const Gauge>& a, const std::shared_ptr<const Gauge>& b) {
+        return key(*a) < key(*b);
+      });
+  if (it != gauges_.end() && key(**it) == key(*gauge)) {
+    GaugeBug(gauge->name, "a series of that name and labels exists");
   }
   gauges_.insert(it, std::move(gauge));
 }
@@ -219,9 +246,21 @@ std::string Metrics::RenderPrometheus() const {
     }
   }
 
-  for (const auto& gauge : gauges) {
-    AppendFamilyHeader(out, gauge->name, gauge->help, "gauge");
-    absl::StrAppend(&out, gauge->name, " ", FormatValue(gauge->read()), "\n");
+  for (size_t i = 0; i < gauges.size(); ++i) {
+    const Gauge& gauge = *gauges[i];
+    if (i == 0 || gauges[i - 1]->name != gauge.name) {
+      // The first series of the family: its help is the family's.
+      AppendFamilyHeader(out, gauge.name, gauge.help,
+                         gauge.counter ? "counter" : "gauge");
+    }
+    absl::StrAppend(&out, gauge.name);
+    for (size_t l = 0; l < gauge.labels.size(); ++l) {
+      absl::StrAppend(&out, l == 0 ? "{" : ",", gauge.labels[l].first, "=\"");
+      AppendLabelValue(out, gauge.labels[l].second);
+      out += '"';
+    }
+    if (!gauge.labels.empty()) out += '}';
+    absl::StrAppend(&out, " ", FormatValue(gauge.read()), "\n");
   }
   return out;
 }

@@ -1,5 +1,6 @@
 // The server's metrics registry: a count and a latency histogram of finished
-// calls by rpc method and gRPC status code, plus gauges read at scrape time,
+// calls by rpc method and gRPC status code, plus gauges (and counters) read
+// at scrape time, each a family of one or more labelled series,
 // rendered in the Prometheus text exposition format, version 0.0.4
 // (https://prometheus.io/docs/instrumenting/exposition_formats/).
 //
@@ -10,9 +11,9 @@
 // calls for longer than the copy.
 //
 // The families appear in a fixed order: parapath_calls_total, then
-// parapath_call_latency_seconds, then the gauges in name order. Within a
-// family the series are sorted by (method, code), so equal contents render to
-// equal text.
+// parapath_call_latency_seconds, then the gauges and counters in name order.
+// Within a family the series are sorted by (method, code), or by their
+// labels, so equal contents render to equal text.
 
 #ifndef PARAPATH_SERVER_METRICS_H_
 #define PARAPATH_SERVER_METRICS_H_
@@ -25,6 +26,7 @@
 #include <memory>
 #include <mutex>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "absl/strings/string_view.h"
@@ -39,6 +41,9 @@ class Metrics {
       5e-5,   1e-4, 2.5e-4, 5e-4, 1e-3, 2.5e-3, 5e-3, 1e-2,
       2.5e-2, 5e-2, 0.1,    0.25, 0.5,  1,      2.5,  10};
 
+  // A series' labels, in the order they are rendered: {name, value}.
+  using Labels = std::vector<std::pair<std::string, std::string>>;
+
   Metrics();
   Metrics(const Metrics&) = delete;
   Metrics& operator=(const Metrics&) = delete;
@@ -52,11 +57,20 @@ class Metrics {
   // without any Metrics lock held, possibly from several scraping threads at
   // once, so it must be thread-safe, should be quick, and may itself use this
   // Metrics object.
-  // REQUIRES: name is a valid Prometheus metric name ([a-zA-Z_:][a-zA-Z0-9_:]*),
-  // not already a gauge here and not one of the call families' names (with
-  // their _bucket/_sum/_count suffixes); read is non-empty. Gauge names are
-  // program constants, so a violation is a bug: it aborts with a message.
-  void AddGauge(std::string name, std::string help, std::function<double()> read);
+  // With `labels`, the series is name{labels} (values escaped); several series
+  // of one name make one family (with the help of the first one added).
+  // REQUIRES: name is a valid Prometheus metric name ([a-zA-Z_:][a-zA-Z0-9_:]*)
+  // and label names valid label names ([a-zA-Z_][a-zA-Z0-9_]*); no series of
+  // that name and labels exists, nor a counter of that name; the name is not
+  // one of the call families' names (with their _bucket/_sum/_count
+  // suffixes); read is non-empty. Names are program constants, so a violation
+  // is a bug: it aborts with a message.
+  void AddGauge(std::string name, std::string help, std::function<double()> read,
+                Labels labels = {});
+  // The same for a counter (TYPE counter): read returns a count that never
+  // decreases, e.g. evictions so far.
+  void AddCounter(std::string name, std::string help, std::function<double()> read,
+                  Labels labels = {});
 
   // The whole exposition in text format 0.0.4; every line ends with '\n'.
   [[nodiscard]] std::string RenderPrometheus() const;
@@ -78,19 +92,24 @@ class Metrics {
   using CodeMap = std::map<std::string, CallSeries, std::less<>>;
   using CallMap = std::map<std::string, CodeMap, std::less<>>;
 
+  // A gauge or counter series read at scrape time.
   struct Gauge {
     std::string name;
     std::string help;
     std::function<double()> read;
+    Labels labels;
+    bool counter = false;
   };
+
+  void AddSeries(Gauge gauge);
 
   mutable std::mutex calls_mu_;
   CallMap calls_;  // GUARDED_BY(calls_mu_)
 
   // Separate from calls_mu_ so that a gauge's read() may record calls.
   mutable std::mutex gauges_mu_;
-  // Sorted by name. Entries are never removed or changed once added, so a
-  // scrape can copy the pointers and read them unlocked.
+  // Sorted by (name, labels). Entries are never removed or changed once
+  // added, so a scrape can copy the pointers and read them unlocked.
   std::vector<std::shared_ptr<const Gauge>> gauges_;  // GUARDED_BY(gauges_mu_)
 };
 

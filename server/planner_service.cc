@@ -436,7 +436,6 @@ PlannerService::PlannerService(const ServerConfig& config, ThreadPool* mapper_po
       call_pool_(call_pool),
       store_(store),
       metrics_(metrics),
-      store3_(config.scene_store_bytes),
       tokens_(tokens) {}
 
 absl::Status PlannerService::Authenticate(const std::string* authorization) const {
@@ -505,7 +504,7 @@ absl::StatusOr<PlanQuery> PlannerService::ResolveQuery(const v1::PlanRequest& re
   record->slices = q->options.plan.theta_slices;
   if (absl::Status s = CheckSliceLimit(q->options.plan.theta_slices); !s.ok()) return s;
   if (q->scene == nullptr) {
-    std::shared_ptr<const Scene> scene = store_->Get(q->scene_id);
+    std::shared_ptr<const Scene> scene = store_->Get<Scene>(q->scene_id);
     if (scene == nullptr) {
       return absl::NotFoundError(absl::StrCat(
           "scene_id: no scene \"", q->scene_id,
@@ -530,7 +529,7 @@ absl::StatusOr<std::shared_ptr<const Scene>> PlannerService::ResolveScene(
     }
     case v1::PlanBatchRequest::kSceneId: {
       if (absl::Status s = ValidateSceneId(request.scene_id()); !s.ok()) return s;
-      std::shared_ptr<const Scene> scene = store_->Get(request.scene_id());
+      std::shared_ptr<const Scene> scene = store_->Get<Scene>(request.scene_id());
       if (scene == nullptr) {
         return absl::NotFoundError(absl::StrCat(
             "scene_id: no scene \"", request.scene_id(),
@@ -625,7 +624,7 @@ absl::StatusOr<PlanQuery3> PlannerService::ResolveQuery3(const v1::PlanRequest3&
   record->slices = q->options.plan.theta_slices * q->options.plan.phi_slices;
   if (absl::Status s = CheckSliceLimit(q->options.plan.theta_slices); !s.ok()) return s;
   if (q->scene == nullptr) {
-    std::shared_ptr<const Scene3> scene = store3_.Get(q->scene_id);
+    std::shared_ptr<const Scene3> scene = store_->Get<Scene3>(q->scene_id);
     if (scene == nullptr) {
       return absl::NotFoundError(absl::StrCat(
           "scene_id: no 3D scene \"", q->scene_id,
@@ -650,7 +649,7 @@ absl::StatusOr<std::shared_ptr<const Scene3>> PlannerService::ResolveScene(
     }
     case v1::PlanBatch3Request::kSceneId: {
       if (absl::Status s = ValidateSceneId(request.scene_id()); !s.ok()) return s;
-      std::shared_ptr<const Scene3> scene = store3_.Get(request.scene_id());
+      std::shared_ptr<const Scene3> scene = store_->Get<Scene3>(request.scene_id());
       if (scene == nullptr) {
         return absl::NotFoundError(absl::StrCat(
             "scene_id: no 3D scene \"", request.scene_id(),
@@ -711,7 +710,7 @@ grpc::ServerUnaryReactor* PlannerService::PutScene3(grpc::CallbackServerContext*
     std::string id = Scene3Id(request->scene());
     const size_t bytes = stored->ByteSize() + id.size();
     const size_t triangles = stored->num_triangles();
-    if (absl::Status s = store3_.Put(id, std::move(stored)); !s.ok()) return s;
+    if (absl::Status s = store_->Put(id, std::move(stored)); !s.ok()) return s;
     response->set_scene_id(std::move(id));
     response->set_triangles(static_cast<uint32_t>(triangles));
     response->set_stored_bytes(bytes);

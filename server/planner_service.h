@@ -33,7 +33,6 @@
 #include "proto/convert3.h"
 #include "server/auth.h"
 #include "server/metrics.h"
-#include "server/scene3_store.h"
 #include "server/scene_store.h"
 #include "server/server.h"
 
@@ -61,7 +60,7 @@ class PlannerService final : public v1::Planner::CallbackService {
       grpc::CallbackServerContext* context, const v1::PlanBatchRequest* request) override;
 
   // 3D calls (plan3.proto), with the same admission, stop token, logging and
-  // metrics. Stored 3D scenes live in their own store with the same byte
+  // metrics. Stored 3D scenes share the 2D scenes' store and its one byte
   // budget (--scene-store-bytes); --max-edges also bounds a 3D scene's
   // triangles and --max-slices its theta_slices. Their log lines and records
   // count triangles as edges= and phi x theta slices as slices=.
@@ -143,7 +142,6 @@ class PlannerService final : public v1::Planner::CallbackService {
   ThreadPool* const call_pool_;
   SceneStore* const store_;
   Metrics* const metrics_;
-  Scene3Store store3_;  // Thread-safe itself.
   const BearerTokens* const tokens_;
 
   std::atomic<int> inflight_{0};

@@ -1,18 +1,17 @@
-// The server's store of 3D scenes, content-addressed and bounded in bytes,
-// as SceneStore (scene_store.h) is for 2D scenes: a stored Scene3 keeps its
-// flattened triangles and BVH, so queries by id skip the preprocessing.
+// The content id of a 3D scene in the server's scene store (SceneStore,
+// scene_store.h, which holds 2D and 3D scenes under one byte budget): a
+// stored Scene3 keeps its flattened triangles and BVH, so queries by id skip
+// the preprocessing.
 //
-// Thread-safe: all methods may be called concurrently.
+// A pure function; thread-safe.
 
 #ifndef PARAPATH_SERVER_SCENE3_STORE_H_
 #define PARAPATH_SERVER_SCENE3_STORE_H_
 
 #include <string>
 
-#include "core/scene3.h"
 #include "parapath/v1/scene3.pb.h"
 #include "proto/content_id.h"
-#include "server/lru_store.h"
 
 namespace parapath {
 
@@ -22,8 +21,6 @@ namespace parapath {
 [[nodiscard]] inline std::string Scene3Id(const v1::Scene3& scene) {
   return ContentId("Scene3:", scene);
 }
-
-using Scene3Store = LruStore<Scene3>;
 
 }  // namespace parapath
 

@@ -1,11 +1,14 @@
-// The server's store of scenes, content-addressed and bounded in bytes.
+// The server's store of 2D and 3D scenes, content-addressed and bounded in
+// bytes: one least-recently-used store (lru_store.h) for both kinds, so that
+// --scene-store-bytes bounds them together.
 //
 // PutScene validates a scene once, builds its flat edge arrays once, and keeps
 // them here under an id that depends only on the scene's content (SceneId), so
 // that every replica gives the same scene the same id and a client can send
 // the id to any of them (an unknown id is NOT_FOUND, and the client resends the
-// scene). When the stored bytes exceed the budget, the least recently used
-// scenes are evicted (lru_store.h).
+// scene). PutScene3 does the same for a Scene3 (its flattened triangles and
+// BVH) under Scene3Id (scene3_store.h). When the stored bytes exceed the
+// budget, the least recently used scenes, 2D or 3D, are evicted.
 //
 // Thread-safe: all methods may be called concurrently.
 
@@ -15,9 +18,11 @@
 #include <string>
 
 #include "core/scene.h"
+#include "core/scene3.h"
 #include "parapath/v1/scene.pb.h"
 #include "proto/content_id.h"
 #include "server/lru_store.h"
+#include "server/scene3_store.h"
 
 namespace parapath {
 
@@ -27,7 +32,7 @@ namespace parapath {
   return ContentId("", scene);
 }
 
-using SceneStore = LruStore<Scene>;
+using SceneStore = LruStore<Scene, Scene3>;
 
 }  // namespace parapath
 

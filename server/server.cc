@@ -116,10 +116,14 @@ class PlannerServer::Impl {
                       [this] { return static_cast<double>(call_pool_.QueueDepth()); });
     metrics_.AddGauge("parapath_calls_in_flight", "Calls admitted and not finished.",
                       [this] { return static_cast<double>(service_.inflight()); });
-    metrics_.AddGauge("parapath_scene_store_bytes", "Bytes of the stored scenes.",
-                      [this] { return static_cast<double>(store_.bytes()); });
-    metrics_.AddGauge("parapath_scene_store_scenes", "Scenes stored.",
-                      [this] { return static_cast<double>(store_.size()); });
+    // One store and one budget (--scene-store-bytes) for 2D and 3D scenes.
+    metrics_.AddGauge(
+        "parapath_scene_store_budget_bytes",
+        "The scene store's byte budget (--scene-store-bytes), for 2D and 3D scenes "
+        "together.",
+        [this] { return static_cast<double>(store_.max_bytes()); });
+    AddStoreSeries<Scene>("2d");
+    AddStoreSeries<Scene3>("3d");
 
     grpc::EnableDefaultHealthCheckService(true);
     grpc::reflection::InitProtoReflectionServerBuilderPlugin();
@@ -210,6 +214,25 @@ class PlannerServer::Impl {
  private:
   // How long calls stopped at the end of the grace get to end.
   static constexpr std::chrono::seconds kAbortWait{5};
+
+  // The scene store's series of one kind of scene: bytes, scenes and
+  // evictions, labelled kind="2d" or kind="3d".
+  template <typename Kind>
+  void AddStoreSeries(const std::string& kind) {
+    metrics_.AddGauge("parapath_scene_store_bytes",
+                      "Bytes of the stored scenes, by kind.",
+                      [this] { return static_cast<double>(store_.stats<Kind>().bytes); },
+                      {{"kind", kind}});
+    metrics_.AddGauge(
+        "parapath_scene_store_scenes", "Scenes stored, by kind.",
+        [this] { return static_cast<double>(store_.stats<Kind>().entries); },
+        {{"kind", kind}});
+    metrics_.AddCounter(
+        "parapath_scene_store_evictions_total",
+        "Scenes evicted from the store to keep it within its budget, by kind.",
+        [this] { return static_cast<double>(store_.stats<Kind>().evictions); },
+        {{"kind", kind}});
+  }
 
   // Until no admitted call is left, or `until`.
   void WaitUnfinished(std::chrono::steady_clock::time_point until) const {

@@ -426,7 +426,7 @@ TEST_F(SecurityTest, MissingOrBadTokenIsUnauthenticatedForEveryPlannerRpc) {
   EXPECT_EQ(Metric(R"(parapath_calls_total{method="PlanPath",code="UNAUTHENTICATED"})"),
             static_cast<double>(bad.size()));
   EXPECT_EQ(Metric(R"(parapath_calls_total{method="PlanPath",code="OK"})"), 0.0);
-  EXPECT_EQ(Metric("parapath_scene_store_scenes"), 0.0);
+  EXPECT_EQ(Metric("parapath_scene_store_scenes{kind=\"2d\"}"), 0.0);
 }
 
 TEST_F(SecurityTest, GoodTokenIsServedAndHealthNeedsNone) {
@@ -461,7 +461,8 @@ TEST_F(SecurityTest, GoodTokenIsServedAndHealthNeedsNone) {
   absl::StatusOr<v1::PlanResponse> response = client.PlanPath(EmptyRoomRequest());
   ASSERT_TRUE(response.ok()) << response.status();
   EXPECT_EQ(response->status(), v1::FOUND);
-  EXPECT_EQ(Metric("parapath_scene_store_scenes"), 1.0);  // Uploaded with the token.
+  EXPECT_EQ(Metric("parapath_scene_store_scenes{kind=\"2d\"}"),
+            1.0);  // Uploaded with the token.
 
   PlannerClient without(absl::StrCat("127.0.0.1:", port()), ClientOptions{});
   response = without.PlanPath(EmptyRoomRequest());

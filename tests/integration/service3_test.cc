@@ -3,12 +3,16 @@
 // answers match the in-process planner, stored scenes work by id, bad fields
 // are named, deadlines stop a call.
 
+#include <algorithm>
 #include <chrono>
+#include <cstdint>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "absl/strings/match.h"
+#include "absl/strings/str_cat.h"
 #include "core/planner3.h"
 #include "grpcpp/grpcpp.h"
 #include "gtest/gtest.h"
@@ -145,6 +149,142 @@ TEST_F(PlannerService3Test, ErrorsNameTheField) {
   request.set_scene_id("sha256:unknown");
   s = stub_->PlanPath3(Context().get(), request, &response);
   EXPECT_EQ(s.error_code(), grpc::StatusCode::NOT_FOUND);
+}
+
+// ---- One scene-store budget for 2D and 3D scenes ----
+
+// A 10 x 10 room with a 1 x 1 box, from (1, 1) to (9, 9).
+v1::PlanRequest RoomRequest() {
+  v1::PlanRequest r;
+  for (const auto& [x, y] : {std::pair{0, 0}, {10, 0}, {10, 10}, {0, 10}}) {
+    v1::Point2* p = r.mutable_scene()->mutable_workspace()->add_points();
+    p->set_x(x);
+    p->set_y(y);
+  }
+  v1::Polygon2* box = r.mutable_scene()->add_obstacles();
+  for (const auto& [x, y] : {std::pair{4, 6}, {5, 6}, {5, 7}, {4, 7}}) {
+    v1::Point2* p = box->add_points();
+    p->set_x(x);
+    p->set_y(y);
+  }
+  r.mutable_start()->set_x(1);
+  r.mutable_start()->set_y(1);
+  r.mutable_goal()->set_x(9);
+  r.mutable_goal()->set_y(9);
+  r.mutable_options()->set_theta_slices(90);
+  return r;
+}
+
+// A server with `store_bytes`, its stub, and the scene-store series of its
+// /metrics.
+struct StoreServer {
+  explicit StoreServer(size_t store_bytes) {
+    ServerConfig config;
+    config.listen = "127.0.0.1:0";
+    config.threads = 2;
+    config.metrics_listen = "127.0.0.1:0";
+    config.scene_store_bytes = store_bytes;
+    absl::StatusOr<std::unique_ptr<PlannerServer>> started = PlannerServer::Start(config);
+    EXPECT_TRUE(started.ok()) << started.status();
+    if (!started.ok()) return;
+    server = *std::move(started);
+    stub = v1::Planner::NewStub(integration::LocalChannel(server->port()));
+  }
+
+  // PutScene of the room: its stored bytes, and its id in *id.
+  uint64_t Put2D(std::string* id) {
+    v1::PutSceneRequest put;
+    *put.mutable_scene() = RoomRequest().scene();
+    v1::PutSceneResponse stored;
+    auto context = std::make_unique<grpc::ClientContext>();
+    const grpc::Status s = stub->PutScene(context.get(), put, &stored);
+    EXPECT_TRUE(s.ok()) << integration::StatusText(s);
+    *id = stored.scene_id();
+    return stored.stored_bytes();
+  }
+  uint64_t Put3D(std::string* id) {
+    v1::PutScene3Request put;
+    *put.mutable_scene() = CubeRequest().scene();
+    v1::PutScene3Response stored;
+    auto context = std::make_unique<grpc::ClientContext>();
+    const grpc::Status s = stub->PutScene3(context.get(), put, &stored);
+    EXPECT_TRUE(s.ok()) << integration::StatusText(s);
+    *id = stored.scene_id();
+    return stored.stored_bytes();
+  }
+  // The code of a PlanPath or PlanPath3 by id.
+  grpc::StatusCode Plan2D(const std::string& id) {
+    v1::PlanRequest r = RoomRequest();
+    r.set_scene_id(id);
+    v1::PlanResponse response;
+    auto context = std::make_unique<grpc::ClientContext>();
+    return stub->PlanPath(context.get(), r, &response).error_code();
+  }
+  grpc::StatusCode Plan3D(const std::string& id) {
+    v1::PlanRequest3 r = CubeRequest();
+    r.set_scene_id(id);
+    v1::PlanResponse3 response;
+    auto context = std::make_unique<grpc::ClientContext>();
+    return stub->PlanPath3(context.get(), r, &response).error_code();
+  }
+  double Metric(const std::string& series) {
+    absl::StatusOr<std::string> text =
+        integration::HttpGet(server->metrics_port(), "/metrics");
+    EXPECT_TRUE(text.ok()) << text.status();
+    return integration::MetricValue(text.ok() ? *text : "", series).value_or(-1);
+  }
+
+  std::unique_ptr<PlannerServer> server;
+  std::unique_ptr<v1::Planner::Stub> stub;
+};
+
+// --scene-store-bytes bounds the 2D and the 3D scenes together: with room
+// for either scene but not both, storing the 3D scene evicts the 2D one (and
+// the reverse), and /metrics reports both kinds and the budget. (The 2D and
+// 3D stores each had the whole budget once, and /metrics showed 2D only.)
+TEST(SceneStoreBudget, OneBudgetHoldsTwoAndThreeDScenesTogether) {
+  std::string id2;
+  std::string id3;
+  uint64_t bytes2 = 0;
+  uint64_t bytes3 = 0;
+  {
+    StoreServer roomy(1 << 20);
+    ASSERT_NE(roomy.server, nullptr);
+    bytes2 = roomy.Put2D(&id2);
+    bytes3 = roomy.Put3D(&id3);
+    ASSERT_GT(bytes2, 0u);
+    ASSERT_GT(bytes3, 0u);
+    EXPECT_EQ(roomy.Metric("parapath_scene_store_bytes{kind=\"2d\"}"), bytes2);
+    EXPECT_EQ(roomy.Metric("parapath_scene_store_bytes{kind=\"3d\"}"), bytes3);
+    EXPECT_EQ(roomy.Metric("parapath_scene_store_scenes{kind=\"2d\"}"), 1.0);
+    EXPECT_EQ(roomy.Metric("parapath_scene_store_scenes{kind=\"3d\"}"), 1.0);
+    EXPECT_EQ(roomy.Metric("parapath_scene_store_budget_bytes"), 1 << 20);
+  }
+  const uint64_t budget = std::max(bytes2, bytes3) + std::min(bytes2, bytes3) / 2;
+  SCOPED_TRACE(absl::StrCat("2D scene ", bytes2, " bytes, 3D scene ", bytes3,
+                            " bytes, budget ", budget));
+  StoreServer tight(budget);
+  ASSERT_NE(tight.server, nullptr);
+  std::string id;
+  tight.Put2D(&id);
+  EXPECT_EQ(tight.Plan2D(id2), grpc::StatusCode::OK);
+  tight.Put3D(&id);
+  EXPECT_EQ(tight.Plan3D(id3), grpc::StatusCode::OK);
+  EXPECT_EQ(tight.Plan2D(id2), grpc::StatusCode::NOT_FOUND) << "the 2D scene was kept";
+  EXPECT_EQ(tight.Metric("parapath_scene_store_bytes{kind=\"2d\"}"), 0.0);
+  EXPECT_EQ(tight.Metric("parapath_scene_store_bytes{kind=\"3d\"}"), bytes3);
+  EXPECT_EQ(tight.Metric("parapath_scene_store_scenes{kind=\"2d\"}"), 0.0);
+  EXPECT_EQ(tight.Metric("parapath_scene_store_evictions_total{kind=\"2d\"}"), 1.0);
+  EXPECT_EQ(tight.Metric("parapath_scene_store_evictions_total{kind=\"3d\"}"), 0.0);
+  EXPECT_EQ(tight.Metric("parapath_scene_store_budget_bytes"), budget);
+
+  tight.Put2D(&id);  // Now the 3D scene is the least recently used.
+  EXPECT_EQ(tight.Plan3D(id3), grpc::StatusCode::NOT_FOUND) << "the 3D scene was kept";
+  EXPECT_EQ(tight.Plan2D(id2), grpc::StatusCode::OK);
+  EXPECT_EQ(tight.Metric("parapath_scene_store_evictions_total{kind=\"3d\"}"), 1.0);
+  EXPECT_LE(tight.Metric("parapath_scene_store_bytes{kind=\"2d\"}") +
+                tight.Metric("parapath_scene_store_bytes{kind=\"3d\"}"),
+            budget);
 }
 
 }  // namespace

@@ -1042,7 +1042,7 @@ TEST_F(PlannerServiceTest, SceneStoreEvictsTheLeastRecentlyUsedScene) {
     s = plan_by_id(a);
     EXPECT_EQ(s.error_code(), grpc::StatusCode::NOT_FOUND) << StatusText(s);
     EXPECT_TRUE(plan_by_id(b).ok());
-    EXPECT_EQ(Gauge("parapath_scene_store_scenes"), 1.0);
+    EXPECT_EQ(Gauge("parapath_scene_store_scenes{kind=\"2d\"}"), 1.0);
     ExpectHealthy();
   }
   {
@@ -1058,8 +1058,9 @@ TEST_F(PlannerServiceTest, SceneStoreEvictsTheLeastRecentlyUsedScene) {
     EXPECT_EQ(s.error_code(), grpc::StatusCode::NOT_FOUND) << StatusText(s);
     EXPECT_TRUE(plan_by_id(a).ok());
     EXPECT_TRUE(plan_by_id(c).ok());
-    EXPECT_EQ(Gauge("parapath_scene_store_scenes"), 2.0);
-    EXPECT_EQ(Gauge("parapath_scene_store_bytes"), static_cast<double>(2 * one));
+    EXPECT_EQ(Gauge("parapath_scene_store_scenes{kind=\"2d\"}"), 2.0);
+    EXPECT_EQ(Gauge("parapath_scene_store_bytes{kind=\"2d\"}"),
+              static_cast<double>(2 * one));
     ExpectHealthy();
   }
 }
@@ -1259,8 +1260,8 @@ TEST_F(PlannerServiceTest, MetricsCountCallsAndExposeTheGauges) {
       3.0)
       << text;
   EXPECT_EQ(MetricValue(text, "parapath_calls_in_flight"), 0.0) << text;
-  EXPECT_EQ(MetricValue(text, "parapath_scene_store_scenes"), 1.0) << text;
-  EXPECT_EQ(MetricValue(text, "parapath_scene_store_bytes"),
+  EXPECT_EQ(MetricValue(text, "parapath_scene_store_scenes{kind=\"2d\"}"), 1.0) << text;
+  EXPECT_EQ(MetricValue(text, "parapath_scene_store_bytes{kind=\"2d\"}"),
             static_cast<double>(stored.stored_bytes()))
       << text;
   EXPECT_TRUE(MetricValue(text, "parapath_mapper_queue_depth").has_value()) << text;

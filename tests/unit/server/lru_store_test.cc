@@ -28,13 +28,19 @@ std::shared_ptr<const Blob> MakeBlob(size_t bytes, int tag = 0) {
   return std::make_shared<const Blob>(Blob{bytes, tag});
 }
 
+// A second kind of value, as Scene3 is to Scene.
+struct Brick {
+  size_t bytes;
+  [[nodiscard]] size_t ByteSize() const { return bytes; }
+};
+
 TEST(LruStoreTest, GetReturnsWhatPutStoredAndNullForUnknownIds) {
   LruStore<Blob> store(1000);
   ASSERT_TRUE(store.Put("a", MakeBlob(10, 7)).ok());
-  const std::shared_ptr<const Blob> a = store.Get("a");
+  const std::shared_ptr<const Blob> a = store.Get<Blob>("a");
   ASSERT_NE(a, nullptr);
   EXPECT_EQ(a->tag, 7);
-  EXPECT_EQ(store.Get("b"), nullptr);
+  EXPECT_EQ(store.Get<Blob>("b"), nullptr);
   EXPECT_EQ(store.size(), 1u);
   EXPECT_EQ(store.bytes(), 10u + 1u);  // The value and its id.
 }
@@ -44,12 +50,12 @@ TEST(LruStoreTest, EvictsTheLeastRecentlyUsedEntryFirst) {
   ASSERT_TRUE(store.Put("a", MakeBlob(10)).ok());
   ASSERT_TRUE(store.Put("b", MakeBlob(10)).ok());
   ASSERT_TRUE(store.Put("c", MakeBlob(10)).ok());
-  ASSERT_NE(store.Get("a"), nullptr);  // Now b is the least recently used.
+  ASSERT_NE(store.Get<Blob>("a"), nullptr);  // Now b is the least recently used.
   ASSERT_TRUE(store.Put("d", MakeBlob(10)).ok());
-  EXPECT_EQ(store.Get("b"), nullptr);
-  EXPECT_NE(store.Get("a"), nullptr);
-  EXPECT_NE(store.Get("c"), nullptr);
-  EXPECT_NE(store.Get("d"), nullptr);
+  EXPECT_EQ(store.Get<Blob>("b"), nullptr);
+  EXPECT_NE(store.Get<Blob>("a"), nullptr);
+  EXPECT_NE(store.Get<Blob>("c"), nullptr);
+  EXPECT_NE(store.Get<Blob>("d"), nullptr);
   EXPECT_EQ(store.size(), 3u);
   EXPECT_EQ(store.bytes(), 33u);
 }
@@ -60,9 +66,9 @@ TEST(LruStoreTest, RepeatedPutKeepsTheFirstValueAndRefreshesIt) {
   ASSERT_TRUE(store.Put("b", MakeBlob(10, 2)).ok());
   ASSERT_TRUE(store.Put("a", MakeBlob(10, 3)).ok());  // Same id: a refresh.
   ASSERT_TRUE(store.Put("c", MakeBlob(10, 4)).ok());  // Evicts b, not a.
-  ASSERT_NE(store.Get("a"), nullptr);
-  EXPECT_EQ(store.Get("a")->tag, 1);
-  EXPECT_EQ(store.Get("b"), nullptr);
+  ASSERT_NE(store.Get<Blob>("a"), nullptr);
+  EXPECT_EQ(store.Get<Blob>("a")->tag, 1);
+  EXPECT_EQ(store.Get<Blob>("b"), nullptr);
   EXPECT_EQ(store.bytes(), 22u);
 }
 
@@ -79,9 +85,9 @@ TEST(LruStoreTest, AValueLargerThanTheBudgetIsResourceExhaustedAndNamesTheFlag) 
 TEST(LruStoreTest, ValuesOutliveTheirEviction) {
   LruStore<Blob> store(11);
   ASSERT_TRUE(store.Put("a", MakeBlob(10, 5)).ok());
-  const std::shared_ptr<const Blob> held = store.Get("a");
+  const std::shared_ptr<const Blob> held = store.Get<Blob>("a");
   ASSERT_TRUE(store.Put("b", MakeBlob(10)).ok());  // Evicts a.
-  EXPECT_EQ(store.Get("a"), nullptr);
+  EXPECT_EQ(store.Get<Blob>("a"), nullptr);
   EXPECT_EQ(held->tag, 5);
 }
 
@@ -100,7 +106,7 @@ TEST(LruStoreTest, ConcurrentPutsAndGetsKeepTheTotalsConsistent) {
         const std::string id = absl::StrCat(i < 10 ? "0" : "", i);
         if ((r + t) % 3 == 0) {
           if (!store.Put(id, MakeBlob(10, i)).ok()) ++wrong[t];
-        } else if (const std::shared_ptr<const Blob> b = store.Get(id)) {
+        } else if (const std::shared_ptr<const Blob> b = store.Get<Blob>(id)) {
           if (b->tag != i) ++wrong[t];  // A value under another id.
         }
         if (store.bytes() > kBudget) ++wrong[t];
@@ -112,6 +118,41 @@ TEST(LruStoreTest, ConcurrentPutsAndGetsKeepTheTotalsConsistent) {
   EXPECT_LE(store.bytes(), kBudget);
   EXPECT_EQ(store.bytes(), store.size() * 12);
   EXPECT_GT(store.size(), 0u);
+}
+
+// Two kinds share one budget: a Put of either evicts the least recently
+// used entries whatever their kind, and each kind's bytes, entries and
+// evictions are counted.
+TEST(LruStoreTest, OneBudgetAcrossKindsEvictsTheLeastRecentlyUsedOfEither) {
+  LruStore<Blob, Brick> store(3 * 11);  // Three 10-byte values with 1-byte ids.
+  ASSERT_TRUE(store.Put("a", MakeBlob(10)).ok());
+  ASSERT_TRUE(store.Put("b", std::make_shared<const Brick>(Brick{10})).ok());
+  ASSERT_TRUE(store.Put("c", MakeBlob(10)).ok());
+  EXPECT_EQ(store.bytes(), 33u);
+  EXPECT_EQ(store.stats<Blob>().bytes, 22u);
+  EXPECT_EQ(store.stats<Brick>().bytes, 11u);
+  ASSERT_NE(store.Get<Blob>("a"), nullptr);  // b, a Brick, is now the oldest.
+  ASSERT_TRUE(store.Put("d", MakeBlob(10)).ok());
+  EXPECT_EQ(store.Get<Brick>("b"), nullptr);
+  EXPECT_EQ(store.stats<Brick>().evictions, 1u);
+  EXPECT_EQ(store.stats<Brick>().entries, 0u);
+  EXPECT_EQ(store.stats<Brick>().bytes, 0u);
+  EXPECT_EQ(store.stats<Blob>().entries, 3u);
+  EXPECT_EQ(store.stats<Blob>().evictions, 0u);
+  // A Brick needing room evicts the oldest Blob, c.
+  ASSERT_TRUE(store.Put("e", std::make_shared<const Brick>(Brick{10})).ok());
+  EXPECT_EQ(store.Get<Blob>("c"), nullptr);
+  EXPECT_EQ(store.stats<Blob>().evictions, 1u);
+  EXPECT_EQ(store.bytes(), 33u);
+  EXPECT_EQ(store.size(), 3u);
+}
+
+TEST(LruStoreTest, GetOfAnotherKindFindsNothing) {
+  LruStore<Blob, Brick> store(1000);
+  ASSERT_TRUE(store.Put("a", MakeBlob(10, 7)).ok());
+  EXPECT_EQ(store.Get<Brick>("a"), nullptr);
+  ASSERT_NE(store.Get<Blob>("a"), nullptr);
+  EXPECT_EQ(store.Get<Blob>("a")->tag, 7);
 }
 
 }  // namespace

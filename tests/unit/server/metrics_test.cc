@@ -198,6 +198,33 @@ TEST(Metrics, GaugesAreReadAtEachScrapeInNameOrder) {
                          "parapath_mapper_queue_depth 17\n"));
 }
 
+// Series of one name with different labels make one family, sorted by their
+// labels, under the help and type of the first; counters say TYPE counter;
+// label values are escaped.
+TEST(Metrics, LabelledSeriesShareAFamilyAndCountersAreCounters) {
+  Metrics metrics;
+  metrics.AddGauge("parapath_store_bytes", "Bytes by kind.", [] { return 30.0; },
+                   {{"kind", "3d"}});
+  metrics.AddGauge("parapath_store_bytes", "Ignored.", [] { return 20.0; },
+                   {{"kind", "2d"}});
+  metrics.AddCounter("parapath_store_evictions_total", "Evictions by kind.",
+                     [] { return 4.0; }, {{"kind", "2d"}});
+  metrics.AddGauge("parapath_build_info", "Build.", [] { return 1.0; },
+                   {{"version", "0.1.0"}, {"commit", "a\"b"}});
+  EXPECT_EQ(metrics.RenderPrometheus(),
+            absl::StrCat(kCallsHeader, kLatencyHeader,
+                         "# HELP parapath_build_info Build.\n"
+                         "# TYPE parapath_build_info gauge\n"
+                         "parapath_build_info{version=\"0.1.0\",commit=\"a\\\"b\"} 1\n"
+                         "# HELP parapath_store_bytes Bytes by kind.\n"
+                         "# TYPE parapath_store_bytes gauge\n"
+                         "parapath_store_bytes{kind=\"2d\"} 20\n"
+                         "parapath_store_bytes{kind=\"3d\"} 30\n"
+                         "# HELP parapath_store_evictions_total Evictions by kind.\n"
+                         "# TYPE parapath_store_evictions_total counter\n"
+                         "parapath_store_evictions_total{kind=\"2d\"} 4\n"));
+}
+
 TEST(Metrics, InfiniteGaugesUseThePrometheusSpelling) {
   Metrics metrics;
   metrics.AddGauge("up", "Up.", [] { return std::numeric_limits<double>::infinity(); });
@@ -313,7 +340,27 @@ TEST(MetricsDeathTest, AddGaugeRejectsBadNamesAndDuplicates) {
         m.AddGauge("g", "h", one);
         m.AddGauge("g", "h", one);
       },
-      "a gauge of that name exists");
+      "a series of that name and labels exists");
+  EXPECT_DEATH(
+      {
+        Metrics m;
+        m.AddGauge("g", "h", one, {{"kind", "2d"}});
+        m.AddGauge("g", "h", one, {{"kind", "2d"}});
+      },
+      "a series of that name and labels exists");
+  EXPECT_DEATH(
+      {
+        Metrics m;
+        m.AddGauge("g", "h", one, {{"kind", "2d"}});
+        m.AddCounter("g", "h", one, {{"kind", "3d"}});
+      },
+      "a gauge and a counter of that name");
+  EXPECT_DEATH(
+      {
+        Metrics m;
+        m.AddGauge("g", "h", one, {{"bad-label", "x"}});
+      },
+      "not a valid label name: bad-label");
   EXPECT_DEATH(
       {
         Metrics m;
