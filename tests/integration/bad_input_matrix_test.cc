@@ -375,15 +375,12 @@ std::vector<Case> Cases() {
       {"unknown scene id",
        [](v1::PlanRequest* r) { r->set_scene_id("sha256:" + std::string(64, '0')); },
        Code::NOT_FOUND, "scene_id"});
-  // gRPC rounds a deadline up to the next millisecond, and the base request
-  // plans in well under one on loopback (answered OK when this case had it
-  // unchanged): at 36,000 slices the planning takes several milliseconds, so
-  // the deadline, not the clock's grain, decides.
-  Case deadline{
-      "a 1 us deadline",
-      [](v1::PlanRequest* r) { r->mutable_options()->set_theta_slices(36'000); },
-      Code::DEADLINE_EXCEEDED, ""};
-  deadline.deadline = std::chrono::microseconds(1);
+  // A deadline that passed before the call started: DEADLINE_EXCEEDED
+  // whatever the machine's speed. (A 1 us deadline is rounded up by gRPC's
+  // millisecond clock, and a fast enough machine answers within it.)
+  Case deadline{"a deadline already passed", [](v1::PlanRequest* /*r*/) {},
+                Code::DEADLINE_EXCEEDED, ""};
+  deadline.deadline = std::chrono::microseconds(-1'000'000);
   cases.push_back(deadline);
   return cases;
 }

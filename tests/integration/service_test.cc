@@ -706,12 +706,30 @@ TEST_F(PlannerServiceTest, ServerAnswersEqualEmbeddedOnTheOmplWorlds) {
 
 // ---- Deadlines and cancellation ----
 
-TEST_F(PlannerServiceTest, MicrosecondDeadlineIsDeadlineExceeded) {
+// A deadline that has passed before the call starts is DEADLINE_EXCEEDED, for
+// every kind of call, whatever the machine's speed. (A 1 us deadline, as this
+// test once had, is rounded up by gRPC's millisecond clock, and a small plan
+// sometimes finished within it: about 1 run in 800 was OK.)
+TEST_F(PlannerServiceTest, ExpiredDeadlineIsDeadlineExceeded) {
   ASSERT_NO_FATAL_FAILURE(StartServer());
+  constexpr auto kPast = std::chrono::microseconds(-1'000'000);
+  const v1::PlanRequest request = ExampleRequest("two_boxes");
   v1::PlanResponse response;
-  const grpc::Status s =
-      PlanPath(ExampleRequest("two_boxes"), &response, std::chrono::microseconds(1));
+  grpc::Status s = PlanPath(request, &response, kPast);
   EXPECT_EQ(s.error_code(), grpc::StatusCode::DEADLINE_EXCEEDED) << StatusText(s);
+  std::vector<v1::CpsChunk> chunks;
+  s = StreamCps(request, &chunks, kPast);
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::DEADLINE_EXCEEDED) << StatusText(s);
+  EXPECT_TRUE(chunks.empty());
+  v1::PlanBatchRequest batch;
+  *batch.mutable_scene() = request.scene();
+  *batch.mutable_queries()->Add() = v1::Query();
+  *batch.mutable_queries(0)->mutable_start() = request.start();
+  *batch.mutable_queries(0)->mutable_goal() = request.goal();
+  std::vector<v1::PlanResponse> responses;
+  s = PlanBatch(batch, &responses, kPast);
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::DEADLINE_EXCEEDED) << StatusText(s);
+  EXPECT_TRUE(responses.empty());
   ExpectHealthy();
 }
 
