@@ -514,7 +514,7 @@ class Simplifier {
       // any containing ring keeps.
       size_t first = 0;
       size_t last = 0;
-      auto less = [](FPoint p, FPoint q) { return p.x != q.x ? p.x < q.x : p.y < q.y; };
+      auto less = [](FPoint s, FPoint t) { return s.x != t.x ? s.x < t.x : s.y < t.y; };
       for (size_t i = 1; i < n; ++i) {
         if (less(p[i], p[first])) first = i;
         if (less(p[last], p[i])) last = i;
@@ -641,6 +641,14 @@ class Simplifier {
       x1 = std::max(x1, run_[k].x);
       y1 = std::max(y1, run_[k].y);
     }
+    const int64_t dx = b.x - a.x;
+    const int64_t dy = b.y - a.y;
+    const Wide length2 = Dot(dx, dy, dx, dy);
+    // Twice the tolerance times the chord's length, with room for rounding.
+    const double strip_width =
+        2 * tolerance_ * std::hypot(static_cast<double>(dx), static_cast<double>(dy)) *
+            (1 + 1e-9) +
+        1;
     hash_.BeginQuery();
     for (size_t t = i; t < j; ++t) hash_.Skip(run_edges_[t]);
     return hash_.Near(x0, y0, x1, y1, [&](uint32_t id) {
@@ -670,7 +678,20 @@ class Simplifier {
           return false;  // Overlaps the chord.
         }
       }
-      return ClassifyFixed(region_, {p.x + q.x, p.y + q.y}) == Side::kOutside;
+      // The edge's midpoint (doubled) decides whether the edge lies in Q.
+      // Q lies in the chord's strip (its run is within the tolerance of the
+      // chord, on its left, between its ends), so a midpoint outside the
+      // strip is outside Q without the full test.
+      const FPoint mid{p.x + q.x, p.y + q.y};
+      const int64_t mx = mid.x - 2 * a.x;
+      const int64_t my = mid.y - 2 * a.y;
+      const Wide along = Dot(dx, dy, mx, my);
+      const Wide across = Cross(dx, dy, mx, my);
+      if (along < 0 || along > 2 * length2 || across < 0 ||
+          static_cast<double>(across) > strip_width) {
+        return true;
+      }
+      return ClassifyFixed(region_, mid) == Side::kOutside;
     });
   }
 
@@ -761,6 +782,17 @@ absl::StatusOr<GridScene> GridToPolygons(const OccupancyGrid& grid,
     }
   }
   stats.holes = slits.size();
+  // Each slit adds its two ends twice.
+  const size_t exact_edges = tracer.vertices.size() + 4 * slits.size();
+  auto too_many = [&options](size_t edges, absl::string_view what) {
+    return absl::ResourceExhaustedError(absl::StrCat(
+        "grid: its polygons have ", edges, " edges", what,
+        ", over the limit max_edges = ", options.max_edges,
+        " (a simplify_tolerance of a cell or so removes most staircase edges)"));
+  };
+  if (options.simplify_tolerance == 0 && exact_edges > options.max_edges) {
+    return too_many(exact_edges, "");
+  }
 
   const std::vector<OutputRing> exact = SpliceRings(tracer, slits);
   stats.components = exact.size();
@@ -783,6 +815,8 @@ absl::StatusOr<GridScene> GridToPolygons(const OccupancyGrid& grid,
     stats.edges += ring.size();
     twice_area += TwiceArea(ring);
   }
+  if (stats.edges > options.max_edges)
+    return too_many(stats.edges, " after simplification");
   const double res = grid.resolution();
   const double cell_area = static_cast<double>(kCell) * static_cast<double>(kCell);
   stats.free_area_lost = std::max(0.0, twice_area / 2 / cell_area -
@@ -810,7 +844,11 @@ absl::StatusOr<GridScene> GridToPolygons(const OccupancyGrid& grid,
     }
     result.obstacles.push_back(std::move(polygon));
   }
-  if (absl::Status st = ValidateScene(result.workspace, result.obstacles, {}); !st.ok()) {
+  SceneLimits limits;
+  limits.max_edges = options.max_edges + result.workspace.points.size();
+  if (absl::Status st = ValidateScene(result.workspace, result.obstacles, {}, limits);
+      !st.ok()) {
+    // Coordinates that rounding collapses or that are out of range.
     return absl::Status(st.code(),
                         absl::StrCat("grid: its polygons do not form a valid scene "
                                      "(check resolution and origin): ",

@@ -42,6 +42,9 @@ struct GridPolygonOptions {
   // fixed point (2^-20 cells), so it is rounded down to a multiple of 2^-20
   // (and must be at least that).
   double corner_join = 0.05;
+  // Obstacle edges in the result (after simplification) over it:
+  // RESOURCE_EXHAUSTED naming the limit. The default is SceneLimits'.
+  size_t max_edges = 2'000'000;
 };
 
 struct GridPolygonStats {
@@ -63,7 +66,9 @@ struct GridScene {
 
 // INVALID_ARGUMENT naming the option ("options.simplify_tolerance: ...") for a
 // negative or non-finite tolerance, a corner_join outside (0, 0.5) or a bad
-// rule.
+// rule; RESOURCE_EXHAUSTED naming max_edges for too many edges (without
+// simplification this is found right after tracing, before the rings are
+// assembled).
 [[nodiscard]] absl::StatusOr<GridScene> GridToPolygons(const OccupancyGrid& grid,
                                                        const GridPolygonOptions& options);
 

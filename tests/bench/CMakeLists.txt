@@ -86,3 +86,14 @@ add_test(NAME loadgen_soak_short
          COMMAND parapath_loadgen --concurrency 64 --calls 20000 --warmup 2000
                  --max-rss-growth-percent 20 --max-rss-growth-mib 32)
 set_tests_properties(loadgen_soak_short PROPERTIES LABELS soak TIMEOUT 600)
+
+# The map import: DecodeMapImage, GridToPolygons and the whole LoadMapFile +
+# GridToPolygons + Scene::Build, on a synthetic 2000 x 2000 grid and the
+# shared maps (../shared/maps, when present).
+add_executable(map_import_benchmark map_import_benchmark.cc)
+target_link_libraries(map_import_benchmark PRIVATE parapath_io parapath_map parapath_core
+                      benchmark::benchmark parapath_warnings)
+target_compile_definitions(map_import_benchmark PRIVATE
+  PARAPATH_SHARED_MAPS="${PARAPATH_SHARED_MAPS}")
+set_target_properties(map_import_benchmark PROPERTIES
+  RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)

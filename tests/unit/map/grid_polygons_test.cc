@@ -347,6 +347,27 @@ TEST(GridPolygons, ResultBuildsAScene) {
   EXPECT_EQ(built.num_edges(), 4 + scene.stats.edges);
 }
 
+TEST(GridPolygons, TooManyEdgesIsResourceExhaustedNamingTheLimit) {
+  const OccupancyGrid grid = Drawn({"#.#.#", ".....", "#.#.#"});  // 6 squares, 24 edges.
+  GridPolygonOptions options;
+  options.max_edges = 24;
+  EXPECT_TRUE(GridToPolygons(grid, options).ok());
+  options.max_edges = 23;
+  absl::StatusOr<GridScene> scene = GridToPolygons(grid, options);
+  ASSERT_FALSE(scene.ok());
+  EXPECT_EQ(scene.status().code(), absl::StatusCode::kResourceExhausted);
+  EXPECT_TRUE(
+      absl::StartsWith(scene.status().message(), "grid: its polygons have 24 edges"))
+      << scene.status();
+  EXPECT_TRUE(absl::StrContains(scene.status().message(), "max_edges = 23"))
+      << scene.status();
+  options.simplify_tolerance = 0.5;  // Squares stay squares.
+  scene = GridToPolygons(grid, options);
+  ASSERT_FALSE(scene.ok());
+  EXPECT_EQ(scene.status().code(), absl::StatusCode::kResourceExhausted);
+  EXPECT_TRUE(absl::StrContains(scene.status().message(), "after simplification"));
+}
+
 TEST(GridPolygons, BadOptionsNameTheOption) {
   const OccupancyGrid grid = Drawn({"#."});
   struct Bad {
