@@ -207,6 +207,8 @@ TEST(GridPolygonsProperty, RandomGridsPassTheIndependentChecks) {
   size_t checked = 0;
   size_t edges_exact = 0;
   std::vector<size_t> edges_at(tolerances.size(), 0);
+  std::vector<double> lost_cells_at(tolerances.size(), 0);  // Free area lost, in cells.
+  size_t free_cells = 0;
   for (int k = 0; k < kCases; ++k) {
     const uint64_t seed = 0x9e3779b97f4a7c15ULL * static_cast<uint64_t>(k + 1);
     const Case c = MakeCase(seed);
@@ -278,13 +280,18 @@ TEST(GridPolygonsProperty, RandomGridsPassTheIndependentChecks) {
         }
       }
       edges_at[t] += scene->stats.edges;
+      lost_cells_at[t] += scene->stats.free_area_lost / (c.resolution * c.resolution);
+      if (t == 0) free_cells += scene->stats.cells - scene->stats.blocked_cells;
       ++checked;
     }
   }
   std::string summary =
-      absl::StrCat(checked, " scenes from ", kCases, " grids; edges exact ", edges_exact);
+      absl::StrCat(checked, " scenes from ", kCases, " grids (", free_cells,
+                   " free cells); edges exact ", edges_exact, " (corner joins take ",
+                   absl::SixDigits(lost_cells_at[0]), " cells)");
   for (size_t t = 1; t < tolerances.size(); ++t) {
-    absl::StrAppend(&summary, ", at ", tolerances[t], " cells ", edges_at[t]);
+    absl::StrAppend(&summary, "; at ", tolerances[t], " cells ", edges_at[t], " edges, ",
+                    absl::SixDigits(lost_cells_at[t]), " free cells lost");
   }
   std::printf("%s\n", summary.c_str());
 }
