@@ -432,14 +432,15 @@ class EdgeHash {
   bool Near(int64_t x0, int64_t y0, int64_t x1, int64_t y1, F f) {
     bool go_on = true;
     ForBuckets(x0, y0, x1, y1, [&](std::vector<uint32_t>& bucket) {
-      for (size_t k = 0; go_on && k < bucket.size(); ++k) {
+      size_t k = 0;
+      while (go_on && k < bucket.size()) {
         const uint32_t id = bucket[k];
         if (alive_[id] == 0) {
           bucket[k] = bucket.back();  // Drop dead edges as they are met.
           bucket.pop_back();
-          --k;
           continue;
         }
+        ++k;
         if (stamp_[id] == query_) continue;
         stamp_[id] = query_;
         go_on = f(id);
