@@ -5,7 +5,7 @@
 // resolution (metres per cell), origin [x, y, yaw], negate (0/1),
 // occupied_thresh, free_thresh, mode (trinary | scale | raw; default
 // trinary); all but mode are required, as nav2 requires them. For each pixel
-// x is its grey level, 0..255, as nav2 (Jazzy and later) computes it: the
+// x is its grey level, 0..255, as current nav2 computes it: the
 // image converted to grayscale by GraphicsMagick (Rec. 601 luma of a colour
 // pixel) and exported 8 bits a pixel (a 16-bit level v gives floor(v / 257)).
 // In single precision, as nav2:
@@ -18,7 +18,7 @@
 //   (-1); raw mode ignores alpha, as nav2 does.
 // Image rows run top to bottom, so the image's last row is grid row 0.
 // Images are decoded by GraphicsMagick (PGM 8/16-bit, PNG, BMP, ...).
-// docs/maps.md says where older nav2 releases (Humble, Iron) differ.
+// docs/maps.md says where older nav2 releases (e.g. Humble) differ.
 //
 // Errors are status values naming the field or file: a missing or ill-typed
 // YAML field ("map.yaml: resolution: missing"), a threshold outside [0, 1] or
