@@ -12,10 +12,22 @@ cd "$(dirname "$0")/.."
 scripts/build.sh
 scripts/install-test-deps.sh
 BUILD_DIR=${BUILD_DIR:-build}
+# The C++ sources (*.h, *.cc), or those under $1: git's tracked files in a git
+# checkout, else (no git installed, as in a minimal container, or a source
+# tarball) every such file outside build folders, .git, tools/ and
+# node_modules, which are the same files in a clean clone.
+cxx_files() {
+  if command -v git >/dev/null && git rev-parse --is-inside-work-tree >/dev/null 2>&1; then
+    git ls-files ${1:+"$1/"}'*.h' ${1:+"$1/"}'*.cc'
+  else
+    find "${1:-.}" \( -path './build*' -o -name .git -o -path ./tools -o -name node_modules \) \
+      -prune -o -type f \( -name '*.h' -o -name '*.cc' \) -print | sed 's|^\./||' | sort
+  fi
+}
 echo "== clang-format check"
-git ls-files '*.h' '*.cc' | xargs clang-format --dry-run -Werror
+cxx_files | xargs clang-format --dry-run -Werror
 echo "== clang-tidy core/"
-git ls-files 'core/*.cc' | xargs -P"$(nproc)" -n1 clang-tidy -p "$BUILD_DIR" --quiet \
+cxx_files core | grep '\.cc$' | xargs -P"$(nproc)" -n1 clang-tidy -p "$BUILD_DIR" --quiet \
   --warnings-as-errors='*'
 echo "== buf lint proto/"
 if [ -x tools/buf/node_modules/.bin/buf ] && command -v node >/dev/null; then

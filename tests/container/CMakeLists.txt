@@ -4,7 +4,9 @@
 # (debootstrap of the base image, then the builder stage: several minutes);
 # podman's layer cache makes later runs take seconds. Runs alone (RUN_SERIAL),
 # so that the image build does not compete with the other tests for the cores.
-# Skips (77) without root or podman (scripts/install-test-deps.sh).
+# Skips (77), saying why, without root or podman (scripts/install-test-deps.sh),
+# or where a trivial podman run fails (inside a container: overlay over
+# overlayfs is unsupported, mknod is not permitted).
 add_test(NAME container_test
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/container_test.sh
           --repo ${PROJECT_SOURCE_DIR} --cli $<TARGET_FILE:parapath>

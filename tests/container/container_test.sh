@@ -20,8 +20,10 @@
 #  4. podman stop -t 10 (SIGTERM): the container exits 0, within 10 s, and
 #     the server logged its drain.
 # It prints the measured numbers. Exit codes for CTest: 0 passed, 1 failed,
-# 77 skipped (not root, or no podman: scripts/install-test-deps.sh installs
-# it; the message says which).
+# 77 skipped, with a message saying why: not root; no podman
+# (scripts/install-test-deps.sh installs it); or a machine that cannot run
+# containers (a trivial podman run fails, e.g. inside a container, where
+# overlay over overlayfs is unsupported and mknod is not permitted).
 set -euo pipefail
 
 repo="" cli="" probe="" stubs="" image=localhost/parapath:test
@@ -46,7 +48,6 @@ since() { awk -v a="$1" -v b="$(now)" 'BEGIN { printf "%.2f", b - a }'; }
 
 [ "$(id -u)" -eq 0 ] || skip "needs root (rootful podman with runc and cgroupfs)"
 command -v podman >/dev/null || skip "no podman (apt-get install podman runc debootstrap, or scripts/install-test-deps.sh)"
-podman info >/dev/null 2>&1 || fail "podman info fails: $(podman info 2>&1 | tail -3)"
 python=/usr/bin/python3
 [ -x "$python" ] || fail "no /usr/bin/python3"
 
@@ -58,6 +59,43 @@ cleanup() {
 }
 trap cleanup EXIT
 test_start=$(now)
+
+# Can this machine run a container at all? Inside a container it often cannot:
+# podman's overlay storage does not work over an overlayfs root, and mknod
+# (for /dev in the container, and for debootstrap) is not permitted. Probe
+# with the smallest container there is, a root file system of /bin/true and
+# its libraries, independent of this project's image: when that fails, the
+# machine cannot run containers, and the test skips saying why; when it runs,
+# the test goes on and must pass.
+echo "== probe: podman run --rootfs (only /bin/true)"
+probe_rootfs="$tmp/probe-rootfs"
+mkdir -p "$probe_rootfs/bin" "$probe_rootfs/dev" "$probe_rootfs/proc" "$probe_rootfs/sys" \
+  "$probe_rootfs/etc" "$probe_rootfs/tmp" "$probe_rootfs/run"
+cp /bin/true "$probe_rootfs/bin/true"
+for lib in $(ldd /bin/true | grep -o '/[^ ]*'); do
+  mkdir -p "$probe_rootfs$(dirname "$lib")"
+  cp -L "$lib" "$probe_rootfs$lib"
+done
+touch "$probe_rootfs/etc/hosts" "$probe_rootfs/etc/resolv.conf" "$probe_rootfs/etc/hostname"
+if ! podman run --rm --network none --rootfs "$probe_rootfs" /bin/true \
+    >"$tmp/probe.log" 2>&1; then
+  why=$(grep -v '^\s*$' "$tmp/probe.log" | tail -3 | tr '\n' ' ')
+  case "$why" in
+    *overlay*) reason="podman's overlay storage is not supported here (overlay over overlayfs)" ;;
+    *mknod*|*"operation not permitted"*) reason="mknod or mounts are not permitted here" ;;
+    *) reason="podman cannot run a container here" ;;
+  esac
+  skip "$reason: $why"
+fi
+if [ ! -s "${PARAPATH_CONTAINER_CACHE:-/var/cache/parapath}/debian-bookworm-minbase.tar" ] &&
+   ! podman image exists docker.io/library/debian:bookworm; then
+  # scripts/container-base.sh must debootstrap the base image, which makes
+  # device nodes.
+  if ! mknod "$tmp/null" c 1 3 2>"$tmp/mknod.log"; then
+    skip "mknod is not permitted here, and debootstrap needs it to make the base image: $(cat "$tmp/mknod.log")"
+  fi
+fi
+podman info >/dev/null 2>&1 || fail "podman info fails: $(podman info 2>&1 | tail -3)"
 
 echo "== base image (scripts/container-base.sh)"
 t=$(now)
