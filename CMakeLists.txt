@@ -60,6 +60,7 @@ add_library(parapath_warnings INTERFACE)
 target_compile_options(parapath_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
                        -Wnon-virtual-dtor -Wno-unused-parameter)
 
+add_subdirectory(version)  # parapath_build_info: --version and parapath_build_info
 add_subdirectory(core)
 add_subdirectory(proto)
 add_subdirectory(server)

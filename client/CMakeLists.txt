@@ -69,6 +69,7 @@ file(WRITE "${three_cc}.tmp"
 file(COPY_FILE "${three_cc}.tmp" "${three_cc}" ONLY_IF_DIFFERENT)
 
 add_executable(parapath cli/main.cc)
-target_link_libraries(parapath PRIVATE parapath_cli_lib CLI11::CLI11 parapath_warnings)
+target_link_libraries(parapath PRIVATE parapath_cli_lib CLI11::CLI11 parapath_build_info
+                      parapath_warnings)
 
 add_subdirectory(python)  # parapath_python_stubs: build/python/ for client/python/

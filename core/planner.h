@@ -65,6 +65,10 @@ struct PlanOptions {
 
 inline constexpr uint32_t kMinThetaSlices = 4;
 inline constexpr uint32_t kMaxThetaSlices = 1'000'000;
+// The largest theta_slices that parapath_server (--max-slices) and the CLI's
+// embedded mode (its --max-slices) accept unless told otherwise: the API
+// allows kMaxThetaSlices, but a request near it maps for minutes.
+inline constexpr uint32_t kDefaultMaxSlices = 36'000;
 inline constexpr uint32_t kMaxPathSamples = 100'000;
 
 // One quadratic Bezier leg of a chain.

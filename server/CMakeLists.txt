@@ -71,6 +71,7 @@ add_library(parapath_server_lib
 target_include_directories(parapath_server_lib PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(parapath_server_lib
   PUBLIC parapath_core parapath_convert parapath_grpc parapath_metrics gRPC::grpc++
+         parapath_build_info
   PRIVATE gRPC::grpc++_reflection spdlog::spdlog OpenSSL::Crypto
           parapath_warnings)
 # Linked whole: nothing references the health descriptors by symbol, and the
@@ -99,4 +100,4 @@ add_custom_command(
 add_executable(parapath_health_probe health_probe.cc
                ${HEALTH_GEN_DIR}/grpc/health/v1/health.grpc.pb.cc)
 target_link_libraries(parapath_health_probe PRIVATE parapath_health_proto gRPC::grpc++
-                      CLI11::CLI11 parapath_warnings)
+                      CLI11::CLI11 parapath_build_info parapath_warnings)

@@ -9,6 +9,7 @@
 // With --tls-ca (or --tls-cert, or --tls-server-name) it connects over TLS,
 // presenting the client certificate to a server that asks for one (mutual
 // TLS). Health needs no bearer token, so there is no token flag.
+// --version prints the version, git commit and build type.
 // Exit 0 when the server answers SERVING; 1 otherwise (NOT_SERVING while it
 // drains, UNKNOWN, or the call failed), with the reason on stderr. Kubernetes
 // needs no such program: its probes speak grpc.health.v1 themselves.
@@ -29,12 +30,15 @@
 #include "grpcpp/client_context.h"
 #include "grpcpp/create_channel.h"
 #include "grpcpp/security/credentials.h"
+#include "version/build_info.h"
 
 int main(int argc, char** argv) {
   std::string address = "127.0.0.1:50051";
   std::string service;
   int timeout_ms = 2000;
   CLI::App app{"parapath_health_probe: exit 0 when a gRPC server's health is SERVING"};
+  app.set_version_flag("--version", parapath::VersionLine("parapath_health_probe"),
+                       "Print the version, git commit and build type, and exit");
   app.add_option("--addr", address, "Server address HOST:PORT")->capture_default_str();
   app.add_option("--service", service, "Service to check (empty: the whole server)");
   app.add_option("--timeout-ms", timeout_ms, "Deadline of the call")

@@ -27,6 +27,7 @@
 #include "server/scene_store.h"
 #include "server/tls.h"
 #include "spdlog/spdlog.h"
+#include "version/build_info.h"
 
 namespace parapath {
 
@@ -100,15 +101,25 @@ class PlannerServer::Impl {
   Impl(const ServerConfig& config, std::optional<BearerTokens> tokens)
       : config_(config),
         tokens_(std::move(tokens)),
-        mapper_pool_(config.threads > 0 ? config.threads : ThreadPool::HardwareThreads()),
+        mapper_threads_(config.threads > 0 ? config.threads
+                                           : ThreadPool::HardwareThreads()),
+        call_threads_(config.call_threads > 0 ? config.call_threads
+                                              : 2 * ThreadPool::HardwareThreads()),
+        mapper_pool_(mapper_threads_),
         // Workers only: ThreadPool(n) starts n - 1 of them.
-        call_pool_(1 + (config.call_threads > 0 ? config.call_threads
-                                                : 2 * ThreadPool::HardwareThreads())),
+        call_pool_(1 + call_threads_),
         store_(config.scene_store_bytes),
         service_(config_, &mapper_pool_, &call_pool_, &store_, &metrics_,
                  tokens_ ? &*tokens_ : nullptr) {}
 
   absl::Status Start(const std::shared_ptr<grpc::ServerCredentials>& credentials) {
+    const BuildInfo& build = GetBuildInfo();
+    metrics_.AddGauge("parapath_build_info",
+                      "Always 1; the labels say what the server was built from.",
+                      [] { return 1.0; },
+                      {{"version", build.version},
+                       {"commit", build.commit},
+                       {"build_type", build.build_type}});
     metrics_.AddGauge("parapath_mapper_queue_depth",
                       "Mapper pool tasks waiting for a thread.",
                       [this] { return static_cast<double>(mapper_pool_.QueueDepth()); });
@@ -210,6 +221,8 @@ class PlannerServer::Impl {
 
   int port() const { return port_; }
   int metrics_port() const { return metrics_http_ ? metrics_http_->port() : 0; }
+  int mapper_threads() const { return mapper_threads_; }
+  int call_threads() const { return call_threads_; }
 
  private:
   // How long calls stopped at the end of the grace get to end.
@@ -243,6 +256,8 @@ class PlannerServer::Impl {
 
   const ServerConfig config_;
   const std::optional<BearerTokens> tokens_;  // Unset: no authentication.
+  const int mapper_threads_;
+  const int call_threads_;
   ThreadPool mapper_pool_;
   ThreadPool call_pool_;
   SceneStore store_;
@@ -293,6 +308,8 @@ PlannerServer::~PlannerServer() { impl_->Shutdown(); }
 
 int PlannerServer::port() const { return impl_->port(); }
 int PlannerServer::metrics_port() const { return impl_->metrics_port(); }
+int PlannerServer::mapper_threads() const { return impl_->mapper_threads(); }
+int PlannerServer::call_threads() const { return impl_->call_threads(); }
 void PlannerServer::Drain() { impl_->Drain(); }
 void PlannerServer::Shutdown() { impl_->Shutdown(); }
 void PlannerServer::Wait() { impl_->Wait(); }

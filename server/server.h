@@ -18,6 +18,7 @@
 #include <string>
 
 #include "absl/status/statusor.h"
+#include "core/planner.h"
 
 namespace parapath {
 
@@ -43,12 +44,12 @@ struct ServerConfig {
 
   // Limits. Going past one is RESOURCE_EXHAUSTED (or INVALID_ARGUMENT for a
   // value outside what the API allows), with a message naming the limit.
-  size_t max_edges = 200'000;            // Edges of one scene.
-  uint32_t max_slices = 36'000;          // options.theta_slices.
-  size_t max_message_bytes = 64 << 20;   // Largest request message.
-  int max_concurrent_calls = 256;        // Calls accepted and not finished.
-  size_t max_batch_queries = 100'000;    // Queries of one PlanBatch.
-  size_t scene_store_bytes = 256 << 20;  // LRU budget of stored scenes.
+  size_t max_edges = 200'000;               // Edges of one scene.
+  uint32_t max_slices = kDefaultMaxSlices;  // options.theta_slices.
+  size_t max_message_bytes = 64 << 20;      // Largest request message.
+  int max_concurrent_calls = 256;           // Calls accepted and not finished.
+  size_t max_batch_queries = 100'000;       // Queries of one PlanBatch.
+  size_t scene_store_bytes = 256 << 20;     // LRU budget of stored scenes.
 
   // Off when empty, else "HOST:PORT" of the Prometheus text endpoint
   // (GET /metrics).
@@ -77,6 +78,10 @@ class PlannerServer {
   [[nodiscard]] int port() const;
   // The bound metrics port, or 0 when metrics are off.
   [[nodiscard]] int metrics_port() const;
+  // The threads of the mapper pool and the calls planned at once, as started
+  // (config.threads and config.call_threads with 0 resolved).
+  [[nodiscard]] int mapper_threads() const;
+  [[nodiscard]] int call_threads() const;
 
   // Health turns NOT_SERVING; after config.drain_delay new calls are refused
   // with UNAVAILABLE, and calls in flight get up to config.shutdown_grace to

@@ -9,12 +9,25 @@
 
 namespace parapath::cli {
 
-EmbeddedBackend::EmbeddedBackend(int num_threads, const SceneLimits& limits)
-    : limits_(limits), pool_(num_threads) {}
+absl::Status CheckEmbeddedSliceLimit(uint32_t theta_slices, uint32_t max_slices) {
+  if (theta_slices <= max_slices) return absl::OkStatus();
+  return absl::ResourceExhaustedError(absl::StrCat("options.theta_slices: ", theta_slices,
+                                                   " is over the limit of ", max_slices,
+                                                   " (--max-slices)"));
+}
+
+EmbeddedBackend::EmbeddedBackend(int num_threads, const SceneLimits& limits,
+                                 uint32_t max_slices)
+    : limits_(limits), max_slices_(max_slices), pool_(num_threads) {}
 
 absl::StatusOr<v1::PlanResponse> EmbeddedBackend::Plan(const v1::PlanRequest& request) {
   absl::StatusOr<PlanQuery> query = InlinePlanQueryFromProto(request, limits_);
   if (!query.ok()) return query.status();
+  if (absl::Status s =
+          CheckEmbeddedSliceLimit(query->options.plan.theta_slices, max_slices_);
+      !s.ok()) {
+    return s;
+  }
   absl::StatusOr<PlanResult> result = parapath::Plan(
       *query->scene, query->start, query->goal, query->options.plan, &pool_);
   if (!result.ok()) return result.status();
@@ -29,6 +42,11 @@ absl::Status EmbeddedBackend::PlanBatch(const v1::Scene& scene,
   if (!core_scene.ok()) return core_scene.status();
   absl::StatusOr<RequestOptions> core_options = OptionsFromProto(options);
   if (!core_options.ok()) return core_options.status();
+  if (absl::Status s =
+          CheckEmbeddedSliceLimit(core_options->plan.theta_slices, max_slices_);
+      !s.ok()) {
+    return s;
+  }
   for (int i = 0; i < queries.queries_size(); ++i) {
     const size_t index = static_cast<size_t>(i);
     absl::StatusOr<Endpoints> endpoints =

@@ -1,7 +1,9 @@
 // A PlannerBackend that runs the core planner in this process on its own
 // thread pool: the CLI's default (embedded) mode. Requests are converted and
-// validated by proto/convert.h exactly as the server does; stored scenes
-// (PlanRequest.scene_id) need a server and are INVALID_ARGUMENT here.
+// validated by proto/convert.h exactly as the server does, and theta_slices
+// over `max_slices` (the server's default --max-slices, kDefaultMaxSlices,
+// unless told otherwise) is RESOURCE_EXHAUSTED as on the server; stored
+// scenes (PlanRequest.scene_id) need a server and are INVALID_ARGUMENT here.
 //
 // Thread-safe: Plan and PlanBatch may be called from several threads at once;
 // the calls share the pool.
@@ -9,7 +11,11 @@
 #ifndef PARAPATH_CLIENT_CLI_EMBEDDED_BACKEND_H_
 #define PARAPATH_CLIENT_CLI_EMBEDDED_BACKEND_H_
 
+#include <cstdint>
+
+#include "absl/status/status.h"
 #include "client/cli/planner_backend.h"
+#include "core/planner.h"
 #include "core/scene_validation.h"
 #include "core/thread_pool.h"
 
@@ -19,7 +25,8 @@ class EmbeddedBackend final : public PlannerBackend {
  public:
   // A pool of `num_threads` threads (the calling thread included; <= 1 plans
   // on the caller alone).
-  explicit EmbeddedBackend(int num_threads, const SceneLimits& limits = SceneLimits());
+  explicit EmbeddedBackend(int num_threads, const SceneLimits& limits = SceneLimits(),
+                           uint32_t max_slices = kDefaultMaxSlices);
 
   [[nodiscard]] absl::StatusOr<v1::PlanResponse> Plan(
       const v1::PlanRequest& request) override;
@@ -33,8 +40,15 @@ class EmbeddedBackend final : public PlannerBackend {
  private:
   // Constant after construction.
   const SceneLimits limits_;
+  const uint32_t max_slices_;
   ThreadPool pool_;
 };
+
+// OK, or RESOURCE_EXHAUSTED "options.theta_slices: N is over the limit of
+// MAX (--max-slices)" when theta_slices > max_slices: the embedded planners'
+// (2D and 3D) copy of the server's check.
+[[nodiscard]] absl::Status CheckEmbeddedSliceLimit(uint32_t theta_slices,
+                                                   uint32_t max_slices);
 
 }  // namespace parapath::cli
 

@@ -38,24 +38,33 @@
 #include "client/cli/server_backend.h"
 #include "client/credentials.h"
 #include "client/server_target.h"
+#include "core/planner.h"
 #include "core/thread_pool.h"
 #include "parapath/v1/plan.pb.h"
+#include "version/build_info.h"
 
 namespace parapath::cli {
 namespace {
 
 constexpr char kFooter[] =
-    "Exit codes: 0 answered (FOUND or NO_PARABOLIC_PATH), 2 bad input (the message\n"
-    "names the field, e.g. scene.obstacles[0].points), 1 other errors (e.g. a\n"
-    "--server that cannot be reached).\n"
+    "Exit codes: 0 answered (FOUND or NO_PARABOLIC_PATH); 2 the input was refused:\n"
+    "a field that fails validation or a size over a limit (INVALID_ARGUMENT,\n"
+    "OUT_OF_RANGE or RESOURCE_EXHAUSTED; the message names the field or the limit,\n"
+    "e.g. scene.obstacles[0].points, --max-slices), or a usage error (e.g. a\n"
+    "--server address without a port); 1 other errors (e.g. a --server that cannot\n"
+    "be reached, an unreadable file).\n"
     "batch: line i answers queries[i]; a query that fails prints\n"
     "{\"index\": i, \"error\": {\"code\": ..., \"message\": ...}} on its line and to\n"
-    "stderr, and the others still run.";
+    "stderr, and the others still run. The exit code is the worst over the\n"
+    "queries: 2 if any query was refused as above, else 1 if any failed otherwise,\n"
+    "else 0.";
 
 int Main(int argc, char** argv) {
   CLI::App app{"parapath: collision-free parabolic paths by Geometry Mapping",
                "parapath"};
   app.footer(kFooter);
+  app.set_version_flag("--version", VersionLine("parapath"),
+                       "Print the version, git commit and build type, and exit");
   app.require_subcommand(1);
   app.fallthrough();  // Common flags may follow the subcommand.
 
@@ -92,6 +101,13 @@ int Main(int argc, char** argv) {
       ->needs(server_flag);
   app.add_option("--threads", threads, "Threads of the embedded planner's pool")
       ->check(CLI::Range(1, 1024))
+      ->capture_default_str();
+  uint32_t max_slices = kDefaultMaxSlices;
+  app.add_option("--max-slices", max_slices,
+                 "Embedded planner: the largest options.theta_slices, as "
+                 "parapath_server's --max-slices (with --server, the server's own "
+                 "limit holds)")
+      ->check(CLI::Range(kMinThetaSlices, kMaxThetaSlices))
       ->capture_default_str();
   CLI::Option* slices_flag =
       app.add_option("--slices", slices,
@@ -196,7 +212,7 @@ int Main(int argc, char** argv) {
                                                       : IsScene3File(scene_path);
   if (is3d) {
     std::unique_ptr<Planner3Backend> backend3 =
-        server.empty() ? MakeEmbedded3Backend(threads)
+        server.empty() ? MakeEmbedded3Backend(threads, max_slices)
                        : MakeServer3Backend(server, server_options);
     if (plan->parsed()) {
       return RunPlan3(*backend3, request_path, overrides3, std::cout, std::cerr,
@@ -230,7 +246,7 @@ int Main(int argc, char** argv) {
 
   std::unique_ptr<PlannerBackend> backend;
   if (server.empty()) {
-    backend = std::make_unique<EmbeddedBackend>(threads);
+    backend = std::make_unique<EmbeddedBackend>(threads, SceneLimits(), max_slices);
   } else {
     backend = std::make_unique<ServerBackend>(server, server_options);
   }

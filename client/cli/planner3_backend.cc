@@ -3,6 +3,7 @@
 #include <utility>
 
 #include "absl/strings/str_cat.h"
+#include "client/cli/embedded_backend.h"
 #include "core/planner3.h"
 #include "grpcpp/grpcpp.h"
 #include "proto/convert3.h"
@@ -12,11 +13,17 @@ namespace {
 
 class Embedded3Backend final : public Planner3Backend {
  public:
-  explicit Embedded3Backend(int threads) : pool_(threads) {}
+  Embedded3Backend(int threads, uint32_t max_slices)
+      : max_slices_(max_slices), pool_(threads) {}
 
   absl::StatusOr<v1::PlanResponse3> Plan(const v1::PlanRequest3& request) override {
     absl::StatusOr<PlanQuery3> q = InlinePlanQuery3FromProto(request);
     if (!q.ok()) return q.status();
+    if (absl::Status s =
+            CheckEmbeddedSliceLimit(q->options.plan.theta_slices, max_slices_);
+        !s.ok()) {
+      return s;
+    }
     absl::StatusOr<Plan3Result> r =
         Plan3(*q->scene, q->start, q->goal, q->options.plan, &pool_);
     if (!r.ok()) return r.status();
@@ -26,6 +33,11 @@ class Embedded3Backend final : public Planner3Backend {
   absl::StatusOr<v1::Cps3Grid> ComputeCps(const v1::PlanRequest3& request) override {
     absl::StatusOr<PlanQuery3> q = InlinePlanQuery3FromProto(request);
     if (!q.ok()) return q.status();
+    if (absl::Status s =
+            CheckEmbeddedSliceLimit(q->options.plan.theta_slices, max_slices_);
+        !s.ok()) {
+      return s;
+    }
     absl::StatusOr<Cps3> cps =
         MapQuery3(*q->scene, q->start, q->goal, q->options.plan, &pool_);
     if (!cps.ok()) return cps.status();
@@ -42,6 +54,10 @@ class Embedded3Backend final : public Planner3Backend {
     if (!scene.ok()) return scene.status();
     absl::StatusOr<RequestOptions3> options = OptionsFromProto(request.options());
     if (!options.ok()) return options.status();
+    if (absl::Status s = CheckEmbeddedSliceLimit(options->plan.theta_slices, max_slices_);
+        !s.ok()) {
+      return s;
+    }
     for (int i = 0; i < request.queries_size(); ++i) {
       absl::StatusOr<Endpoints3> q = Query3FromProto(
           request.queries(i), *scene, options->plan, absl::StrCat("queries[", i, "]"));
@@ -63,6 +79,7 @@ class Embedded3Backend final : public Planner3Backend {
   }
 
  private:
+  const uint32_t max_slices_;
   ThreadPool pool_;
 };
 
@@ -142,8 +159,8 @@ class Server3Backend final : public Planner3Backend {
 
 }  // namespace
 
-std::unique_ptr<Planner3Backend> MakeEmbedded3Backend(int threads) {
-  return std::make_unique<Embedded3Backend>(threads);
+std::unique_ptr<Planner3Backend> MakeEmbedded3Backend(int threads, uint32_t max_slices) {
+  return std::make_unique<Embedded3Backend>(threads, max_slices);
 }
 
 std::unique_ptr<Planner3Backend> MakeServer3Backend(const std::string& target,

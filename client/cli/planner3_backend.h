@@ -20,6 +20,7 @@
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
 #include "client/planner_client.h"
+#include "core/planner.h"
 #include "core/thread_pool.h"
 #include "parapath/v1/plan3.pb.h"
 #include "parapath/v1/planner.grpc.pb.h"
@@ -40,8 +41,10 @@ class Planner3Backend {
                                                const BatchSink& sink) = 0;
 };
 
-// Plans in-process on its own pool of `threads` threads.
-[[nodiscard]] std::unique_ptr<Planner3Backend> MakeEmbedded3Backend(int threads);
+// Plans in-process on its own pool of `threads` threads; theta_slices over
+// `max_slices` is RESOURCE_EXHAUSTED, as on the server (--max-slices).
+[[nodiscard]] std::unique_ptr<Planner3Backend> MakeEmbedded3Backend(
+    int threads, uint32_t max_slices = kDefaultMaxSlices);
 // Calls the parapath_server at `target` ("HOST:PORT", or a gRPC target URI)
 // with `options` (credentials, token, deadline, service config and message
 // size, as PlannerClient; scene_cache and scenes_by_id are not used: 3D

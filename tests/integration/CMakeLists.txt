@@ -4,7 +4,9 @@
 # parapath_server subprocess.
 parapath_test(cli_test.cc LIBS parapath_convert parapath_test_svg_dom)
 target_compile_definitions(cli_test PRIVATE PARAPATH_CLI="$<TARGET_FILE:parapath>"
-                           PARAPATH_SERVER="$<TARGET_FILE:parapath_server>")
+                           PARAPATH_SERVER="$<TARGET_FILE:parapath_server>"
+                           PARAPATH_VERSION="${PROJECT_VERSION}"
+                           PARAPATH_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
 add_dependencies(cli_test parapath parapath_server)
 
 # PlannerClient against PlannerServers in-process on port 0.
@@ -78,7 +80,8 @@ parapath_test(server_process_test.cc
        parapath_test_reflection_grpc)
 target_compile_definitions(server_process_test PRIVATE
   PARAPATH_SERVER="$<TARGET_FILE:parapath_server>"
-  PARAPATH_HEALTH_PROBE="$<TARGET_FILE:parapath_health_probe>")
+  PARAPATH_HEALTH_PROBE="$<TARGET_FILE:parapath_health_probe>"
+  PARAPATH_VERSION="${PROJECT_VERSION}" PARAPATH_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
 add_dependencies(server_process_test parapath_server parapath_health_probe)
 
 # The sample clients (client/python, client/node, buf curl from tools/buf)

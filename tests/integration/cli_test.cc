@@ -468,6 +468,21 @@ TEST(CliErrors, HelpExitsWithZero) {
   const CliRun run = RunCli({"--help"});
   EXPECT_EQ(run.exit_code, 0);
   EXPECT_TRUE(absl::StrContains(run.out, "batch")) << run.out;
+  // The exit codes, batch's among them, are documented.
+  EXPECT_TRUE(absl::StrContains(run.out, "The exit code is the worst over the\nqueries"))
+      << run.out;
+}
+
+TEST(CliErrors, VersionNamesTheVersionCommitAndBuildType) {
+  const CliRun run = RunCli({"--version"});
+  EXPECT_EQ(run.exit_code, 0) << run.err;
+  std::smatch m;
+  ASSERT_TRUE(std::regex_match(
+      run.out, m,
+      std::regex(R"(parapath (\S+) \(commit ([0-9a-f]{12}|unknown), (\w+) build\)\n)")))
+      << run.out;
+  EXPECT_EQ(m[1].str(), PARAPATH_VERSION);
+  EXPECT_EQ(m[3].str(), PARAPATH_BUILD_TYPE);
 }
 
 // ---- --server: the same commands against a parapath_server subprocess ---------
@@ -997,6 +1012,39 @@ TEST_P(CliServerSecurity, ServerAddressesAreCheckedBeforeConnecting) {
     EXPECT_EQ(run.exit_code, 0) << run.err;
     EXPECT_EQ(WithoutTimings(run.out), WithoutTimings(embedded.out));
   }
+}
+
+// The embedded planner holds the server's default theta_slices limit
+// (--max-slices, 36,000), so a request over it is refused alike, exit 2, in
+// both modes, naming the limit; --max-slices raises the embedded one. (The
+// embedded mode once planned what every default server refuses.)
+TEST_P(CliServerSecurity, EmbeddedModeHoldsTheServersSliceLimit) {
+  const std::string request =
+      GetParam()
+          ? WriteTemp("big.request3.json",
+                      absl::StrCat(R"({"scene": )", kCubeScene3,
+                                   R"(, "start": {"x": 1, "y": 5, "z": 5},
+                                          "goal": {"x": 9, "y": 5, "z": 5},
+                                          "options": {"phi_slices": 2,
+                                                      "theta_slices": 40000}})"))
+          : WriteTemp("big.request.json", R"({"scene": )" + std::string(kSquareScene) +
+                                              R"(, "start": {"x": 1, "y": 1},
+                                                     "goal": {"x": 9, "y": 1},
+                                                     "options": {"theta_slices": 40000}})");
+  const CliRun embedded = RunCli({"plan", request});
+  EXPECT_EQ(embedded.exit_code, 2) << embedded.err;
+  EXPECT_TRUE(absl::StrContains(
+      embedded.err,
+      "options.theta_slices: 40000 is over the limit of 36000 (--max-slices)"))
+      << embedded.err;
+  ServerProcess server;
+  ASSERT_FALSE(server.target().empty()) << server.first_line();
+  const CliRun served = RunCli({"plan", request, "--server", server.target()});
+  EXPECT_EQ(served.exit_code, 2) << served.err;
+  EXPECT_TRUE(absl::StrContains(served.err, "over this server's limit of 36000"))
+      << served.err;
+  const CliRun raised = RunCli({"plan", request, "--max-slices", "40000"});
+  EXPECT_EQ(raised.exit_code, 0) << raised.err;
 }
 
 // --- --svg: the drawing (client/render/svg_render.h) -------------------------

@@ -32,6 +32,7 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <regex>
 #include <string>
 #include <thread>
 #include <tuple>
@@ -102,12 +103,15 @@ class ServerProcess {
     if (out_fd_ >= 0) close(out_fd_);
   }
 
-  // Starts PARAPATH_SERVER --listen 127.0.0.1:0 --threads 2 `flags`... and
-  // waits (up to 10 s) for its "listening on" line (and, with
-  // --metrics-listen among the flags, its "metrics on" line).
+  // Starts PARAPATH_SERVER --listen 127.0.0.1:0 --threads 2 `flags`... (no
+  // --threads 2 when `flags` has --threads) and waits (up to 10 s) for its
+  // "listening on" line (and, with --metrics-listen among the flags, its
+  // "metrics on" line).
   void Start(const std::vector<std::string>& flags) {
-    std::vector<std::string> args = {PARAPATH_SERVER, "--listen", "127.0.0.1:0",
-                                     "--threads", "2"};
+    std::vector<std::string> args = {PARAPATH_SERVER, "--listen", "127.0.0.1:0"};
+    if (std::find(flags.begin(), flags.end(), "--threads") == flags.end()) {
+      args.insert(args.end(), {"--threads", "2"});
+    }
     args.insert(args.end(), flags.begin(), flags.end());
     bool metrics = false;
     for (const std::string& flag : flags) metrics |= flag == "--metrics-listen";
@@ -819,10 +823,11 @@ TEST(ServerProcess, DrainsUnderLoadEndEveryCallOkOrUnavailable) {
 
 // ---- Security: TLS, tokens and start-up errors ----
 
-// Runs PARAPATH_SERVER `flags`... to its exit (it must exit within 10 s);
-// returns its exit status and its stdout and stderr together.
-std::pair<int, std::string> RunToExit(std::vector<std::string> flags) {
-  flags.insert(flags.begin(), PARAPATH_SERVER);
+// Runs `program` `flags`... to its exit (it must exit within 10 s); returns
+// its exit status and its stdout and stderr together.
+std::pair<int, std::string> RunProgramToExit(const std::string& program,
+                                             std::vector<std::string> flags) {
+  flags.insert(flags.begin(), program);
   std::vector<char*> argv;
   for (std::string& arg : flags) argv.push_back(arg.data());
   argv.push_back(nullptr);
@@ -861,6 +866,11 @@ std::pair<int, std::string> RunToExit(std::vector<std::string> flags) {
   return {status, output};
 }
 
+// PARAPATH_SERVER `flags`... to its exit.
+std::pair<int, std::string> RunToExit(std::vector<std::string> flags) {
+  return RunProgramToExit(PARAPATH_SERVER, std::move(flags));
+}
+
 // A second server on a port that one already serves, and --listen without a
 // port, stop the start-up with a message naming the address and a non-zero
 // exit code: 1 for an address it cannot listen on, 2 for one that is not
@@ -897,6 +907,87 @@ TEST(ServerProcess, BusyPortOrNoPortStopsTheStartNamingTheAddress) {
     EXPECT_EQ(WEXITSTATUS(status), 2) << output;
     EXPECT_TRUE(absl::StrContains(output, "--listen " + address + ": " + why)) << output;
   }
+}
+
+// ---- What an operator sees: --version, parapath_build_info, the start-up
+// log, flag errors ----
+
+// The "(commit C, T build)" version line of a binary, as --version prints it.
+const std::regex kVersionLine(
+    R"((parapath_server|parapath_health_probe) (\d+\.\d+\.\d+) \(commit ([0-9a-f]{12}|unknown), (\w+) build\)\n)");
+
+TEST(ServerProcess, VersionOfEveryBinaryAndTheBuildInfoMetricAgree) {
+  std::string versions[2];
+  int i = 0;
+  for (const std::string program : {PARAPATH_SERVER, PARAPATH_HEALTH_PROBE}) {
+    SCOPED_TRACE(program);
+    const auto [status, output] = RunProgramToExit(program, {"--version"});
+    ASSERT_TRUE(WIFEXITED(status)) << output;
+    EXPECT_EQ(WEXITSTATUS(status), 0) << output;
+    std::smatch m;
+    ASSERT_TRUE(std::regex_match(output, m, kVersionLine)) << output;
+    EXPECT_EQ(m[2].str(), PARAPATH_VERSION);
+    EXPECT_EQ(m[4].str(), PARAPATH_BUILD_TYPE);
+    versions[i++] = output.substr(output.find(' '));  // Without the program name.
+  }
+  EXPECT_EQ(versions[0], versions[1]);
+
+  ServerProcess server;
+  ASSERT_NO_FATAL_FAILURE(server.Start({"--metrics-listen", "127.0.0.1:0"}));
+  absl::StatusOr<std::string> text = HttpGet(server.metrics_port(), "/metrics");
+  ASSERT_TRUE(text.ok()) << text.status();
+  std::smatch m;
+  const std::string version_text = versions[0];
+  ASSERT_TRUE(std::regex_search(
+      version_text, m, std::regex(R"(^ (\S+) \(commit ([^,]+), (\w+) build\))")));
+  const std::string series =
+      absl::StrCat("parapath_build_info{version=\"", m[1].str(), "\",commit=\"",
+                   m[2].str(), "\",build_type=\"", m[3].str(), "\"}");
+  EXPECT_EQ(MetricValue(*text, series), 1.0) << series << " in\n" << *text;
+}
+
+// The start-up log names the real thread counts (not "0" for all cores) and
+// the address the server listens on, as HOST:PORT like its stdout line.
+TEST(ServerProcess, StartupLogNamesTheAddressAndTheRealThreadCounts) {
+  {
+    ServerProcess server;
+    ASSERT_NO_FATAL_FAILURE(server.Start({"--call-threads", "3"}));  // --threads 2.
+    EXPECT_TRUE(absl::StrContains(
+        server.output(), absl::StrCat("serving on 127.0.0.1:", server.port(),
+                                      " with 2 mapper threads and 3 call threads")))
+        << server.output();
+  }
+  ServerProcess server;
+  ASSERT_NO_FATAL_FAILURE(server.Start({"--threads", "0", "--call-threads", "0"}));
+  const int cores = ThreadPool::HardwareThreads();
+  EXPECT_TRUE(absl::StrContains(
+      server.output(),
+      absl::StrCat("serving on 127.0.0.1:", server.port(), " with ", cores,
+                   " mapper threads and ", 2 * cores, " call threads")))
+      << server.output();
+}
+
+// A flag value out of range is a plain message naming the flag and the
+// range, and exit code 2, as documented in --help.
+TEST(ServerProcess, BadFlagValuesExitTwoWithAPlainMessage) {
+  for (const auto& [flags, message] :
+       {std::pair<std::vector<std::string>, std::string>{
+            {"--threads", "-1"}, "--threads: -1 is not a whole number from 0 to 1024"},
+        {{"--threads", "many"}, "--threads: many is not a whole number from 0 to 1024"},
+        {{"--call-threads", "-2"}, "--call-threads: -2 is not a whole number from 0"},
+        {{"--max-edges", "-5"}, "--max-edges: -5 is not a whole number from 3"},
+        {{"--shutdown-grace-ms", "-1"}, "--shutdown-grace-ms: -1 is not a whole number"},
+        {{"--no-such-flag"}, "--no-such-flag"}}) {
+    SCOPED_TRACE(flags[0]);
+    const auto [status, output] = RunToExit(flags);
+    ASSERT_TRUE(WIFEXITED(status)) << output;
+    EXPECT_EQ(WEXITSTATUS(status), 2) << output;
+    EXPECT_TRUE(absl::StrContains(output, message)) << output;
+    EXPECT_LT(output.size(), 200u) << "not a plain message: " << output;
+  }
+  const auto [status, output] = RunToExit({"--help"});
+  EXPECT_EQ(WEXITSTATUS(status), 0);
+  EXPECT_TRUE(absl::StrContains(output, "Exit codes: 0 stopped by SIGTERM")) << output;
 }
 
 class ServerProcessSecurity : public ::testing::Test {
