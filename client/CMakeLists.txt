@@ -16,10 +16,15 @@ target_link_libraries(parapath_client_lib
 
 # parapath_render: draws a query's scene, path and CPS as SVG
 # (client/render/svg_render.h), from the parapath.v1 messages alone.
-add_library(parapath_render render/svg_render.cc render/svg_render3.cc render/viewer3d.cc)
+# The map drawing (render/map_render.h) embeds the cells as a PNG that
+# GraphicsMagick encodes (render/png_image.h).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(PARAPATH_RENDER_GM REQUIRED IMPORTED_TARGET GraphicsMagick++)
+add_library(parapath_render render/svg_render.cc render/svg_render3.cc render/viewer3d.cc
+            render/map_render.cc render/png_image.cc)
 target_include_directories(parapath_render PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(parapath_render PUBLIC parapath_proto absl::strings
-                      PRIVATE parapath_warnings)
+target_link_libraries(parapath_render PUBLIC parapath_proto absl::strings absl::statusor
+                      PRIVATE PkgConfig::PARAPATH_RENDER_GM parapath_warnings)
 
 # The `parapath` CLI (design.md section 3). Subcommands run over a
 # PlannerBackend (client/cli/planner_backend.h): the embedded backend plans
@@ -29,6 +34,8 @@ add_library(parapath_cli_lib
   cli/commands.cc
   cli/commands3.cc
   cli/embedded_backend.cc
+  cli/map_backend.cc
+  cli/map_commands.cc
   cli/planner3_backend.cc
   ${CMAKE_CURRENT_BINARY_DIR}/three_js.cc
   cli/planner_backend.cc
@@ -36,7 +43,8 @@ add_library(parapath_cli_lib
 )
 target_include_directories(parapath_cli_lib PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(parapath_cli_lib
-  PUBLIC parapath_client_lib parapath_convert parapath_core parapath_proto
+  PUBLIC parapath_client_lib parapath_convert parapath_convert_map parapath_core
+         parapath_proto
   PRIVATE parapath_render parapath_warnings)
 
 # three.js (tools/viewer, npm) inlined into the CLI for `plan --html`: the

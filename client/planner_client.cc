@@ -110,6 +110,19 @@ absl::StatusOr<std::string> PlannerClient::Upload(const v1::Scene& scene,
   return response.scene_id();
 }
 
+absl::StatusOr<v1::ImportMapResponse> PlannerClient::ImportMap(
+    const v1::ImportMapRequest& request) {
+  v1::ImportMapResponse response;
+  grpc::ClientContext context;
+  Prepare(&context);
+  const grpc::Status status = stub_->ImportMap(&context, request, &response);
+  if (!status.ok()) return StatusFromGrpc(status);
+  if (response.scene_id().empty()) {
+    return absl::InternalError("ImportMap: the server returned no scene_id");
+  }
+  return response;
+}
+
 template <typename Request>
 absl::Status PlannerClient::CallWithScene(const Request& request,
                                           const Attempt<Request>& attempt,

@@ -48,6 +48,7 @@
 #include "grpcpp/support/channel_arguments.h"
 #include "grpcpp/support/status.h"
 #include "parapath/v1/cps.pb.h"
+#include "parapath/v1/map.pb.h"
 #include "parapath/v1/plan.pb.h"
 #include "parapath/v1/planner.grpc.pb.h"
 #include "parapath/v1/planner.pb.h"
@@ -142,6 +143,14 @@ class PlannerClient {
   // Stores `scene` on the server and returns its content-addressed id
   // ("sha256:..."), remembering it in the scene cache.
   [[nodiscard]] absl::StatusOr<std::string> PutScene(const v1::Scene& scene);
+
+  // Imports an occupancy-grid map (raw cells or an image file with its YAML
+  // fields, map.proto) and returns the stored scene's id and the import's
+  // stats. Plan with a PlanRequest carrying that scene_id; a replica that does
+  // not hold it answers NOT_FOUND, and the map must be imported again (there
+  // is no inline form to fall back on).
+  [[nodiscard]] absl::StatusOr<v1::ImportMapResponse> ImportMap(
+      const v1::ImportMapRequest& request);
 
   // Plans `queries` against `scene` with `options`; `on_response` sees one
   // PlanResponse per query, in input order, each with its index, and with

@@ -62,6 +62,7 @@ set(PARAPATH_MESSAGE_PROTOS
   parapath/v1/queries.proto
   parapath/v1/scene3.proto
   parapath/v1/plan3.proto
+  parapath/v1/map.proto
 )
 parapath_generate_cpp(message_srcs message_hdrs PROTOS ${PARAPATH_MESSAGE_PROTOS})
 
@@ -76,6 +77,16 @@ target_include_directories(parapath_convert PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(parapath_convert
   PUBLIC parapath_proto parapath_core absl::status absl::statusor absl::strings
   PRIVATE OpenSSL::Crypto parapath_warnings)
+
+# parapath_convert_map: the map messages (map.proto) <-> core's occupancy
+# grids, polygons and mesh files (proto/convert_map.h), apart from
+# parapath_convert so that only what imports maps links GraphicsMagick and
+# assimp (through parapath_io).
+add_library(parapath_convert_map convert_map.cc)
+target_include_directories(parapath_convert_map PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(parapath_convert_map
+  PUBLIC parapath_convert parapath_map parapath_io parapath_proto parapath_core
+  PRIVATE parapath_warnings)
 
 # The gRPC service: messages plus the generated stubs (parapath_grpc).
 find_package(gRPC CONFIG REQUIRED)

@@ -70,7 +70,8 @@ add_library(parapath_server_lib
 )
 target_include_directories(parapath_server_lib PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(parapath_server_lib
-  PUBLIC parapath_core parapath_convert parapath_grpc parapath_metrics gRPC::grpc++
+  PUBLIC parapath_core parapath_convert parapath_convert_map parapath_grpc parapath_metrics
+         gRPC::grpc++
   PRIVATE gRPC::grpc++_reflection spdlog::spdlog OpenSSL::Crypto
           parapath_warnings)
 # Linked whole: nothing references the health descriptors by symbol, and the

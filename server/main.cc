@@ -57,6 +57,9 @@ int main(int argc, char** argv) {
   app.add_option("--max-batch-queries", config.max_batch_queries,
                  "Largest PlanBatch, in queries")
       ->capture_default_str();
+  app.add_option("--max-map-cells", config.max_map_cells,
+                 "Largest ImportMap grid, in cells (width * height)")
+      ->capture_default_str();
   app.add_option("--scene-store-bytes", config.scene_store_bytes,
                  "Byte budget of the stored scenes (least recently used evicted)")
       ->capture_default_str();

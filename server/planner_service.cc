@@ -13,12 +13,33 @@
 #include "absl/strings/str_cat.h"
 #include "core/planner.h"
 #include "core/planner3.h"
+#include "proto/convert_map.h"
 #include "spdlog/spdlog.h"
 
 namespace parapath {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+// A RESOURCE_EXHAUSTED status with the server flag that sets the limit
+// appended; other statuses unchanged.
+absl::Status NameFlag(const absl::Status& s, absl::string_view flag) {
+  if (s.code() != absl::StatusCode::kResourceExhausted) return s;
+  return absl::ResourceExhaustedError(absl::StrCat(s.message(), " (", flag, ")"));
+}
+
+// Checks start and goal (named below `prefix`) against the cells of a scene
+// imported from a map; OK for a scene without cells.
+absl::Status CheckMapEndpoints(const StoredScene& stored, Point2 start, Point2 goal,
+                               absl::string_view prefix) {
+  if (!stored.grid.has_value()) return absl::OkStatus();
+  if (absl::Status s = CheckEndpointCell(*stored.grid, stored.rule, start,
+                                         absl::StrCat(prefix, "start"));
+      !s.ok()) {
+    return s;
+  }
+  return CheckEndpointCell(*stored.grid, stored.rule, goal, absl::StrCat(prefix, "goal"));
+}
 
 grpc::Status ToGrpc(const absl::Status& s) {
   if (s.ok()) return grpc::Status::OK;
@@ -296,25 +317,41 @@ class CpsStreamCall final : public StreamCall<v1::CpsChunk> {
 struct Batch2D {
   using Request = v1::PlanBatchRequest;
   using Response = v1::PlanResponse;
-  using Scene = parapath::Scene;
+  using Scene = StoredScene;
   static constexpr const char* kRpc = "PlanBatch";
 
   static absl::StatusOr<RequestOptions> Options(const Request& request) {
     return OptionsFromProto(request.options());
   }
-  static void Count(const Scene& scene, const RequestOptions& options,
+  static void Count(const Scene& stored, const RequestOptions& options,
                     PlannerService::CallRecord* record) {
-    record->edges = scene.num_edges();
+    record->edges = stored.scene.num_edges();
     record->slices = options.plan.theta_slices;
   }
-  static absl::Status PlanOne(const Request& request, const Scene& scene,
+  static absl::Status PlanOne(const Request& request, const Scene& stored,
                               const RequestOptions& options, int i, ThreadPool* pool,
                               const StopToken& stop, Response* response) {
-    absl::StatusOr<Endpoints> q = QueryFromProto(request.queries(i), scene, options.plan,
-                                                 absl::StrCat("queries[", i, "]"));
+    const std::string field = absl::StrCat("queries[", i, "]");
+    const v1::Query& query = request.queries(i);
+    if (stored.grid.has_value() && query.has_start() && query.has_goal()) {
+      // The cell's reason first: it says more than "inside scene.obstacles[k]".
+      absl::StatusOr<Point2> start =
+          PointFromProto(query.start(), absl::StrCat(field, ".start"));
+      if (!start.ok()) return start.status();
+      absl::StatusOr<Point2> goal =
+          PointFromProto(query.goal(), absl::StrCat(field, ".goal"));
+      if (!goal.ok()) return goal.status();
+      if (absl::Status s =
+              CheckMapEndpoints(stored, *start, *goal, absl::StrCat(field, "."));
+          !s.ok()) {
+        return s;
+      }
+    }
+    absl::StatusOr<Endpoints> q =
+        QueryFromProto(request.queries(i), stored.scene, options.plan, field);
     if (!q.ok()) return q.status();
     absl::StatusOr<PlanResult> r =
-        Plan(scene, q->start, q->goal, options.plan, pool, stop);
+        Plan(stored.scene, q->start, q->goal, options.plan, pool, stop);
     if (!r.ok()) return r.status();
     *response = ToProto(*r, options);
     return absl::OkStatus();
@@ -477,20 +514,25 @@ absl::StatusOr<PlanQuery> PlannerService::ResolveQuery(const v1::PlanRequest& re
   record->slices = q->options.plan.theta_slices;
   if (absl::Status s = CheckSliceLimit(q->options.plan.theta_slices); !s.ok()) return s;
   if (q->scene == nullptr) {
-    std::shared_ptr<const Scene> scene = store_->Get(q->scene_id);
-    if (scene == nullptr) {
+    std::shared_ptr<const StoredScene> stored = store_->Get(q->scene_id);
+    if (stored == nullptr) {
       return absl::NotFoundError(absl::StrCat(
           "scene_id: no scene \"", q->scene_id,
           "\" is stored on this server (never stored here, or evicted); store it "
           "with PutScene or send it inline"));
     }
+    if (absl::Status s = CheckMapEndpoints(*stored, q->start, q->goal, ""); !s.ok()) {
+      return s;
+    }
+    // The scene inside the stored value, sharing its ownership.
+    std::shared_ptr<const Scene> scene(stored, &stored->scene);
     if (absl::Status s = AttachScene(std::move(scene), &*q); !s.ok()) return s;
   }
   record->edges = q->scene->num_edges();
   return q;
 }
 
-absl::StatusOr<std::shared_ptr<const Scene>> PlannerService::ResolveScene(
+absl::StatusOr<std::shared_ptr<const StoredScene>> PlannerService::ResolveScene(
     const v1::PlanBatchRequest& request) {
   switch (request.scene_source_case()) {
     case v1::PlanBatchRequest::kScene: {
@@ -498,11 +540,11 @@ absl::StatusOr<std::shared_ptr<const Scene>> PlannerService::ResolveScene(
       limits.max_edges = config_.max_edges;
       absl::StatusOr<Scene> scene = SceneFromProto(request.scene(), limits);
       if (!scene.ok()) return scene.status();
-      return std::make_shared<const Scene>(*std::move(scene));
+      return std::make_shared<const StoredScene>(StoredScene{*std::move(scene), {}, {}});
     }
     case v1::PlanBatchRequest::kSceneId: {
       if (absl::Status s = ValidateSceneId(request.scene_id()); !s.ok()) return s;
-      std::shared_ptr<const Scene> scene = store_->Get(request.scene_id());
+      std::shared_ptr<const StoredScene> scene = store_->Get(request.scene_id());
       if (scene == nullptr) {
         return absl::NotFoundError(absl::StrCat(
             "scene_id: no scene \"", request.scene_id(),
@@ -566,10 +608,11 @@ grpc::ServerUnaryReactor* PlannerService::PutScene(grpc::CallbackServerContext* 
     absl::StatusOr<Scene> scene = SceneFromProto(request->scene(), limits);
     if (!scene.ok()) return scene.status();
     c->record().edges = scene->num_edges();
-    auto stored = std::make_shared<const Scene>(*std::move(scene));
+    auto stored =
+        std::make_shared<const StoredScene>(StoredScene{*std::move(scene), {}, {}});
     std::string id = SceneId(request->scene());
     const size_t bytes = stored->ByteSize() + id.size();
-    const size_t edges = stored->num_edges();
+    const size_t edges = stored->scene.num_edges();
     if (absl::Status s = store_->Put(id, std::move(stored)); !s.ok()) return s;
     response->set_scene_id(std::move(id));
     response->set_edges(static_cast<uint32_t>(edges));
@@ -583,6 +626,38 @@ grpc::ServerWriteReactor<v1::PlanResponse>* PlannerService::PlanBatch(
     grpc::CallbackServerContext* context, const v1::PlanBatchRequest* request) {
   auto* call = new BatchCall<Batch2D>(this, context, request);
   call->Start();
+  return call;
+}
+
+grpc::ServerUnaryReactor* PlannerService::ImportMap(grpc::CallbackServerContext* context,
+                                                    const v1::ImportMapRequest* request,
+                                                    v1::ImportMapResponse* response) {
+  auto* call = new UnaryCall(this, context, "ImportMap");
+  call->Run([this, request, response](UnaryCall* c) -> absl::Status {
+    const Clock::time_point start = Clock::now();
+    GridLimits grid_limits;
+    grid_limits.max_cells = config_.max_map_cells;
+    absl::StatusOr<MapGrid> grid = MapGridFromProto(*request, grid_limits);
+    if (!grid.ok()) return NameFlag(grid.status(), "--max-map-cells");
+    SceneLimits limits;
+    limits.max_edges = config_.max_edges;
+    absl::StatusOr<ImportedMap> map = ImportMapScene(*std::move(grid), limits);
+    if (!map.ok()) return NameFlag(map.status(), "--max-edges");
+    map->seconds = std::chrono::duration<double>(Clock::now() - start).count();
+    c->record().edges = map->scene.num_edges();
+    if (absl::Status s = c->stop().Check(); !s.ok()) return s;
+    v1::Scene scene = ToProto(map->scene);
+    std::string id = MapSceneId(scene, ToProto(map->grid), map->rule);
+    *response->mutable_stats() = ToProto(*map);
+    if (request->include_scene()) *response->mutable_scene() = std::move(scene);
+    auto stored = std::make_shared<const StoredScene>(
+        StoredScene{std::move(map->scene), std::move(map->grid), map->rule});
+    const size_t bytes = stored->ByteSize() + id.size();
+    if (absl::Status s = store_->Put(id, std::move(stored)); !s.ok()) return s;
+    response->set_scene_id(std::move(id));
+    response->set_stored_bytes(bytes);
+    return absl::OkStatus();
+  });
   return call;
 }
 

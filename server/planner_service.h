@@ -57,6 +57,12 @@ class PlannerService final : public v1::Planner::CallbackService {
                                      v1::PutSceneResponse* response) override;
   grpc::ServerWriteReactor<v1::PlanResponse>* PlanBatch(
       grpc::CallbackServerContext* context, const v1::PlanBatchRequest* request) override;
+  // Imports an occupancy-grid map (proto/convert_map.h) and stores its scene
+  // with the cells, so that plans by its id check start and goal against
+  // them. --max-map-cells bounds the grid, --max-edges the scene.
+  grpc::ServerUnaryReactor* ImportMap(grpc::CallbackServerContext* context,
+                                      const v1::ImportMapRequest* request,
+                                      v1::ImportMapResponse* response) override;
 
   // 3D calls (plan3.proto), with the same admission, stop token, logging and
   // metrics. Stored 3D scenes live in their own store with the same byte
@@ -112,7 +118,7 @@ class PlannerService final : public v1::Planner::CallbackService {
               bool admitted);
   [[nodiscard]] absl::StatusOr<PlanQuery> ResolveQuery(const v1::PlanRequest& request,
                                                        CallRecord* record);
-  [[nodiscard]] absl::StatusOr<std::shared_ptr<const Scene>> ResolveScene(
+  [[nodiscard]] absl::StatusOr<std::shared_ptr<const StoredScene>> ResolveScene(
       const v1::PlanBatchRequest& request);
   [[nodiscard]] absl::StatusOr<PlanQuery3> ResolveQuery3(const v1::PlanRequest3& request,
                                                          CallRecord* record);

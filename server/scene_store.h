@@ -7,14 +7,23 @@
 // scene). When the stored bytes exceed the budget, the least recently used
 // scenes are evicted (lru_store.h).
 //
+// A scene that ImportMap made from an occupancy grid is stored with its cells
+// (StoredScene::grid), so that a plan by its id checks start and goal against
+// them; the cells count against the budget too.
+//
 // Thread-safe: all methods may be called concurrently.
 
 #ifndef PARAPATH_SERVER_SCENE_STORE_H_
 #define PARAPATH_SERVER_SCENE_STORE_H_
 
+#include <cstddef>
+#include <optional>
 #include <string>
 
+#include "absl/strings/str_cat.h"
+#include "core/map/occupancy_grid.h"
 #include "core/scene.h"
+#include "parapath/v1/map.pb.h"
 #include "parapath/v1/scene.pb.h"
 #include "proto/content_id.h"
 #include "server/lru_store.h"
@@ -27,7 +36,38 @@ namespace parapath {
   return ContentId("", scene);
 }
 
-using SceneStore = LruStore<Scene>;
+// The id of a scene that ImportMap made: SHA-256 over a salt holding the
+// cell rule and the grid's deterministic serialization, followed by the
+// scene's. So it names the cells as well as the polygons, and differs from
+// the id PutScene gives the same polygons (stored without cells).
+[[nodiscard]] inline std::string MapSceneId(const v1::Scene& scene,
+                                            const v1::OccupancyGrid& grid,
+                                            const CellRule& rule) {
+  std::string cells;
+  grid.SerializePartialToString(&cells);  // Deterministic: no map fields.
+  // The grid's length first, so that the salt and the scene cannot run into
+  // each other.
+  const std::string salt =
+      absl::StrCat("parapath.v1.ImportMap occupied_threshold=", rule.occupied_threshold,
+                   " unknown_is_blocked=", rule.unknown_is_blocked ? 1 : 0,
+                   " grid_bytes=", cells.size(), "\n", cells);
+  return ContentId(salt, scene);
+}
+
+// What the store keeps of a 2D scene.
+struct StoredScene {
+  Scene scene;
+  // The cells, for a scene that ImportMap made; unset for PutScene's.
+  std::optional<OccupancyGrid> grid;
+  // Which of `grid`'s cells are blocked.
+  CellRule rule;
+
+  [[nodiscard]] size_t ByteSize() const {
+    return scene.ByteSize() + (grid.has_value() ? grid->ByteSize() : 0);
+  }
+};
+
+using SceneStore = LruStore<StoredScene>;
 
 }  // namespace parapath
 

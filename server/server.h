@@ -49,6 +49,9 @@ struct ServerConfig {
   int max_concurrent_calls = 256;        // Calls accepted and not finished.
   size_t max_batch_queries = 100'000;    // Queries of one PlanBatch.
   size_t scene_store_bytes = 256 << 20;  // LRU budget of stored scenes.
+  // Cells of one ImportMap grid (width * height, raw or decoded from an
+  // image); a 2000 x 2000 map is 4 M.
+  uint64_t max_map_cells = 16'000'000;
 
   // Off when empty, else "HOST:PORT" of the Prometheus text endpoint
   // (GET /metrics).

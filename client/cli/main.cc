@@ -5,6 +5,11 @@
 //   parapath cps   REQUEST.json [--svg OUT.svg]
 //                                             prints the CpsGrid JSON
 //   parapath batch SCENE.json QUERIES.json    one PlanResponse JSON a line
+//   parapath import MAP.yaml|MESH -o SCENE.json
+//                                             a map or mesh file as a Scene (Scene3)
+//   parapath plan --map MAP.yaml --start X,Y --goal X,Y [...]
+//                                             imports, then plans on the map
+//                                             (client/cli/map_commands.h)
 //
 // 3D files (PlanRequest3; Scene3 and QuerySet3) are recognised by content and
 // planned by phi-plane slicing (client/cli/commands3.h), with --phi-slices,
@@ -33,6 +38,8 @@
 #include "client/cli/commands.h"
 #include "client/cli/commands3.h"
 #include "client/cli/embedded_backend.h"
+#include "client/cli/map_backend.h"
+#include "client/cli/map_commands.h"
 #include "client/cli/server_backend.h"
 #include "client/credentials.h"
 #include "core/thread_pool.h"
@@ -103,19 +110,88 @@ int Main(int argc, char** argv) {
 
   std::string request_path;
   CLI::App* plan = app.add_subcommand("plan", "Plan one request; print the PlanResponse");
-  plan->add_option("REQUEST", request_path, "PlanRequest JSON file")
-      ->required()
+  plan->add_option("REQUEST", request_path, "PlanRequest JSON file (not with --map)")
       ->check(CLI::ExistingFile);
   SvgOutput svg;
   CLI::Option* plan_svg = plan->add_option(
       "--svg", svg.path,
       "Also draw the scene, path and CPS to this SVG file (the CPS is fetched for "
-      "the drawing; the printed JSON is unchanged)");
+      "the drawing; the printed JSON is unchanged); with --map, the map's cells, "
+      "its polygons and the path");
   plan->add_option("--html", html_path,
                    "3D requests: also write a self-contained three.js viewer page");
   plan->add_flag("--svg-bundle", svg.bundle,
                  "In the SVG, also draw the bundle of parabolas of the path's theta")
       ->needs(plan_svg);
+
+  // plan --map and import (client/cli/map_commands.h).
+  MapPlanArgs map_plan;
+  ImportArgs import_args;
+  std::string map_objective = "SHORTEST";
+  double map_robot_radius = 0.0;
+  bool map_allow_chain = false;
+  double simplify = 0.0;
+  uint32_t occupied_threshold = 0;
+  bool allow_unknown = false;
+  CLI::Option* map_flag =
+      plan->add_option("--map", map_plan.map_path,
+                       "Plan on this map_server map (MAP.yaml and its image) instead of "
+                       "a request file: import it, then plan by its scene id")
+          ->check(CLI::ExistingFile)
+          ->excludes(plan->get_option("REQUEST"));
+  plan->add_option("--start", map_plan.start, "With --map: the start, X,Y in world units")
+      ->needs(map_flag);
+  plan->add_option("--goal", map_plan.goal, "With --map: the goal, X,Y in world units")
+      ->needs(map_flag);
+  plan->add_option("--objective", map_objective, "With --map: options.objective")
+      ->check(CLI::IsMember(
+          {"SHORTEST", "SAFEST", "CPS_CENTER", "WIDEST_RANGE", "FIRST_FOUND"}))
+      ->needs(map_flag)
+      ->capture_default_str();
+  plan->add_option("--robot-radius", map_robot_radius,
+                   "With --map: options.robot_radius, world units")
+      ->needs(map_flag);
+  plan->add_flag("--allow-chain", map_allow_chain,
+                 "With --map: options.allow_chain (a G1 chain of parabolas when no "
+                 "single one fits)")
+      ->needs(map_flag);
+  CLI::App* import = app.add_subcommand(
+      "import",
+      "Convert a map (MAP.yaml) or a mesh file into a Scene / Scene3 JSON file");
+  import
+      ->add_option(
+          "INPUT", import_args.input,
+          "map_server YAML (.yaml/.yml) or a mesh file (.stl .obj .ply .dae ...)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  import
+      ->add_option("-o,--output", import_args.output, "Scene (Scene3) JSON file to write")
+      ->required();
+  std::string up_axis = "z";
+  import
+      ->add_option("--scale", import_args.mesh_options.scale,
+                   "Meshes: multiply every coordinate (e.g. 0.001 for millimetres)")
+      ->capture_default_str();
+  import->add_option("--up-axis", up_axis, "Meshes: the file's up axis, made +z")
+      ->check(CLI::IsMember({"z", "y", "x"}))
+      ->capture_default_str();
+  for (CLI::App* command : {plan, import}) {
+    CLI::Option* simplify_flag = command->add_option(
+        "--simplify", simplify,
+        "Maps: simplification tolerance, world units (obstacles only grow, by at most "
+        "this; 0 keeps the exact cell boundaries)");
+    CLI::Option* threshold_flag = command->add_option(
+        "--occupied-threshold", occupied_threshold,
+        "Maps: a cell of at least this occupancy (1..100) is blocked (default 65)");
+    CLI::Option* unknown_flag =
+        command->add_flag("--allow-unknown", allow_unknown,
+                          "Maps: unknown cells are free (default: blocked)");
+    if (command == plan) {
+      simplify_flag->needs(map_flag);
+      threshold_flag->needs(map_flag);
+      unknown_flag->needs(map_flag);
+    }
+  }
 
   uint32_t rho_cells = 0;
   CLI::App* cps = app.add_subcommand("cps", "Map one request's CPS; print the CpsGrid");
@@ -164,12 +240,45 @@ int Main(int argc, char** argv) {
     return code == 0 ? kExitOk : kExitBadInput;
   }
 
+  v1::MapImportOptions map_options;
+  map_options.set_simplify_tolerance(simplify);
+  map_options.set_occupied_threshold(occupied_threshold);
+  map_options.set_allow_unknown(allow_unknown);
+  if (import->parsed()) {
+    if (!server.empty()) {
+      std::cerr << "parapath: import: --server is not used (import runs in-process and "
+                   "writes a file)\n";
+      return kExitBadInput;
+    }
+    import_args.map_options = map_options;
+    import_args.mesh_options.up_axis = up_axis == "y"   ? UpAxis::kY
+                                       : up_axis == "x" ? UpAxis::kX
+                                                        : UpAxis::kZ;
+    return RunImport(import_args, std::cerr);
+  }
+  const bool plan_on_map = plan->parsed() && map_flag->count() > 0;
+  if (plan_on_map) {
+    if (map_plan.start.empty() || map_plan.goal.empty()) {
+      std::cerr << "parapath: plan --map: needs --start X,Y and --goal X,Y\n";
+      return kExitBadInput;
+    }
+    if (svg.bundle || !html_path.empty()) {
+      std::cerr
+          << "parapath: plan --map: --svg-bundle and --html are not drawn on maps\n";
+      return kExitBadInput;
+    }
+  } else if (plan->parsed() && request_path.empty()) {
+    std::cerr << "parapath: plan: needs a REQUEST file or --map MAP.yaml\n";
+    return kExitBadInput;
+  }
+
   // 3D files (PlanRequest3, Scene3), recognised by content.
   Request3Overrides overrides3;
   if (slices_flag->count() > 0) overrides3.theta_slices = slices;
   if (phi_flag->count() > 0) overrides3.phi_slices = phi_slices;
-  const bool is3d = (plan->parsed() || cps->parsed()) ? IsPlanRequest3File(request_path)
-                                                      : IsScene3File(scene_path);
+  const bool is3d = plan_on_map                         ? false
+                    : (plan->parsed() || cps->parsed()) ? IsPlanRequest3File(request_path)
+                                                        : IsScene3File(scene_path);
   if (is3d) {
     std::unique_ptr<Planner3Backend> backend3 =
         server.empty() ? MakeEmbedded3Backend(threads) : MakeServer3Backend(server);
@@ -204,6 +313,7 @@ int Main(int argc, char** argv) {
   }
 
   std::unique_ptr<PlannerBackend> backend;
+  ClientOptions map_client_options;  // plan --map --server: the same channel options.
   if (server.empty()) {
     backend = std::make_unique<EmbeddedBackend>(threads);
   } else {
@@ -228,12 +338,35 @@ int Main(int argc, char** argv) {
       }
       options.auth_token = *std::move(token);
     }
+    map_client_options = options;
     backend = std::make_unique<ServerBackend>(server, std::move(options));
   }
   RequestOverrides overrides;
   if (slices_flag->count() > 0) overrides.theta_slices = slices;
   if (rho_cells_flag->count() > 0) overrides.cps_raster_rho_cells = rho_cells;
 
+  if (plan_on_map) {
+    map_plan.map_options = map_options;
+    v1::Objective map_objective_value = v1::SHORTEST;
+    if (!v1::Objective_Parse(map_objective, &map_objective_value)) {
+      std::cerr << "parapath: --objective: unknown value " << map_objective << '\n';
+      return kExitBadInput;
+    }
+    map_plan.plan_options.set_objective(map_objective_value);
+    map_plan.plan_options.set_robot_radius(map_robot_radius);
+    map_plan.plan_options.set_allow_chain(map_allow_chain);
+    if (overrides.theta_slices.has_value()) {
+      map_plan.plan_options.set_theta_slices(*overrides.theta_slices);
+    }
+    map_plan.svg_path = svg.path;
+    if (server.empty()) {
+      std::unique_ptr<MapBackend> map_backend = MakeEmbeddedMapBackend(threads);
+      return RunPlanOnMap(*map_backend, map_plan, std::cout, std::cerr);
+    }
+    PlannerClient client(server, map_client_options);
+    std::unique_ptr<MapBackend> map_backend = MakeServerMapBackend(&client, server);
+    return RunPlanOnMap(*map_backend, map_plan, std::cout, std::cerr);
+  }
   if (plan->parsed()) {
     return RunPlan(*backend, request_path, overrides, std::cout, std::cerr, svg);
   }

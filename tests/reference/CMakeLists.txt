@@ -22,3 +22,11 @@ parapath_test(heading_agreement_test.cc LIBS parapath_reference parapath_core)
 parapath_test(curvature_agreement_test.cc LIBS parapath_reference parapath_core)
 parapath_test(fuzz_findings_test.cc LIBS parapath_reference parapath_convert parapath_core)
 parapath_test(first_found_agreement_test.cc LIBS parapath_reference parapath_convert parapath_core)
+
+# Maps: every path planned on an imported occupancy grid, checked against the
+# raw cells by grid_path_check.h (its own transform, cell rule and PGM reader:
+# no code shared with core/map, core/io or proto/convert_map).
+add_library(parapath_reference_map STATIC grid_path_check.cc random_grids.cc)
+target_include_directories(parapath_reference_map PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(parapath_reference_map PRIVATE parapath_warnings)
+parapath_test(map_paths_test.cc LIBS parapath_reference_map parapath_cli_lib)
