@@ -219,8 +219,9 @@ absl::StatusOr<std::string> RenderMapSvg(const MapDrawing& drawing,
   const double draw_w = k * world_w;
   const double px = kMargin + (panel_w - draw_w) / 2, py = kHeaderHeight;
   const View view{k, px, py + panel_h, shown.x0, shown.y0};
-  const double canvas_w = panel_w + 2 * kMargin;
-  const double canvas_h = kHeaderHeight + panel_h + kFooterHeight;
+  // Whole pixels, so that screenshot tools take the size as it is.
+  const double canvas_w = std::ceil(panel_w + 2 * kMargin);
+  const double canvas_h = std::ceil(kHeaderHeight + panel_h + kFooterHeight);
 
   std::string svg;
   absl::StrAppend(&svg, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n",

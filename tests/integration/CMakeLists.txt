@@ -138,3 +138,18 @@ parapath_test(bad_input_matrix_test.cc
 parapath_test(fault_test.cc
   LIBS parapath_server_lib parapath_grpc parapath_convert parapath_test_health_grpc)
 set_tests_properties(fault_test PROPERTIES TIMEOUT 180)
+
+# ImportMap on an in-process PlannerServer: plans by the imported scene's id,
+# endpoint cells, every bad input with its message (the server keeps
+# serving), and the limits --max-map-cells, --max-edges, --max-message-bytes.
+parapath_test(map_service_test.cc
+  LIBS parapath_server_lib parapath_grpc parapath_render parapath_reference_map
+       parapath_test_health_grpc)
+
+# `parapath import` (maps and meshes) and `plan --map` (embedded and --server
+# against a parapath_server child), with the map SVG.
+parapath_test(cli_map_test.cc LIBS parapath_convert parapath_reference_map
+              parapath_test_svg_dom)
+target_compile_definitions(cli_map_test PRIVATE PARAPATH_CLI="$<TARGET_FILE:parapath>"
+                           PARAPATH_SERVER="$<TARGET_FILE:parapath_server>")
+add_dependencies(cli_map_test parapath parapath_server)

@@ -8,3 +8,10 @@ target_include_directories(parapath_test_svg_dom PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(parapath_test_svg_dom PUBLIC EXPAT::EXPAT PRIVATE parapath_warnings)
 
 parapath_test(svg_render_test.cc LIBS parapath_render parapath_test_svg_dom)
+
+# The map drawing (client/render/map_render.h); its embedded PNG is decoded
+# with GraphicsMagick to check the cells' shades.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(PARAPATH_TEST_GM REQUIRED IMPORTED_TARGET GraphicsMagick++)
+parapath_test(map_render_test.cc
+  LIBS parapath_render parapath_test_svg_dom PkgConfig::PARAPATH_TEST_GM)
