@@ -7,6 +7,11 @@ find_package(GTest CONFIG REQUIRED)
 set(PARAPATH_SHARED_SCENES "${PROJECT_SOURCE_DIR}/../shared/scenes" CACHE PATH
     "Folder of shared scenes (basic/, ompl/, ompl3d/); optional")
 get_filename_component(PARAPATH_SHARED_SCENES "${PARAPATH_SHARED_SCENES}" ABSOLUTE)
+# The shared real maps (../shared/maps: map_server YAML, images, queries),
+# read the same way by the map tests and tests/bench/map_queries.
+set(PARAPATH_SHARED_MAPS "${PROJECT_SOURCE_DIR}/../shared/maps" CACHE PATH
+    "Folder of shared occupancy-grid maps; optional")
+get_filename_component(PARAPATH_SHARED_MAPS "${PARAPATH_SHARED_MAPS}" ABSOLUTE)
 
 # parapath_test(<source.cc> LIBS <libs...>)
 function(parapath_test source)

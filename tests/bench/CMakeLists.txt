@@ -86,3 +86,17 @@ add_test(NAME loadgen_soak_short
          COMMAND parapath_loadgen --concurrency 64 --calls 20000 --warmup 2000
                  --max-rss-growth-percent 20 --max-rss-growth-mib 32)
 set_tests_properties(loadgen_soak_short PROPERTIES LABELS soak TIMEOUT 600)
+
+# map_queries: the shared maps' random queries (../shared/maps), imported and
+# planned as `parapath plan --map` does, every path checked against the raw
+# cells by the independent checker (tests/reference/grid_path_check.h). The
+# test runs the first 3 queries of each map (chains can take seconds on these
+# maps); the program with no flags runs all 40 of each (docs/maps.md).
+add_executable(map_queries map_queries.cc)
+target_link_libraries(map_queries PRIVATE parapath_cli_lib parapath_reference_map
+                      parapath_warnings)
+target_compile_definitions(map_queries PRIVATE
+  PARAPATH_SHARED_MAPS="${PARAPATH_SHARED_MAPS}")
+set_target_properties(map_queries PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+add_test(NAME map_queries_shared_maps COMMAND map_queries --max-queries 3)
+set_tests_properties(map_queries_shared_maps PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
