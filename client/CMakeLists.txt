@@ -17,14 +17,13 @@ target_link_libraries(parapath_client_lib
 # parapath_render: draws a query's scene, path and CPS as SVG
 # (client/render/svg_render.h), from the parapath.v1 messages alone.
 # The map drawing (render/map_render.h) embeds the cells as a PNG that
-# GraphicsMagick encodes (render/png_image.h).
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(PARAPATH_RENDER_GM REQUIRED IMPORTED_TARGET GraphicsMagick++)
+# GraphicsMagick encodes (render/png_image.h; PkgConfig::GraphicsMagickPP is
+# core/io's global import).
 add_library(parapath_render render/svg_render.cc render/svg_render3.cc render/viewer3d.cc
             render/map_render.cc render/png_image.cc)
 target_include_directories(parapath_render PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(parapath_render PUBLIC parapath_proto absl::strings absl::statusor
-                      PRIVATE PkgConfig::PARAPATH_RENDER_GM parapath_warnings)
+                      PRIVATE PkgConfig::GraphicsMagickPP parapath_warnings)
 
 # The `parapath` CLI (design.md section 3). Subcommands run over a
 # PlannerBackend (client/cli/planner_backend.h): the embedded backend plans

@@ -11,7 +11,5 @@ parapath_test(svg_render_test.cc LIBS parapath_render parapath_test_svg_dom)
 
 # The map drawing (client/render/map_render.h); its embedded PNG is decoded
 # with GraphicsMagick to check the cells' shades.
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(PARAPATH_TEST_GM REQUIRED IMPORTED_TARGET GraphicsMagick++)
 parapath_test(map_render_test.cc
-  LIBS parapath_render parapath_test_svg_dom PkgConfig::PARAPATH_TEST_GM)
+  LIBS parapath_render parapath_test_svg_dom PkgConfig::GraphicsMagickPP)
