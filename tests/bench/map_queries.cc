@@ -110,15 +110,18 @@ int RunMap(const Options& options, const std::string& name) {
   absl::StatusOr<v1::ImportMapRequest> request =
       parapath::cli::ReadMapRequest(yaml, map_options);
   if (!request.ok()) {
-    std::printf("%s: %s\n", name.c_str(), std::string(request.status().message()).c_str());
+    std::printf("%s: %s\n", name.c_str(),
+                std::string(request.status().message()).c_str());
     return 1;
   }
-  const double read_seconds = std::chrono::duration<double>(Clock::now() - read_start).count();
+  const double read_seconds =
+      std::chrono::duration<double>(Clock::now() - read_start).count();
   std::unique_ptr<parapath::cli::MapBackend> backend =
       parapath::cli::MakeEmbeddedMapBackend(options.threads);
   absl::StatusOr<v1::ImportMapResponse> imported = backend->ImportMap(*request);
   if (!imported.ok()) {
-    std::printf("%s: %s\n", name.c_str(), std::string(imported.status().message()).c_str());
+    std::printf("%s: %s\n", name.c_str(),
+                std::string(imported.status().message()).c_str());
     return 1;
   }
   const v1::ImportMapStats& st = imported->stats();
@@ -129,8 +132,8 @@ int RunMap(const Options& options, const std::string& name) {
       name.c_str(), st.width(), st.height(), static_cast<unsigned long long>(st.cells()),
       static_cast<unsigned long long>(st.blocked_cells()), st.obstacles(), st.holes(),
       st.corner_joins(), static_cast<unsigned long long>(st.edges()),
-      static_cast<unsigned long long>(st.edges_exact()), st.free_area_lost(), read_seconds,
-      st.seconds());
+      static_cast<unsigned long long>(st.edges_exact()), st.free_area_lost(),
+      read_seconds, st.seconds());
   std::printf("%5s %9s %-17s %10s %9s %9s %7s %8s %9s\n", "query", "connected", "status",
               "seconds", "length", "grid8", "ratio", "touches", "gap_cells");
 
@@ -171,7 +174,8 @@ int RunMap(const Options& options, const std::string& name) {
         ++unanswered;
         unanswered_ids.push_back(i);
       }
-      std::printf("%5d %9s %-17s %10.4f\n", i, connected ? "yes" : "no", status.c_str(), s);
+      std::printf("%5d %9s %-17s %10.4f\n", i, connected ? "yes" : "no", status.c_str(),
+                  s);
       continue;
     }
     ++(response->status() == v1::FOUND ? found : chain);
@@ -181,13 +185,17 @@ int RunMap(const Options& options, const std::string& name) {
     const double length = response->path().length();
     const double ratio = grid8 > 0 ? length / grid8 : 0.0;
     if (grid8 > 0) ratios.push_back(ratio);
-    std::printf("%5d %9s %-17s %10.4f %9.3f %9.3f %7.3f %8s %9.3g\n", i,
+    // The gap to the nearest non-free cell, looked for within 2 cells.
+    const double gap = report.min_distance / raw.resolution;
+    const std::string gap_text = std::isfinite(gap) ? std::to_string(gap) : ">2";
+    std::printf("%5d %9s %-17s %10.4f %9.3f %9.3f %7.3f %8s %9.9s\n", i,
                 connected ? "yes" : "no", status.c_str(), s, length, grid8, ratio,
-                report.touches ? "YES" : "no", report.min_distance / raw.resolution);
+                report.touches ? "YES" : "no", gap_text.c_str());
     if (report.touches) {
       std::printf("      touches cell (row %lld, col %lld) at (%.9g, %.9g)\n",
                   static_cast<long long>(report.touch_row),
-                  static_cast<long long>(report.touch_col), report.touch_x, report.touch_y);
+                  static_cast<long long>(report.touch_col), report.touch_x,
+                  report.touch_y);
     }
   }
   std::string ids;
@@ -197,9 +205,10 @@ int RunMap(const Options& options, const std::string& name) {
       "connected but unanswered %d%s%s; plan seconds p50 %.4f p90 %.4f max %.4f; "
       "length / grid8 median %.3f; touching a non-free cell %d\n",
       name.c_str(), n, found, chain, none, refused, unanswered,
-      unanswered_ids.empty() ? "" : " (queries", unanswered_ids.empty() ? "" : (ids + ")").c_str(),
-      Percentile(seconds, 0.5), Percentile(seconds, 0.9), Percentile(seconds, 1.0),
-      Percentile(ratios, 0.5), touching);
+      unanswered_ids.empty() ? "" : " (queries",
+      unanswered_ids.empty() ? "" : (ids + ")").c_str(), Percentile(seconds, 0.5),
+      Percentile(seconds, 0.9), Percentile(seconds, 1.0), Percentile(ratios, 0.5),
+      touching);
   return touching + (options.require_answers ? unanswered : 0);
 }
 
@@ -237,9 +246,10 @@ int main(int argc, char** argv) {
                 options.dir.c_str());
     return 77;
   }
-  std::printf("threads %d, theta_slices %u, objective SHORTEST, allow_chain %s, simplify %g\n",
-              options.threads, options.slices == 0 ? 360 : options.slices,
-              options.chain ? "yes" : "no", options.simplify);
+  std::printf(
+      "threads %d, theta_slices %u, objective SHORTEST, allow_chain %s, simplify %g\n",
+      options.threads, options.slices == 0 ? 360 : options.slices,
+      options.chain ? "yes" : "no", options.simplify);
   int problems = 0;
   for (const std::string& name : options.maps) problems += RunMap(options, name);
   return problems == 0 ? 0 : 1;

@@ -313,8 +313,8 @@ TEST_F(CliMapTest, SvgDrawsTheCellsThePolygonsAndThePath) {
   EXPECT_EQ(png.substr(1, 3), "PNG");
   const testing_svg::Element* obstacles = doc.root->FindById("obstacles");
   ASSERT_NE(obstacles, nullptr);
-  EXPECT_EQ(std::count(obstacles->Attr("d")->begin(), obstacles->Attr("d")->end(), 'M'),
-            2);
+  const std::string rings = obstacles->Attr("d").value_or("");
+  EXPECT_EQ(std::count(rings.begin(), rings.end(), 'M'), 2) << rings;
   const testing_svg::Element* curve = doc.root->FindById("path-curve");
   ASSERT_NE(curve, nullptr);
   EXPECT_TRUE(absl::StartsWith(curve->Attr("d").value_or(""), "M"));

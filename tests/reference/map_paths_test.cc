@@ -30,7 +30,7 @@ using reference::RawGrid;
 
 constexpr int kGrids = 240;
 constexpr int kMaxSide = 80;
-constexpr int kQueriesPerGrid = 2;
+constexpr int kQueriesPerGrid = 4;
 
 v1::ImportMapRequest RequestOf(const RandomGrid& random) {
   const RawGrid& g = random.grid;
@@ -152,10 +152,14 @@ TEST(MapPaths, NoPathOnRandomGridsTouchesACellThatIsNotFree) {
         absl::StatusOr<v1::PlanResponse> response = backend->Plan(request);
         if (connected) ++counts.connected;
         if (!response.ok()) {
-          // Start or goal too close to a (grown) obstacle: a refusal, not a
-          // path. Anything else is a failure.
+          // Start or goal inside a grown obstacle: a refusal, not a path.
+          // Anything else is a failure.
           EXPECT_EQ(response.status().code(), absl::StatusCode::kInvalidArgument)
               << response.status();
+          // Only simplification grows obstacles into free cells; on the
+          // exact polygons a point of a free cell 0.15 cells inside it is
+          // always accepted.
+          EXPECT_GT(random.simplify, 0.0) << response.status();
           ++counts.refused;
           if (connected) ++counts.connected_unanswered;
           continue;
@@ -197,6 +201,9 @@ TEST(MapPaths, NoPathOnRandomGridsTouchesACellThatIsNotFree) {
   EXPECT_GT(chained.chain, 0);
   // A chain is tried exactly when no single parabola fits.
   EXPECT_EQ(chained.found, single.found);
+  // Every query whose cells are joined through free cells (exact polygons)
+  // is answered once chains are allowed.
+  EXPECT_EQ(chained.connected_unanswered, 0);
 }
 
 }  // namespace
