@@ -30,6 +30,7 @@ constexpr char kPathStroke[] = "#1565c0";
 constexpr char kStartColor[] = "#2e7d32";
 constexpr char kGoalColor[] = "#6a1b9a";
 constexpr char kInk[] = "#222222";
+constexpr char kOutsideFill[] = "#e6ecf2";  // Around the grid's rectangle.
 
 constexpr double kMargin = 20;  // Canvas edge to panel, px.
 constexpr double kHeaderHeight = 64;
@@ -267,7 +268,7 @@ absl::StatusOr<std::string> RenderMapSvg(const MapDrawing& drawing,
                   "\" data-origin-y=\"", Sig(view.py0 + k * view.wy0, 12),
                   "\" clip-path=\"url(#map-clip)\">\n");
   absl::StrAppend(&svg, "<rect x=\"", Num(px), "\" y=\"", Num(py), "\" width=\"",
-                  Num(draw_w), "\" height=\"", Num(panel_h), "\" fill=\"", kUnknownFill,
+                  Num(draw_w), "\" height=\"", Num(panel_h), "\" fill=\"", kOutsideFill,
                   "\"/>\n");
   // Image pixel (i, j) (j down) is lattice (i, h - j): screen = M (i, j) + e.
   const double a = k * frame.res * frame.c, b = -k * frame.res * frame.s;
@@ -292,7 +293,7 @@ absl::StatusOr<std::string> RenderMapSvg(const MapDrawing& drawing,
   for (const v1::Polygon2& ring : drawing.scene.obstacles()) ring_path(ring, &obstacles);
   absl::StrAppend(
       &svg, "<path id=\"obstacles\" d=\"", obstacles, "\" fill=\"", kObstacleFill,
-      "\" fill-opacity=\"0.22\" fill-rule=\"evenodd\" stroke=\"", kObstacleStroke,
+      "\" fill-opacity=\"0.12\" fill-rule=\"evenodd\" stroke=\"", kObstacleStroke,
       "\" stroke-width=\"0.8\" stroke-linejoin=\"round\"/>\n");
   std::string workspace;
   ring_path(drawing.scene.workspace(), &workspace);
@@ -358,7 +359,7 @@ absl::StatusOr<std::string> RenderMapSvg(const MapDrawing& drawing,
   swatch(box(kOccupiedFill, ""), "occupied cell");
   swatch(box(kUnknownFill, ""), "unknown cell");
   swatch(absl::StrCat("<rect x=\"0\" y=\"-7\" width=\"16\" height=\"14\" fill=\"",
-                      kObstacleFill, "\" fill-opacity=\"0.22\" stroke=\"",
+                      kObstacleFill, "\" fill-opacity=\"0.12\" stroke=\"",
                       kObstacleStroke, "\"/>"),
          "obstacle polygon");
   swatch(absl::StrCat("<path d=\"M0 0h16\" stroke=\"", kPathStroke,
