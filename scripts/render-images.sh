@@ -10,6 +10,10 @@
 #                           $RANDOM_POLYGONS_QUERY (default 1), FOUND
 #   chain_<world>.png       plan of each OMPL world's own request with
 #                           options.allow_chain: a G1 chain (FOUND_CHAIN)
+#   map_circular.png        plan --map of ../shared/maps/map_circular.yaml
+#                           (the cells, their polygons and the path)
+#   map_100by100_10.png     plan --map of 100by100_10.yaml, its query 19 with
+#                           --allow-chain (FOUND_CHAIN; about 20 s to plan)
 #
 # Needs a built parapath ($BUILD_DIR, default build/; scripts/build.sh),
 # chromium on PATH (Debian: apt-get install chromium) and python3. The
@@ -92,4 +96,15 @@ EOF
   done
 else
   echo "render-images: $SCENES not found; RandomPolygons pictures skipped" >&2
+fi
+
+# Occupancy-grid maps, read in place from ../shared/maps (never copied).
+MAPS="${PARAPATH_SHARED_MAPS:-../shared/maps}"
+if [ -d "$MAPS" ]; then
+  draw map_circular plan --map "$MAPS/map_circular.yaml" --start -2.2,0.05 --goal 2.2,0.05 \
+    --allow-chain
+  draw map_100by100_10 plan --map "$MAPS/100by100_10.yaml" --start 2.925,5.825 \
+    --goal 91.675,98.275 --allow-chain
+else
+  echo "render-images: $MAPS not found; map pictures skipped" >&2
 fi
