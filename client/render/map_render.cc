@@ -342,7 +342,7 @@ absl::StatusOr<std::string> RenderMapSvg(const MapDrawing& drawing,
                   Num(k * bar_world), "\" stroke=\"", kInk,
                   "\" stroke-width=\"3\"/><text x=\"", Num(px + k * bar_world + 8),
                   "\" y=\"", Num(bar_y + 4), "\" fill=\"", kInk, "\">", Sig(bar_world),
-                  " world units (m for ROS maps)</text></g>\n");
+                  " (world units: m for ROS maps)</text></g>\n");
   absl::StrAppend(&svg, "<g id=\"legend\" transform=\"translate(", Num(px), ",",
                   Num(bar_y + 28), ")\">");
   double x = 0;

@@ -12,7 +12,8 @@
 //
 // A scale bar in world units and a legend sit under the map. The drawing
 // shows the part of the map that holds known cells, start, goal and path
-// (with a margin), unless crop_to_known is false.
+// (with a margin, light blue-grey outside the grid's rectangle), unless
+// crop_to_known is false.
 //
 // Elements a reader or test may look up by id:
 //   g#panel-map      data-scale, data-origin-x, data-origin-y: world point
