@@ -338,7 +338,7 @@ TEST(ServerProcess, ReflectionListsPlannerHealthAndReflection) {
   // The services' files are described, under their include-root names, with
   // their dependencies.
   for (const auto& [symbol, file, methods] :
-       {std::tuple{"parapath.v1.Planner", "parapath/v1/planner.proto", 9},
+       {std::tuple{"parapath.v1.Planner", "parapath/v1/planner.proto", 10},
         {"grpc.health.v1.Health", "grpc/health/v1/health.proto", 2}}) {
     SCOPED_TRACE(symbol);
     request.set_file_containing_symbol(symbol);
