@@ -16,6 +16,7 @@
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
+#include "absl/strings/strip.h"
 #include "client/cli/commands.h"
 #include "client/render/map_render.h"
 #include "core/io/map_file.h"
@@ -86,13 +87,38 @@ absl::StatusOr<v1::Point2> ParsePoint(const std::string& text, absl::string_view
   return p;
 }
 
+// An import error in the names of the YAML file: the request carried the
+// YAML's fields as map_image.<field> (the same names) and its image file as
+// map_image.image.
+absl::Status InFileTerms(const absl::Status& status, const std::string& image_path) {
+  absl::string_view message = status.message();
+  if (absl::ConsumePrefix(&message, "map_image.image")) {
+    return absl::Status(status.code(),
+                        absl::StrCat("image \"", image_path, "\"", message));
+  }
+  if (absl::ConsumePrefix(&message, "map_image.")) {
+    return absl::Status(status.code(), message);
+  }
+  return status;
+}
+
+// The image file a request read from `yaml_path` names (for messages).
+std::string ImagePath(const std::string& yaml_path) {
+  absl::StatusOr<std::string> yaml = ReadBytes(yaml_path, yaml_path);
+  if (!yaml.ok()) return "";
+  absl::StatusOr<MapMetadata> meta = ParseMapYaml(*yaml, yaml_path);
+  return meta.ok() ? meta->image : "";
+}
+
 int ImportMap(const ImportArgs& args, std::ostream& err) {
   const Clock::time_point start = Clock::now();
   absl::StatusOr<v1::ImportMapRequest> request =
       ReadMapRequest(args.input, args.map_options);
   if (!request.ok()) return Fail(err, "", request.status());
   absl::StatusOr<MapGrid> grid = MapGridFromProto(*request);
-  if (!grid.ok()) return Fail(err, args.input, grid.status());
+  if (!grid.ok()) {
+    return Fail(err, args.input, InFileTerms(grid.status(), ImagePath(args.input)));
+  }
   absl::StatusOr<ImportedMap> map = ImportMapScene(*std::move(grid));
   if (!map.ok()) return Fail(err, args.input, map.status());
   map->seconds = SecondsSince(start);
@@ -173,7 +199,10 @@ int RunPlanOnMap(MapBackend& backend, const MapPlanArgs& args, std::ostream& out
   const bool draw = !args.svg_path.empty();
   import->set_include_scene(draw);
   absl::StatusOr<v1::ImportMapResponse> imported = backend.ImportMap(*import);
-  if (!imported.ok()) return Fail(err, args.map_path, imported.status());
+  if (!imported.ok()) {
+    return Fail(err, args.map_path,
+                InFileTerms(imported.status(), ImagePath(args.map_path)));
+  }
   const v1::ImportMapStats& st = imported->stats();
   err << "parapath plan --map: " << args.map_path << ": cells=" << st.cells() << " ("
       << st.width() << " x " << st.height() << ") blocked=" << st.blocked_cells()

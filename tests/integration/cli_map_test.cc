@@ -147,7 +147,8 @@ TEST_F(CliMapTest, ImportErrorsNameTheFileAndField) {
            "occupied_thresh: 0.65\nfree_thresh: 0.196\n");
   run = RunCli({"import", dir_ + "/corrupt.yaml", "-o", out});
   EXPECT_EQ(run.exit_code, 2) << run.err;
-  EXPECT_TRUE(absl::StrContains(run.err, "image")) << run.err;
+  EXPECT_TRUE(absl::StrContains(run.err, "corrupt.yaml: image \"corrupt.pgm\": "))
+      << run.err;
   EXPECT_FALSE(fs::exists(out));
 }
 
