@@ -104,6 +104,9 @@ int main(int argc, char** argv) {
                  "Largest PlanBatch, in queries")
       ->check(WholeNumber(1, int64_t{1} << 40))
       ->capture_default_str();
+  app.add_option("--max-map-cells", config.max_map_cells,
+                 "Largest ImportMap grid, in cells (width * height)")
+      ->capture_default_str();
   app.add_option("--scene-store-bytes", config.scene_store_bytes,
                  "Byte budget of the stored 2D and 3D scenes together (least recently "
                  "used evicted)")

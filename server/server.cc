@@ -133,7 +133,7 @@ class PlannerServer::Impl {
         "The scene store's byte budget (--scene-store-bytes), for 2D and 3D scenes "
         "together.",
         [this] { return static_cast<double>(store_.max_bytes()); });
-    AddStoreSeries<Scene>("2d");
+    AddStoreSeries<StoredScene>("2d");
     AddStoreSeries<Scene3>("3d");
 
     grpc::EnableDefaultHealthCheckService(true);
