@@ -184,6 +184,13 @@ class ServerProcess {
     return output_;
   }
 
+  // All the output, once the process has closed it (on exit; up to 10 s).
+  std::string final_output() {
+    std::unique_lock<std::mutex> lock(mu_);
+    cv_.wait_for(lock, std::chrono::seconds(10), [&] { return eof_; });
+    return output_;
+  }
+
   int port() const { return port_; }
   int metrics_port() const { return metrics_port_; }
 
@@ -805,7 +812,7 @@ TEST(ServerProcess, DrainsUnderLoadEndEveryCallOkOrUnavailable) {
     std::lock_guard<std::mutex> lock(counts.mu);
     EXPECT_TRUE(counts.others.empty())
         << "calls ended neither OK nor UNAVAILABLE:" << counts.others;
-    EXPECT_EQ(counts.codes[grpc::StatusCode::OK], LoggedOkCalls(server.output()))
+    EXPECT_EQ(counts.codes[grpc::StatusCode::OK], LoggedOkCalls(server.final_output()))
         << "calls the server answered OK did not reach their callers as OK";
     for (const auto& [code, count] : counts.codes) total[code] += count;
     total_refused += counts.refused;
@@ -952,18 +959,21 @@ TEST(ServerProcess, StartupLogNamesTheAddressAndTheRealThreadCounts) {
   {
     ServerProcess server;
     ASSERT_NO_FATAL_FAILURE(server.Start({"--call-threads", "3"}));  // --threads 2.
-    EXPECT_TRUE(absl::StrContains(
-        server.output(), absl::StrCat("serving on 127.0.0.1:", server.port(),
-                                      " with 2 mapper threads and 3 call threads")))
+    const std::string line = absl::StrCat("serving on 127.0.0.1:", server.port(),
+                                          " with 2 mapper threads and 3 call threads");
+    // (The log line follows the "listening on" line that Start waits for.)
+    EXPECT_TRUE(WaitFor([&] { return absl::StrContains(server.output(), line); },
+                        std::chrono::seconds(5)))
         << server.output();
   }
   ServerProcess server;
   ASSERT_NO_FATAL_FAILURE(server.Start({"--threads", "0", "--call-threads", "0"}));
   const int cores = ThreadPool::HardwareThreads();
-  EXPECT_TRUE(absl::StrContains(
-      server.output(),
+  const std::string line =
       absl::StrCat("serving on 127.0.0.1:", server.port(), " with ", cores,
-                   " mapper threads and ", 2 * cores, " call threads")))
+                   " mapper threads and ", 2 * cores, " call threads");
+  EXPECT_TRUE(WaitFor([&] { return absl::StrContains(server.output(), line); },
+                      std::chrono::seconds(5)))
       << server.output();
 }
 
