@@ -177,6 +177,9 @@ absl::StatusOr<MapGrid> MapGridFromProto(const v1::ImportMapRequest& request,
 }
 
 absl::StatusOr<ImportedMap> ImportMapScene(MapGrid map, const SceneLimits& limits) {
+  // The polygons stop as soon as they are over the limit (the workspace's 4
+  // edges count too), before a huge scene is assembled.
+  map.options.max_edges = limits.max_edges > 4 ? limits.max_edges - 4 : 0;
   absl::StatusOr<GridScene> polygons = GridToPolygons(map.grid, map.options);
   if (!polygons.ok()) return polygons.status();
   if (absl::Status s =

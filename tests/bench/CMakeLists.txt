@@ -91,7 +91,7 @@ set_tests_properties(loadgen_soak_short PROPERTIES LABELS soak TIMEOUT 600)
 # planned as `parapath plan --map` does, every path checked against the raw
 # cells by the independent checker (tests/reference/grid_path_check.h). The
 # test runs the first 3 queries of each map (chains can take seconds on these
-# maps); the program with no flags runs all 40 of each (docs/maps.md).
+# maps); the program with no flags runs all 40 of each (docs/maps-usage.md).
 add_executable(map_queries map_queries.cc)
 target_link_libraries(map_queries PRIVATE parapath_cli_lib parapath_reference_map
                       parapath_warnings)
@@ -100,3 +100,14 @@ target_compile_definitions(map_queries PRIVATE
 set_target_properties(map_queries PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
 add_test(NAME map_queries_shared_maps COMMAND map_queries --max-queries 3)
 set_tests_properties(map_queries_shared_maps PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+
+# The map import: DecodeMapImage, GridToPolygons and the whole LoadMapFile +
+# GridToPolygons + Scene::Build, on a synthetic 2000 x 2000 grid and the
+# shared maps (../shared/maps, when present).
+add_executable(map_import_benchmark map_import_benchmark.cc)
+target_link_libraries(map_import_benchmark PRIVATE parapath_io parapath_map parapath_core
+                      benchmark::benchmark parapath_warnings)
+target_compile_definitions(map_import_benchmark PRIVATE
+  PARAPATH_SHARED_MAPS="${PARAPATH_SHARED_MAPS}")
+set_target_properties(map_import_benchmark PROPERTIES
+  RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)

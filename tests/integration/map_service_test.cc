@@ -428,7 +428,7 @@ std::vector<BadCase> BadCases() {
          }
          g->set_data(data);
        },
-       Code::RESOURCE_EXHAUSTED, "scene: has ", "(--max-edges)"},
+       Code::RESOURCE_EXHAUSTED, "grid: its polygons have 10000 edges", "(--max-edges)"},
       {"image: empty",
        [&](v1::ImportMapRequest* r) {
          with_image(r);
