@@ -84,8 +84,10 @@ struct ImportedMap {
     const v1::ImportMapRequest& request, const GridLimits& limits = GridLimits());
 
 // Builds the conservative polygons (GridToPolygons) and the Scene. A scene
-// over limits.max_edges is RESOURCE_EXHAUSTED "scene: has N edges, over the
-// limit of M". `seconds` of the result times this step only.
+// over limits.max_edges (obstacle edges and the workspace's 4) is
+// RESOURCE_EXHAUSTED, found while the polygons are traced: "grid: its
+// polygons have N edges, over the limit max_edges = M - 4 (...)". The
+// result's `seconds` is 0: the caller times what it wants to report.
 [[nodiscard]] absl::StatusOr<ImportedMap> ImportMapScene(
     MapGrid map, const SceneLimits& limits = SceneLimits());
 

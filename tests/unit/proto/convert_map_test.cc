@@ -186,8 +186,9 @@ TEST(ConvertMap, EachImportStepHasItsLimit) {
   few.max_edges = 5;
   absl::StatusOr<ImportedMap> map = ImportMapScene(*grid, few);
   EXPECT_EQ(map.status().code(), absl::StatusCode::kResourceExhausted);
-  EXPECT_TRUE(absl::StartsWith(map.status().message(), "scene: has ")) << map.status();
-  map = ImportMapScene(*std::move(grid));
+  EXPECT_TRUE(absl::StartsWith(map.status().message(), "grid: its polygons have "))
+      << map.status();
+  map = ImportMapScene(*grid);
   ASSERT_TRUE(map.ok()) << map.status();
   const v1::ImportMapStats stats = ToProto(*map);
   EXPECT_EQ(stats.cells(), 6u);
@@ -196,6 +197,11 @@ TEST(ConvertMap, EachImportStepHasItsLimit) {
   EXPECT_EQ(stats.scene_edges(), map->scene.num_edges());
   EXPECT_EQ(stats.scene_edges(), stats.edges() + 4);
   EXPECT_GE(map->ByteSize(), 6u + map->scene.ByteSize());
+  // The limit counts the workspace's 4 edges too.
+  few.max_edges = map->scene.num_edges() - 1;
+  EXPECT_EQ(ImportMapScene(*grid, few).status().code(), absl::StatusCode::kResourceExhausted);
+  few.max_edges = map->scene.num_edges();
+  EXPECT_TRUE(ImportMapScene(*grid, few).ok());
 }
 
 TEST(ConvertMap, MeshSceneIsTheMeshInsideItsGrownBounds) {
