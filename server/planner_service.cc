@@ -571,7 +571,8 @@ absl::StatusOr<std::shared_ptr<const StoredScene>> PlannerService::ResolveScene(
     }
     case v1::PlanBatchRequest::kSceneId: {
       if (absl::Status s = ValidateSceneId(request.scene_id()); !s.ok()) return s;
-      std::shared_ptr<const StoredScene> scene = store_->Get<StoredScene>(request.scene_id());
+      std::shared_ptr<const StoredScene> scene =
+          store_->Get<StoredScene>(request.scene_id());
       if (scene == nullptr) {
         return absl::NotFoundError(absl::StrCat(
             "scene_id: no scene \"", request.scene_id(),

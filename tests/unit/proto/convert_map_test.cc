@@ -199,7 +199,8 @@ TEST(ConvertMap, EachImportStepHasItsLimit) {
   EXPECT_GE(map->ByteSize(), 6u + map->scene.ByteSize());
   // The limit counts the workspace's 4 edges too.
   few.max_edges = map->scene.num_edges() - 1;
-  EXPECT_EQ(ImportMapScene(*grid, few).status().code(), absl::StatusCode::kResourceExhausted);
+  EXPECT_EQ(ImportMapScene(*grid, few).status().code(),
+            absl::StatusCode::kResourceExhausted);
   few.max_edges = map->scene.num_edges();
   EXPECT_TRUE(ImportMapScene(*grid, few).ok());
 }
