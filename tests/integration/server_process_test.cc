@@ -422,7 +422,7 @@ void ExpectDrainOn(int signal) {
   // the signal depends on the machine's load (17 s on a loaded CI machine), so
   // it is not timed; a call longer than the grace would fail above.
   ExpectExitedZero(&server, std::chrono::seconds(5));
-  EXPECT_TRUE(absl::StrContains(server.output(), "stopped")) << server.output();
+  EXPECT_TRUE(absl::StrContains(server.final_output(), "stopped")) << server.output();
 }
 
 TEST(ServerProcess, SigtermLetsTheCallInFlightCompleteAndExitsZero) {
