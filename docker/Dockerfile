@@ -28,6 +28,7 @@ COPY core /src/core
 COPY proto /src/proto
 COPY server /src/server
 COPY client /src/client
+COPY version /src/version
 # When a source changes this step runs again; ccache, its cache kept between
 # builds in a cache mount (podman/buildah and docker BuildKit), then compiles
 # only the files that changed (a full compile is minutes on 2 cores).
