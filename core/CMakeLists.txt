@@ -1,8 +1,10 @@
 # parapath_core: the Geometry Mapping library. No gRPC, protobuf or logging.
 add_library(parapath_core
   chain_planner.cc
+  blocker_bound.cc
   cps.cc
   cps_mapper.cc
+  ellipse_filter.cc
   curvature_bound.cc
   first_found.cc
   geometry.cc
@@ -10,6 +12,7 @@ add_library(parapath_core
   heading_kernel.cc
   heading_planner.cc
   interval_set.cc
+  lazy_shortest.cc
   path_selection.cc
   path_verifier.cc
   path_verifier3.cc
@@ -23,6 +26,7 @@ add_library(parapath_core
   scene.cc
   scene3.cc
   scene_validation.cc
+  shortest_merge.cc
   slice_kernel.cc
   thread_pool.cc
   triangle_bvh.cc

@@ -61,6 +61,19 @@ QuerySlices::QuerySlices(const EdgeArrays& edges, const QueryFrame& frame,
   straight_clear_ = slice_edges_.StraightClear();
 }
 
+QuerySlices::QuerySlices(SliceEdges layout, const QueryFrame& frame,
+                         uint32_t theta_slices)
+    : n_(theta_slices),
+      k_(frame.k()),
+      slice_edges_(std::move(layout)),
+      trig_(TrigTable(theta_slices)) {
+  straight_clear_ = slice_edges_.StraightClear();
+}
+
+double QuerySlices::theta(uint32_t index) const { return (*trig_)[index].theta; }
+double QuerySlices::sin(uint32_t index) const { return (*trig_)[index].sin; }
+double QuerySlices::cos(uint32_t index) const { return (*trig_)[index].cos; }
+
 CpsSlice QuerySlices::Map(uint32_t index, SliceScratch* scratch) const {
   const Trig& t = (*trig_)[index];
   const SliceParams p = SliceParams::FromTrig(t.theta, t.sin, t.cos, k_);

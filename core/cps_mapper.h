@@ -52,6 +52,10 @@ class QuerySlices {
  public:
   // `edges` in world coordinates. REQUIRES: theta_slices > 0.
   QuerySlices(const EdgeArrays& edges, const QueryFrame& frame, uint32_t theta_slices);
+  // The same from a kernel layout already in `frame` (SliceEdges::Build of the
+  // edges with that frame): a slice of a subset of the edges maps each of its
+  // edges bit for bit as the whole set does (lazy_shortest.h).
+  QuerySlices(SliceEdges layout, const QueryFrame& frame, uint32_t theta_slices);
 
   [[nodiscard]] uint32_t theta_slices() const { return n_; }
   // True when rho = 0, the segment ST, touches no edge (Cps::straight_clear).
@@ -59,6 +63,14 @@ class QuerySlices {
   // Slice `index` (theta = 2 pi index / N) and its clear rho-set.
   // REQUIRES: index < theta_slices().
   [[nodiscard]] CpsSlice Map(uint32_t index, SliceScratch* scratch) const;
+  // theta of slice `index`, exactly as Map gives it, and its sine and cosine
+  // (std::sin and std::cos of it; 0 and 0 for the degenerate slices).
+  // REQUIRES: index < theta_slices().
+  [[nodiscard]] double theta(uint32_t index) const;
+  [[nodiscard]] double sin(uint32_t index) const;
+  [[nodiscard]] double cos(uint32_t index) const;
+  // The kernel layout (its num_edges edges).
+  [[nodiscard]] const SliceEdges& layout() const { return slice_edges_; }
 
   struct Trig;  // Per-slice theta, sin and cos (shared between queries).
 

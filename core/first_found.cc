@@ -45,25 +45,60 @@ std::shared_ptr<const std::vector<uint32_t>> CachedOrder(uint32_t n);
 
 }  // namespace
 
-std::vector<uint32_t> FirstFoundSliceOrder(uint32_t n) {
+namespace {
+
+// Calls visit(index) for the regular slices in FIRST_FOUND's order, each
+// once, until visit returns false; seen(index) says whether index was
+// visited already.
+template <typename Seen, typename Visit>
+void ForRegularSlicesInOrder(uint32_t n, Seen&& seen, Visit&& visit) {
   int bits = 0;
   while ((uint64_t{1} << bits) < n) ++bits;
   const uint64_t m = uint64_t{1} << bits;
-  std::vector<uint32_t> order;
-  order.reserve(n);
-  std::vector<bool> seen(n, false);
   const uint64_t quarter = n / 4;
   // floor(r n / m) over r = 0..m-1 takes every value 0..n-1 (n <= m), so the
-  // regular slices are all met; the first visit of each is kept.
+  // regular slices are all met; the first visit of each is kept. As m < 2 n,
+  // each value comes at most twice.
   for (uint64_t j = 0; j < m; ++j) {
     const auto index =
         static_cast<uint32_t>((ReverseBits(j, bits) * n / m + quarter) % n);
-    if (seen[index] || IsDegenerateIndex(index, n)) continue;
-    seen[index] = true;
-    order.push_back(index);
+    if (IsDegenerateIndex(index, n) || seen(index)) continue;
+    if (!visit(index)) return;
   }
+}
+
+}  // namespace
+
+std::vector<uint32_t> FirstFoundSliceOrder(uint32_t n) {
+  std::vector<uint32_t> order;
+  order.reserve(n);
+  std::vector<bool> seen(n, false);
+  ForRegularSlicesInOrder(
+      n, [&](uint32_t index) { return static_cast<bool>(seen[index]); },
+      [&](uint32_t index) {
+        seen[index] = true;
+        order.push_back(index);
+        return true;
+      });
   order.push_back(0);
   if (n % 2 == 0) order.push_back(n / 2);
+  return order;
+}
+
+std::vector<uint32_t> FirstFoundSliceOrderPrefix(uint32_t n, size_t count) {
+  std::vector<uint32_t> order;
+  if (count == 0) return order;
+  ForRegularSlicesInOrder(
+      n,
+      [&](uint32_t index) {
+        return std::find(order.begin(), order.end(), index) != order.end();
+      },
+      [&](uint32_t index) {
+        order.push_back(index);
+        return order.size() < count;
+      });
+  if (order.size() < count) order.push_back(0);
+  if (order.size() < count && n % 2 == 0) order.push_back(n / 2);
   return order;
 }
 

@@ -63,6 +63,9 @@ inline constexpr uint32_t kMaxFirstFoundBatch = 256;
 // mapped only for a full CPS.
 // REQUIRES: n > 0.
 [[nodiscard]] std::vector<uint32_t> FirstFoundSliceOrder(uint32_t n);
+// The first min(count, n) entries of FirstFoundSliceOrder(n), in O(count)
+// for the regular ones (the lazy SHORTEST probes them: shortest_merge.h).
+[[nodiscard]] std::vector<uint32_t> FirstFoundSliceOrderPrefix(uint32_t n, size_t count);
 
 struct FirstFoundOptions {
   uint32_t theta_slices = 360;

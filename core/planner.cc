@@ -14,6 +14,7 @@
 #include "core/curvature_bound.h"
 #include "core/first_found.h"
 #include "core/heading_planner.h"
+#include "core/lazy_shortest.h"
 #include "core/path_verifier.h"
 #include "core/quadratic_bezier.h"
 #include "core/query_frame.h"
@@ -154,8 +155,76 @@ absl::StatusOr<std::variant<PlanResult, Cps>> FirstFound(const Scene& scene, Poi
                                     ? result.cps.ClearFraction()
                                     : ff->mapped_clear_fraction;
   result.stats.candidates_checked = ff->candidates_checked;
+  result.stats.edge_slices_mapped =
+      static_cast<uint64_t>(ff->slices_mapped) * result.stats.kernel_edges;
   result.stats.map_seconds = SecondsSince(t0);
   return result;
+}
+
+// SHORTEST mapped lazily (lazy_shortest.h): `found` when a candidate was
+// accepted (the one SHORTEST on the full CPS accepts), otherwise the full CPS
+// for the usual selection; `end` says which.
+struct LazyShortestPlan {
+  std::optional<PlanResult> found;
+  std::optional<Cps> cps;
+  LazyShortestEnd end = LazyShortestEnd::kNotRun;
+};
+
+absl::StatusOr<LazyShortestPlan> LazyShortest(const Scene& scene, Point2 start,
+                                              Point2 goal, const PlanOptions& options,
+                                              ThreadPool* pool, const StopToken& stop) {
+  const auto t0 = std::chrono::steady_clock::now();
+  if (absl::Status s = ValidateQuery(scene, start, goal, options); !s.ok()) return s;
+  const QueryFrame frame = QueryFrame::Create(start, goal, scene.workspace());
+  LazyShortestOptions lazy_options;
+  lazy_options.theta_slices = options.theta_slices;
+  lazy_options.robot_radius = options.robot_radius;
+  lazy_options.required_clearance =
+      RequiredClearance(options.robot_radius, frame.r_star());
+  lazy_options.max_curvature = options.max_curvature;
+  const EdgeArrays& edges = scene.edges();
+  absl::StatusOr<LazyShortestResult> lazy =
+      FindShortestPath(edges, frame, lazy_options, pool, stop);
+  if (!lazy.ok()) return lazy.status();
+  LazyShortestPlan plan;
+  switch (lazy->outcome) {
+    case LazyOutcome::kAccepted:
+      plan.end = LazyShortestEnd::kAccepted;
+      break;
+    case LazyOutcome::kExhausted:
+      plan.end = LazyShortestEnd::kExhausted;
+      break;
+    case LazyOutcome::kNoCandidate:
+      plan.end = LazyShortestEnd::kNoCandidate;
+      break;
+    case LazyOutcome::kInconsistent:
+      plan.end = LazyShortestEnd::kInconsistent;
+      break;
+  }
+  if (!lazy->found) {
+    plan.cps = *std::move(lazy->cps);  // Every slice mapped.
+    return plan;
+  }
+  // Slices were mapped in part only: the CPS has no slices rather than
+  // claiming anything of them (planner.h).
+  PlanResult result{
+      PlanStatus::kFound, std::nullopt, Cps(frame, {}, lazy->straight_clear), {}};
+  const QuadraticBezier curve(
+      start, frame.ControlPoint(lazy->point.theta, lazy->point.rho), goal);
+  result.path = MakePath(curve, lazy->point, lazy->check, options);
+  result.stats.theta_slices = options.theta_slices;
+  result.stats.slices_mapped = lazy->slices_mapped;
+  result.stats.scene_edges = edges.num_edges();
+  result.stats.kernel_edges = options.robot_radius > 0.0
+                                  ? kGrownEdgesPerEdge * edges.num_edges()
+                                  : edges.num_edges();
+  result.stats.edge_slices_mapped = lazy->edge_slices;
+  result.stats.clear_fraction = lazy->full_clear_fraction;
+  result.stats.candidates_checked = lazy->candidates_checked;
+  result.stats.lazy_end = plan.end;
+  result.stats.map_seconds = SecondsSince(t0);
+  plan.found = std::move(result);
+  return plan;
 }
 
 // The single-parabola answer (steps 1-5).
@@ -168,6 +237,7 @@ absl::StatusOr<PlanResult> PlanParabola(const Scene& scene, Point2 start, Point2
   }
   auto t0 = std::chrono::steady_clock::now();
   absl::StatusOr<Cps> cps = absl::UnknownError("not mapped");
+  LazyShortestEnd lazy_end = LazyShortestEnd::kNotRun;
   if (options.objective == Objective::kFirstFound) {
     absl::StatusOr<std::variant<PlanResult, Cps>> ff =
         FirstFound(scene, start, goal, options, pool, stop);
@@ -176,6 +246,14 @@ absl::StatusOr<PlanResult> PlanParabola(const Scene& scene, Point2 start, Point2
     // Nothing accepted: the full CPS, on which SHORTEST's ranking (the same
     // candidates) gives the usual answer: NO_PARABOLIC_PATH or the errors.
     cps = std::get<Cps>(*std::move(ff));
+  } else if (options.objective == Objective::kShortest && !options.full_cps) {
+    absl::StatusOr<LazyShortestPlan> lazy =
+        LazyShortest(scene, start, goal, options, pool, stop);
+    if (!lazy.ok()) return lazy.status();
+    if (lazy->found.has_value()) return *std::move(lazy->found);
+    // Nothing accepted: the full CPS, bit for bit MapQuery's.
+    cps = *std::move(lazy->cps);
+    lazy_end = lazy->end;
   } else {
     cps = MapQuery(scene, start, goal, options, pool, stop);
   }
@@ -191,6 +269,9 @@ absl::StatusOr<PlanResult> PlanParabola(const Scene& scene, Point2 start, Point2
   result.stats.kernel_edges = options.robot_radius > 0.0
                                   ? kGrownEdgesPerEdge * edges.num_edges()
                                   : edges.num_edges();
+  result.stats.edge_slices_mapped =
+      static_cast<uint64_t>(options.theta_slices) * result.stats.kernel_edges;
+  result.stats.lazy_end = lazy_end;
   result.stats.clear_fraction = result.cps.ClearFraction();
   result.stats.map_seconds = SecondsSince(t0);
 

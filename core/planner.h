@@ -8,6 +8,12 @@
 //   5. Return the first candidate that passes the closed-form check against
 //      every original edge with clearance >= RequiredClearance (path_verifier.h).
 //
+// Objective::kShortest without options.full_cps runs steps 3-5 lazily
+// (lazy_shortest.h, shortest_merge.h): it maps only the slices, edges and
+// rho-ranges that can still hold a shorter verified curve, and returns the
+// same path as steps 3-5 on the full CPS, bit for bit; when no candidate is
+// accepted it maps the full CPS, and steps 4-5 run on it as usual.
+//
 // Objective::kFirstFound (first_found.h) runs steps 3-5 interleaved: slices
 // are mapped lazily in a fixed order and the first verified candidate is
 // returned; when none is, every slice has been mapped and steps 4-5 run on the
@@ -57,9 +63,10 @@ struct PlanOptions {
   std::optional<double> goal_heading;   // Radians, finite: tangent at T.
   std::optional<double> max_curvature;  // 1 / world units, finite, > 0.
   bool allow_chain = false;  // A G1 chain of parabolas when no single one fits.
-  // kFirstFound only: map every slice even after a path is found (the same
-  // path), so that PlanResult.cps is the full CPS (the API's include_cps sets
-  // it). Every other objective always maps every slice.
+  // kFirstFound and kShortest: map every slice with every edge even when
+  // fewer suffice (the same path), so that PlanResult.cps is the full CPS
+  // (the API's include_cps sets it). kShortest without it maps lazily
+  // (lazy_shortest.h). The other objectives always map every slice.
   bool full_cps = false;
 };
 
@@ -97,17 +104,36 @@ struct PlannedPath {
 
 enum class PlanStatus { kFound, kNoParabolicPath, kFoundChain };
 
+// How kShortest's lazy mapping ended (lazy_shortest.h): kNotRun for the other
+// objectives and with options.full_cps; otherwise kAccepted when it returned
+// the path itself, or why it mapped the full CPS for the usual selection.
+enum class LazyShortestEnd {
+  kNotRun,
+  kAccepted,
+  kExhausted,
+  kNoCandidate,
+  kInconsistent
+};
+
 struct PlanStats {
   uint32_t theta_slices = 0;
   // Slices mapped: theta_slices, except for kFirstFound when it stopped early
   // (fewer, possibly 0 when the straight segment was accepted) and for plans
   // with a heading (0: no CPS slices).
+  // kShortest that found a path without options.full_cps: the distinct
+  // slices it mapped, with every edge or with those near the path's
+  // ellipse (lazy_shortest.h).
   uint32_t slices_mapped = 0;
   size_t scene_edges = 0;   // Edges of the scene as given.
   size_t kernel_edges = 0;  // Edges mapped (8x scene_edges with a robot radius).
-  // Over the slices mapped (kFirstFound stopped early: those it mapped).
+  // The kernel's work: the sum over slice mappings of the edges mapped
+  // (theta_slices x kernel_edges for a full CPS).
+  uint64_t edge_slices_mapped = 0;
+  // Over the slices mapped (kFirstFound stopped early: those it mapped;
+  // lazy kShortest: those it mapped with every edge, 0 when none).
   double clear_fraction = 0.0;
   uint32_t candidates_checked = 0;
+  LazyShortestEnd lazy_end = LazyShortestEnd::kNotRun;
   // kFirstFound: mapping and verifying, which it interleaves (select_seconds
   // is then 0, unless nothing was found and the full CPS was ranked).
   double map_seconds = 0.0;
@@ -122,10 +148,10 @@ struct PlanResult {
   PlanStatus status = PlanStatus::kNoParabolicPath;
   std::optional<PlannedPath> path;  // Set when status == kFound.
   // Every slice of the CPS, with one exception: kFirstFound that stopped
-  // early (status kFound, options.full_cps false) has mapped only
-  // stats.slices_mapped slices and returns a Cps without slices rather than
-  // one that claims anything of slices never mapped. NO_PARABOLIC_PATH always
-  // comes with all theta_slices slices (the proof).
+  // early and kShortest mapped lazily (status kFound, options.full_cps false)
+  // have mapped only some slices (or some edges) and return a Cps without
+  // slices rather than one that claims anything of slices never mapped.
+  // NO_PARABOLIC_PATH always comes with all theta_slices slices (the proof).
   Cps cps;
   PlanStats stats;
 };

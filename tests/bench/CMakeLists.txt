@@ -9,6 +9,16 @@ target_compile_definitions(kernel_benchmark PRIVATE
 set_target_properties(kernel_benchmark PROPERTIES
   RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
 
+# SHORTEST mapped lazily against the full CPS: scaling with the scene's size
+# for a local query, and OMPL's planar worlds.
+add_executable(shortest_benchmark shortest_benchmark.cc)
+target_link_libraries(shortest_benchmark PRIVATE parapath_core parapath_convert
+                      benchmark::benchmark parapath_warnings)
+target_compile_definitions(shortest_benchmark PRIVATE
+  PARAPATH_SHARED_SCENES="${PARAPATH_SHARED_SCENES}")
+set_target_properties(shortest_benchmark PROPERTIES
+  RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+
 # Mapping time against edges x slices (CSV for scripts/bench_charts.py).
 add_executable(cost_model cost_model.cc)
 target_link_libraries(cost_model PRIVATE parapath_core parapath_warnings)

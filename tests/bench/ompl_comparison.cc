@@ -13,11 +13,15 @@
 // og::PathSimplifier::simplifyMax (whose time is reported apart).
 //
 // Parapath's side: Plan (SHORTEST, N = 360) on one thread, each query timed
-// --repeats times (median), and beside it in the same repeats Plan with
-// FIRST_FOUND (N = 360: it maps slices lazily and returns the first verified
-// parabola; core/first_found.h), whose time is the one to compare with
-// RRT-Connect's time to a first path. FIRST_FOUND must be FOUND exactly when
-// SHORTEST is (the program fails otherwise).
+// --repeats times (median): SHORTEST as the planner runs it (mapped lazily,
+// core/lazy_shortest.h), the time to compare with RRT-Connect's time to a
+// first path; beside it, in the same repeats, SHORTEST on the full CPS
+// (PlanOptions::full_cps: every slice mapped with every edge, the reference
+// and the time before the lazy mapping) and FIRST_FOUND (core/first_found.h).
+// The lazy and the full SHORTEST must give the same answer (status, theta,
+// rho and length bit for bit): the program counts and prints mismatches and
+// fails when there is one. FIRST_FOUND must be FOUND exactly when SHORTEST is
+// (the program fails otherwise).
 //
 // Queries: the shared 40 random queries of each world plus the world's own
 // problem, split by Parapath's answer into feasible (FOUND) and infeasible
@@ -27,7 +31,9 @@
 // angle at a vertex of the path (a parabola has no vertex: 0).
 //
 // Run: build/tests/ompl_comparison [--worlds A,B] [--repeats R] [--time-limit S]
-//                                  [--csv FILE]
+//                                  [--csv FILE] [--queries I,J] [--no-ompl]
+// (--queries: only these query indices of each world, -1 for its own problem;
+// --no-ompl: Parapath alone, e.g. under a profiler).
 
 #include <algorithm>
 #include <chrono>
@@ -146,6 +152,12 @@ struct QueryResult {
   double parapath_s = 0.0;
   double parapath_cpu_s = 0.0;
   double parapath_length = 0.0;
+  uint32_t parapath_slices_mapped = 0;  // Lazy SHORTEST: distinct slices mapped.
+  double parapath_work = 0.0;           // Lazy SHORTEST's edge-slices / the full CPS's.
+  // SHORTEST on the full CPS (the reference), timed in the same repeats.
+  double full_s = 0.0;
+  double full_cpu_s = 0.0;
+  bool full_same = true;  // The lazy and the full answers agree.
   // FIRST_FOUND, timed in the same repeats.
   double first_s = 0.0;
   double first_cpu_s = 0.0;
@@ -170,6 +182,8 @@ struct Flags {
   int repeats = 5;
   double time_limit = 1.0;
   std::string csv;
+  std::vector<int> queries;  // Empty: all.
+  bool ompl = true;
 };
 
 void Summarise(const std::vector<QueryResult>& all, bool feasible) {
@@ -178,6 +192,8 @@ void Summarise(const std::vector<QueryResult>& all, bool feasible) {
       simp_t, ratio;
   std::vector<double> ff_t, ff_cpu, ff_ratio, ff_len_same, ff_len_all, pp_len_all,
       ff_slices, ff_candidates;
+  std::vector<double> full_t, full_cpu, pp_slices, pp_work;
+  int mismatches = 0;
   int n = 0;
   int solved = 0;
   for (const QueryResult& r : all) {
@@ -194,6 +210,11 @@ void Summarise(const std::vector<QueryResult>& all, bool feasible) {
     ff_ratio.push_back(r.ompl_s / r.first_s);
     ff_slices.push_back(r.first_slices_mapped);
     ff_candidates.push_back(r.first_candidates);
+    full_t.push_back(r.full_s);
+    full_cpu.push_back(r.full_cpu_s);
+    pp_slices.push_back(r.parapath_slices_mapped);
+    pp_work.push_back(r.parapath_work);
+    mismatches += r.full_same ? 0 : 1;
     if (feasible) {
       ff_len_all.push_back(r.first_length);
       pp_len_all.push_back(r.parapath_length);
@@ -213,8 +234,16 @@ void Summarise(const std::vector<QueryResult>& all, bool feasible) {
   std::printf("\n%s queries (%s): %d\n", feasible ? "feasible" : "infeasible",
               feasible ? "Parapath FOUND" : "Parapath NO_PARABOLIC_PATH", n);
   if (n == 0) return;
-  std::printf("  Parapath SHORTEST  median time %.1f us, answered %d / %d\n",
-              Median(pp_t) * 1e6, n, n);
+  std::printf(
+      "  Parapath SHORTEST  median time %.1f us, answered %d / %d (lazy: median %.0f of "
+      "360 slices mapped, median kernel work %.4f of the full CPS's)\n",
+      Median(pp_t) * 1e6, n, n, Median(pp_slices), Median(pp_work));
+  std::printf(
+      "  Parapath SHORTEST on the full CPS (the reference; before the lazy mapping) "
+      "median time %.1f us, thread CPU %.1f us: full / lazy %.1f; answers that differ "
+      "from the lazy ones: %d of %d\n",
+      Median(full_t) * 1e6, Median(full_cpu) * 1e6, Median(full_t) / Median(pp_t),
+      mismatches, n);
   std::printf(
       "  OMPL RRT-Connect  median time to first path %.1f us (unsolved count as "
       "the limit), solved within the limit %d / %d\n",
@@ -317,15 +346,23 @@ int Run(const Flags& flags) {
       QueryResult r;
       r.world = name;
       r.index = qi + 1 == queries.size() ? -1 : static_cast<int>(qi);
+      if (!flags.queries.empty() && std::find(flags.queries.begin(), flags.queries.end(),
+                                              r.index) == flags.queries.end()) {
+        continue;
+      }
       // Parapath.
       PlanOptions options;
       options.theta_slices = 360;
       PlanOptions first_options = options;
       first_options.objective = Objective::kFirstFound;
+      PlanOptions full_options = options;
+      full_options.full_cps = true;
       std::vector<double> times;
       std::vector<double> cpu_times;
       std::vector<double> first_times;
       std::vector<double> first_cpu_times;
+      std::vector<double> full_times;
+      std::vector<double> full_cpu_times;
       for (int k = 0; k < flags.repeats; ++k) {
         // SHORTEST and FIRST_FOUND alternate within each repeat, so that a
         // slow spell of the machine falls on both.
@@ -340,7 +377,13 @@ int Run(const Flags& flags) {
             Plan(scene, q.start, q.goal, first_options, &pool);
         first_times.push_back(Seconds(Clock::now() - t0));
         first_cpu_times.push_back(ThreadCpuSeconds() - c0);
-        for (const absl::StatusOr<PlanResult>* p : {&plan, &first}) {
+        c0 = ThreadCpuSeconds();
+        t0 = Clock::now();
+        absl::StatusOr<PlanResult> full =
+            Plan(scene, q.start, q.goal, full_options, &pool);
+        full_times.push_back(Seconds(Clock::now() - t0));
+        full_cpu_times.push_back(ThreadCpuSeconds() - c0);
+        for (const absl::StatusOr<PlanResult>* p : {&plan, &first, &full}) {
           if (!p->ok()) {
             std::fprintf(stderr, "%s query %d: %s\n", name.c_str(), r.index,
                          std::string(p->status().message()).c_str());
@@ -349,6 +392,20 @@ int Run(const Flags& flags) {
         }
         r.feasible = plan->status == PlanStatus::kFound;
         if (r.feasible) r.parapath_length = plan->path->length;
+        r.parapath_slices_mapped = plan->stats.slices_mapped;
+        r.parapath_work = static_cast<double>(plan->stats.edge_slices_mapped) /
+                          (360.0 * static_cast<double>(plan->stats.kernel_edges));
+        const bool same =
+            full->status == plan->status &&
+            full->path.has_value() == plan->path.has_value() &&
+            (!full->path.has_value() || (full->path->theta == plan->path->theta &&
+                                         full->path->rho == plan->path->rho &&
+                                         full->path->length == plan->path->length));
+        if (!same) {
+          std::fprintf(stderr, "%s query %d: lazy and full SHORTEST disagree\n",
+                       name.c_str(), r.index);
+          r.full_same = false;
+        }
         if (first->status != plan->status) {
           std::fprintf(stderr, "%s query %d: FIRST_FOUND and SHORTEST disagree\n",
                        name.c_str(), r.index);
@@ -362,6 +419,8 @@ int Run(const Flags& flags) {
       r.parapath_cpu_s = Median(cpu_times);
       r.first_s = Median(first_times);
       r.first_cpu_s = Median(first_cpu_times);
+      r.full_s = Median(full_times);
+      r.full_cpu_s = Median(full_cpu_times);
       {
         std::vector<double> check;
         for (int k = 0; k < flags.repeats; ++k) {
@@ -379,6 +438,11 @@ int Run(const Flags& flags) {
         r.straight_cpu_s = Median(check);
       }
       // OMPL.
+      if (!flags.ompl) {
+        r.ompl_s = flags.time_limit;
+        all.push_back(r);
+        continue;
+      }
       ss.clear();
       ob::ScopedState<> start(space), goal(space);
       start[0] = q.start.x, start[1] = q.start.y;
@@ -414,6 +478,10 @@ int Run(const Flags& flags) {
   }
   Summarise(all, true);
   Summarise(all, false);
+  int mismatches = 0;
+  for (const QueryResult& r : all) mismatches += r.full_same ? 0 : 1;
+  std::printf("\nlazy SHORTEST = SHORTEST on the full CPS on %d of %zu queries\n",
+              static_cast<int>(all.size()) - mismatches, all.size());
   if (!flags.csv.empty()) {
     FILE* f = std::fopen(flags.csv.c_str(), "w");
     if (f == nullptr) {
@@ -422,6 +490,7 @@ int Run(const Flags& flags) {
     }
     std::fprintf(f,
                  "world,query,feasible,parapath_s,parapath_cpu_s,parapath_length,"
+                 "parapath_slices_mapped,parapath_work,full_s,full_cpu_s,full_same,"
                  "first_found_s,first_found_cpu_s,first_found_length,"
                  "first_found_slices_mapped,first_found_candidates,straight_free,"
                  "straight_cpu_s,"
@@ -431,10 +500,11 @@ int Run(const Flags& flags) {
     for (const QueryResult& r : all) {
       std::fprintf(
           f,
-          "%s,%d,%d,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%u,%u,%d,%.9g,%d,%.9g,%.9g,%.9g,%.9g,"
-          "%.9g,%.9g,%.9g\n",
+          "%s,%d,%d,%.9g,%.9g,%.9g,%u,%.9g,%.9g,%.9g,%d,%.9g,%.9g,%.9g,%u,%u,%d,%.9g,%d,"
+          "%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n",
           r.world.c_str(), r.index, r.feasible ? 1 : 0, r.parapath_s, r.parapath_cpu_s,
-          r.parapath_length, r.first_s, r.first_cpu_s, r.first_length,
+          r.parapath_length, r.parapath_slices_mapped, r.parapath_work, r.full_s,
+          r.full_cpu_s, r.full_same ? 1 : 0, r.first_s, r.first_cpu_s, r.first_length,
           r.first_slices_mapped, r.first_candidates, r.straight_free ? 1 : 0,
           r.straight_cpu_s, r.ompl_solved ? 1 : 0, r.ompl_s, r.ompl_cpu_s,
           r.ompl_raw.length, r.ompl_raw.max_turn_deg, r.simplify_s,
@@ -442,7 +512,7 @@ int Run(const Flags& flags) {
     }
     std::fclose(f);
   }
-  return 0;
+  return mismatches == 0 ? 0 : 1;
 }
 
 }  // namespace
@@ -460,12 +530,19 @@ int main(int argc, char** argv) {
           "RandomPolygons, UniqueSolutionMaze)\n"
           "  --repeats     Parapath runs a query, median taken (default 5)\n"
           "  --time-limit  RRT-Connect's limit a query, seconds (default 1)\n"
-          "  --csv         also write one row a query to FILE\n");
+          "  --csv         also write one row a query to FILE\n"
+          "  --queries     only these query indices (-1: the world's own problem)\n"
+          "  --no-ompl     time Parapath alone\n");
       return 0;
     }
   }
   for (int i = 1; i < argc; i += 2) {
     const std::string f = argv[i];
+    if (f == "--no-ompl") {
+      flags.ompl = false;
+      --i;
+      continue;
+    }
     if (i + 1 >= argc) {
       std::fprintf(stderr, "flag %s needs a value (see --help)\n", f.c_str());
       return 2;
@@ -484,6 +561,12 @@ int main(int argc, char** argv) {
       flags.time_limit = std::atof(v.c_str());
     } else if (f == "--csv") {
       flags.csv = v;
+    } else if (f == "--queries") {
+      for (size_t p = 0; p <= v.size();) {
+        const size_t c = std::min(v.find(',', p), v.size());
+        flags.queries.push_back(std::atoi(v.substr(p, c - p).c_str()));
+        p = c + 1;
+      }
     } else {
       std::fprintf(stderr, "unknown flag %s\n", f.c_str());
       return 2;

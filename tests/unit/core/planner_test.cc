@@ -51,7 +51,8 @@ TEST(Planner, EveryObjectiveFindsAVerifiedPathAroundTwoBoxes) {
     ASSERT_TRUE(r.ok()) << r.status();
     ASSERT_EQ(r->status, PlanStatus::kFound);
     ASSERT_TRUE(r->path.has_value());
-    EXPECT_EQ(r->cps.theta_slices(), 360u);
+    // SHORTEST maps lazily and returns no slices unless asked for the CPS.
+    EXPECT_EQ(r->cps.theta_slices(), objective == Objective::kShortest ? 0u : 360u);
     ExpectFreeBySampling(scene, *r->path);
     const QuadraticBezier curve(r->path->start, r->path->control, r->path->goal);
     EXPECT_DOUBLE_EQ(r->path->length, curve.ArcLength());
@@ -71,9 +72,18 @@ TEST(Planner, StraightSegmentIsShortestWhenClear) {
 
 TEST(Planner, ShortestIsNoLongerThanAnySampledClearPoint) {
   const Scene scene = TwoBoxes();
-  absl::StatusOr<PlanResult> r = Plan(scene, {1, 5}, {9, 5}, PlanOptions(), nullptr);
+  PlanOptions options;
+  options.full_cps = true;  // The CPS, for the sampling below.
+  absl::StatusOr<PlanResult> r = Plan(scene, {1, 5}, {9, 5}, options, nullptr);
   ASSERT_TRUE(r.ok()) << r.status();
   ASSERT_EQ(r->status, PlanStatus::kFound);
+  ASSERT_EQ(r->cps.theta_slices(), 360u);
+  // Mapped lazily (without the CPS), the same path, bit for bit.
+  absl::StatusOr<PlanResult> lazy = Plan(scene, {1, 5}, {9, 5}, PlanOptions(), nullptr);
+  ASSERT_TRUE(lazy.ok()) << lazy.status();
+  EXPECT_EQ(lazy->path->theta, r->path->theta);
+  EXPECT_EQ(lazy->path->rho, r->path->rho);
+  EXPECT_EQ(lazy->path->length, r->path->length);
   const QueryFrame& frame = r->cps.frame();
   double best = std::numeric_limits<double>::infinity();
   for (const CpsSlice& s : r->cps.slices()) {
