@@ -33,6 +33,50 @@ TEST(CpsMapper, MapsEverySliceInOrder) {
   EXPECT_EQ(cps->frame().start(), (Point2{1, 2}));
 }
 
+// A layout of some of the edges (each as a lone segment, no welding, in any
+// order: what the lazy SHORTEST builds) maps every slice as the mapper maps
+// those edges, and its clear set contains the one of every edge.
+TEST(QuerySlices, ALayoutOfASubsetMapsAsTheSubsetDoes) {
+  EdgeArrays all;
+  all.AppendRing({{0, 0}, {10, 0}, {10, 10}, {0, 10}});
+  all.AppendRing({{4, 4}, {6, 4}, {6, 6}, {4, 6}});
+  all.AppendChain({{2, 1}, {3, 8}, {8, 7}});
+  all.AppendRing({{7, 2}, {8, 2.5}, {7.5, 3.5}});
+  const QueryFrame frame = QueryFrame::Create(
+      {1, 5}, {9, 5.5}, Polygon2{{{0, 0}, {10, 0}, {10, 10}, {0, 10}}});
+  const std::vector<uint32_t> kept = {9, 1, 4, 6, 7, 12, 11};
+  EdgeChains lone;
+  EdgeArrays subset;
+  for (uint32_t i : kept) {
+    lone.vertex.push_back(all.from[i]);
+    lone.vertex.push_back(all.to[i]);
+    lone.link.push_back(1);
+    lone.link.push_back(0);
+    subset.AppendSegment(all.edge(i).a, all.edge(i).b);
+  }
+  const uint32_t n = 90;
+  const QuerySlices layout(SliceEdges::Build(all, lone, frame), frame, n);
+  const QuerySlices direct(subset, frame, n);
+  const QuerySlices every(all, frame, n);
+  SliceScratch scratch;
+  for (uint32_t k = 0; k < n; ++k) {
+    const CpsSlice a = layout.Map(k, &scratch);
+    const CpsSlice b = direct.Map(k, &scratch);
+    EXPECT_EQ(a.theta, layout.theta(k));
+    EXPECT_EQ(a.theta, b.theta);
+    EXPECT_TRUE(a.clear == b.clear) << "slice " << k;
+    const CpsSlice full = every.Map(k, &scratch);
+    for (const Interval& iv : full.clear.intervals()) {
+      bool inside = false;
+      for (const Interval& jv : a.clear.intervals()) {
+        inside = inside || (jv.lo <= iv.lo && iv.hi <= jv.hi);
+      }
+      EXPECT_TRUE(inside) << "slice " << k;
+    }
+  }
+  EXPECT_EQ(layout.straight_clear(), direct.straight_clear());
+}
+
 TEST(CpsMapper, StraightClearIsFalseWhenStCrossesAnObstacle) {
   const Scene scene = Box();
   const QueryFrame frame = QueryFrame::Create({1, 5}, {9, 5}, scene.workspace());

@@ -100,6 +100,18 @@ TEST(FirstFoundSliceOrder, IsAPermutationWithTheDegenerateSlicesLast) {
   }
 }
 
+TEST(FirstFoundSliceOrder, PrefixIsTheOrdersFirstEntries) {
+  for (const uint32_t n : {4u, 5u, 12u, 17u, 360u, 1000u, 65537u}) {
+    const std::vector<uint32_t> order = FirstFoundSliceOrder(n);
+    for (const size_t count : {0u, 1u, 3u, 15u, 400u}) {
+      const std::vector<uint32_t> prefix = FirstFoundSliceOrderPrefix(n, count);
+      ASSERT_EQ(prefix.size(), std::min<size_t>(count, n)) << n << " " << count;
+      EXPECT_TRUE(std::equal(prefix.begin(), prefix.end(), order.begin()))
+          << n << " " << count;
+    }
+  }
+}
+
 TEST(FirstFoundSliceOrder, StartsAtTheTwoSidesOfStAndSpreads) {
   const std::vector<uint32_t> order = FirstFoundSliceOrder(360);
   EXPECT_EQ(order[0], 90u);   // theta = pi/2
