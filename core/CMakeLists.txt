@@ -12,6 +12,7 @@ add_library(parapath_core
   heading_kernel.cc
   heading_planner.cc
   interval_set.cc
+  lazy_shortest3.cc
   lazy_shortest.cc
   path_selection.cc
   path_verifier.cc

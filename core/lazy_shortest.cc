@@ -332,7 +332,7 @@ absl::StatusOr<LazyShortestResult> FindShortestPath(const EdgeArrays& scene_edge
   config.frame = &frame;
   config.planes = 1;
   config.theta_slices = options.theta_slices;
-  config.straight_clear = result.straight_clear;
+  config.straight_clear = {static_cast<uint8_t>(result.straight_clear ? 1 : 0)};
   config.magnitude = source.magnitude();
   config.probe_order = FirstFoundSliceOrderPrefix(options.theta_slices, kMaxProbeSlices);
   config.probe_lengths.clear();

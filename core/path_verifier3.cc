@@ -94,6 +94,15 @@ double CurveBoxMargin(const Bezier3& curve, const OrientedBox3& box) {
   return best;
 }
 
+namespace {
+
+// Pieces the curve is cut into for the distance bounds: piece k is the curve
+// over s in [k / kPieces3, (k + 1) / kPieces3], a quadratic Bezier in the
+// hull of its own control points.
+constexpr int kPieces3 = 8;
+
+}  // namespace
+
 CurveCheck3 CheckCurve3(const Bezier3& curve, const Scene3& scene) {
   CurveCheck3 out;
   out.clearance = CurveBoxMargin(curve, scene.workspace());
@@ -103,24 +112,92 @@ CurveCheck3 CheckCurve3(const Bezier3& curve, const Scene3& scene) {
     out.clearance = 0.0;
     return out;
   }
+  // The boxes of the pieces' control points (from the blossom
+  // P(u, v) = (1-u)(1-v) P0 + ((1-u) v + u (1-v)) P1 + u v P2: a piece [a, b]
+  // has ends P(a, a), P(b, b) and control point P(a, b)), grown by 1e-12 of
+  // the coordinates' magnitude, far more than the rounding of these
+  // products, so that a box gap never exceeds the true distance.
+  const double magnitude =
+      std::max({std::abs(curve.p0.x), std::abs(curve.p0.y), std::abs(curve.p0.z),
+                std::abs(curve.p1.x), std::abs(curve.p1.y), std::abs(curve.p1.z),
+                std::abs(curve.p2.x), std::abs(curve.p2.y), std::abs(curve.p2.z)});
+  const double margin = 1e-12 * magnitude + 1e-300;
+  auto blossom = [&](double u, double v) {
+    const double w0 = (1.0 - u) * (1.0 - v);
+    const double w1 = (1.0 - u) * v + u * (1.0 - v);
+    const double w2 = u * v;
+    return w0 * curve.p0 + w1 * curve.p1 + w2 * curve.p2;
+  };
+  Aabb3 pieces[kPieces3];
   Aabb3 hull = Aabb3::Empty();
-  hull.Extend(curve.p0);
-  hull.Extend(curve.p1);
-  hull.Extend(curve.p2);
+  for (int k = 0; k < kPieces3; ++k) {
+    const double a = static_cast<double>(k) / kPieces3;
+    const double b = static_cast<double>(k + 1) / kPieces3;
+    Aabb3 box = Aabb3::Empty();
+    box.Extend(blossom(a, a));
+    box.Extend(blossom(a, b));
+    box.Extend(blossom(b, b));
+    box.min = box.min - Point3{margin, margin, margin};
+    box.max = box.max + Point3{margin, margin, margin};
+    pieces[k] = box;
+    hull.Extend(box);
+  }
+  // A lower bound of the distance from the curve to any point of `box`.
+  auto gap = [&](const Aabb3& box) {
+    if (AabbGap(box, hull) >= out.clearance) return out.clearance;
+    double g = out.clearance;
+    for (const Aabb3& p : pieces) g = std::min(g, AabbGap(box, p));
+    return g;
+  };
+  // Best first: nodes by their gap; the walk ends when the nearest one left
+  // is no nearer than the best distance so far (no triangle under it can be
+  // nearer). The least distance does not depend on the order, only on which
+  // triangles are measured: every one whose gap is below it is.
+  const std::vector<TriangleBvh::Node>& nodes = scene.bvh().nodes();
+  const std::vector<uint32_t>& order = scene.bvh().order();
   const std::vector<Triangle3>& tris = scene.triangles();
-  scene.bvh().Visit(
-      [&](const Aabb3& box) {
-        return !out.collides && AabbGap(box, hull) < out.clearance;
-      },
-      [&](uint32_t i) {
-        if (out.collides || AabbGap(tris[i].Bounds(), hull) >= out.clearance) return;
-        const double d = CurveTriangleDistance(curve, tris[i]);
+  if (nodes.empty()) return out;
+  struct Entry {
+    double gap;
+    uint32_t node;
+  };
+  auto farther = [](const Entry& x, const Entry& y) {
+    if (x.gap != y.gap) return x.gap > y.gap;
+    return x.node > y.node;
+  };
+  std::vector<Entry> heap;
+  heap.reserve(64);
+  heap.push_back({gap(nodes[0].box), 0});
+  while (!heap.empty()) {
+    std::pop_heap(heap.begin(), heap.end(), farther);
+    const Entry e = heap.back();
+    heap.pop_back();
+    if (e.gap >= out.clearance) break;
+    const TriangleBvh::Node& node = nodes[e.node];
+    if (node.count > 0) {
+      for (uint32_t i = node.first; i < node.first + node.count; ++i) {
+        const uint32_t t = order[i];
+        if (gap(tris[t].Bounds()) >= out.clearance) continue;
+        const double d = CurveTriangleDistance(curve, tris[t]);
         if (d < out.clearance) {
           out.clearance = d;
-          out.nearest = i;
+          out.nearest = t;
         }
-        if (d == 0.0) out.collides = true;
-      });
+        if (d == 0.0) {
+          out.collides = true;
+          return out;
+        }
+      }
+      continue;
+    }
+    for (const uint32_t child : {node.first, node.first + 1}) {
+      const double g = gap(nodes[child].box);
+      if (g < out.clearance) {
+        heap.push_back({g, child});
+        std::push_heap(heap.begin(), heap.end(), farther);
+      }
+    }
+  }
   return out;
 }
 

@@ -25,10 +25,14 @@
 // at the vertex) is exact, and the least over the faces is the curve's
 // distance to the boundary when it stays inside (negative when it leaves).
 //
-// Triangles whose BVH boxes are farther from the curve's control-point box
-// than the best distance so far are skipped; the curve lies in the hull of its
-// control points, so that bound is exact and the skip never changes the
-// result.
+// The BVH is walked best first: nodes by a lower bound of their distance to
+// the curve (the least gap between the node's box and the boxes of the
+// control points of the curve's eight pieces, grown by 1e-12 of the
+// coordinates' magnitude for rounding: each piece lies in the hull of its own
+// control points), until the nearest node left is no nearer than the best
+// distance so far. Every triangle that could be nearer is measured, so the
+// clearance is the least distance over all triangles whatever the order (in
+// a tie, `nearest` is the one measured first).
 //
 // Pure functions; thread-safe.
 

@@ -5,6 +5,7 @@
 #include <numbers>
 #include <vector>
 
+#include "core/ellipse_filter.h"
 #include "core/robot_offset.h"
 
 namespace parapath {
@@ -68,12 +69,42 @@ void AppendPointOctagon(Point2 c, double r, EdgeArrays* out) {
   out->AppendRing(ring);
 }
 
+// dst->AppendSegment(a, b) without its temporary vector: the same arrays.
+void AppendSegmentTo(Point2 a, Point2 b, EdgeArrays* dst) {
+  const auto base = static_cast<uint32_t>(dst->x.size());
+  dst->x.push_back(a.x);
+  dst->y.push_back(a.y);
+  dst->x.push_back(b.x);
+  dst->y.push_back(b.y);
+  dst->from.push_back(base);
+  dst->to.push_back(base + 1);
+}
+
 void AppendEdges(const EdgeArrays& src, EdgeArrays* dst) {
   const auto base = static_cast<uint32_t>(dst->x.size());
   dst->x.insert(dst->x.end(), src.x.begin(), src.x.end());
   dst->y.insert(dst->y.end(), src.y.begin(), src.y.end());
   for (uint32_t f : src.from) dst->from.push_back(base + f);
   for (uint32_t t : src.to) dst->to.push_back(base + t);
+}
+
+// CutSceneNear's restriction: the ellipse |PS| + |PT| <= length of the plane.
+struct Near {
+  Point3 world_start;
+  Point3 world_goal;
+  double half;
+  double length;
+};
+
+PlaneSection CutSceneImpl(const Scene3& scene, const CuttingPlane& plane,
+                          double robot_radius, const Near* near);
+
+// Distance from p to the box (0 inside).
+double BoxDistance(const Aabb3& box, Point3 p) {
+  const double dx = std::max({0.0, box.min.x - p.x, p.x - box.max.x});
+  const double dy = std::max({0.0, box.min.y - p.y, p.y - box.max.y});
+  const double dz = std::max({0.0, box.min.z - p.z, p.z - box.max.z});
+  return std::sqrt(dx * dx + dy * dy + dz * dz);
 }
 
 }  // namespace
@@ -161,11 +192,48 @@ int CutTriangle(const Triangle3& t, const CuttingPlane& plane, Segment2 out[3]) 
 
 PlaneSection CutScene(const Scene3& scene, const CuttingPlane& plane,
                       double robot_radius) {
+  return CutSceneImpl(scene, plane, robot_radius, nullptr);
+}
+
+PlaneSection CutSceneNear(const Scene3& scene, const CuttingPlane& plane,
+                          double robot_radius, Point3 world_start, Point3 world_goal,
+                          double half, double length) {
+  const Near near{world_start, world_goal, half, length};
+  return CutSceneImpl(scene, plane, robot_radius, &near);
+}
+
+namespace {
+
+PlaneSection CutSceneImpl(const Scene3& scene, const CuttingPlane& plane,
+                          double robot_radius, const Near* near) {
   PlaneSection section;
   const OrientedBox3 ws =
       robot_radius > 0.0 ? scene.workspace().Shrunk(robot_radius) : scene.workspace();
   section.workspace = BoxSection(ws, plane);
-  section.edges.AppendRing(section.workspace.points);
+  const Point2 focus_s{near != nullptr ? -near->half : 0.0, 0.0};
+  const Point2 focus_t{near != nullptr ? near->half : 0.0, 0.0};
+  // Edges of `from` appended to section.edges: all of them, or (near) those
+  // that meet the ellipse.
+  std::vector<uint32_t> kept;
+  auto append = [&](const EdgeArrays& from) {
+    if (near == nullptr) {
+      AppendEdges(from, &section.edges);
+      return;
+    }
+    kept.clear();
+    EdgesMeetingEllipse(from, focus_s, focus_t, near->length, &kept);
+    for (const uint32_t i : kept) {
+      const Segment2 e = from.edge(i);
+      AppendSegmentTo(e.a, e.b, &section.edges);
+    }
+  };
+  if (near == nullptr) {
+    section.edges.AppendRing(section.workspace.points);
+  } else {
+    EdgeArrays ring;
+    ring.AppendRing(section.workspace.points);
+    append(ring);
+  }
 
   const Point3 n = plane.normal;
   const Point3 n_abs{std::abs(n.x), std::abs(n.y), std::abs(n.z)};
@@ -173,7 +241,7 @@ PlaneSection CutScene(const Scene3& scene, const CuttingPlane& plane,
   const double r = robot_radius;
   // Boxes straddling the slab |n . P - c0| <= r, with slack for the rounding of
   // the dot products (the exact per-triangle test follows).
-  auto keep = [&](const Aabb3& box) {
+  auto straddles = [&](const Aabb3& box) {
     const Point3 c = box.Center();
     const Point3 h = box.HalfExtent();
     const double dist = std::abs(Dot(n, c) - c0);
@@ -181,15 +249,34 @@ PlaneSection CutScene(const Scene3& scene, const CuttingPlane& plane,
     const double slack = 1e-9 * (std::abs(Dot(n_abs, c)) + std::abs(c0) + reach + r);
     return dist <= reach + r + slack;
   };
+  // Near: boxes no point of which can be within the cut's reach (6 r) of the
+  // ellipse (|PS| + |PT| >= d(S, box) + d(T, box)), with a rounding slack.
+  double near_limit = 0.0;
+  if (near != nullptr) {
+    const Point3 s = near->world_start;
+    const Point3 t = near->world_goal;
+    const double magnitude = std::max({std::abs(s.x), std::abs(s.y), std::abs(s.z),
+                                       std::abs(t.x), std::abs(t.y), std::abs(t.z)}) +
+                             near->length;
+    near_limit = near->length + 6.0 * r + 1e-9 * magnitude;
+  }
+  auto keep = [&](const Aabb3& box) {
+    if (!straddles(box)) return false;
+    if (near == nullptr) return true;
+    return BoxDistance(box, near->world_start) + BoxDistance(box, near->world_goal) <=
+           near_limit;
+  };
   const std::vector<Triangle3>& tris = scene.triangles();
   if (r <= 0.0) {
     Segment2 seg[3];
+    EdgeArrays cut;
     scene.bvh().Visit(keep, [&](uint32_t i) {
       ++section.triangles_visited;
       const int k = CutTriangle(tris[i], plane, seg);
       if (k > 0) ++section.triangles_cut;
-      for (int j = 0; j < k; ++j) section.edges.AppendSegment(seg[j].a, seg[j].b);
+      for (int j = 0; j < k; ++j) AppendSegmentTo(seg[j].a, seg[j].b, &cut);
     });
+    append(cut);
     return section;
   }
   EdgeArrays outlines;  // Projected outlines, grown below in one call.
@@ -212,14 +299,16 @@ PlaneSection CutScene(const Scene3& scene, const CuttingPlane& plane,
     if (ring.size() == 1) {
       AppendPointOctagon(ring[0], r, &points);
     } else if (ring.size() == 2) {
-      outlines.AppendSegment(ring[0], ring[1]);
+      AppendSegmentTo(ring[0], ring[1], &outlines);
     } else {
       outlines.AppendRing(ring);
     }
   });
-  AppendEdges(GrowEdges(outlines, r), &section.edges);
-  AppendEdges(points, &section.edges);
+  append(GrowEdges(outlines, r));
+  append(points);
   return section;
 }
+
+}  // namespace
 
 }  // namespace parapath

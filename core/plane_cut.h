@@ -97,6 +97,21 @@ struct PlaneSection {
 [[nodiscard]] PlaneSection CutScene(const Scene3& scene, const CuttingPlane& plane,
                                     double robot_radius);
 
+// The part of CutScene's edges that can meet the ellipse |PS| + |PT| <= length
+// of the plane, S = (-half, 0) and T = (half, 0) in plane coordinates (the
+// query's ends; every plane holds them): each edge kept is bit for bit one of
+// CutScene's, and every edge of CutScene that meets the ellipse is kept
+// (ellipse_filter.h; a few within rounding of it may be too). The BVH walk
+// visits only boxes that straddle the slab and whose distances to S and T
+// (3D) sum to at most length plus the reach of the cut (6 r: a grown edge lies
+// within 2 r of the projected outline, which lies within r of the triangle)
+// plus a rounding slack: no point of such a box is nearer. `world_start` and
+// `world_goal` are S and T in world coordinates. triangles_visited and
+// triangles_cut count the triangles this walk visited and cut.
+[[nodiscard]] PlaneSection CutSceneNear(const Scene3& scene, const CuttingPlane& plane,
+                                        double robot_radius, Point3 world_start,
+                                        Point3 world_goal, double half, double length);
+
 }  // namespace parapath
 
 #endif  // PARAPATH_CORE_PLANE_CUT_H_

@@ -7,9 +7,11 @@
 #include <memory>
 #include <queue>
 #include <utility>
+#include <variant>
 
 #include "absl/strings/str_cat.h"
 #include "core/cps_mapper.h"
+#include "core/lazy_shortest3.h"
 #include "core/path_verifier.h"
 #include "core/path_verifier3.h"
 #include "core/planner.h"
@@ -156,11 +158,114 @@ absl::StatusOr<Cps3> MapQuery3(const Scene3& scene, Point3 start, Point3 goal,
   return out;
 }
 
+namespace {
+
+PlannedPath3 MakePath3(const CuttingPlane& plane, uint32_t plane_index, const CpsPoint& c,
+                       const Bezier3& curve, const CurveCheck3& check, double residual,
+                       const PlanOptions3& options) {
+  const QuadraticBezier flat(plane.ToPlane(curve.p0), plane.ToPlane(curve.p1),
+                             plane.ToPlane(curve.p2));
+  PlannedPath3 path;
+  path.start = curve.p0;
+  path.control = curve.p1;
+  path.goal = curve.p2;
+  path.phi_index = plane_index;
+  path.phi = plane.phi;
+  path.theta = c.theta;
+  path.rho = c.rho;
+  path.plane_normal = plane.normal;
+  path.length = flat.ArcLength();
+  path.clearance = check.clearance;
+  path.max_curvature = flat.MaxCurvature();
+  path.plane_residual = residual;
+  if (options.path_samples >= 2) {
+    path.samples.reserve(options.path_samples);
+    for (uint32_t i = 0; i < options.path_samples; ++i) {
+      path.samples.push_back(
+          curve.Eval(static_cast<double>(i) / (options.path_samples - 1)));
+    }
+  }
+  return path;
+}
+
+// kShortest mapped lazily (lazy_shortest3.h): a result when a candidate was
+// accepted, otherwise the full Cps3 for the usual selection.
+absl::StatusOr<std::variant<Plan3Result, Cps3>> LazyShortest3(const Scene3& scene,
+                                                              Point3 start, Point3 goal,
+                                                              const PlanOptions3& options,
+                                                              ThreadPool* pool,
+                                                              const StopToken& stop) {
+  const auto t0 = std::chrono::steady_clock::now();
+  if (absl::Status s = ValidateQuery3(scene, start, goal, options); !s.ok()) return s;
+  const uint32_t m = options.phi_slices;
+  const Point3 n_ref = ReferenceNormal(start, goal, options);
+  const double r_star = RStar(scene.workspace(), 0.5 * (start + goal));
+  const double half = 0.5 * Norm(goal - start);
+  const QueryFrame frame = QueryFrame::WithRStar({-half, 0.0}, {half, 0.0}, r_star);
+  std::vector<CuttingPlane> planes(m);
+  for (uint32_t j = 0; j < m; ++j)
+    planes[j] = PlaneForPhi(start, goal, n_ref, PhiForIndex(j, m));
+  LazyShortest3Options lazy_options;
+  lazy_options.theta_slices = options.theta_slices;
+  lazy_options.robot_radius = options.robot_radius;
+  lazy_options.required_clearance = RequiredClearance(options.robot_radius, r_star);
+  lazy_options.plane_tolerance = 1e-9 * r_star;
+  absl::StatusOr<LazyShortest3Result> lazy =
+      FindShortestPath3(scene, start, goal, planes, frame, lazy_options, pool, stop);
+  if (!lazy.ok()) return lazy.status();
+  const Point3 u = Normalized(goal - start);
+  Cps3 cps;
+  cps.r_star = r_star;
+  cps.reference_normal = Normalized(n_ref - Dot(n_ref, u) * u);
+  if (!lazy->found) {
+    cps.planes = *std::move(lazy->planes);
+    return cps;
+  }
+  // Planes mapped in part: planes without slices rather than claims of
+  // slices never mapped (as 2D SHORTEST, planner.h).
+  cps.planes.resize(m);
+  for (uint32_t j = 0; j < m; ++j) {
+    cps.planes[j].plane = planes[j];
+    cps.planes[j].cps = Cps(frame, {}, false);
+  }
+  Plan3Result result;
+  result.status = PlanStatus3::kFound;
+  const CuttingPlane& plane = planes[lazy->plane];
+  const Bezier3 curve{
+      start, plane.FromPlane(frame.ControlPoint(lazy->point.theta, lazy->point.rho)),
+      goal};
+  result.path = MakePath3(plane, lazy->plane, lazy->point, curve, lazy->check,
+                          lazy->residual, options);
+  result.cps = std::move(cps);
+  Plan3Stats& stats = result.stats;
+  stats.phi_slices = options.phi_slices;
+  stats.theta_slices = options.theta_slices;
+  stats.scene_triangles = scene.num_triangles();
+  stats.triangles_visited = lazy->triangles_visited;
+  stats.triangles_cut = lazy->triangles_cut;
+  stats.kernel_edges = lazy->kernel_edges;
+  stats.slices_mapped = lazy->slices_mapped;
+  stats.candidates_checked = lazy->candidates_checked;
+  stats.map_seconds = SecondsSince(t0);
+  return result;
+}
+
+}  // namespace
+
 absl::StatusOr<Plan3Result> Plan3(const Scene3& scene, Point3 start, Point3 goal,
                                   const PlanOptions3& options, ThreadPool* pool,
                                   const StopToken& stop) {
   auto t0 = std::chrono::steady_clock::now();
-  absl::StatusOr<Cps3> cps = MapQuery3(scene, start, goal, options, pool, stop);
+  absl::StatusOr<Cps3> cps = absl::UnknownError("not mapped");
+  if (options.objective == Objective::kShortest && !options.full_cps) {
+    absl::StatusOr<std::variant<Plan3Result, Cps3>> lazy =
+        LazyShortest3(scene, start, goal, options, pool, stop);
+    if (!lazy.ok()) return lazy.status();
+    if (Plan3Result* found = std::get_if<Plan3Result>(&*lazy)) return std::move(*found);
+    cps = std::get<Cps3>(*std::move(lazy));  // Nothing accepted: the full Cps3.
+  } else {
+    cps = MapQuery3(scene, start, goal, options, pool, stop);
+  }
   if (!cps.ok()) return cps.status();
   Plan3Result result;
   result.cps = *std::move(cps);
@@ -169,6 +274,7 @@ absl::StatusOr<Plan3Result> Plan3(const Scene3& scene, Point3 start, Point3 goal
   stats.phi_slices = options.phi_slices;
   stats.theta_slices = options.theta_slices;
   stats.scene_triangles = scene.num_triangles();
+  stats.slices_mapped = options.phi_slices * options.theta_slices;
   for (const PlaneCps& p : planes) {
     stats.triangles_visited += p.triangles_visited;
     stats.triangles_cut += p.triangles_cut;
@@ -217,29 +323,7 @@ absl::StatusOr<Plan3Result> Plan3(const Scene3& scene, Point3 start, Point3 goal
     if (!(residual <= plane_tolerance)) continue;
     const CurveCheck3 check = CheckCurve3(curve, scene);
     if (check.collides || check.clearance < required) continue;
-    const QuadraticBezier flat(p.plane.ToPlane(curve.p0), p.plane.ToPlane(curve.p1),
-                               p.plane.ToPlane(curve.p2));
-    PlannedPath3 path;
-    path.start = start;
-    path.control = curve.p1;
-    path.goal = goal;
-    path.phi_index = h.plane;
-    path.phi = p.plane.phi;
-    path.theta = h.point.theta;
-    path.rho = h.point.rho;
-    path.plane_normal = p.plane.normal;
-    path.length = flat.ArcLength();
-    path.clearance = check.clearance;
-    path.max_curvature = flat.MaxCurvature();
-    path.plane_residual = residual;
-    if (options.path_samples >= 2) {
-      path.samples.reserve(options.path_samples);
-      for (uint32_t i = 0; i < options.path_samples; ++i) {
-        path.samples.push_back(
-            curve.Eval(static_cast<double>(i) / (options.path_samples - 1)));
-      }
-    }
-    result.path = std::move(path);
+    result.path = MakePath3(p.plane, h.plane, h.point, curve, check, residual, options);
     result.status = PlanStatus3::kFound;
     break;
   }

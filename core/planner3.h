@@ -17,6 +17,13 @@
 // The CPS is (phi, theta, rho): phi-slices x theta-slices x clear rho
 // intervals. FOUND and NO_PARABOLIC_PATH are answers, not errors.
 //
+// kShortest without options.full_cps runs steps 3-5 lazily
+// (lazy_shortest3.h): only the planes' parts near the path's ellipsoid are
+// cut and only the slices that can still hold a shorter verified curve are
+// mapped; the path is the same, bit for bit; the result's Cps3 then has
+// planes without slices, and with no candidate accepted the full Cps3 is
+// mapped and steps 4-5 run on it as usual.
+//
 // Objectives are the 2D ones, scored inside each plane: kShortest by exact
 // arc length (the plane is an isometric copy, so that is the 3D length);
 // kSafest by the in-plane clearance to the cut, an upper bound of the 3D
@@ -61,6 +68,11 @@ struct PlanOptions3 {
   // The normal of plane phi = 0 before it is made perpendicular to L;
   // unset: DefaultReferenceNormal (plane_cut.h).
   std::optional<Point3> reference_normal;
+  // kShortest: cut and map every plane with everything even when less
+  // suffices (the same path), so that Plan3Result.cps is the full CPS (the
+  // API's include_cps sets it). Without it kShortest maps lazily
+  // (lazy_shortest3.h); the other objectives always map everything.
+  bool full_cps = false;
 };
 
 struct PlannedPath3 {
@@ -105,9 +117,13 @@ struct Plan3Stats {
   uint32_t phi_slices = 0;
   uint32_t theta_slices = 0;
   size_t scene_triangles = 0;
+  // Lazy kShortest (found without the full CPS): over every cut it made
+  // (planes cut near the path's ellipsoid, some at several levels), and the
+  // edges of each plane's widest level.
   size_t triangles_visited = 0;  // Summed over planes (BVH survivors).
   size_t triangles_cut = 0;      // Summed over planes.
   size_t kernel_edges = 0;       // 2D edges mapped, summed over planes.
+  uint32_t slices_mapped = 0;  // (phi, theta) slices mapped; all of them for a full CPS.
   double clear_fraction = 0.0;
   uint32_t candidates_checked = 0;
   double map_seconds = 0.0;  // Cutting and mapping, wall time.

@@ -262,7 +262,7 @@ absl::StatusOr<MergeOutcome> RunShortestMerge(const MergeConfig& config,
       unmapped.push_back(p * stride + k);
       lists[p * stride + k].pooled = true;
     }
-    if (config.straight_clear) {
+    if (config.straight_clear[p] != 0) {
       const size_t id = p * stride + n;
       lists[id].known.push_back({0.0, base});
       lists[id].exact = kUnbounded;
@@ -309,8 +309,8 @@ absl::StatusOr<MergeOutcome> RunShortestMerge(const MergeConfig& config,
         const size_t id = requests[i + b].second;
         List& l = lists[id];
         SliceKnowledge k = AnalyseSlice(mapped[b].slice, mapped[b].sin, mapped[b].cos,
-                                        config.straight_clear, mapped[b].exact_length,
-                                        frame, config.magnitude);
+                                        config.straight_clear[plane_of(id)] != 0,
+                                        mapped[b].exact_length, frame, config.magnitude);
         // A higher level only extends the exact prefix (3): the candidates
         // already known must come back bit for bit.
         bool same = k.known.size() >= l.known.size();
@@ -385,7 +385,11 @@ absl::StatusOr<MergeOutcome> RunShortestMerge(const MergeConfig& config,
         const uint32_t k = config.probe_order[i];
         if (!offered(k)) continue;
         for (uint32_t p = 0; p < planes; ++p) {
-          if (lists[p * stride + k].pooled) ids.push_back(p * stride + k);
+          const bool probed =
+              config.probe_planes.empty() ||
+              std::find(config.probe_planes.begin(), config.probe_planes.end(), p) !=
+                  config.probe_planes.end();
+          if (probed && lists[p * stride + k].pooled) ids.push_back(p * stride + k);
         }
       }
       probe_pos = end;
@@ -420,7 +424,10 @@ absl::StatusOr<MergeOutcome> RunShortestMerge(const MergeConfig& config,
         ids.push_back(b.list);
       }
       if (unmapped_left > 0 && unmapped_bound < limit) {
-        if (config.straight_clear && source->LevelIsEmpty(length)) {
+        const bool all_straight =
+            std::all_of(config.straight_clear.begin(), config.straight_clear.end(),
+                        [](uint8_t c) { return c != 0; });
+        if (all_straight && source->LevelIsEmpty(length)) {
           // Every unmapped slice would be clear on [0, 1]: no candidate
           // below rho_e (ST is shorter), so AnalyseSlice's bound, without
           // mapping.

@@ -210,7 +210,8 @@ struct MergeConfig {
   const QueryFrame* frame = nullptr;  // Of every plane: candidates' lengths.
   uint32_t planes = 1;
   uint32_t theta_slices = 0;
-  bool straight_clear = false;
+  // Per plane: rho = 0 (ST) is clear in it (Cps::straight_clear).
+  std::vector<uint8_t> straight_clear = {0};
   // The largest coordinate magnitude of S, T and the control points that
   // matter: max |S|, |T| coordinates + 2 R*, in the frame's units.
   double magnitude = 1.0;
@@ -221,6 +222,8 @@ struct MergeConfig {
   // the replay stops (MergeOutcome::kNoCandidate).
   std::vector<uint32_t> probe_order;
   std::vector<double> probe_lengths = {kUnbounded};
+  // The planes the probe maps those slices in; empty: every plane.
+  std::vector<uint32_t> probe_planes;
 };
 
 inline constexpr uint32_t kMaxProbeSlices = 15;

@@ -128,6 +128,7 @@ absl::StatusOr<RequestOptions3> OptionsFromProto(const v1::PlanOptions3& options
     out.plan.reference_normal = *n;
   }
   out.include_cps = options.include_cps();
+  out.plan.full_cps = out.include_cps;  // SHORTEST maps lazily otherwise.
   return out;
 }
 

@@ -5,10 +5,16 @@
 // again with the independent brute-force reference (tests/reference/
 // brute_force3d.h: a 4096-chord polyline against every triangle, and the
 // sampled clearance against the reported one), and prints the mapping time
-// per query (cutting + mapping, wall clock) and the BVH's culling.
+// per query (cutting + mapping, wall clock) and the BVH's culling. SHORTEST
+// runs mapped lazily (the planner's default, core/lazy_shortest3.h) and on the
+// full CPS (PlanOptions3::full_cps: every plane cut and mapped whole, the
+// reference and the cost before the lazy mapping); the answers must agree
+// (status, plane, theta, rho and length bit for bit: the program fails
+// otherwise), and the whole plan's wall time of each (median over the
+// queries, each the best of --repeats runs) is printed.
 //
 //   build/tests/ompl3d_worlds [--threads N] [--phi-slices M] [--theta-slices N]
-//                             [--dir DIR]
+//                             [--dir DIR] [--repeats R] [--worlds A,B]
 //
 // Exits 1 when a FOUND path fails the independent check; prints numbers and
 // asserts no time.
@@ -36,10 +42,23 @@ using parapath::Point3;
 
 Point3 P(const parapath::v1::Point3& p) { return {p.x(), p.y(), p.z()}; }
 
+// True when `name` is one of the comma-separated names of `list`.
+bool WorldListed(const std::string& list, const char* name) {
+  size_t begin = 0;
+  while (begin <= list.size()) {
+    const size_t end = std::min(list.find(',', begin), list.size());
+    if (list.compare(begin, end - begin, name) == 0) return true;
+    begin = end + 1;
+  }
+  return false;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   int threads = 2;
+  int repeats = 3;
+  std::string only;
   uint32_t phi = parapath::kDefaultPhiSlices;
   uint32_t theta = 360;
   std::string dir = std::string(PARAPATH_SHARED_SCENES) + "/ompl3d";
@@ -48,6 +67,9 @@ int main(int argc, char** argv) {
     if (std::strcmp(argv[i], "--phi-slices") == 0) phi = std::atoi(argv[i + 1]);
     if (std::strcmp(argv[i], "--theta-slices") == 0) theta = std::atoi(argv[i + 1]);
     if (std::strcmp(argv[i], "--dir") == 0) dir = argv[i + 1];
+    if (std::strcmp(argv[i], "--repeats") == 0)
+      repeats = std::max(1, std::atoi(argv[i + 1]));
+    if (std::strcmp(argv[i], "--worlds") == 0) only = argv[i + 1];
   }
   if (!std::filesystem::is_directory(dir)) {
     std::printf("ompl3d_worlds: %s is absent; nothing to do\n", dir.c_str());
@@ -62,8 +84,12 @@ int main(int argc, char** argv) {
   std::printf("%-10s %9s %8s %7s %8s %9s %9s %9s %9s %9s %11s %10s\n", "", "", "", "", "",
               "", "mean", "median", "max", "mean", "", "");
   bool all_verified = true;
+  std::vector<double> all_lazy_ms;
+  std::vector<double> all_full_ms;
+  int mismatches = 0;
   for (const char* world :
        {"Easy", "cubicles", "Home", "Abstract", "alpha_1.0", "bugtrap", "Apartment"}) {
+    if (!only.empty() && !WorldListed(only, world)) continue;
     parapath::v1::Scene3 scene_proto;
     parapath::v1::QuerySet3 queries;
     parapath::v1::PlanRequest3 own;
@@ -109,10 +135,51 @@ int main(int argc, char** argv) {
     options.theta_slices = theta;
     // The world's own request first (reported separately), then the queries.
     pairs.insert(pairs.begin(), {P(own.start()), P(own.goal())});
+    std::vector<double> lazy_ms;
+    std::vector<double> full_ms;
     for (size_t i = 0; i < pairs.size(); ++i) {
+      // The whole plan, lazily and on the full CPS, alternating; the best of
+      // the repeats.
+      parapath::PlanOptions3 full_options = options;
+      full_options.full_cps = true;
+      double best_lazy = 1e300;
+      double best_full = 1e300;
+      absl::StatusOr<parapath::Plan3Result> full = absl::UnknownError("not run");
+      for (int k = 0; k < repeats; ++k) {
+        auto t1 = std::chrono::steady_clock::now();
+        absl::StatusOr<parapath::Plan3Result> lazy =
+            parapath::Plan3(*scene, pairs[i].first, pairs[i].second, options, &pool);
+        best_lazy = std::min(best_lazy, 1e3 * std::chrono::duration<double>(
+                                                  std::chrono::steady_clock::now() - t1)
+                                                  .count());
+        t1 = std::chrono::steady_clock::now();
+        full =
+            parapath::Plan3(*scene, pairs[i].first, pairs[i].second, full_options, &pool);
+        best_full = std::min(best_full, 1e3 * std::chrono::duration<double>(
+                                                  std::chrono::steady_clock::now() - t1)
+                                                  .count());
+        const bool same =
+            lazy.ok() == full.ok() &&
+            (!lazy.ok() || (lazy->status == full->status &&
+                            lazy->path.has_value() == full->path.has_value() &&
+                            (!lazy->path.has_value() ||
+                             (lazy->path->phi_index == full->path->phi_index &&
+                              lazy->path->theta == full->path->theta &&
+                              lazy->path->rho == full->path->rho &&
+                              lazy->path->length == full->path->length &&
+                              lazy->path->clearance == full->path->clearance))));
+        if (!same && k == 0) {
+          std::printf("%-10s query %zu: lazy and full SHORTEST DISAGREE\n", world, i);
+          ++mismatches;
+        }
+      }
+      if (i > 0) {
+        lazy_ms.push_back(best_lazy);
+        full_ms.push_back(best_full);
+      }
       const std::clock_t c0 = std::clock();
       absl::StatusOr<parapath::Plan3Result> r =
-          parapath::Plan3(*scene, pairs[i].first, pairs[i].second, options, &pool);
+          parapath::Plan3(*scene, pairs[i].first, pairs[i].second, full_options, &pool);
       const double cpu = 1e3 * static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
       if (!r.ok()) {
         std::printf("%-10s query %zu: %s\n", world, i,
@@ -158,7 +225,21 @@ int main(int argc, char** argv) {
         map_ms.empty() ? 0.0 : map_ms[map_ms.size() / 2],
         map_ms.empty() ? 0.0 : map_ms.back(), cpu_mean, visited / pairs.size(),
         cut / pairs.size(), own_found ? "FOUND" : "NO_PARABOLIC_PATH");
+    std::sort(lazy_ms.begin(), lazy_ms.end());
+    std::sort(full_ms.begin(), full_ms.end());
+    if (!lazy_ms.empty()) {
+      std::printf(
+          "%-10s whole plan, median over %zu queries (best of %d): lazy SHORTEST %.2f "
+          "ms, "
+          "full CPS %.2f ms (full / lazy %.1f)\n",
+          world, lazy_ms.size(), repeats, lazy_ms[lazy_ms.size() / 2],
+          full_ms[full_ms.size() / 2],
+          full_ms[full_ms.size() / 2] / lazy_ms[lazy_ms.size() / 2]);
+    }
+    all_lazy_ms.insert(all_lazy_ms.end(), lazy_ms.begin(), lazy_ms.end());
+    all_full_ms.insert(all_full_ms.end(), full_ms.begin(), full_ms.end());
     std::fflush(stdout);
   }
-  return all_verified ? 0 : 1;
+  std::printf("lazy SHORTEST = SHORTEST on the full CPS: %d mismatches\n", mismatches);
+  return all_verified && mismatches == 0 ? 0 : 1;
 }

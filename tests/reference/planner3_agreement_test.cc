@@ -162,6 +162,7 @@ TEST(Planner3Agreement, MatchesBruteForceOnRandomBoxWorlds) {
     PlanOptions3 options;
     options.phi_slices = 6;
     options.theta_slices = 24;
+    options.full_cps = true;  // The CPS, compared below.
     const absl::StatusOr<Plan3Result> r =
         Plan3(scene, bw.start, bw.goal, options, nullptr);
     ASSERT_TRUE(r.ok()) << seed << ": " << r.status();
@@ -311,6 +312,7 @@ TEST(Planner3Agreement, InvariantUnderRigidMotionAndScaling) {
     options.phi_slices = 5;
     options.theta_slices = 48;
     options.reference_normal = DefaultReferenceNormal(bw.start, bw.goal);
+    options.full_cps = true;  // The CPS, compared below.
     PlanOptions3 moved_options = options;
     moved_options.reference_normal = m.Rotate(*options.reference_normal);
     const absl::StatusOr<Plan3Result> a =

@@ -327,7 +327,7 @@ TEST(ShortestMerge, ReplayAcceptsWhatTheFullHeapAccepts) {
     config.frame = &f;
     config.planes = planes;
     config.theta_slices = n;
-    config.straight_clear = false;
+    config.straight_clear.assign(planes, 0);
     config.magnitude = std::max({std::abs(f.start().x), std::abs(f.start().y),
                                  std::abs(f.goal().x), std::abs(f.goal().y)}) +
                        2.0 * f.r_star();
