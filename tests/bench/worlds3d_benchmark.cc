@@ -15,6 +15,7 @@
 //
 //   build/tests/ompl3d_worlds [--threads N] [--phi-slices M] [--theta-slices N]
 //                             [--dir DIR] [--repeats R] [--worlds A,B]
+// (--threads 0: no pool; the CPU times are then those of whole plans.)
 //
 // Exits 1 when a FOUND path fails the independent check; prints numbers and
 // asserts no time.
@@ -41,6 +42,12 @@ namespace {
 using parapath::Point3;
 
 Point3 P(const parapath::v1::Point3& p) { return {p.x(), p.y(), p.z()}; }
+
+double ThreadCpuMs() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return 1e3 * static_cast<double>(ts.tv_sec) + 1e-6 * static_cast<double>(ts.tv_nsec);
+}
 
 // True when `name` is one of the comma-separated names of `list`.
 bool WorldListed(const std::string& list, const char* name) {
@@ -75,7 +82,10 @@ int main(int argc, char** argv) {
     std::printf("ompl3d_worlds: %s is absent; nothing to do\n", dir.c_str());
     return 0;
   }
-  parapath::ThreadPool pool(threads);
+  // --threads 0: no pool, everything on the calling thread (its CPU time is
+  // then the whole plan's).
+  parapath::ThreadPool pool_storage(std::max(1, threads));
+  parapath::ThreadPool* const pool = threads > 0 ? &pool_storage : nullptr;
   std::printf("threads %d, phi_slices %u, theta_slices %u, objective SHORTEST\n", threads,
               phi, theta);
   std::printf("%-10s %9s %8s %7s %8s %9s %9s %9s %9s %9s %11s %10s\n", "world",
@@ -137,6 +147,8 @@ int main(int argc, char** argv) {
     pairs.insert(pairs.begin(), {P(own.start()), P(own.goal())});
     std::vector<double> lazy_ms;
     std::vector<double> full_ms;
+    std::vector<double> lazy_cpu_ms;  // The calling thread's CPU time.
+    std::vector<double> full_cpu_ms;
     for (size_t i = 0; i < pairs.size(); ++i) {
       // The whole plan, lazily and on the full CPS, alternating; the best of
       // the repeats.
@@ -144,20 +156,26 @@ int main(int argc, char** argv) {
       full_options.full_cps = true;
       double best_lazy = 1e300;
       double best_full = 1e300;
+      double best_lazy_cpu = 1e300;
+      double best_full_cpu = 1e300;
       absl::StatusOr<parapath::Plan3Result> full = absl::UnknownError("not run");
       for (int k = 0; k < repeats; ++k) {
         auto t1 = std::chrono::steady_clock::now();
+        double c1 = ThreadCpuMs();
         absl::StatusOr<parapath::Plan3Result> lazy =
-            parapath::Plan3(*scene, pairs[i].first, pairs[i].second, options, &pool);
+            parapath::Plan3(*scene, pairs[i].first, pairs[i].second, options, pool);
         best_lazy = std::min(best_lazy, 1e3 * std::chrono::duration<double>(
                                                   std::chrono::steady_clock::now() - t1)
                                                   .count());
+        best_lazy_cpu = std::min(best_lazy_cpu, ThreadCpuMs() - c1);
         t1 = std::chrono::steady_clock::now();
+        c1 = ThreadCpuMs();
         full =
-            parapath::Plan3(*scene, pairs[i].first, pairs[i].second, full_options, &pool);
+            parapath::Plan3(*scene, pairs[i].first, pairs[i].second, full_options, pool);
         best_full = std::min(best_full, 1e3 * std::chrono::duration<double>(
                                                   std::chrono::steady_clock::now() - t1)
                                                   .count());
+        best_full_cpu = std::min(best_full_cpu, ThreadCpuMs() - c1);
         const bool same =
             lazy.ok() == full.ok() &&
             (!lazy.ok() || (lazy->status == full->status &&
@@ -176,10 +194,12 @@ int main(int argc, char** argv) {
       if (i > 0) {
         lazy_ms.push_back(best_lazy);
         full_ms.push_back(best_full);
+        lazy_cpu_ms.push_back(best_lazy_cpu);
+        full_cpu_ms.push_back(best_full_cpu);
       }
       const std::clock_t c0 = std::clock();
       absl::StatusOr<parapath::Plan3Result> r =
-          parapath::Plan3(*scene, pairs[i].first, pairs[i].second, full_options, &pool);
+          parapath::Plan3(*scene, pairs[i].first, pairs[i].second, full_options, pool);
       const double cpu = 1e3 * static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
       if (!r.ok()) {
         std::printf("%-10s query %zu: %s\n", world, i,
@@ -225,16 +245,19 @@ int main(int argc, char** argv) {
         map_ms.empty() ? 0.0 : map_ms[map_ms.size() / 2],
         map_ms.empty() ? 0.0 : map_ms.back(), cpu_mean, visited / pairs.size(),
         cut / pairs.size(), own_found ? "FOUND" : "NO_PARABOLIC_PATH");
-    std::sort(lazy_ms.begin(), lazy_ms.end());
-    std::sort(full_ms.begin(), full_ms.end());
     if (!lazy_ms.empty()) {
+      auto median = [](std::vector<double> v) {
+        std::sort(v.begin(), v.end());
+        const size_t n = v.size();
+        return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+      };
       std::printf(
-          "%-10s whole plan, median over %zu queries (best of %d): lazy SHORTEST %.2f "
-          "ms, "
-          "full CPS %.2f ms (full / lazy %.1f)\n",
-          world, lazy_ms.size(), repeats, lazy_ms[lazy_ms.size() / 2],
-          full_ms[full_ms.size() / 2],
-          full_ms[full_ms.size() / 2] / lazy_ms[lazy_ms.size() / 2]);
+          "%-10s whole plan, median over %zu queries (best of %d): lazy SHORTEST %.2f ms "
+          "wall, %.2f ms CPU of the calling thread; full CPS %.2f ms wall, %.2f ms CPU "
+          "(full / lazy: wall %.1f, CPU %.1f)\n",
+          world, lazy_ms.size(), repeats, median(lazy_ms), median(lazy_cpu_ms),
+          median(full_ms), median(full_cpu_ms), median(full_ms) / median(lazy_ms),
+          median(full_cpu_ms) / median(lazy_cpu_ms));
     }
     all_lazy_ms.insert(all_lazy_ms.end(), lazy_ms.begin(), lazy_ms.end());
     all_full_ms.insert(all_full_ms.end(), full_ms.begin(), full_ms.end());
