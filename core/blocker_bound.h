@@ -40,7 +40,7 @@
 
 namespace parapath {
 
-inline constexpr size_t kMaxBlockerVisits = 128;
+inline constexpr size_t kMaxBlockerVisits = 64;
 
 class BlockerBound {
  public:

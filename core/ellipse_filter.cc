@@ -111,38 +111,36 @@ EllipseEdgeFilter::EllipseEdgeFilter(const EdgeArrays& edges, Point2 s, Point2 t
     const double by = edges.y[g] - center.y;
     // Both ends beyond one side of the box of length X (half-axes X / 2 and
     // sqrt(X^2 / 4 - c^2)) means X < 2 min|.| along u, or X < 2 sqrt(min|.|^2
-    // + c^2) across.
+    // + c^2) across: the bound is the larger, kept squared (no root).
     const double au = ax * u.x + ay * u.y;
     const double bu = bx * u.x + by * u.y;
     const double an = ay * u.x - ax * u.y;
     const double bn = by * u.x - bx * u.y;
-    double along = 0.0;
-    if ((au > 0.0 && bu > 0.0) || (au < 0.0 && bu < 0.0)) {
-      along = 2.0 * std::min(std::abs(au), std::abs(bu));
-    }
-    double across = 0.0;
-    if ((an > 0.0 && bn > 0.0) || (an < 0.0 && bn < 0.0)) {
-      const double m = std::min(std::abs(an), std::abs(bn));
-      across = 2.0 * std::sqrt(m * m + focal2);
-    }
-    // Rounding: 1e-9 of the magnitudes, as EdgesMeetingEllipse's box.
-    const double bound = std::max(along, across);
-    bound_[i] = bound - 4e-9 * (st_magnitude + bound);
+    const double along = au * bu > 0.0 ? std::min(std::abs(au), std::abs(bu)) : 0.0;
+    const double across = an * bn > 0.0 ? std::min(std::abs(an), std::abs(bn)) : 0.0;
+    const double bound_sq = std::max(
+        4.0 * along * along, across > 0.0 ? 4.0 * (across * across + focal2) : 0.0);
+    // Rounding: 1e-9 of the magnitudes, as EdgesMeetingEllipse's box
+    // (squared: twice the relative slack).
+    const double reach_sq = std::max(st_magnitude * st_magnitude, 0.25 * bound_sq);
+    bound_[i] = bound_sq * (1.0 - 8e-9) - 16e-9 * reach_sq;
   }
 }
 
 size_t EllipseEdgeFilter::CountCandidates(double length) const {
   const double limit = length + Slack(s_, t_, length);
+  const double limit_sq = limit * limit;
   size_t count = 0;
-  for (const double b : bound_) count += static_cast<size_t>(b <= limit);
+  for (const double b : bound_) count += static_cast<size_t>(b <= limit_sq);
   return count;
 }
 
 void EllipseEdgeFilter::Select(double length, std::vector<uint32_t>* out) {
   const double limit = length + Slack(s_, t_, length);
+  const double limit_sq = limit * limit;
   const size_t n = bound_.size();
   for (size_t i = 0; i < n; ++i) {
-    if (bound_[i] > limit) continue;
+    if (bound_[i] > limit_sq) continue;
     if (sum_[i] < 0.0) sum_[i] = DistanceSum(edges_.edge(i), s_, t_);
     if (sum_[i] <= limit) out->push_back(static_cast<uint32_t>(i));
   }

@@ -73,7 +73,7 @@ class EllipseEdgeFilter {
   const EdgeArrays& edges_;
   Point2 s_;
   Point2 t_;
-  std::vector<double> bound_;  // Per edge: a lower bound of DistanceSum.
+  std::vector<double> bound_;  // Per edge: a lower bound of DistanceSum, squared.
   std::vector<double> sum_;    // Per edge: DistanceSum once computed, else -1.
 };
 

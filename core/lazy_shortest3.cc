@@ -144,6 +144,7 @@ class PlanesSource final : public MergeSource {
   absl::Status Map(double length, const std::vector<MergeList>& lists,
                    std::vector<Mapped>* out) override {
     std::vector<uint32_t> planes;
+    planes.reserve(lists.size());
     for (const MergeList& l : lists) planes.push_back(l.plane);
     std::sort(planes.begin(), planes.end());
     planes.erase(std::unique(planes.begin(), planes.end()), planes.end());

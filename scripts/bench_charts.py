@@ -12,6 +12,7 @@ Inputs (each written from a benchmark program's output, see docs/benchmarks.md):
     docs/bench/brute_force.csv     build/tests/brute_force_comparison, per world
     docs/bench/ompl_comparison.csv build/tests/ompl_comparison --csv
     docs/bench/service.csv         parapath_loadgen, before and after
+    docs/bench/shortest_scaling.csv shortest_benchmark's BM_ShortestScaling, lazy and full
 Outputs: docs/images/bench_*.svg. Prints the cost model's fitted slopes.
 """
 
@@ -229,6 +230,59 @@ def cost_model_chart():
     svg.save("bench_cost_model.svg")
 
 
+def shortest_scaling_chart():
+    """SHORTEST's time per query against the scene's edges, lazy and full."""
+    rows = read_csv("shortest_scaling.csv")
+    if not rows:
+        return
+    modes = ["lazy", "full"]
+    pts = {m: sorted((int(r["edges"]), float(r["us"])) for r in rows if r["mode"] == m)
+           for m in modes}
+    width, height = 640, 420
+    left, right, top, bottom = 80, 170, 40, 60
+    svg = Svg(width, height, "SHORTEST, a local query: time against the scene's edges")
+    xs = [e for m in modes for e, _ in pts[m]]
+    ys = [t for m in modes for _, t in pts[m]]
+    x_lo, x_hi = 10 ** math.floor(math.log10(min(xs))), 10 ** math.ceil(math.log10(max(xs)))
+    y_lo, y_hi = 10 ** math.floor(math.log10(min(ys))), 10 ** math.ceil(math.log10(max(ys)))
+
+    def px(v):
+        return left + (math.log10(v) - math.log10(x_lo)) / (
+            math.log10(x_hi) - math.log10(x_lo)) * (width - left - right)
+
+    def py(v):
+        return top + (1 - (math.log10(v) - math.log10(y_lo)) /
+                      (math.log10(y_hi) - math.log10(y_lo))) * (height - top - bottom)
+
+    for k in range(int(math.log10(x_lo)), int(math.log10(x_hi)) + 1):
+        svg.line(px(10 ** k), top, px(10 ** k), height - bottom, "#e0e0e0")
+        svg.text(px(10 ** k), height - bottom + 16, f"1e{k}", "middle")
+    for k in range(int(math.log10(y_lo)), int(math.log10(y_hi)) + 1):
+        svg.line(left, py(10 ** k), width - right, py(10 ** k), "#e0e0e0")
+        svg.text(left - 6, py(10 ** k) + 4, f"1e{k} us", "end")
+    svg.text((left + width - right) / 2, height - 20, "edges in the scene", "middle")
+    for ci, m in enumerate(modes):
+        color = COLORS[ci]
+        p = pts[m]
+        for (e0, t0), (e1, t1) in zip(p, p[1:]):
+            svg.line(px(e0), py(t0), px(e1), py(t1), color, 2)
+        for e, t in p:
+            svg.add(f'<circle cx="{px(e):.1f}" cy="{py(t):.1f}" r="4" fill="{color}"/>')
+        # Log-log slope by least squares.
+        lx = [math.log10(e) for e, _ in p]
+        ly = [math.log10(t) for _, t in p]
+        mx, my = sum(lx) / len(lx), sum(ly) / len(ly)
+        slope = sum((x - mx) * (y - my) for x, y in zip(lx, ly)) / sum(
+            (x - mx) ** 2 for x in lx)
+        print(f"shortest scaling: {m}: log-log slope {slope:.3f} over {len(p)} sizes")
+        svg.add(f'<circle cx="{width - right + 20}" cy="{top + 10 + 36 * ci}" r="4" '
+                f'fill="{color}"/>')
+        svg.text(width - right + 30, top + 14 + 36 * ci, "lazy (default)" if m == "lazy"
+                 else "full CPS (before)")
+        svg.text(width - right + 30, top + 30 + 36 * ci, f"slope {slope:.2f}")
+    svg.save("bench_shortest_scaling.svg")
+
+
 def solve3(m, v):
     # Gaussian elimination for the 3x3 normal equations.
     a = [row[:] + [v[i]] for i, row in enumerate(m)]
@@ -313,6 +367,7 @@ def main():
     brute_force_chart()
     ompl_chart()
     service_chart()
+    shortest_scaling_chart()
     return 0
 
 

@@ -267,11 +267,13 @@ void CheckOne(const uint8_t* data, size_t size) {
                       result.status().ToString().c_str());
 
   ++(result->path.has_value() ? outcomes.found : outcomes.no_path);
-  // FIRST_FOUND that stopped at its first path (without include_cps) maps
-  // only some slices and returns a CPS without slices (planner.h).
+  // FIRST_FOUND that stopped at its first path, and SHORTEST mapped lazily
+  // (both without include_cps), map only some slices and return a CPS
+  // without slices (planner.h).
   const bool stopped_early = result->stats.slices_mapped < options.theta_slices;
   if (stopped_early) {
-    PARAPATH_FUZZ_CHECK(options.objective == Objective::kFirstFound &&
+    PARAPATH_FUZZ_CHECK((options.objective == Objective::kFirstFound ||
+                         options.objective == Objective::kShortest) &&
                             !options.full_cps && result->status == PlanStatus::kFound &&
                             result->cps.theta_slices() == 0,
                         "%u of %u slices mapped, objective %d, %u CPS slices",

@@ -971,10 +971,17 @@ TEST(CliSvg, PlanWritesAnSvgThatParses) {
                   panel->Number("data-scale") * response.path().control().y(),
               0.006);
   // The printed JSON is what the request asked for: no cps, as without --svg.
+  // Drawing asks for the CPS, so SHORTEST maps every slice instead of only
+  // those it needs (core/lazy_shortest.h): the same path, but stats of how
+  // much was mapped differ.
   EXPECT_FALSE(response.has_cps());
   const CliRun plain = RunCli({"plan", Example("two_boxes.request.json")});
   v1::PlanResponse plain_response;
   ASSERT_TRUE(ParseJson(plain.out, "stdout", &plain_response).ok());
+  for (v1::PlanResponse* r : {&response, &plain_response}) {
+    r->mutable_stats()->clear_slices_mapped();
+    r->mutable_stats()->clear_clear_fraction();
+  }
   EXPECT_TRUE(SameIgnoringTimings(response, plain_response));
   fs::remove(svg);
 }

@@ -187,7 +187,9 @@ TEST(FuzzFindingF2, EndpointToleranceIsRelativeToTheWorkspaceExtent) {
       } else {
         ASSERT_TRUE(r.ok()) << r.status();
         EXPECT_EQ(r->status, PlanStatus::kFound);
-        EXPECT_EQ(r->cps.IsFull(), r->status == PlanStatus::kNoParabolicPath);
+        // SHORTEST mapped lazily returns no slices with its path; a CPS it
+        // returns is never full.
+        EXPECT_TRUE(r->cps.theta_slices() == 0 || !r->cps.IsFull());
       }
     }
   }
@@ -209,8 +211,15 @@ TEST(FuzzFindingF2, NoParabolicPathOnlyWithAFullCps) {
       const absl::StatusOr<PlanResult> r =
           Plan(q.scene, q.start, q.goal, options, nullptr);
       ASSERT_TRUE(r.ok()) << r.status();
-      EXPECT_EQ(r->cps.IsFull(), r->status == PlanStatus::kNoParabolicPath)
-          << "clear fraction " << r->stats.clear_fraction;
+      // NO_PARABOLIC_PATH only with every slice mapped and full; a FOUND path
+      // with no slices (SHORTEST mapped lazily) or a CPS that is not full.
+      if (r->status == PlanStatus::kNoParabolicPath) {
+        EXPECT_TRUE(r->cps.IsFull());
+        EXPECT_EQ(r->cps.theta_slices(), options.theta_slices);
+      } else {
+        EXPECT_TRUE(r->cps.theta_slices() == 0 || !r->cps.IsFull())
+            << "clear fraction " << r->stats.clear_fraction;
+      }
       if (r->status == PlanStatus::kFound) {
         ++found;
         const CurveCheck check =

@@ -128,6 +128,7 @@ TEST(Convert3, ResultsConvertBack) {
   ASSERT_TRUE(q.ok());
   q->options.plan.phi_slices = 4;
   q->options.include_cps = true;
+  q->options.plan.full_cps = true;  // As PlanOptions3FromProto sets it for include_cps.
   absl::StatusOr<Plan3Result> r =
       Plan3(*q->scene, q->start, q->goal, q->options.plan, nullptr);
   ASSERT_TRUE(r.ok());

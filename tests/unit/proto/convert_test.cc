@@ -647,7 +647,9 @@ TEST(ToProto, PlanResponseOmitsTheCpsUnlessAsked) {
 
 TEST(ToProto, CpsGridHasNoRasterByDefault) {
   PlanQuery query;
-  const PlanResult result = PlanBase(BaseRequest(), &query);
+  v1::PlanRequest request = BaseRequest();
+  request.mutable_options()->set_include_cps(true);  // SHORTEST maps every slice.
+  const PlanResult result = PlanBase(request, &query);
   const v1::CpsGrid grid = ToProto(result.cps);
   EXPECT_EQ(grid.rho_cells(), 0u);
   EXPECT_TRUE(grid.raster().empty());
