@@ -21,6 +21,8 @@
 // asserts no time.
 
 #include <algorithm>
+#include <bit>
+#include <cstdint>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -145,6 +147,7 @@ int main(int argc, char** argv) {
     options.theta_slices = theta;
     // The world's own request first (reported separately), then the queries.
     pairs.insert(pairs.begin(), {P(own.start()), P(own.goal())});
+    uint64_t answers = 0xcbf29ce484222325ull;  // FNV-1a over the FOUND answers.
     std::vector<double> lazy_ms;
     std::vector<double> full_ms;
     std::vector<double> lazy_cpu_ms;  // The calling thread's CPU time.
@@ -199,7 +202,7 @@ int main(int argc, char** argv) {
       }
       const std::clock_t c0 = std::clock();
       absl::StatusOr<parapath::Plan3Result> r =
-          parapath::Plan3(*scene, pairs[i].first, pairs[i].second, full_options, pool);
+          parapath::Plan3(*scene, pairs[i].first, pairs[i].second, options, pool);
       const double cpu = 1e3 * static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
       if (!r.ok()) {
         std::printf("%-10s query %zu: %s\n", world, i,
@@ -211,6 +214,13 @@ int main(int argc, char** argv) {
       visited += static_cast<double>(r->stats.triangles_visited) / phi;
       cut += static_cast<double>(r->stats.triangles_cut) / phi;
       if (r->status != parapath::PlanStatus3::kFound) continue;
+      // The answer's bits, folded into one number to compare builds with.
+      for (const double v : {r->path->theta, r->path->rho, r->path->length,
+                             r->path->clearance, r->path->control.x, r->path->control.y,
+                             r->path->control.z}) {
+        answers = (answers ^ std::bit_cast<uint64_t>(v)) * 0x100000001b3ull;
+      }
+      answers = (answers ^ r->path->phi_index) * 0x100000001b3ull;
       const parapath::PlannedPath3& p = *r->path;
       const bool free =
           !parapath::reference::RefTouches(ref, {p.start, p.control, p.goal}, 4096);
@@ -245,6 +255,9 @@ int main(int argc, char** argv) {
         map_ms.empty() ? 0.0 : map_ms[map_ms.size() / 2],
         map_ms.empty() ? 0.0 : map_ms.back(), cpu_mean, visited / pairs.size(),
         cut / pairs.size(), own_found ? "FOUND" : "NO_PARABOLIC_PATH");
+    std::printf("%-10s answers (FNV-1a of every FOUND path's phi, theta, rho, length, "
+                "clearance and control point bits): %016llx\n",
+                world, static_cast<unsigned long long>(answers));
     if (!lazy_ms.empty()) {
       auto median = [](std::vector<double> v) {
         std::sort(v.begin(), v.end());
