@@ -46,7 +46,8 @@ ASAN_CORE_TESTS=(geometry_test interval_set_test polynomial_test quadratic_bezie
   metamorphic_test determinism_test degenerate_geometry_test fuzz_findings_test
   first_found_test first_found_agreement_test
   chain_planner_test heading_agreement_test curvature_agreement_test planner3_test
-  planner3_agreement_test convert3_test)
+  planner3_agreement_test convert3_test shortest_merge_test ellipse_filter_test
+  blocker_bound_test lazy_shortest_agreement_test)
 
 # ^(a|b|...)$ for ctest -R.
 exact_regex() {
