@@ -39,12 +39,20 @@ BlockerBound::BlockerBound(const EdgeArrays& edges, const std::vector<uint32_t>&
     }
     id[ends[j].slot] = static_cast<uint32_t>(vertex_.size() - 1);
   }
-  const size_t n = vertex_.size();
-  start_.assign(n + 1, 0);
+  // The graph's edges, each once (scenes often hold an edge in both
+  // directions, e.g. the walls cut from a mesh).
+  std::vector<std::pair<uint32_t, uint32_t>> pairs;
+  pairs.reserve(kept.size());
   for (size_t i = 0; i < kept.size(); ++i) {
     const uint32_t a = id[2 * i];
     const uint32_t b = id[2 * i + 1];
-    if (a == b) continue;
+    if (a != b) pairs.emplace_back(std::min(a, b), std::max(a, b));
+  }
+  std::sort(pairs.begin(), pairs.end());
+  pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
+  const size_t n = vertex_.size();
+  start_.assign(n + 1, 0);
+  for (const auto& [a, b] : pairs) {
     ++start_[a + 1];
     ++start_[b + 1];
     const double ya = vertex_[a].y;
@@ -54,10 +62,7 @@ BlockerBound::BlockerBound(const EdgeArrays& edges, const std::vector<uint32_t>&
   for (size_t v = 0; v < n; ++v) start_[v + 1] += start_[v];
   neighbour_.resize(start_[n]);
   std::vector<uint32_t> fill(start_.begin(), start_.end() - 1);
-  for (size_t i = 0; i < kept.size(); ++i) {
-    const uint32_t a = id[2 * i];
-    const uint32_t b = id[2 * i + 1];
-    if (a == b) continue;
+  for (const auto& [a, b] : pairs) {
     neighbour_[fill[a]++] = b;
     neighbour_[fill[b]++] = a;
   }
