@@ -30,3 +30,6 @@ add_library(parapath_reference_map STATIC grid_path_check.cc random_grids.cc)
 target_include_directories(parapath_reference_map PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(parapath_reference_map PRIVATE parapath_warnings)
 parapath_test(map_paths_test.cc LIBS parapath_reference_map parapath_cli_lib)
+
+parapath_test(lazy_shortest_agreement_test.cc LIBS parapath_reference parapath_convert parapath_core)
+parapath_test(lazy_shortest3_agreement_test.cc LIBS parapath_convert parapath_core)
