@@ -3,6 +3,7 @@ add_library(parapath_core
   chain_planner.cc
   cps.cc
   cps_mapper.cc
+  edge_index.cc
   curvature_bound.cc
   first_found.cc
   geometry.cc
@@ -10,6 +11,7 @@ add_library(parapath_core
   heading_kernel.cc
   heading_planner.cc
   interval_set.cc
+  packed_rtree.cc
   path_selection.cc
   path_verifier.cc
   path_verifier3.cc

@@ -45,24 +45,31 @@ bool SegmentsIntersect(const Segment2& s, const Segment2& t) {
   return false;
 }
 
+EdgeVerdict ClassifyAgainstEdge(Point2 a, Point2 b, Point2 p) {
+  EdgeVerdict v;
+  // Half-open rule on y so that a vertex is counted once.
+  const bool straddles = (a.y > p.y) != (b.y > p.y);
+  // Only an edge whose y-range holds p.y can hold p or be crossed: the
+  // common case skips both tests (the same answer, sooner).
+  if (!straddles && p.y != a.y && p.y != b.y) return v;
+  if (Orientation(a, b, p) == 0 && OnCollinearSegment(a, b, p)) {
+    v.on_edge = true;
+    return v;
+  }
+  if (straddles) {
+    const double x_cross = a.x + (p.y - a.y) * (b.x - a.x) / (b.y - a.y);
+    v.crosses = p.x < x_cross;
+  }
+  return v;
+}
+
 RingSide ClassifyPoint(const Polygon2& ring, Point2 p) {
   bool inside = false;
   const size_t n = ring.points.size();
   for (size_t i = 0, j = n - 1; i < n; j = i++) {
-    const Point2 a = ring.points[j];
-    const Point2 b = ring.points[i];
-    // Half-open rule on y so that a vertex is counted once.
-    const bool straddles = (a.y > p.y) != (b.y > p.y);
-    // Only an edge whose y-range holds p.y can hold p or be crossed: the
-    // common case skips both tests (the same answer, sooner).
-    if (!straddles && p.y != a.y && p.y != b.y) continue;
-    if (Orientation(a, b, p) == 0 && OnCollinearSegment(a, b, p)) {
-      return RingSide::kOnBoundary;
-    }
-    if (straddles) {
-      const double x_cross = a.x + (p.y - a.y) * (b.x - a.x) / (b.y - a.y);
-      if (p.x < x_cross) inside = !inside;
-    }
+    const EdgeVerdict v = ClassifyAgainstEdge(ring.points[j], ring.points[i], p);
+    if (v.on_edge) return RingSide::kOnBoundary;
+    if (v.crosses) inside = !inside;
   }
   return inside ? RingSide::kInside : RingSide::kOutside;
 }

@@ -71,6 +71,16 @@ enum class RingSide { kInside, kOutside, kOnBoundary };
 // Classifies p against the ring. kOnBoundary when p lies on an edge exactly.
 [[nodiscard]] RingSide ClassifyPoint(const Polygon2& ring, Point2 p);
 
+// One edge a -> b of a ring, as ClassifyPoint sees it (the ring's verdict is
+// kOnBoundary when some edge has p on it, else kInside when an odd number of
+// edges cross the ray from p towards +x). An edge that does neither has p.y
+// outside its closed y-range or lies wholly left of p.
+struct EdgeVerdict {
+  bool on_edge = false;
+  bool crosses = false;
+};
+[[nodiscard]] EdgeVerdict ClassifyAgainstEdge(Point2 a, Point2 b, Point2 p);
+
 // Signed area (positive for counter-clockwise rings).
 [[nodiscard]] double SignedArea(const Polygon2& ring);
 

@@ -11,6 +11,15 @@
 // rounding, so a skipped edge is farther than the best so far and the skip
 // never changes the result (path_verifier_test compares it with no skipping).
 //
+// With the scene's spatial index (EdgeArrays::index, edge_index.h) the edges
+// are taken nearest first, by the same lower bound, and the search stops once
+// every edge left is provably farther than the best distance found: the cost
+// follows the edges near the curve, not the scene. The result is the scan's,
+// bit for bit (the same distance, nearest edge and collides flag: the least
+// distance, the lowest edge index among edges at it); CheckCurveByScan, the
+// plain scan, stays as the reference (path_verifier_test and
+// tests/reference/edge_index_agreement_test compare them).
+//
 // Pure functions; thread-safe.
 
 #ifndef PARAPATH_CORE_PATH_VERIFIER_H_
@@ -30,8 +39,12 @@ struct CurveCheck {
   size_t nearest_edge = 0;
 };
 
+// Uses edges.index when edges.has_index(), else the scan.
 [[nodiscard]] CurveCheck CheckCurve(const QuadraticBezier& curve,
                                     const EdgeArrays& edges);
+// Every edge in order, skipping by boxes only: the reference for CheckCurve.
+[[nodiscard]] CurveCheck CheckCurveByScan(const QuadraticBezier& curve,
+                                          const EdgeArrays& edges);
 
 // The clearance required of a returned path: > 0 (with a margin for rounding,
 // relative to the scene's scale) and >= robot_radius.

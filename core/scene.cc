@@ -170,21 +170,49 @@ Scene Scene::Build(Polygon2 workspace, std::vector<Polygon2> obstacles,
   scene.obstacles_ = std::move(obstacles);
   scene.walls_ = std::move(walls);
   scene.edges_.AppendRing(scene.workspace_.points);
-  for (const Polygon2& o : scene.obstacles_) scene.edges_.AppendRing(o.points);
+  std::vector<Box2> boxes;
+  boxes.reserve(scene.obstacles_.size());
+  scene.obstacle_edge_begin_.reserve(scene.obstacles_.size() + 1);
+  for (const Polygon2& o : scene.obstacles_) {
+    scene.obstacle_edge_begin_.push_back(static_cast<uint32_t>(scene.edges_.num_edges()));
+    scene.edges_.AppendRing(o.points);
+    Box2 b;
+    for (const Point2& p : o.points) b.Extend(p);
+    boxes.push_back(b);
+  }
+  scene.obstacle_edge_begin_.push_back(static_cast<uint32_t>(scene.edges_.num_edges()));
   for (const Polyline2& w : scene.walls_) scene.edges_.AppendChain(w.points);
+  scene.edges_.x.shrink_to_fit();
+  scene.edges_.y.shrink_to_fit();
+  scene.edges_.from.shrink_to_fit();
+  scene.edges_.to.shrink_to_fit();
   scene.edges_.chains = EdgeChains::Build(scene.edges_);
+  scene.edges_.chains.vertex.shrink_to_fit();
+  scene.edges_.chains.link.shrink_to_fit();
+  scene.edges_.index = EdgeIndex::Build(scene.edges_);
+  scene.obstacle_boxes_ = PackedRTree::Build(boxes);
   return scene;
 }
 
+size_t Scene::ObstacleOfEdge(size_t e) const {
+  // The first obstacle whose range ends after e.
+  const auto it = std::upper_bound(obstacle_edge_begin_.begin() + 1,
+                                   obstacle_edge_begin_.end(), static_cast<uint32_t>(e));
+  const size_t i = static_cast<size_t>(it - obstacle_edge_begin_.begin()) - 1;
+  if (i >= obstacles_.size() || e < obstacle_edge_begin_[0]) return obstacles_.size();
+  return i;
+}
+
 size_t Scene::ByteSize() const {
-  size_t points = workspace_.points.size();
-  for (const Polygon2& o : obstacles_) points += o.points.size();
-  for (const Polyline2& w : walls_) points += w.points.size();
-  return sizeof(Scene) + points * sizeof(Point2) +
-         edges_.num_vertices() * 2 * sizeof(double) +
-         edges_.num_edges() * 2 * sizeof(uint32_t) +
-         edges_.chains.size() * (sizeof(uint32_t) + sizeof(uint8_t)) +
-         (obstacles_.size() + walls_.size()) * sizeof(Polygon2);
+  size_t points = workspace_.points.capacity();
+  for (const Polygon2& o : obstacles_) points += o.points.capacity();
+  for (const Polyline2& w : walls_) points += w.points.capacity();
+  auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
+  return sizeof(Scene) + points * sizeof(Point2) + bytes(obstacles_) + bytes(walls_) +
+         bytes(edges_.x) + bytes(edges_.y) + bytes(edges_.from) + bytes(edges_.to) +
+         bytes(edges_.chains.vertex) + bytes(edges_.chains.link) +
+         (edges_.index.ByteSize() - sizeof(EdgeIndex)) + bytes(obstacle_edge_begin_) +
+         (obstacle_boxes_.ByteSize() - sizeof(PackedRTree));
 }
 
 }  // namespace parapath

@@ -15,7 +15,9 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/edge_index.h"
 #include "core/geometry.h"
+#include "core/packed_rtree.h"
 
 namespace parapath {
 
@@ -62,6 +64,15 @@ struct EdgeArrays {
   // per stored scene by Scene::Build. Empty means "not computed"; the mapper
   // then builds it per call. Must be rebuilt (or cleared) if the edges change.
   EdgeChains chains;
+
+  // Optional: the spatial index of these edges (EdgeIndex::Build), built once
+  // per scene by Scene::Build. Users (the verifier, endpoint validation, the
+  // chain planner) take it when has_index() and scan every edge otherwise,
+  // with the same results. Must be rebuilt (or cleared) if the edges change.
+  EdgeIndex index;
+  [[nodiscard]] bool has_index() const {
+    return !index.empty() && index.size() == num_edges();
+  }
 };
 
 class Scene {
@@ -78,7 +89,19 @@ class Scene {
   [[nodiscard]] const EdgeArrays& edges() const { return edges_; }
   [[nodiscard]] size_t num_edges() const { return edges_.num_edges(); }
 
-  // Approximate heap footprint, for caches bounded in bytes.
+  // Obstacle i's edges are edges()[obstacle_edge_begin(i) ..
+  // obstacle_edge_begin(i + 1)); i may be obstacles().size() (the end).
+  [[nodiscard]] size_t obstacle_edge_begin(size_t i) const {
+    return obstacle_edge_begin_[i];
+  }
+  // The obstacle that owns edge e, or obstacles().size() for the workspace's
+  // and the walls' edges.
+  [[nodiscard]] size_t ObstacleOfEdge(size_t e) const;
+  // A packed R-tree of the obstacles' bounding boxes (item i: obstacle i).
+  [[nodiscard]] const PackedRTree& obstacle_boxes() const { return obstacle_boxes_; }
+
+  // Heap footprint in bytes (every vector's capacity, the index included), for
+  // caches bounded in bytes.
   [[nodiscard]] size_t ByteSize() const;
 
  private:
@@ -86,6 +109,8 @@ class Scene {
   std::vector<Polygon2> obstacles_;
   std::vector<Polyline2> walls_;
   EdgeArrays edges_;
+  std::vector<uint32_t> obstacle_edge_begin_;  // obstacles_.size() + 1 entries.
+  PackedRTree obstacle_boxes_;
 };
 
 }  // namespace parapath

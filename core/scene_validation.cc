@@ -176,13 +176,16 @@ std::string EdgeOwner(const Scene& scene, size_t edge_index) {
   return "edges";
 }
 
-absl::Status ValidateEndpoint(const Scene& scene, Point2 p, absl::string_view field,
-                              double robot_radius, absl::string_view scene_prefix) {
-  if (!IsFinite(p)) {
-    return absl::InvalidArgumentError(
-        absl::StrCat(field, ": coordinate is not a finite number"));
-  }
-  switch (ClassifyPoint(scene.workspace(), p)) {
+namespace {
+
+absl::Status NotFinite(absl::string_view field) {
+  return absl::InvalidArgumentError(
+      absl::StrCat(field, ": coordinate is not a finite number"));
+}
+
+absl::Status WorkspaceError(RingSide side, absl::string_view field,
+                            absl::string_view scene_prefix) {
+  switch (side) {
     case RingSide::kOutside:
       return absl::InvalidArgumentError(
           absl::StrCat(field, ": outside ", scene_prefix, "workspace"));
@@ -192,12 +195,23 @@ absl::Status ValidateEndpoint(const Scene& scene, Point2 p, absl::string_view fi
     case RingSide::kInside:
       break;
   }
-  for (size_t i = 0; i < scene.obstacles().size(); ++i) {
-    if (ClassifyPoint(scene.obstacles()[i], p) == RingSide::kInside) {
-      return absl::InvalidArgumentError(
-          absl::StrCat(field, ": inside ", scene_prefix, "obstacles[", i, "]"));
-    }
-  }
+  return absl::OkStatus();
+}
+
+absl::Status InsideObstacle(size_t i, absl::string_view field,
+                            absl::string_view scene_prefix) {
+  return absl::InvalidArgumentError(
+      absl::StrCat(field, ": inside ", scene_prefix, "obstacles[", i, "]"));
+}
+
+// The edge checks of ValidateEndpoint over `candidates` (ascending edge
+// indices; every edge whose box lies within `reach` of p in x and in y must
+// be among them): the first that holds p, else the least distance and the
+// first edge at it.
+absl::Status CheckEdges(const Scene& scene, Point2 p, absl::string_view field,
+                        double robot_radius, absl::string_view scene_prefix,
+                        double tolerance, double reach,
+                        const std::vector<uint32_t>* candidates) {
   const EdgeArrays& e = scene.edges();
   double best = std::numeric_limits<double>::infinity();
   size_t best_edge = 0;
@@ -206,15 +220,9 @@ absl::Status ValidateEndpoint(const Scene& scene, Point2 p, absl::string_view fi
   // least square so far can have the least distance, so the result is the
   // same edge and the same distance as with hypot for every edge.
   double best_squared = std::numeric_limits<double>::infinity();
-  // Only an edge within `reach` of p can fail the query below (p on it,
-  // closer than the tolerance or than the robot radius), and when none does,
-  // the least distance is not needed. An edge whose box is farther than
-  // reach (with a relative slack of 1e-9 over rounding) is skipped: the first
-  // edge that holds p and the nearest edge within reach are the same as over
-  // every edge.
-  const double tolerance = kEndpointEdgeTolerance * WorkspaceExtent(scene.workspace());
-  const double reach = std::max(tolerance, robot_radius) * (1.0 + 1e-9);
-  for (size_t i = 0; i < e.num_edges(); ++i) {
+  const size_t n = candidates != nullptr ? candidates->size() : e.num_edges();
+  for (size_t k = 0; k < n; ++k) {
+    const size_t i = candidates != nullptr ? (*candidates)[k] : k;
     const Segment2 s = e.edge(i);
     if (std::max({0.0, std::min(s.a.x, s.b.x) - p.x, p.x - std::max(s.a.x, s.b.x)}) >
             reach ||
@@ -251,6 +259,117 @@ absl::Status ValidateEndpoint(const Scene& scene, Point2 p, absl::string_view fi
         ", not more than options.robot_radius (", robot_radius, ")"));
   }
   return absl::OkStatus();
+}
+
+// Only an edge within `reach` of p can fail the edge checks (p on it, closer
+// than the tolerance or than the robot radius), and when none does, the least
+// distance is not needed. An edge whose box is farther than reach (with a
+// relative slack of 1e-9 over rounding) is skipped: the first edge that holds
+// p and the nearest edge within reach are the same as over every edge.
+double Reach(const Scene& scene, double robot_radius, double* tolerance) {
+  *tolerance = kEndpointEdgeTolerance * WorkspaceExtent(scene.workspace());
+  return std::max(*tolerance, robot_radius) * (1.0 + 1e-9);
+}
+
+}  // namespace
+
+absl::Status ValidateEndpointByScan(const Scene& scene, Point2 p, absl::string_view field,
+                                    double robot_radius, absl::string_view scene_prefix) {
+  if (!IsFinite(p)) return NotFinite(field);
+  if (absl::Status s =
+          WorkspaceError(ClassifyPoint(scene.workspace(), p), field, scene_prefix);
+      !s.ok()) {
+    return s;
+  }
+  for (size_t i = 0; i < scene.obstacles().size(); ++i) {
+    if (ClassifyPoint(scene.obstacles()[i], p) == RingSide::kInside) {
+      return InsideObstacle(i, field, scene_prefix);
+    }
+  }
+  double tolerance = 0.0;
+  const double reach = Reach(scene, robot_radius, &tolerance);
+  return CheckEdges(scene, p, field, robot_radius, scene_prefix, tolerance, reach,
+                    nullptr);
+}
+
+absl::Status ValidateEndpoint(const Scene& scene, Point2 p, absl::string_view field,
+                              double robot_radius, absl::string_view scene_prefix) {
+  const EdgeArrays& edges = scene.edges();
+  if (!edges.has_index()) {
+    return ValidateEndpointByScan(scene, p, field, robot_radius, scene_prefix);
+  }
+  if (!IsFinite(p)) return NotFinite(field);
+  const EdgeIndex& index = edges.index;
+  // ClassifyPoint's verdict on a ring comes from the edges that hold p or
+  // cross the ray from p towards +x (ClassifyAgainstEdge); every such edge
+  // has p.y in its y-range and reaches at least p.x - slack in x (the
+  // crossing's abscissa exceeds the edge's by a few ulps at most), so a box
+  // query along the ray finds all of them, and the verdict is the same.
+  const double slack = index.Slack(std::abs(p.x));
+  const double inf = std::numeric_limits<double>::infinity();
+  const size_t workspace_edges = scene.workspace().num_edges();
+  if (workspace_edges <= 64) {
+    // A small ring (the usual rectangle) is cheaper to classify directly.
+    if (absl::Status s =
+            WorkspaceError(ClassifyPoint(scene.workspace(), p), field, scene_prefix);
+        !s.ok()) {
+      return s;
+    }
+  } else {
+    bool on_edge = false;
+    bool inside = false;
+    index.ForEachInBox(Box2{p.x - slack, p.y, inf, p.y}, [&](uint32_t i) {
+      if (i >= workspace_edges) return;
+      const Segment2 s = edges.edge(i);
+      const EdgeVerdict v = ClassifyAgainstEdge(s.a, s.b, p);
+      on_edge |= v.on_edge;
+      inside ^= v.crosses;
+    });
+    const RingSide side = on_edge  ? RingSide::kOnBoundary
+                          : inside ? RingSide::kInside
+                                   : RingSide::kOutside;
+    if (absl::Status s = WorkspaceError(side, field, scene_prefix); !s.ok()) return s;
+  }
+  // Obstacles: only one whose box holds p (to the slack in x) can hold p: to
+  // its left every edge that straddles p.y is crossed, and a closed ring has
+  // an even number of those. The edges along the ray up to the right end of
+  // those boxes decide each of them.
+  std::vector<uint32_t> near;
+  double right = -inf;
+  scene.obstacle_boxes().SearchBox(Box2{p.x - slack, p.y, p.x + slack, p.y},
+                                   [&](uint32_t i, const Box2& box) {
+                                     near.push_back(i);
+                                     right = std::max(right, box.x1);
+                                   });
+  if (!near.empty()) {
+    std::sort(near.begin(), near.end());
+    std::vector<EdgeVerdict> verdicts(near.size());
+    index.ForEachInBox(Box2{p.x - slack, p.y, right + slack, p.y}, [&](uint32_t e) {
+      const size_t o = scene.ObstacleOfEdge(e);
+      const auto it = std::lower_bound(near.begin(), near.end(), o);
+      if (it == near.end() || *it != o) return;
+      const Segment2 s = edges.edge(e);
+      const EdgeVerdict v = ClassifyAgainstEdge(s.a, s.b, p);
+      EdgeVerdict& w = verdicts[static_cast<size_t>(it - near.begin())];
+      w.on_edge |= v.on_edge;
+      w.crosses ^= v.crosses;
+    });
+    for (size_t k = 0; k < near.size(); ++k) {
+      if (!verdicts[k].on_edge && verdicts[k].crosses) {
+        return InsideObstacle(near[k], field, scene_prefix);
+      }
+    }
+  }
+  double tolerance = 0.0;
+  const double reach = Reach(scene, robot_radius, &tolerance);
+  std::vector<uint32_t> candidates;
+  const double r = reach * (1.0 + kIndexRelativeSlack) +
+                   index.Slack(std::max(std::abs(p.x), std::abs(p.y)));
+  index.ForEachInBox(Box2{p.x - r, p.y - r, p.x + r, p.y + r},
+                     [&](uint32_t i) { candidates.push_back(i); });
+  std::sort(candidates.begin(), candidates.end());
+  return CheckEdges(scene, p, field, robot_radius, scene_prefix, tolerance, reach,
+                    &candidates);
 }
 
 }  // namespace parapath

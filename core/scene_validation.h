@@ -81,9 +81,21 @@ inline constexpr double kEndpointEdgeTolerance = 1e-9;
 // kEndpointEdgeTolerance * WorkspaceExtent from every edge (closer is "on an
 // edge"), and more than robot_radius from every edge. `scene_prefix` is prepended to the
 // names of scene fields in messages (e.g. "scene.").
+//
+// With the scene's spatial index (Scene::Build builds it) only the edges near
+// p and along the ray from p towards +x (ClassifyPoint's ray), and only the
+// obstacles whose boxes hold p, are looked at: the cost follows the
+// neighbourhood of p, not the scene. The answer is the scan's, message for
+// message (ValidateEndpointByScan, kept as the reference; the tests compare
+// them).
 [[nodiscard]] absl::Status ValidateEndpoint(const Scene& scene, Point2 p,
                                             absl::string_view field, double robot_radius,
                                             absl::string_view scene_prefix = "");
+// Every obstacle and every edge, in order: the reference for ValidateEndpoint.
+[[nodiscard]] absl::Status ValidateEndpointByScan(const Scene& scene, Point2 p,
+                                                  absl::string_view field,
+                                                  double robot_radius,
+                                                  absl::string_view scene_prefix = "");
 
 }  // namespace parapath
 

@@ -86,3 +86,20 @@ add_test(NAME loadgen_soak_short
          COMMAND parapath_loadgen --concurrency 64 --calls 20000 --warmup 2000
                  --max-rss-growth-percent 20 --max-rss-growth-mib 32)
 set_tests_properties(loadgen_soak_short PROPERTIES LABELS soak TIMEOUT 600)
+
+# A fixed local query in scenes of 1k to 1M edges, and the robot radius on a
+# map-like scene (tests/big_scenes.h).
+add_executable(scaling_benchmark scaling_benchmark.cc)
+target_link_libraries(scaling_benchmark PRIVATE parapath_core benchmark::benchmark
+                      parapath_warnings)
+set_target_properties(scaling_benchmark PROPERTIES
+  RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+
+# Chain planning time per query on big synthetic scenes and the OMPL worlds.
+add_executable(chain_timing chain_timing.cc)
+target_link_libraries(chain_timing PRIVATE parapath_core parapath_convert
+                      parapath_warnings)
+target_compile_definitions(chain_timing PRIVATE
+  PARAPATH_SHARED_SCENES="${PARAPATH_SHARED_SCENES}")
+set_target_properties(chain_timing PROPERTIES
+  RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)

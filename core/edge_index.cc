@@ -1,0 +1,107 @@
+#include "core/edge_index.h"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "core/scene.h"
+
+namespace parapath {
+
+bool SegmentNearBox(Point2 a, Point2 b, const Box2& box, double distance) {
+  // Liang-Barsky clipping of a + t (b - a), t in [0, 1], by the grown box.
+  double t0 = 0.0;
+  double t1 = 1.0;
+  auto clip = [&](double p, double dp, double lo, double hi) {
+    if (dp == 0.0) return lo <= p && p <= hi;
+    double ta = (lo - p) / dp;
+    double tb = (hi - p) / dp;
+    if (ta > tb) std::swap(ta, tb);
+    t0 = std::max(t0, ta);
+    t1 = std::min(t1, tb);
+    return t0 <= t1;
+  };
+  return clip(a.x, b.x - a.x, box.x0 - distance, box.x1 + distance) &&
+         clip(a.y, b.y - a.y, box.y0 - distance, box.y1 + distance);
+}
+
+bool TriangleMeetsBox(Point2 a, Point2 b, Point2 c, const Box2& box, double slack) {
+  Box2 t = Box2::Of(a);
+  t.Extend(b);
+  t.Extend(c);
+  if (!t.Grown(slack).Intersects(box)) return false;
+  const Point2 corners[4] = {
+      {box.x0, box.y0}, {box.x1, box.y0}, {box.x1, box.y1}, {box.x0, box.y1}};
+  const Point2 v[3] = {a, b, c};
+  for (int i = 0; i < 3; ++i) {
+    const Point2 p = v[i];
+    const Point2 q = v[(i + 1) % 3];
+    const Point2 r = v[(i + 2) % 3];
+    const Point2 e = q - p;
+    const double side = Cross(e, r - p);
+    if (side == 0.0) continue;  // Degenerate: no axis from this edge.
+    const double sign = side > 0.0 ? 1.0 : -1.0;
+    // The box lies wholly outside this edge's half-plane when every corner
+    // does, by more than the slack.
+    const double room = -slack * (std::abs(e.x) + std::abs(e.y));
+    bool outside = true;
+    for (const Point2& k : corners) {
+      if (!(sign * Cross(e, k - p) < room)) {
+        outside = false;
+        break;
+      }
+    }
+    if (outside) return false;
+  }
+  return true;
+}
+
+double EllipseSumOnSegment(const Segment2& s, Point2 f1, Point2 f2) {
+  const Point2 d = s.b - s.a;
+  const double len2 = Dot(d, d);
+  auto sum_at = [&](double t) {
+    const Point2 p = s.a + t * d;
+    return Norm(p - f1) + Norm(p - f2);
+  };
+  if (!(len2 > 0.0)) return sum_at(0.0);
+  // Signed distances (times |d|) of the foci from the segment's line.
+  const double c1 = Cross(d, f1 - s.a);
+  double c2 = Cross(d, f2 - s.a);
+  Point2 g = f2;
+  if (c1 * c2 > 0.0) {
+    // Same side: reflect f2 across the line; the least sum on the line is
+    // where the segment f1-g crosses it.
+    const Point2 n{-d.y, d.x};  // Cross(d, v) == Dot(n, v).
+    g = f2 - (2.0 * c2 / len2) * n;
+    c2 = -c2;
+  }
+  double t = 0.0;
+  if (c1 == c2) {
+    // Both foci on the line: every point between them is a minimiser.
+    t = Dot(0.5 * (f1 + f2) - s.a, d) / len2;
+  } else {
+    const double u = c1 / (c1 - c2);
+    const Point2 p = f1 + u * (g - f1);
+    t = Dot(p - s.a, d) / len2;
+  }
+  return sum_at(std::clamp(t, 0.0, 1.0));
+}
+
+bool SegmentMeetsEllipse(const Segment2& s, Point2 f1, Point2 f2, double length) {
+  const double magnitude =
+      std::max({std::abs(s.a.x), std::abs(s.a.y), std::abs(s.b.x), std::abs(s.b.y),
+                std::abs(f1.x), std::abs(f1.y), std::abs(f2.x), std::abs(f2.y), length});
+  return EllipseSumOnSegment(s, f1, f2) <=
+         length * (1.0 + kIndexRelativeSlack) + kIndexRelativeSlack * magnitude;
+}
+
+EdgeIndex EdgeIndex::Build(const EdgeArrays& edges) {
+  EdgeIndex index;
+  std::vector<Box2> boxes(edges.num_edges());
+  for (size_t i = 0; i < boxes.size(); ++i) boxes[i] = Box2::Of(edges.edge(i));
+  index.tree_ = PackedRTree::Build(boxes);
+  index.magnitude_ = index.tree_.bounds().Magnitude();
+  return index;
+}
+
+}  // namespace parapath
