@@ -1,5 +1,6 @@
 # parapath_core: the Geometry Mapping library. No gRPC, protobuf or logging.
 add_library(parapath_core
+  any_angle_search.cc
   chain_planner.cc
   cps.cc
   cps_mapper.cc
@@ -11,6 +12,7 @@ add_library(parapath_core
   heading_kernel.cc
   heading_planner.cc
   interval_set.cc
+  nav_mesh.cc
   packed_rtree.cc
   path_selection.cc
   path_verifier.cc
@@ -26,6 +28,7 @@ add_library(parapath_core
   scene3.cc
   scene_validation.cc
   slice_kernel.cc
+  taut_route.cc
   thread_pool.cc
   triangle_bvh.cc
   visibility_graph.cc
@@ -38,3 +41,10 @@ target_link_libraries(parapath_core
 # its scalar code, bit for bit: GCC would otherwise fuse a multiply and an add
 # into one FMA (one rounding instead of two) inside those functions.
 set_source_files_properties(slice_kernel.cc PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
+# The navigation mesh is CGAL's constrained Delaunay triangulation, header-only
+# (Debian libcgal-dev): its exact fallback uses Boost.Multiprecision instead of
+# GMP, so core links no new library. CGAL's interval filters need the rounding
+# mode respected (-frounding-math).
+set_source_files_properties(nav_mesh.cc PROPERTIES
+  COMPILE_DEFINITIONS "CGAL_DISABLE_GMP=1"
+  COMPILE_OPTIONS "-frounding-math")

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include "core/scene.h"
@@ -93,6 +94,41 @@ bool SegmentMeetsEllipse(const Segment2& s, Point2 f1, Point2 f2, double length)
                 std::abs(f1.x), std::abs(f1.y), std::abs(f2.x), std::abs(f2.y), length});
   return EllipseSumOnSegment(s, f1, f2) <=
          length * (1.0 + kIndexRelativeSlack) + kIndexRelativeSlack * magnitude;
+}
+
+bool SegmentClearOfEdges(const EdgeArrays& edges, Point2 a, Point2 b, double clearance) {
+  bool clear = true;
+  auto test = [&](uint32_t e) {
+    if (clear && SegmentDistance({a, b}, edges.edge(e)) < clearance) clear = false;
+  };
+  if (edges.has_index()) {
+    edges.index.ForEachNearSegment(a, b, clearance, test);
+  } else {
+    for (size_t e = 0; e < edges.num_edges() && clear; ++e)
+      test(static_cast<uint32_t>(e));
+  }
+  return clear;
+}
+
+double DistanceToEdges(const EdgeArrays& edges, Point2 p, bool skip_touching) {
+  double best = std::numeric_limits<double>::infinity();
+  auto visit = [&](uint32_t e) {
+    const double d = PointSegmentDistance(p, edges.edge(e));
+    if (skip_touching && d == 0.0) return;
+    best = std::min(best, d);
+  };
+  if (!edges.has_index()) {
+    for (size_t e = 0; e < edges.num_edges(); ++e) visit(static_cast<uint32_t>(e));
+    return best;
+  }
+  // Nearest boxes first; a box farther than the best distance so far (with
+  // a relative slack for the rounding of both) cannot hold a nearer edge.
+  edges.index.tree().NearestFirst([&](const Box2& b) { return PointBoxDistance(p, b); },
+                                  [&](uint32_t e, double) {
+                                    visit(e);
+                                    return best * (1.0 + 1e-9) + 1e-300;
+                                  });
+  return best;
 }
 
 EdgeIndex EdgeIndex::Build(const EdgeArrays& edges) {

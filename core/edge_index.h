@@ -58,6 +58,18 @@ inline constexpr double kIndexRelativeSlack = 1e-12;
 [[nodiscard]] bool SegmentMeetsEllipse(const Segment2& s, Point2 f1, Point2 f2,
                                        double length);
 
+// Exact distance queries over an EdgeArrays, through its index when it has
+// one (EdgeArrays::has_index) and by a scan otherwise, with the same result.
+//
+// True when every edge is at least `clearance` (> 0) from the closed segment
+// a-b (SegmentDistance in geometry.h).
+[[nodiscard]] bool SegmentClearOfEdges(const EdgeArrays& edges, Point2 a, Point2 b,
+                                       double clearance);
+// The least distance from p to an edge; with `skip_touching`, edges that hold
+// p (distance 0) are left out. +infinity when no edge counts.
+[[nodiscard]] double DistanceToEdges(const EdgeArrays& edges, Point2 p,
+                                     bool skip_touching = false);
+
 class EdgeIndex {
  public:
   // Indexes every edge of `edges` (edge i is item i).

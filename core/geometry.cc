@@ -63,6 +63,12 @@ EdgeVerdict ClassifyAgainstEdge(Point2 a, Point2 b, Point2 p) {
   return v;
 }
 
+double SegmentDistance(const Segment2& s, const Segment2& t) {
+  if (SegmentsIntersect(s, t)) return 0.0;
+  return std::min({PointSegmentDistance(s.a, t), PointSegmentDistance(s.b, t),
+                   PointSegmentDistance(t.a, s), PointSegmentDistance(t.b, s)});
+}
+
 RingSide ClassifyPoint(const Polygon2& ring, Point2 p) {
   bool inside = false;
   const size_t n = ring.points.size();

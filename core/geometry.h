@@ -45,6 +45,10 @@ struct Segment2 {
 // Exact sign tests on the inputs' doubles (no tolerance).
 [[nodiscard]] bool SegmentsIntersect(const Segment2& s, const Segment2& t);
 
+// Least distance between two closed segments: 0 when they meet, else the
+// least of the four end-to-segment distances.
+[[nodiscard]] double SegmentDistance(const Segment2& s, const Segment2& t);
+
 // A closed ring of points, either orientation; the last point joins the first.
 struct Polygon2 {
   std::vector<Point2> points;

@@ -1,7 +1,9 @@
 #include "core/scene.h"
 
 #include <algorithm>
+#include <atomic>
 #include <bit>
+#include <mutex>
 #include <unordered_map>
 #include <utility>
 
@@ -163,6 +165,12 @@ EdgeChains EdgeChains::Build(const EdgeArrays& edges) {
   return SortedSpatially(edges, c);
 }
 
+struct Scene::LazyMesh {
+  std::once_flag once;
+  std::atomic<bool> built{false};
+  NavMesh mesh;
+};
+
 Scene Scene::Build(Polygon2 workspace, std::vector<Polygon2> obstacles,
                    std::vector<Polyline2> walls) {
   Scene scene;
@@ -191,7 +199,20 @@ Scene Scene::Build(Polygon2 workspace, std::vector<Polygon2> obstacles,
   scene.edges_.chains.link.shrink_to_fit();
   scene.edges_.index = EdgeIndex::Build(scene.edges_);
   scene.obstacle_boxes_ = PackedRTree::Build(boxes);
+  scene.mesh_ = std::make_shared<LazyMesh>();
   return scene;
+}
+
+const NavMesh& Scene::nav_mesh() const {
+  std::call_once(mesh_->once, [this] {
+    mesh_->mesh = NavMesh::Build(edges_);
+    mesh_->built.store(true, std::memory_order_release);
+  });
+  return mesh_->mesh;
+}
+
+bool Scene::has_nav_mesh() const {
+  return mesh_ != nullptr && mesh_->built.load(std::memory_order_acquire);
 }
 
 size_t Scene::ObstacleOfEdge(size_t e) const {
@@ -212,7 +233,8 @@ size_t Scene::ByteSize() const {
          bytes(edges_.x) + bytes(edges_.y) + bytes(edges_.from) + bytes(edges_.to) +
          bytes(edges_.chains.vertex) + bytes(edges_.chains.link) +
          (edges_.index.ByteSize() - sizeof(EdgeIndex)) + bytes(obstacle_edge_begin_) +
-         (obstacle_boxes_.ByteSize() - sizeof(PackedRTree));
+         (obstacle_boxes_.ByteSize() - sizeof(PackedRTree)) +
+         (has_nav_mesh() ? mesh_->mesh.ByteSize() : 0);
 }
 
 }  // namespace parapath

@@ -13,10 +13,12 @@
 #define PARAPATH_CORE_SCENE_H_
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "core/edge_index.h"
 #include "core/geometry.h"
+#include "core/nav_mesh.h"
 #include "core/packed_rtree.h"
 
 namespace parapath {
@@ -100,6 +102,14 @@ class Scene {
   // A packed R-tree of the obstacles' bounding boxes (item i: obstacle i).
   [[nodiscard]] const PackedRTree& obstacle_boxes() const { return obstacle_boxes_; }
 
+  // The navigation mesh of the edges (nav_mesh.h), for chains: built on the
+  // first call (thread-safe; later calls wait for it, then share it), so a
+  // scene that never plans a chain never pays for it. Copies of a scene share
+  // one mesh. A store that bounds its bytes calls it before ByteSize, so that
+  // the mesh is counted.
+  [[nodiscard]] const NavMesh& nav_mesh() const;
+  [[nodiscard]] bool has_nav_mesh() const;
+
   // Heap footprint in bytes (every vector's capacity, the index included), for
   // caches bounded in bytes.
   [[nodiscard]] size_t ByteSize() const;
@@ -111,6 +121,8 @@ class Scene {
   EdgeArrays edges_;
   std::vector<uint32_t> obstacle_edge_begin_;  // obstacles_.size() + 1 entries.
   PackedRTree obstacle_boxes_;
+  struct LazyMesh;
+  std::shared_ptr<LazyMesh> mesh_;  // Never null once built by Build.
 };
 
 }  // namespace parapath

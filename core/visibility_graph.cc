@@ -162,6 +162,8 @@ bool VisibilityGraph::PointClear(Point2 p) const {
 
 int VisibilityGraph::SideAlong(const Node& n, Point2 dir) const {
   if (route_mode_) return 0;
+  // A wall's end: its one wedge is every direction, both sides of the wall.
+  if (n.wedge_len >= kTwoPi) return 0;
   const double rel = AngleFrom(n.wedge_lo, dir);
   const double tol = 1e-12;
   if (rel <= tol || rel >= kTwoPi - tol) return 1;    // Wedge counter-clockwise of dir.
@@ -244,9 +246,12 @@ std::optional<Route> VisibilityGraph::ShortestRoute(Point2 s, Point2 t) const {
     if (d == Point2{0.0, 0.0}) return false;
     if (a < nn && !Tangent(nodes_[a], d)) return false;
     if (b < nn && !Tangent(nodes_[b], d)) return false;
-    // A link along an edge runs on one side of it: both wedges there.
-    if (a < nn && b < nn && SideAlong(nodes_[a], d) != -SideAlong(nodes_[b], -1.0 * d)) {
-      return false;
+    // A link along an edge runs on one side of it: both wedges there (a
+    // side of 0 is either: not along an edge there, or a wall's end).
+    if (a < nn && b < nn) {
+      const int side_a = SideAlong(nodes_[a], d);
+      const int side_b = SideAlong(nodes_[b], -1.0 * d);
+      if (side_a != 0 && side_b != 0 && side_a != -side_b) return false;
     }
     return SegmentFree(pos(a), pos(b));
   };

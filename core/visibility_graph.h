@@ -88,9 +88,10 @@ class VisibilityGraph {
   // Route mode: p's exact distance to every edge is >= min_clearance_.
   [[nodiscard]] bool PointClear(Point2 p) const;
   // Bound mode: +1 when dir runs along the wedge's first edge (the wedge on
-  // its left), -1 along its last edge (on its right), 0 otherwise. A link
-  // along an edge joins only nodes on the same side of it, so that a string
-  // cannot slide along a wall of zero thickness and come out on its far side.
+  // its left), -1 along its last edge (on its right), 0 otherwise or at a
+  // wall's end (its wedge is both sides). A link along an edge joins only
+  // nodes on the same side of it, so that a string cannot slide along a wall
+  // of zero thickness and come out on its far side.
   [[nodiscard]] int SideAlong(const Node& n, Point2 dir) const;
   [[nodiscard]] bool EdgeBlocks(size_t e, Point2 a, Point2 b) const;
 

@@ -17,6 +17,7 @@ PACKAGES=(
   libgrpc++-dev libgrpc-dev protobuf-compiler-grpc libprotobuf-dev protobuf-compiler
   grpc-proto libabsl-dev
   libeigen3-dev libspdlog-dev libfmt-dev libcli11-dev
+  libcgal-dev libboost-dev  # core/nav_mesh.cc: CGAL's triangulation, header-only
   libssl-dev libcivetweb-dev
   ccache  # docker/Dockerfile's builder compiles through it (a build cache mount)
 )

@@ -47,7 +47,7 @@ EdgeArrays Arrays(const std::vector<Segment2>& segs) {
   return e;
 }
 
-double SegmentDistance(const Segment2& s, const Segment2& t) {
+double PlainSegmentDistance(const Segment2& s, const Segment2& t) {
   if (SegmentsIntersect(s, t)) return 0.0;
   return std::min({PointSegmentDistance(s.a, t), PointSegmentDistance(s.b, t),
                    PointSegmentDistance(t.a, s), PointSegmentDistance(t.b, s)});
@@ -150,7 +150,7 @@ TEST(EdgeIndex, SegmentQueryNamesEveryEdgeWithinTheDistance) {
         Collect([&](auto f) { index.ForEachNearSegment(a, b, d, f); });
     named += static_cast<int>(got.size());
     for (uint32_t i = 0; i < segs.size(); ++i) {
-      const double dist = SegmentDistance({a, b}, segs[i]);
+      const double dist = PlainSegmentDistance({a, b}, segs[i]);
       if (dist <= d) {
         ++within;
         EXPECT_TRUE(got.count(i)) << "query " << q << " misses edge " << i;
@@ -159,7 +159,7 @@ TEST(EdgeIndex, SegmentQueryNamesEveryEdgeWithinTheDistance) {
       // grown by a square of half side d, so the edge is at most d sqrt(2)
       // plus its own length from it.
       if (got.count(i)) {
-        EXPECT_LE(SegmentDistance({a, b}, segs[i]),
+        EXPECT_LE(PlainSegmentDistance({a, b}, segs[i]),
                   d * std::sqrt(2.0) + Norm(segs[i].b - segs[i].a) + 1e-9);
       }
     }
