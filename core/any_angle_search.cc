@@ -1,6 +1,7 @@
 #include "core/any_angle_search.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <limits>
 #include <queue>
@@ -13,6 +14,11 @@ namespace parapath {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// Euclidean length (sqrt of the squares: coordinates are validated to at most
+// 1e15, so the squares cannot overflow, and it is several times faster than
+// hypot).
+double Len(Point2 d) { return std::sqrt(d.x * d.x + d.y * d.y); }
 
 // +1 when c lies left of the ray a -> b, -1 right, 0 on its line.
 int Orient(Point2 a, Point2 b, Point2 c) {
@@ -43,7 +49,7 @@ Point2 Reflect(Point2 p, Point2 a, Point2 b) {
 // goal (a lower bound of every path through the interval; exact when the
 // goal lies beyond it).
 double Heuristic(Point2 root, Point2 goal, Point2 l, Point2 r) {
-  if (root == l || root == r) return Norm(goal - root);
+  if (root == l || root == r) return Len(goal - root);
   const Point2 lr = r - l;
   // The goal on root's side of the line: reflect it.
   const double side_root = Cross(lr, root - l);
@@ -54,17 +60,81 @@ double Heuristic(Point2 root, Point2 goal, Point2 l, Point2 r) {
   const Point2 rg = goal - root;
   if (Cross(lr, rg) == 0.0) {
     // All on one line: through the end nearer the root.
-    const double dl = Norm(l - root);
-    const double dr = Norm(r - root);
-    return dl < dr ? dl + Norm(goal - l) : dr + Norm(goal - r);
+    const double dl = Len(l - root);
+    const double dr = Len(r - root);
+    return dl < dr ? dl + Len(goal - l) : dr + Len(goal - r);
   }
   // Where root -> goal crosses the interval's line, as a fraction of l -> r:
   // root + s rg = l + u lr, crossed with rg.
   const double u = Cross(root - l, rg) / Cross(lr, rg);
-  if (u < 0.0) return Norm(l - root) + Norm(goal - l);
-  if (u > 1.0) return Norm(r - root) + Norm(goal - r);
-  return Norm(goal - root);
+  if (u < 0.0) return Len(l - root) + Len(goal - l);
+  if (u > 1.0) return Len(r - root) + Len(goal - r);
+  return Len(goal - root);
 }
+
+struct NodeKey {
+  int64_t root;
+  int32_t next;
+  uint64_t lx, ly, rx, ry;
+  bool operator==(const NodeKey&) const = default;
+};
+uint64_t Mix(uint64_t h) {
+  h ^= h >> 33;
+  h *= 0xFF51AFD7ED558CCDull;
+  h ^= h >> 33;
+  h *= 0xC4CEB9FE1A85EC53ull;
+  return h ^ (h >> 33);
+}
+
+// The least g seen for each node key: open addressing, linear probing.
+class SeenTable {
+ public:
+  // Records g for key; false when a g at most g + tolerance was there already.
+  bool Offer(const NodeKey& key, double g, double tolerance) {
+    if (2 * (size_ + 1) > slots_.size()) Grow();
+    size_t i = Hash(key) & (slots_.size() - 1);
+    for (;; i = (i + 1) & (slots_.size() - 1)) {
+      Slot& s = slots_[i];
+      if (!s.used) {
+        s = {key, g, true};
+        ++size_;
+        return true;
+      }
+      if (s.key == key) {
+        if (s.g <= g + tolerance) return false;
+        s.g = g;
+        return true;
+      }
+    }
+  }
+
+ private:
+  struct Slot {
+    NodeKey key;
+    double g;
+    bool used;
+  };
+  static uint64_t Hash(const NodeKey& k) {
+    uint64_t h = Mix(static_cast<uint64_t>(k.root) ^
+                     (static_cast<uint64_t>(static_cast<uint32_t>(k.next)) << 32));
+    for (uint64_t v : {k.lx, k.ly, k.rx, k.ry}) h = Mix(h ^ v);
+    return h;
+  }
+  void Grow() {
+    std::vector<Slot> old = std::move(slots_);
+    slots_.assign(std::max<size_t>(1024, 2 * old.size()), Slot{{}, 0.0, false});
+    size_ = 0;
+    for (const Slot& s : old) {
+      if (!s.used) continue;
+      size_t i = Hash(s.key) & (slots_.size() - 1);
+      while (slots_[i].used) i = (i + 1) & (slots_.size() - 1);
+      slots_[i] = s;
+      ++size_;
+    }
+  }
+  std::vector<Slot> slots_;
+  size_t size_ = 0;
+};
 
 struct Node {
   int64_t root;          // Mesh vertex, or -1 for the start.
@@ -96,7 +166,7 @@ class Search {
       const NavMesh::Triangle& tr = mesh_.triangle(tri);
       const Point2 a = mesh_.vertex(tr.v[side]);
       const Point2 b = mesh_.vertex(tr.v[(side + 1) % 3]);
-      if (Norm(b - a) < options_.min_side) return false;
+      if (Len(b - a) < options_.min_side) return false;
     }
     return true;
   }
@@ -116,6 +186,16 @@ class Search {
       if (g > best + Tolerance(g)) return;
       best = std::min(best, g);
     }
+    // The same interval, root and triangle again (ties are common on grid
+    // maps, where many paths have the same length): its successors would be
+    // the same too.
+    const NodeKey key{root,
+                      tr.neighbour[side],
+                      std::bit_cast<uint64_t>(left.x),
+                      std::bit_cast<uint64_t>(left.y),
+                      std::bit_cast<uint64_t>(right.x),
+                      std::bit_cast<uint64_t>(right.y)};
+    if (!seen_.Offer(key, g, Tolerance(g))) return;
     Node n;
     n.root = root;
     n.left = left;
@@ -128,7 +208,7 @@ class Search {
     n.f = g + Heuristic(rp, t_, left, right);
     n.parent = parent;
     pool_.push_back(n);
-    open_.push({n.f, static_cast<int32_t>(pool_.size() - 1)});
+    open_.push({n.f, -n.g, static_cast<int32_t>(pool_.size() - 1)});
   }
 
   double Tolerance(double g) const { return 1e-12 * (g + scale_); }
@@ -161,14 +241,14 @@ class Search {
     const Point2 rt = n.right;
     const bool at_t3 = l == t3;
     const bool at_t1 = rt == t1;
-    const double g_left = n.g + Norm(l - r);
-    const double g_right = n.g + Norm(rt - r);
+    const double g_left = n.g + Len(l - r);
+    const double g_right = n.g + Len(rt - r);
 
     if (r == l || r == rt || Orient(r, rt, l) == 0) {
       // The root sees the interval edge-on: the path can only go on by
       // turning at the nearer end, when that end is a vertex; from there the
       // whole triangle is visible.
-      const bool use_left = r == l || (r != rt && Norm(l - r) < Norm(rt - r));
+      const bool use_left = r == l || (r != rt && Len(l - r) < Len(rt - r));
       if (use_left ? !at_t3 : !at_t1) return;
       const int64_t v = use_left ? n.left_vertex : n.right_vertex;
       const double g = use_left ? g_left : g_right;
@@ -242,14 +322,14 @@ class Search {
         AnyAnglePath p;
         p.points = {s_, t_};
         p.vertex = {-1, -1};
-        p.length = Norm(t_ - s_);
+        p.length = Len(t_ - s_);
         return p;
       }
     }
     Start(at_s);
     uint64_t popped = 0;
     while (!open_.empty()) {
-      const int32_t k = open_.top().second;
+      const int32_t k = open_.top().index;
       open_.pop();
       if ((++popped & 1023) == 0) {
         if (absl::Status st = stop.Check(); !st.ok()) return st;
@@ -275,13 +355,13 @@ class Search {
     if (!(r == n.left) && !(r == n.right) && Orient(r, n.left, t_) > 0) {
       const bool vertex = n.left == mesh_.vertex(n.left_vertex);
       tail.push_back({n.left, vertex ? static_cast<int64_t>(n.left_vertex) : -1});
-      length += Norm(n.left - r) + Norm(t_ - n.left);
+      length += Len(n.left - r) + Len(t_ - n.left);
     } else if (!(r == n.left) && !(r == n.right) && Orient(r, n.right, t_) < 0) {
       const bool vertex = n.right == mesh_.vertex(n.right_vertex);
       tail.push_back({n.right, vertex ? static_cast<int64_t>(n.right_vertex) : -1});
-      length += Norm(n.right - r) + Norm(t_ - n.right);
+      length += Len(n.right - r) + Len(t_ - n.right);
     } else {
-      length += Norm(t_ - r);
+      length += Len(t_ - r);
     }
     // The roots back to the start.
     int64_t last = -2;
@@ -307,8 +387,19 @@ class Search {
   AnyAngleOptions options_;
   double scale_ = 0.0;
   std::vector<double> root_g_;
+  SeenTable seen_;
   std::vector<Node> pool_;
-  using Item = std::pair<double, int32_t>;
+  // Least f first; among equal f, the deepest (largest g) first, which heads
+  // for the goal when many nodes share the answer's f (nearly straight paths
+  // on grid maps).
+  struct Item {
+    double f;
+    double minus_g;
+    int32_t index;
+    bool operator>(const Item& o) const {
+      return f > o.f || (f == o.f && minus_g > o.minus_g);
+    }
+  };
   std::priority_queue<Item, std::vector<Item>, std::greater<>> open_;
 };
 

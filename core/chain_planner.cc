@@ -6,13 +6,14 @@
 #include <utility>
 #include <vector>
 
+#include "core/any_angle_search.h"
+#include "core/edge_index.h"
 #include "core/heading_kernel.h"
 #include "core/heading_planner.h"
 #include "core/path_verifier.h"
 #include "core/quadratic_bezier.h"
 #include "core/query_frame.h"
-#include "core/robot_offset.h"
-#include "core/visibility_graph.h"
+#include "core/taut_route.h"
 
 namespace parapath {
 namespace {
@@ -27,13 +28,14 @@ struct Leg {
 
 class ChainBuilder {
  public:
-  ChainBuilder(const Scene& scene, const EdgeArrays& map_edges,
-               const CurveRequirements& req, const StopToken& stop)
-      : scene_(scene), map_edges_(map_edges), req_(req), stop_(stop) {}
+  ChainBuilder(const Scene& scene, const CurveRequirements& req, const StopToken& stop)
+      : scene_(scene), req_(req), stop_(stop) {}
 
   // The leg from `from` (tangent along `dir`, unit) to `to` with control point
   // `q` = from + lambda dir: Geometry Mapping on its heading ray says whether
-  // q is clear, then the closed-form check decides.
+  // q is clear, then the closed-form check decides. The curve lies in its
+  // control triangle, so only the edges there can block q: the ray maps those
+  // (from the scene's index), and the check, against every edge, decides.
   std::optional<Leg> TryLeg(Point2 from, Point2 dir, double lambda, Point2 q, Point2 to) {
     ++mapped_;
     const QueryFrame frame = QueryFrame::Create(from, to, scene_.workspace());
@@ -41,7 +43,18 @@ class ChainBuilder {
         HeadingRay::Create(from, to, std::atan2(dir.y, dir.x), frame.r_star());
     const double mu = lambda / ray.lambda_max();
     bool clear = false;
-    const IntervalSet clear_set = ray.ClearSet(map_edges_);
+    const EdgeArrays& edges = scene_.edges();
+    EdgeArrays near;
+    auto take = [&](uint32_t e) {
+      const Segment2 s = edges.edge(e);
+      near.AppendSegment(s.a, s.b);
+    };
+    if (edges.has_index()) {
+      edges.index.ForEachInTriangle(from, q, to, take);
+    } else {
+      for (size_t e = 0; e < edges.num_edges(); ++e) take(static_cast<uint32_t>(e));
+    }
+    const IntervalSet clear_set = ray.ClearSet(near);
     for (const Interval& iv : clear_set.intervals()) {
       if (iv.lo < mu && mu < iv.hi) clear = true;
     }
@@ -127,7 +140,6 @@ class ChainBuilder {
 
  private:
   const Scene& scene_;
-  const EdgeArrays& map_edges_;
   CurveRequirements req_;
   const StopToken& stop_;
   int mapped_ = 0;
@@ -246,14 +258,6 @@ bool LegsForRoute(ChainBuilder* b, const std::vector<Point2>& route,
   return true;
 }
 
-double EndpointClearance(const EdgeArrays& edges, Point2 p) {
-  double c = kInf;
-  for (size_t i = 0; i < edges.num_edges(); ++i) {
-    c = std::min(c, PointSegmentDistance(p, edges.edge(i)));
-  }
-  return c;
-}
-
 }  // namespace
 
 absl::StatusOr<ChainResult> PlanChain(const Scene& scene, Point2 start, Point2 goal,
@@ -261,32 +265,44 @@ absl::StatusOr<ChainResult> PlanChain(const Scene& scene, Point2 start, Point2 g
   ChainResult result;
   const EdgeArrays& edges = scene.edges();
   const QueryFrame frame = QueryFrame::Create(start, goal, scene.workspace());
-  const VisibilityGraph bound_graph = VisibilityGraph::Build(edges, 0.0, 0.0);
-  const std::optional<Route> bound = bound_graph.ShortestRoute(start, goal);
-  if (!bound) return result;
+  const NavMesh& mesh = scene.nav_mesh();
+  absl::StatusOr<std::optional<AnyAnglePath>> bound =
+      ShortestMeshPath(mesh, edges, start, goal, AnyAngleOptions(), stop);
+  if (!bound.ok()) return bound.status();
+  if (!bound->has_value()) return result;
   result.connected = true;
-  result.lower_bound = bound->length;
-  if (absl::Status s = stop.Check(); !s.ok()) return s;
+  result.lower_bound = (*bound)->length;
+  result.nodes_expanded = (*bound)->nodes_expanded;
 
   const double r = options.robot_radius;
-  EdgeArrays grown;
-  if (r > 0.0) grown = GrowEdges(edges, r);
-  const EdgeArrays& map_edges = r > 0.0 ? grown : edges;
+  // The string for the robot: passages narrower than its diameter are closed
+  // (a triangle side shorter than 2 r has both ends on edges, and a disc
+  // crossing it would come within r of one of them).
+  std::optional<AnyAnglePath> taut = **bound;
+  if (r > 0.0) {
+    AnyAngleOptions robot;
+    robot.min_side = 2.0 * r;
+    absl::StatusOr<std::optional<AnyAnglePath>> narrow =
+        ShortestMeshPath(mesh, edges, start, goal, robot, stop);
+    if (!narrow.ok()) return narrow.status();
+    taut = *std::move(narrow);
+    if (!taut.has_value()) return result;
+    result.nodes_expanded += taut->nodes_expanded;
+  }
   const CurveRequirements req{RequiredClearance(r, frame.r_star()),
                               options.max_curvature};
-  ChainBuilder builder(scene, map_edges, req, stop);
-  const double spare =
-      std::min(EndpointClearance(edges, start), EndpointClearance(edges, goal)) - r;
-  double margin = std::min(0.01 * frame.r_star(), 64.0 * spare);
+  ChainBuilder builder(scene, req, stop);
+  TautRouteOptions route_options;
+  route_options.radius = r;
   // A chain that wraps around an arc of radius c bends about 1 / c (pi / 4
   // arc spacing: 1 / (c cos^2(pi / 8))): make c = 1.25 / max_curvature.
   if (options.max_curvature.has_value()) {
-    margin = std::max(margin, 1.25 / *options.max_curvature - r);
+    route_options.min_margin = std::max(0.0, 1.25 / *options.max_curvature - r);
   }
-  for (int attempt = 0; attempt < 3; ++attempt, margin /= 16.0) {
+  for (int attempt = 0; attempt < 3; ++attempt, route_options.margin_scale /= 16.0) {
     if (absl::Status s = stop.Check(); !s.ok()) return s;
-    const VisibilityGraph graph = VisibilityGraph::Build(edges, r, margin);
-    const std::optional<Route> route = graph.ShortestRoute(start, goal);
+    const std::optional<Route> route =
+        RouteAroundTautPath(edges, taut->points, route_options);
     if (!route) continue;
     std::vector<Leg> legs;
     if (!LegsForRoute(&builder, route->points, options, &legs)) continue;

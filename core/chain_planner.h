@@ -4,26 +4,37 @@
 // every joint W_i the neighbouring control points Q_i, W_i, Q_{i+1} are
 // collinear with W_i between them, so the tangent direction is continuous.
 //
-// The route (visibility_graph.h):
-//  1. The bound: the shortest path of the visibility graph over the scene's
-//     convex corners (bound mode) is a lower bound on the length of any free
-//     path from S to T. No route there means S and T lie in different free
-//     regions: no chain.
-//  2. The route: the same graph with its corners pushed out by the robot
-//     radius plus a margin (route mode): a free polyline S, P1, ..., Pk, T.
-//     The margin starts at 1% of R* (and at most 64x the endpoints' spare
-//     clearance; with max_curvature at least 1.25 / max_curvature - radius,
-//     so that wrapping around a corner bends less than the bound) and is cut
-//     by 16 when no route or no chain is found, twice.
+// The route:
+//  1. The bound: the shortest path from S to T among the scene's edges, by an
+//     exact any-angle search on the scene's navigation mesh (Polyanya,
+//     any_angle_search.h; the mesh is built once per scene, nav_mesh.h). Its
+//     length is a lower bound on the length of any free path from S to T
+//     (stats.route_lower_bound is this true shortest-path length). No path
+//     means S and T lie in different free regions: no chain. The search's
+//     work follows the part of the map whose lower bounds are below the
+//     answer, not the whole scene.
+//  2. The string for the robot: the same search with the passages narrower
+//     than the robot's diameter closed (radius 0: the bound's path).
+//  3. The route (taut_route.h): the string's corners pushed out by the robot
+//     radius plus a margin that follows the free space around each corner
+//     (half of what is left to the nearest other edge, at most 10% of the
+//     string's segments beside it; with max_curvature at least
+//     1.25 / max_curvature - radius, so that wrapping around a corner bends
+//     less than the bound), on arcs whose points and links keep an exact
+//     clearance checked through the scene's index: a free polyline S, P1,
+//     ..., Pk, T. Margins that do not fit are cut locally; when the route or
+//     its legs still fail, every margin is cut by 16, twice.
 // The legs: corner i gets the leg (P_i - d_in a_in, P_i, P_i + d_out a_out),
 // a_in and a_out the unit directions of the route before and after P_i, with
 // d_in = d_out (a lopsided leg bends hard at its short end) at most half of
 // the route segments they sit on (all of the first and last segments). The leg's start
 // heading is a_in, fixed by the leg before (which ends along a_in), and it is found by
-// Geometry Mapping on its heading ray (heading_kernel.h, on edges grown by the robot
-// radius): the control point at the corner (lambda = d_in) must be clear in the ray's
-// exact clear set, then the leg is verified in closed form (clearance >=
-// RequiredClearance, curvature <= max_curvature). When it is not, the leg is split: d_in
+// Geometry Mapping on its heading ray (heading_kernel.h, on the edges that meet the
+// leg's control triangle, from the scene's index: no other edge can touch the curve):
+// the control point at the corner (lambda = d_in) must be clear in the ray's exact
+// clear set, then the leg is verified in closed form against every edge (CheckCurve:
+// clearance >= RequiredClearance, which holds the robot radius exactly, and curvature
+// <= max_curvature). When it is not, the leg is split: d_in
 // and d_out are halved (down to kMinCornerFraction of their maximum), which pulls it onto
 // the route, which is free. Between two corner legs a straight leg along the route
 // (control point at its middle) fills any gap. Long legs cut corners most, so the largest
@@ -44,6 +55,7 @@
 #ifndef PARAPATH_CORE_CHAIN_PLANNER_H_
 #define PARAPATH_CORE_CHAIN_PLANNER_H_
 
+#include <cstdint>
 #include <optional>
 
 #include "absl/status/statusor.h"
@@ -57,8 +69,11 @@ inline constexpr double kMinCornerFraction = 1.0 / 4096.0;
 
 struct ChainResult {
   std::optional<PlannedPath> path;  // Set when a chain was found (segments set).
-  double lower_bound = 0.0;         // Visibility-graph bound; 0 when unreachable.
-  bool connected = false;           // S and T lie in one free region (bound graph).
+  // The length of the shortest free path from S to T (the any-angle search's
+  // answer, a lower bound on every free path); 0 when unreachable.
+  double lower_bound = 0.0;
+  bool connected = false;       // S and T lie in one free region.
+  uint64_t nodes_expanded = 0;  // Search nodes of the any-angle searches.
 };
 
 // REQUIRES: ValidateQuery passed for these options.

@@ -8,8 +8,8 @@
 //
 // The margin of a corner follows the free space around it: half of what is
 // left between the robot's radius and the nearest edge that does not touch
-// the corner, and at most a quarter of the string's segments beside it (so
-// that an open field does not make a long detour), times `margin_scale`;
+// the corner, and at most 10% of the string's segments beside it (so that an
+// open field does not make a long detour), times `margin_scale`;
 // with a curvature bound, at least min_margin. Links from S and T keep half
 // of the endpoint's spare clearance instead (their own clearance bounds
 // theirs). A point or link that fails its clearance has its corners'
@@ -25,9 +25,18 @@
 
 #include "core/geometry.h"
 #include "core/scene.h"
-#include "core/visibility_graph.h"
 
 namespace parapath {
+
+struct Route {
+  std::vector<Point2> points;  // S, corners..., T.
+  double length = 0.0;         // World units.
+};
+
+// The clearance a route's points and links keep around a corner of margin m.
+[[nodiscard]] inline double RouteClearance(double radius, double margin) {
+  return radius + margin / 8.0;
+}
 
 struct TautRouteOptions {
   double radius = 0.0;        // Robot radius, >= 0.

@@ -1,5 +1,8 @@
-// A visibility graph over the convex corners of a scene's edges, for routing
-// chains of parabolas (chain_planner.h) and for a lower bound on their length.
+// A visibility graph over the convex corners of a scene's edges: the exact
+// shortest path over them (bound mode), the reference that any_angle_search
+// is tested against, and a route around pushed-out corners (route mode). It
+// costs O(corners^2) link tests and is no longer used by the planner
+// (chain_planner.h routes on the navigation mesh).
 //
 // The scene is a soup of closed segments (workspace ring, obstacle rings,
 // walls; cross-sections of meshes include interior edges). At every distinct
@@ -33,13 +36,9 @@
 
 #include "core/geometry.h"
 #include "core/scene.h"
+#include "core/taut_route.h"
 
 namespace parapath {
-
-struct Route {
-  std::vector<Point2> points;  // S, corners..., T.
-  double length = 0.0;         // World units.
-};
 
 class VisibilityGraph {
  public:
@@ -52,7 +51,7 @@ class VisibilityGraph {
   [[nodiscard]] static VisibilityGraph Build(const EdgeArrays& edges, double radius,
                                              double margin);
   [[nodiscard]] static double RouteClearance(double radius, double margin) {
-    return radius + margin / 8.0;
+    return parapath::RouteClearance(radius, margin);
   }
 
   [[nodiscard]] size_t num_nodes() const { return nodes_.size(); }

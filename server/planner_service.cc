@@ -567,6 +567,9 @@ grpc::ServerUnaryReactor* PlannerService::PutScene(grpc::CallbackServerContext* 
     if (!scene.ok()) return scene.status();
     c->record().edges = scene->num_edges();
     auto stored = std::make_shared<const Scene>(*std::move(scene));
+    // A stored scene keeps the navigation mesh its chains route on; build it
+    // now, so that the store's byte budget counts it.
+    static_cast<void>(stored->nav_mesh());
     std::string id = SceneId(request->scene());
     const size_t bytes = stored->ByteSize() + id.size();
     const size_t edges = stored->num_edges();

@@ -11,9 +11,10 @@
 //
 // Each query runs Plan() once with allow_chain (SHORTEST on the full CPS,
 // then the chain when no single parabola fits) on a pool of T threads
-// (default 1). Columns: the whole Plan's wall time, stats.chain_seconds (the
-// chain alone), the status, the chain's length, stats.route_lower_bound and
-// the number of legs.
+// (default 1). The scene's navigation mesh is built first, as a stored scene
+// has it, and its build time is printed on its own. Columns: the whole Plan's wall time,
+// stats.chain_seconds (the chain alone), the status, the chain's length,
+// stats.route_lower_bound and the number of legs.
 
 #include <algorithm>
 #include <chrono>
@@ -74,6 +75,20 @@ const char* StatusName(PlanStatus s) {
 void RunScene(const std::string& name, const Scene& scene,
               const std::vector<big_scenes::Query>& queries, double radius,
               ThreadPool* pool, std::vector<Row>* rows) {
+#if __has_include("core/nav_mesh.h")
+  // A stored scene keeps its navigation mesh (the server builds it when the
+  // scene is stored); build it before timing the queries. (The same program
+  // builds against older trees without one, for before/after figures.)
+  const auto m0 = std::chrono::steady_clock::now();
+  const NavMesh& mesh = scene.nav_mesh();
+  std::printf(
+      "%-20s %zu edges: navigation mesh %zu triangles, built in %.1f ms; scene %zu "
+      "bytes (%.1f per edge)\n",
+      name.c_str(), scene.num_edges(), mesh.num_triangles(),
+      1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - m0).count(),
+      scene.ByteSize(),
+      static_cast<double>(scene.ByteSize()) / static_cast<double>(scene.num_edges()));
+#endif
   PlanOptions options;
   options.allow_chain = true;
   options.robot_radius = radius;
