@@ -158,12 +158,11 @@ absl::StatusOr<PlanResult> PlanWithHeadings(const Scene& scene, Point2 start, Po
   const double heading =
       from_start ? *options.start_heading : *options.goal_heading + std::numbers::pi;
   const HeadingRay ray = HeadingRay::Create(from, to, heading, frame.r_star());
-  const IntervalSet clear = options.robot_radius > 0.0
-                                ? ray.ClearSet(GrowEdges(edges, options.robot_radius))
-                                : ray.ClearSet(edges);
-  result.stats.kernel_edges = options.robot_radius > 0.0
-                                  ? kGrownEdgesPerEdge * edges.num_edges()
-                                  : edges.num_edges();
+  const EdgeArrays grown =
+      options.robot_radius > 0.0 ? GrowEdges(edges, options.robot_radius) : EdgeArrays();
+  const EdgeArrays& kernel_edges = options.robot_radius > 0.0 ? grown : edges;
+  const IntervalSet clear = ray.ClearSet(kernel_edges);
+  result.stats.kernel_edges = kernel_edges.num_edges();
   result.stats.clear_fraction = clear.Measure();
   result.stats.map_seconds = SecondsSince(t0);
   if (absl::Status s = stop.Check(); !s.ok()) return s;

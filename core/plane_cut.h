@@ -25,9 +25,9 @@
 //
 // With a robot radius r > 0 each triangle within r of the plane is clipped to
 // the slab |n . (P - C)| <= r, projected onto the plane and its outline grown
-// by r into octagons (robot_offset.h). A point X of the plane within r of the
-// triangle is within r of that projection, so a curve of the plane touching
-// no octagon (and not inside the projection, which S cannot be) keeps 3D
+// by r (robot_offset.h). A point X of the plane within r of the triangle is
+// within r of that projection, so a curve of the plane touching no grown edge
+// (and not inside the projection, which S cannot be) keeps 3D
 // distance > r from the triangle. The workspace section is that of the box
 // shrunk by r.
 //

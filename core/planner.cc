@@ -148,7 +148,7 @@ absl::StatusOr<std::variant<PlanResult, Cps>> FirstFound(const Scene& scene, Poi
   result.stats.slices_mapped = ff->slices_mapped;
   result.stats.scene_edges = edges.num_edges();
   result.stats.kernel_edges = options.robot_radius > 0.0
-                                  ? kGrownEdgesPerEdge * edges.num_edges()
+                                  ? GrownEdgeCount(edges, options.robot_radius)
                                   : edges.num_edges();
   result.stats.clear_fraction = result.cps.theta_slices() == options.theta_slices
                                     ? result.cps.ClearFraction()
@@ -189,7 +189,7 @@ absl::StatusOr<PlanResult> PlanParabola(const Scene& scene, Point2 start, Point2
   result.stats.slices_mapped = options.theta_slices;
   result.stats.scene_edges = edges.num_edges();
   result.stats.kernel_edges = options.robot_radius > 0.0
-                                  ? kGrownEdgesPerEdge * edges.num_edges()
+                                  ? GrownEdgeCount(edges, options.robot_radius)
                                   : edges.num_edges();
   result.stats.clear_fraction = result.cps.ClearFraction();
   result.stats.map_seconds = SecondsSince(t0);

@@ -104,7 +104,7 @@ struct PlanStats {
   // with a heading (0: no CPS slices).
   uint32_t slices_mapped = 0;
   size_t scene_edges = 0;   // Edges of the scene as given.
-  size_t kernel_edges = 0;  // Edges mapped (8x scene_edges with a robot radius).
+  size_t kernel_edges = 0;  // Edges mapped (GrowEdges of them with a robot radius).
   // Over the slices mapped (kFirstFound stopped early: those it mapped).
   double clear_fraction = 0.0;
   uint32_t candidates_checked = 0;

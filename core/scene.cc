@@ -7,6 +7,8 @@
 #include <unordered_map>
 #include <utility>
 
+#include "core/robot_offset.h"
+
 namespace parapath {
 
 void EdgeArrays::AppendRing(const std::vector<Point2>& points) {
@@ -199,6 +201,7 @@ Scene Scene::Build(Polygon2 workspace, std::vector<Polygon2> obstacles,
   scene.edges_.chains.link.shrink_to_fit();
   scene.edges_.index = EdgeIndex::Build(scene.edges_);
   scene.obstacle_boxes_ = PackedRTree::Build(boxes);
+  scene.edges_.free_sides = FreeSides(scene);
   scene.mesh_ = std::make_shared<LazyMesh>();
   return scene;
 }
@@ -232,7 +235,8 @@ size_t Scene::ByteSize() const {
   return sizeof(Scene) + points * sizeof(Point2) + bytes(obstacles_) + bytes(walls_) +
          bytes(edges_.x) + bytes(edges_.y) + bytes(edges_.from) + bytes(edges_.to) +
          bytes(edges_.chains.vertex) + bytes(edges_.chains.link) +
-         (edges_.index.ByteSize() - sizeof(EdgeIndex)) + bytes(obstacle_edge_begin_) +
+         bytes(edges_.free_sides) + (edges_.index.ByteSize() - sizeof(EdgeIndex)) +
+         bytes(obstacle_edge_begin_) +
          (obstacle_boxes_.ByteSize() - sizeof(PackedRTree)) +
          (has_nav_mesh() ? mesh_->mesh.ByteSize() : 0);
 }

@@ -75,6 +75,12 @@ struct EdgeArrays {
   [[nodiscard]] bool has_index() const {
     return !index.empty() && index.size() == num_edges();
   }
+
+  // Optional, per edge: the sides of it that a start point can reach
+  // (robot_offset.h: kLeftSide | kRightSide, from FreeSides, set by
+  // Scene::Build), so that GrowEdges offsets only those. Empty: both sides of
+  // every edge.
+  std::vector<uint8_t> free_sides;
 };
 
 class Scene {

@@ -172,10 +172,11 @@ inline Scene LocalAndFar(size_t far_edges) {
 }
 
 // `count` queries with both ends free (ValidateEndpoint with `radius`) drawn
-// uniformly from the box [x0, x1] x [y0, y1], ends at least `min_length`
-// apart.
+// uniformly from the workspace's box, ends at least `min_length` and at most
+// `max_length` apart.
 inline std::vector<Query> RandomQueries(const Scene& scene, int count, uint32_t seed,
-                                        double min_length, double radius = 0.0) {
+                                        double min_length, double radius = 0.0,
+                                        double max_length = 1e300) {
   Rng rng(seed);
   double x0 = scene.workspace().points[0].x;
   double x1 = x0;
@@ -197,7 +198,8 @@ inline std::vector<Query> RandomQueries(const Scene& scene, int count, uint32_t 
   while (static_cast<int>(out.size()) < count) {
     const Point2 s = free_point();
     const Point2 t = free_point();
-    if (Norm(t - s) >= min_length) out.push_back({s, t});
+    const double length = Norm(t - s);
+    if (length >= min_length && length <= max_length) out.push_back({s, t});
   }
   return out;
 }

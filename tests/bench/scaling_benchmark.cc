@@ -15,8 +15,8 @@
 //                     parabola: the full CPS, then the chain), one thread;
 //                     counter chain_ms is stats.chain_seconds.
 //   BM_Radius/<r_mm>  Plan, SHORTEST, on Blobs(17) (about 7k staircase edges,
-//                     cells of 0.05): 8 fixed queries in turn, robot_radius
-//                     r_mm / 1000; counter kernel_edges.
+//                     cells of 0.05): 8 fixed queries 0.5-1.5 apart in turn,
+//                     robot_radius r_mm / 1000; counter kernel_edges.
 //
 // Run: build/tests/scaling_benchmark [--benchmark_filter=...]
 //      [--benchmark_out=FILE --benchmark_out_format=csv]
@@ -113,7 +113,7 @@ void BM_Radius(benchmark::State& state) {
   static const Scene* scene = new Scene(big_scenes::Blobs(17, 3));
   static const std::vector<big_scenes::Query>* queries =
       new std::vector<big_scenes::Query>(
-          big_scenes::RandomQueries(*scene, 8, 17, 2.0, 0.3));
+          big_scenes::RandomQueries(*scene, 8, 17, 0.5, 0.3, 1.5));
   PlanOptions options;
   options.robot_radius = static_cast<double>(state.range(0)) / 1000.0;
   size_t i = 0;

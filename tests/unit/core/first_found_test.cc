@@ -311,7 +311,7 @@ TEST(FirstFound, RobotRadiusGivesClearanceAtLeastTheRadius) {
     ASSERT_TRUE(res.ok()) << res.status();
     ASSERT_EQ(res->status, PlanStatus::kFound);
     EXPECT_GE(res->path->clearance, r);
-    EXPECT_EQ(res->stats.kernel_edges, kGrownEdgesPerEdge * scene.edges().num_edges());
+    EXPECT_EQ(res->stats.kernel_edges, GrowEdges(scene.edges(), r).num_edges());
     ExpectVerified(scene, *res->path);
   }
 }

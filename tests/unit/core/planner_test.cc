@@ -13,6 +13,7 @@
 
 #include "core/path_selection.h"
 #include "core/quadratic_bezier.h"
+#include "core/robot_offset.h"
 #include "gtest/gtest.h"
 #include "tests/unit/core/sampled_path_check.h"
 
@@ -158,7 +159,7 @@ TEST(Planner, RobotRadiusIsKept) {
     ASSERT_TRUE(r.ok()) << r.status();
     ASSERT_EQ(r->status, PlanStatus::kFound);
     EXPECT_GE(r->path->clearance, radius);
-    EXPECT_EQ(r->stats.kernel_edges, 8 * r->stats.scene_edges);
+    EXPECT_EQ(r->stats.kernel_edges, GrowEdges(scene.edges(), radius).num_edges());
     ExpectFreeBySampling(scene, *r->path);
   }
 }
