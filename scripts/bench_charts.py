@@ -12,7 +12,10 @@ Inputs (each written from a benchmark program's output, see docs/benchmarks.md):
     docs/bench/brute_force.csv     build/tests/brute_force_comparison, per world
     docs/bench/ompl_comparison.csv build/tests/ompl_comparison --csv
     docs/bench/service.csv         parapath_loadgen, before and after
-Outputs: docs/images/bench_*.svg. Prints the cost model's fitted slopes.
+    docs/bench/scaling_before.csv  build/tests/scaling_benchmark --benchmark_out=...
+    docs/bench/scaling_after.csv     --benchmark_out_format=csv, before and after
+Outputs: docs/images/bench_*.svg. Prints the fitted log-log slopes of the cost
+model and of the scaling benchmark.
 """
 
 import csv
@@ -307,7 +310,96 @@ def service_chart():
                  "calls / s", log=True, fmt="{:.0f}")
 
 
+def read_gbench(name):
+    """Google Benchmark's CSV output (rows after the header line that starts
+    with "name"): {benchmark: [(edges, cpu ms)]} for the scaling benchmarks."""
+    path = os.path.join(BENCH, name)
+    if not os.path.exists(path):
+        return None
+    with open(path, newline="") as f:
+        lines = f.read().splitlines()
+    start = next(i for i, ln in enumerate(lines) if ln.startswith("name,"))
+    out = {}
+    scale = {"ns": 1e-6, "us": 1e-3, "ms": 1.0, "s": 1e3}
+    for r in csv.DictReader(lines[start:]):
+        name = r["name"].strip('"').split("::")[-1]
+        if "/" not in name or r.get("error_occurred") == "true":
+            continue
+        bench, arg = name.split("/")[:2]
+        if bench not in ("BM_Validate", "BM_Verify", "BM_Shortest", "BM_Chain"):
+            continue
+        if "_" in arg:  # aggregates (_mean, _median, ...): keep the median
+            arg, agg = arg.split("_", 1)
+            if agg != "median":
+                continue
+        edges = float(r["edges"]) if r.get("edges") else float(arg)
+        ms = float(r["cpu_time"]) * scale[r["time_unit"]]
+        out.setdefault(bench, []).append((edges, ms))
+    return out
+
+
+def fit_slope(pts):
+    if len(pts) < 2:
+        return float("nan")
+    xs = [math.log10(e) for e, _ in pts]
+    ys = [math.log10(t) for _, t in pts]
+    mx, my = sum(xs) / len(xs), sum(ys) / len(ys)
+    return sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / sum((x - mx) ** 2 for x in xs)
+
+
+def scaling_chart():
+    before = read_gbench("scaling_before.csv") or {}
+    after = read_gbench("scaling_after.csv")
+    if not after:
+        return
+    names = {"BM_Validate": "validate S", "BM_Verify": "verify a curve",
+             "BM_Shortest": "SHORTEST plan", "BM_Chain": "chain plan (allow_chain)"}
+    series = []
+    for ci, bench in enumerate(["BM_Validate", "BM_Verify", "BM_Shortest", "BM_Chain"]):
+        for version, data, dash in (("before", before, "5 4"), ("after", after, "")):
+            pts = sorted(data.get(bench, []))
+            if pts:
+                series.append((bench, version, pts, COLORS[ci], dash))
+    all_pts = [p for s in series for p in s[2]]
+    xs = [math.log10(e) for e, _ in all_pts]
+    ys = [math.log10(t) for _, t in all_pts]
+    width, height = 760, 480
+    left, right, top, bottom = 80, 250, 40, 60
+    svg = Svg(width, height, "A fixed local query as the scene grows (CPU time, one thread)")
+    x_lo, x_hi = 10 ** math.floor(min(xs)), 10 ** math.ceil(max(xs))
+    y_lo, y_hi = 10 ** math.floor(min(ys)), 10 ** math.ceil(max(ys))
+
+    def px(v):
+        return left + (math.log10(v) - math.log10(x_lo)) / (
+            math.log10(x_hi) - math.log10(x_lo)) * (width - left - right)
+
+    def py(v):
+        return top + (1 - (math.log10(v) - math.log10(y_lo)) /
+                      (math.log10(y_hi) - math.log10(y_lo))) * (height - top - bottom)
+
+    for k in range(int(math.log10(x_lo)), int(math.log10(x_hi)) + 1):
+        svg.line(px(10 ** k), top, px(10 ** k), height - bottom, "#e0e0e0")
+        svg.text(px(10 ** k), height - bottom + 16, f"1e{k}", "middle")
+    for k in range(int(math.log10(y_lo)), int(math.log10(y_hi)) + 1):
+        svg.line(left, py(10 ** k), width - right, py(10 ** k), "#e0e0e0")
+        svg.text(left - 6, py(10 ** k) + 4, f"1e{k} ms", "end")
+    svg.text((left + width - right) / 2, height - 20, "scene edges", "middle")
+    for si, (bench, version, pts, color, dash) in enumerate(series):
+        for (e0, t0), (e1, t1) in zip(pts, pts[1:]):
+            svg.line(px(e0), py(t0), px(e1), py(t1), color, 2, dash)
+        for e, t in pts:
+            svg.add(f'<circle cx="{px(e):.1f}" cy="{py(t):.1f}" r="3" fill="{color}"/>')
+        slope = fit_slope(pts)
+        print(f"scaling {bench} {version}: slope {slope:.3f} over {len(pts)} sizes")
+        y = top + 10 + 18 * si
+        svg.line(width - right + 12, y, width - right + 36, y, color, 2, dash)
+        svg.text(width - right + 42, y + 4, f"{names[bench]}, {version}: slope {slope:.2f}")
+    svg.text(width - right + 12, top + 24 + 18 * len(series), "(dashed: before)")
+    svg.save("bench_scaling.svg")
+
+
 def main():
+    scaling_chart()
     kernel_chart()
     cost_model_chart()
     brute_force_chart()

@@ -18,6 +18,10 @@
 //                     cells of 0.05): 8 fixed queries 0.5-1.5 apart in turn,
 //                     robot_radius r_mm / 1000; counter kernel_edges.
 //
+// Counters: edges, scene_bytes_per_edge (Scene::ByteSize / edges, the index
+// and the navigation mesh included), index_bytes_per_edge and
+// mesh_bytes_per_edge.
+//
 // Run: build/tests/scaling_benchmark [--benchmark_filter=...]
 //      [--benchmark_out=FILE --benchmark_out_format=csv]
 
@@ -39,12 +43,32 @@ namespace {
 const Scene& ScalingScene(size_t far_edges) {
   static std::map<size_t, std::unique_ptr<Scene>> cache;
   auto& s = cache[far_edges];
-  if (!s) s = std::make_unique<Scene>(big_scenes::LocalAndFar(far_edges));
+  if (!s) {
+    s = std::make_unique<Scene>(big_scenes::LocalAndFar(far_edges));
+#if __has_include("core/nav_mesh.h")
+    // A stored scene keeps its navigation mesh (PutScene builds it): build it
+    // here, outside the timed loops. (The program also builds against trees
+    // from before the mesh, for the before/after figures.)
+    static_cast<void>(s->nav_mesh());
+#endif
+  }
   return *s;
 }
 
 void SetEdges(benchmark::State& state, const Scene& scene) {
   state.counters["edges"] = static_cast<double>(scene.num_edges());
+  state.counters["scene_bytes_per_edge"] =
+      static_cast<double>(scene.ByteSize()) / static_cast<double>(scene.num_edges());
+#if __has_include("core/edge_index.h")
+  state.counters["index_bytes_per_edge"] =
+      static_cast<double>(scene.edges().index.ByteSize()) /
+      static_cast<double>(scene.num_edges());
+#endif
+#if __has_include("core/nav_mesh.h")
+  state.counters["mesh_bytes_per_edge"] =
+      static_cast<double>(scene.nav_mesh().ByteSize()) /
+      static_cast<double>(scene.num_edges());
+#endif
 }
 
 void BM_Validate(benchmark::State& state) {
