@@ -1,10 +1,12 @@
 # parapath_core: the Geometry Mapping library. No gRPC, protobuf or logging.
 add_library(parapath_core
+  any_angle_search.cc
   chain_planner.cc
   blocker_bound.cc
   cps.cc
   cps_mapper.cc
   ellipse_filter.cc
+  edge_index.cc
   curvature_bound.cc
   first_found.cc
   geometry.cc
@@ -14,6 +16,8 @@ add_library(parapath_core
   interval_set.cc
   lazy_shortest3.cc
   lazy_shortest.cc
+  nav_mesh.cc
+  packed_rtree.cc
   path_selection.cc
   path_verifier.cc
   path_verifier3.cc
@@ -29,6 +33,7 @@ add_library(parapath_core
   scene_validation.cc
   shortest_merge.cc
   slice_kernel.cc
+  taut_route.cc
   thread_pool.cc
   triangle_bvh.cc
   visibility_graph.cc
@@ -46,3 +51,10 @@ set_source_files_properties(slice_kernel.cc PROPERTIES COMPILE_OPTIONS "-ffp-con
 # file readers (parapath_io).
 add_subdirectory(map)
 add_subdirectory(io)
+# The navigation mesh is CGAL's constrained Delaunay triangulation, header-only
+# (Debian libcgal-dev): its exact fallback uses Boost.Multiprecision instead of
+# GMP, so core links no new library. CGAL's interval filters need the rounding
+# mode respected (-frounding-math).
+set_source_files_properties(nav_mesh.cc PROPERTIES
+  COMPILE_DEFINITIONS "CGAL_DISABLE_GMP=1"
+  COMPILE_OPTIONS "-frounding-math")

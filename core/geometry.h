@@ -45,6 +45,10 @@ struct Segment2 {
 // Exact sign tests on the inputs' doubles (no tolerance).
 [[nodiscard]] bool SegmentsIntersect(const Segment2& s, const Segment2& t);
 
+// Least distance between two closed segments: 0 when they meet, else the
+// least of the four end-to-segment distances.
+[[nodiscard]] double SegmentDistance(const Segment2& s, const Segment2& t);
+
 // A closed ring of points, either orientation; the last point joins the first.
 struct Polygon2 {
   std::vector<Point2> points;
@@ -70,6 +74,16 @@ enum class RingSide { kInside, kOutside, kOnBoundary };
 
 // Classifies p against the ring. kOnBoundary when p lies on an edge exactly.
 [[nodiscard]] RingSide ClassifyPoint(const Polygon2& ring, Point2 p);
+
+// One edge a -> b of a ring, as ClassifyPoint sees it (the ring's verdict is
+// kOnBoundary when some edge has p on it, else kInside when an odd number of
+// edges cross the ray from p towards +x). An edge that does neither has p.y
+// outside its closed y-range or lies wholly left of p.
+struct EdgeVerdict {
+  bool on_edge = false;
+  bool crosses = false;
+};
+[[nodiscard]] EdgeVerdict ClassifyAgainstEdge(Point2 a, Point2 b, Point2 p);
 
 // Signed area (positive for counter-clockwise rings).
 [[nodiscard]] double SignedArea(const Polygon2& ring);

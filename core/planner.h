@@ -129,7 +129,7 @@ struct PlanStats {
   // ellipse (lazy_shortest.h).
   uint32_t slices_mapped = 0;
   size_t scene_edges = 0;   // Edges of the scene as given.
-  size_t kernel_edges = 0;  // Edges mapped (8x scene_edges with a robot radius).
+  size_t kernel_edges = 0;  // Edges mapped (GrowEdges of them with a robot radius).
   // The kernel's work: the sum over slice mappings of the edges mapped
   // (theta_slices x kernel_edges for a full CPS).
   uint64_t edge_slices_mapped = 0;

@@ -1,9 +1,13 @@
 #include "core/scene.h"
 
 #include <algorithm>
+#include <atomic>
 #include <bit>
+#include <mutex>
 #include <unordered_map>
 #include <utility>
+
+#include "core/robot_offset.h"
 
 namespace parapath {
 
@@ -163,6 +167,12 @@ EdgeChains EdgeChains::Build(const EdgeArrays& edges) {
   return SortedSpatially(edges, c);
 }
 
+struct Scene::LazyMesh {
+  std::once_flag once;
+  std::atomic<bool> built{false};
+  NavMesh mesh;
+};
+
 Scene Scene::Build(Polygon2 workspace, std::vector<Polygon2> obstacles,
                    std::vector<Polyline2> walls) {
   Scene scene;
@@ -170,21 +180,65 @@ Scene Scene::Build(Polygon2 workspace, std::vector<Polygon2> obstacles,
   scene.obstacles_ = std::move(obstacles);
   scene.walls_ = std::move(walls);
   scene.edges_.AppendRing(scene.workspace_.points);
-  for (const Polygon2& o : scene.obstacles_) scene.edges_.AppendRing(o.points);
+  std::vector<Box2> boxes;
+  boxes.reserve(scene.obstacles_.size());
+  scene.obstacle_edge_begin_.reserve(scene.obstacles_.size() + 1);
+  for (const Polygon2& o : scene.obstacles_) {
+    scene.obstacle_edge_begin_.push_back(static_cast<uint32_t>(scene.edges_.num_edges()));
+    scene.edges_.AppendRing(o.points);
+    Box2 b;
+    for (const Point2& p : o.points) b.Extend(p);
+    boxes.push_back(b);
+  }
+  scene.obstacle_edge_begin_.push_back(static_cast<uint32_t>(scene.edges_.num_edges()));
   for (const Polyline2& w : scene.walls_) scene.edges_.AppendChain(w.points);
+  scene.edges_.x.shrink_to_fit();
+  scene.edges_.y.shrink_to_fit();
+  scene.edges_.from.shrink_to_fit();
+  scene.edges_.to.shrink_to_fit();
   scene.edges_.chains = EdgeChains::Build(scene.edges_);
+  scene.edges_.chains.vertex.shrink_to_fit();
+  scene.edges_.chains.link.shrink_to_fit();
+  scene.edges_.index = EdgeIndex::Build(scene.edges_);
+  scene.obstacle_boxes_ = PackedRTree::Build(boxes);
+  scene.edges_.free_sides = FreeSides(scene);
+  scene.mesh_ = std::make_shared<LazyMesh>();
   return scene;
 }
 
+const NavMesh& Scene::nav_mesh() const {
+  std::call_once(mesh_->once, [this] {
+    mesh_->mesh = NavMesh::Build(edges_);
+    mesh_->built.store(true, std::memory_order_release);
+  });
+  return mesh_->mesh;
+}
+
+bool Scene::has_nav_mesh() const {
+  return mesh_ != nullptr && mesh_->built.load(std::memory_order_acquire);
+}
+
+size_t Scene::ObstacleOfEdge(size_t e) const {
+  // The first obstacle whose range ends after e.
+  const auto it = std::upper_bound(obstacle_edge_begin_.begin() + 1,
+                                   obstacle_edge_begin_.end(), static_cast<uint32_t>(e));
+  const size_t i = static_cast<size_t>(it - obstacle_edge_begin_.begin()) - 1;
+  if (i >= obstacles_.size() || e < obstacle_edge_begin_[0]) return obstacles_.size();
+  return i;
+}
+
 size_t Scene::ByteSize() const {
-  size_t points = workspace_.points.size();
-  for (const Polygon2& o : obstacles_) points += o.points.size();
-  for (const Polyline2& w : walls_) points += w.points.size();
-  return sizeof(Scene) + points * sizeof(Point2) +
-         edges_.num_vertices() * 2 * sizeof(double) +
-         edges_.num_edges() * 2 * sizeof(uint32_t) +
-         edges_.chains.size() * (sizeof(uint32_t) + sizeof(uint8_t)) +
-         (obstacles_.size() + walls_.size()) * sizeof(Polygon2);
+  size_t points = workspace_.points.capacity();
+  for (const Polygon2& o : obstacles_) points += o.points.capacity();
+  for (const Polyline2& w : walls_) points += w.points.capacity();
+  auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
+  return sizeof(Scene) + points * sizeof(Point2) + bytes(obstacles_) + bytes(walls_) +
+         bytes(edges_.x) + bytes(edges_.y) + bytes(edges_.from) + bytes(edges_.to) +
+         bytes(edges_.chains.vertex) + bytes(edges_.chains.link) +
+         bytes(edges_.free_sides) + (edges_.index.ByteSize() - sizeof(EdgeIndex)) +
+         bytes(obstacle_edge_begin_) +
+         (obstacle_boxes_.ByteSize() - sizeof(PackedRTree)) +
+         (has_nav_mesh() ? mesh_->mesh.ByteSize() : 0);
 }
 
 }  // namespace parapath

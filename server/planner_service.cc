@@ -638,6 +638,9 @@ grpc::ServerUnaryReactor* PlannerService::PutScene(grpc::CallbackServerContext* 
     c->record().edges = scene->num_edges();
     auto stored =
         std::make_shared<const StoredScene>(StoredScene{*std::move(scene), {}, {}});
+    // A stored scene keeps the navigation mesh its chains route on; build it
+    // now, so that the store's byte budget counts it.
+    static_cast<void>(stored->scene.nav_mesh());
     std::string id = SceneId(request->scene());
     const size_t bytes = stored->ByteSize() + id.size();
     const size_t edges = stored->scene.num_edges();
@@ -680,6 +683,7 @@ grpc::ServerUnaryReactor* PlannerService::ImportMap(grpc::CallbackServerContext*
     if (request->include_scene()) *response->mutable_scene() = std::move(scene);
     auto stored = std::make_shared<const StoredScene>(
         StoredScene{std::move(map->scene), std::move(map->grid), map->rule});
+    static_cast<void>(stored->scene.nav_mesh());  // Counted by the budget, as PutScene's.
     const size_t bytes = stored->ByteSize() + id.size();
     if (absl::Status s = store_->Put(id, std::move(stored)); !s.ok()) return s;
     response->set_scene_id(std::move(id));

@@ -33,3 +33,5 @@ parapath_test(map_paths_test.cc LIBS parapath_reference_map parapath_cli_lib)
 
 parapath_test(lazy_shortest_agreement_test.cc LIBS parapath_reference parapath_convert parapath_core)
 parapath_test(lazy_shortest3_agreement_test.cc LIBS parapath_convert parapath_core)
+parapath_test(edge_index_agreement_test.cc LIBS parapath_reference parapath_convert parapath_core)
+parapath_test(any_angle_agreement_test.cc LIBS parapath_reference parapath_convert parapath_core)
