@@ -57,45 +57,6 @@ bool TriangleMeetsBox(Point2 a, Point2 b, Point2 c, const Box2& box, double slac
   return true;
 }
 
-double EllipseSumOnSegment(const Segment2& s, Point2 f1, Point2 f2) {
-  const Point2 d = s.b - s.a;
-  const double len2 = Dot(d, d);
-  auto sum_at = [&](double t) {
-    const Point2 p = s.a + t * d;
-    return Norm(p - f1) + Norm(p - f2);
-  };
-  if (!(len2 > 0.0)) return sum_at(0.0);
-  // Signed distances (times |d|) of the foci from the segment's line.
-  const double c1 = Cross(d, f1 - s.a);
-  double c2 = Cross(d, f2 - s.a);
-  Point2 g = f2;
-  if (c1 * c2 > 0.0) {
-    // Same side: reflect f2 across the line; the least sum on the line is
-    // where the segment f1-g crosses it.
-    const Point2 n{-d.y, d.x};  // Cross(d, v) == Dot(n, v).
-    g = f2 - (2.0 * c2 / len2) * n;
-    c2 = -c2;
-  }
-  double t = 0.0;
-  if (c1 == c2) {
-    // Both foci on the line: every point between them is a minimiser.
-    t = Dot(0.5 * (f1 + f2) - s.a, d) / len2;
-  } else {
-    const double u = c1 / (c1 - c2);
-    const Point2 p = f1 + u * (g - f1);
-    t = Dot(p - s.a, d) / len2;
-  }
-  return sum_at(std::clamp(t, 0.0, 1.0));
-}
-
-bool SegmentMeetsEllipse(const Segment2& s, Point2 f1, Point2 f2, double length) {
-  const double magnitude =
-      std::max({std::abs(s.a.x), std::abs(s.a.y), std::abs(s.b.x), std::abs(s.b.y),
-                std::abs(f1.x), std::abs(f1.y), std::abs(f2.x), std::abs(f2.y), length});
-  return EllipseSumOnSegment(s, f1, f2) <=
-         length * (1.0 + kIndexRelativeSlack) + kIndexRelativeSlack * magnitude;
-}
-
 bool SegmentClearOfEdges(const EdgeArrays& edges, Point2 a, Point2 b, double clearance) {
   bool clear = true;
   auto test = [&](uint32_t e) {

@@ -47,17 +47,6 @@ inline constexpr double kIndexRelativeSlack = 1e-12;
   return PointBoxDistance(f1, box) + PointBoxDistance(f2, box);
 }
 
-// The least |P - f1| + |P - f2| over the points P of the closed segment s
-// (the sum is convex along the segment, so its minimum is the clamped
-// minimiser on the line, found by reflecting f2 across it); to rounding.
-[[nodiscard]] double EllipseSumOnSegment(const Segment2& s, Point2 f1, Point2 f2);
-
-// True when the closed segment s may meet the ellipse |P - f1| + |P - f2| <=
-// length: EllipseSumOnSegment <= length, with a relative slack of
-// kIndexRelativeSlack (so it never says false for a segment that meets it).
-[[nodiscard]] bool SegmentMeetsEllipse(const Segment2& s, Point2 f1, Point2 f2,
-                                       double length);
-
 // Exact distance queries over an EdgeArrays, through its index when it has
 // one (EdgeArrays::has_index) and by a scan otherwise, with the same result.
 //
@@ -113,7 +102,7 @@ class EdgeIndex {
   }
 
   // Every edge whose box may meet the ellipse |P - f1| + |P - f2| <= length
-  // (callers may refine with SegmentMeetsEllipse).
+  // (callers refine with ellipse_filter.h's DistanceSum).
   template <typename Fn>
   void ForEachInEllipse(Point2 f1, Point2 f2, double length, Fn&& fn) const {
     const double limit = length * (1.0 + kIndexRelativeSlack) +

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 
 namespace parapath {
 namespace {
@@ -71,6 +72,16 @@ void EdgesMeetingEllipse(const EdgeArrays& edges, Point2 s, Point2 t, double len
   const double grow = slack + 1e-9 * (a + magnitude);
   const double reach_u = a + grow;
   const double reach_n = b + grow;
+  if (edges.has_index()) {
+    // The index names a superset of the edges that meet the ellipse (its
+    // test is conservative: edge_index.h); DistanceSum decides, as below.
+    const size_t first = out->size();
+    edges.index.ForEachInEllipse(s, t, limit, [&](uint32_t i) {
+      if (DistanceSum(edges.edge(i), s, t) <= limit) out->push_back(i);
+    });
+    std::sort(out->begin() + static_cast<std::ptrdiff_t>(first), out->end());
+    return;
+  }
   const size_t n = edges.num_edges();
   for (size_t i = 0; i < n; ++i) {
     const uint32_t f = edges.from[i];
@@ -92,6 +103,9 @@ void EdgesMeetingEllipse(const EdgeArrays& edges, Point2 s, Point2 t, double len
 
 EllipseEdgeFilter::EllipseEdgeFilter(const EdgeArrays& edges, Point2 s, Point2 t)
     : edges_(edges), s_(s), t_(t) {
+  // With an index, each call asks it (work near the ellipse only); the
+  // per-edge bounds below would read every edge once per query.
+  if (edges.has_index()) return;
   const size_t n = edges.num_edges();
   bound_.resize(n);
   sum_.assign(n, -1.0);
@@ -129,6 +143,11 @@ EllipseEdgeFilter::EllipseEdgeFilter(const EdgeArrays& edges, Point2 s, Point2 t
 
 size_t EllipseEdgeFilter::CountCandidates(double length) const {
   const double limit = length + Slack(s_, t_, length);
+  if (edges_.has_index()) {
+    size_t count = 0;
+    edges_.index.ForEachInEllipse(s_, t_, limit, [&](uint32_t) { ++count; });
+    return count;
+  }
   const double limit_sq = limit * limit;
   size_t count = 0;
   for (const double b : bound_) count += static_cast<size_t>(b <= limit_sq);
@@ -136,6 +155,10 @@ size_t EllipseEdgeFilter::CountCandidates(double length) const {
 }
 
 void EllipseEdgeFilter::Select(double length, std::vector<uint32_t>* out) {
+  if (edges_.has_index()) {
+    EdgesMeetingEllipse(edges_, s_, t_, length, out);
+    return;
+  }
   const double limit = length + Slack(s_, t_, length);
   const double limit_sq = limit * limit;
   const size_t n = bound_.size();

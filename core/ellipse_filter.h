@@ -27,6 +27,11 @@
 // the ellipse (it may keep a few that only come close: an edge kept in doubt
 // costs time, never an answer).
 //
+// Edges with a spatial index (EdgeArrays::has_index, a built scene's) are
+// found through it (EdgeIndex::ForEachInEllipse names a superset, DistanceSum
+// decides), so the work follows the ellipse rather than the scene; the same
+// edges come out, in the same order, as from the scan of edges without one.
+//
 // Pure functions; thread-safe.
 
 #ifndef PARAPATH_CORE_ELLIPSE_FILTER_H_

@@ -158,9 +158,9 @@ absl::StatusOr<PlanResult> PlanWithHeadings(const Scene& scene, Point2 start, Po
   const double heading =
       from_start ? *options.start_heading : *options.goal_heading + std::numbers::pi;
   const HeadingRay ray = HeadingRay::Create(from, to, heading, frame.r_star());
-  const EdgeArrays grown =
-      options.robot_radius > 0.0 ? GrowEdges(edges, options.robot_radius) : EdgeArrays();
-  const EdgeArrays& kernel_edges = options.robot_radius > 0.0 ? grown : edges;
+  const std::shared_ptr<const EdgeArrays> grown =
+      options.robot_radius > 0.0 ? scene.GrownEdges(options.robot_radius) : nullptr;
+  const EdgeArrays& kernel_edges = grown != nullptr ? *grown : edges;
   const IntervalSet clear = ray.ClearSet(kernel_edges);
   result.stats.kernel_edges = kernel_edges.num_edges();
   result.stats.clear_fraction = clear.Measure();

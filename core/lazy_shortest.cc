@@ -13,17 +13,11 @@
 #include "core/ellipse_filter.h"
 #include "core/first_found.h"
 #include "core/quadratic_bezier.h"
-#include "core/robot_offset.h"
 #include "core/shortest_merge.h"
 #include "core/slice_kernel.h"
 
 namespace parapath {
 namespace {
-
-// A grown edge lies within kGrowReach * r of its source edge (the octagon of
-// robot_offset.h within 1.0824 r; any offset that contains the capsule and
-// adds less than 100 % keeps within 2 r).
-constexpr double kGrowReach = 2.0;
 
 // The probe's levels, batch by batch: exact for curves up to these many
 // times |L| (a candidate that long bounds the answer; the last is every
@@ -48,15 +42,16 @@ EdgeChains LoneEdges(const EdgeArrays& edges, const std::vector<uint32_t>& kept)
 
 class PlanarSource final : public MergeSource {
  public:
-  PlanarSource(const EdgeArrays& scene_edges, const QueryFrame& frame,
-               const LazyShortestOptions& options, ThreadPool* pool,
-               const StopToken& stop)
-      : scene_edges_(scene_edges),
+  PlanarSource(const EdgeArrays& kernel_edges, const EdgeArrays& scene_edges,
+               const QueryFrame& frame, const LazyShortestOptions& options,
+               ThreadPool* pool, const StopToken& stop)
+      : kernel_edges_(kernel_edges),
+        scene_edges_(scene_edges),
         frame_(frame),
         options_(options),
         pool_(pool),
         stop_(stop),
-        filter_(scene_edges, frame.start(), frame.goal()),
+        filter_(kernel_edges, frame.start(), frame.goal()),
         have_full_(options.theta_slices, 0),
         seen_(options.theta_slices, 0) {
     const Point2 s = frame.start();
@@ -73,10 +68,7 @@ class PlanarSource final : public MergeSource {
     double exact = 0.0;  // kUnbounded for the full level.
     std::unique_ptr<QuerySlices> slices;
     size_t edges = 0;
-    // A subset level's kernel edges: `kept` of *world (the scene's edges,
-    // or `grown` with a robot radius).
-    EdgeArrays grown;
-    const EdgeArrays* world = nullptr;
+    // A subset level's kernel edges: `kept` of the kernel edges.
     std::vector<uint32_t> kept;
     std::unique_ptr<BlockerBound> blockers;  // Built on first use.
   };
@@ -90,37 +82,22 @@ class PlanarSource final : public MergeSource {
       if (level->exact >= length && level->exact <= enough) return *level;
     }
     auto level = std::make_unique<Level>();
-    const size_t total = scene_edges_.num_edges();
+    const size_t total = kernel_edges_.num_edges();
     std::vector<uint32_t> kept;
     bool full = length == kUnbounded;
     if (!full) {
       const double eta = kLevelMargin * (magnitude_ + length);
       const double x = length + 2.0 * eta;
-      const double r = options_.robot_radius;
-      const double reach = r > 0.0 ? x + 2.0 * kGrowReach * r : x;
-      full = static_cast<double>(filter_.CountCandidates(reach)) >=
-             kFullLevelFraction * total;
+      full = static_cast<double>(filter_.CountCandidates(x)) >= kFullLevelFraction * total;
       if (!full) {
-        filter_.Select(reach, &kept);
+        filter_.Select(x, &kept);
         full = static_cast<double>(kept.size()) >= kFullLevelFraction * total;
       }
       if (!full) {
         level->exact = length;
-        level->world = &scene_edges_;
-        if (r > 0.0) {
-          EdgeArrays sources;
-          for (uint32_t i : kept) {
-            const Segment2 e = scene_edges_.edge(i);
-            sources.AppendSegment(e.a, e.b);
-          }
-          level->grown = GrowEdges(sources, r);
-          level->world = &level->grown;
-          kept.clear();
-          EdgesMeetingEllipse(level->grown, frame_.start(), frame_.goal(), x, &kept);
-        }
         level->edges = kept.size();
         level->slices = std::make_unique<QuerySlices>(
-            SliceEdges::Build(*level->world, LoneEdges(*level->world, kept), frame_),
+            SliceEdges::Build(kernel_edges_, LoneEdges(kernel_edges_, kept), frame_),
             frame_, options_.theta_slices);
         level->kept = std::move(kept);
       }
@@ -130,16 +107,9 @@ class PlanarSource final : public MergeSource {
         if (l->exact == kUnbounded) return *l;
       }
       level->exact = kUnbounded;
-      if (options_.robot_radius > 0.0) {
-        const EdgeArrays grown = GrowEdges(scene_edges_, options_.robot_radius);
-        level->edges = grown.num_edges();
-        level->slices =
-            std::make_unique<QuerySlices>(grown, frame_, options_.theta_slices);
-      } else {
-        level->edges = total;
-        level->slices =
-            std::make_unique<QuerySlices>(scene_edges_, frame_, options_.theta_slices);
-      }
+      level->edges = total;
+      level->slices =
+          std::make_unique<QuerySlices>(kernel_edges_, frame_, options_.theta_slices);
     }
     widest_level_edges_ = std::max(widest_level_edges_, level->edges);
     levels_.push_back(std::move(level));
@@ -208,16 +178,16 @@ class PlanarSource final : public MergeSource {
   // full one).
   double SliceLowerBound(const MergeList& list, double length, double enough) override {
     Level* level = const_cast<Level*>(&LevelFor(length));
-    if (level->world == nullptr) {
+    if (level->exact == kUnbounded) {
       level = nullptr;
       for (const std::unique_ptr<Level>& l : levels_) {
-        if (l->world != nullptr) level = l.get();
+        if (l->exact != kUnbounded) level = l.get();
       }
       if (level == nullptr) return -kUnbounded;
     }
     if (level->blockers == nullptr) {
       level->blockers =
-          std::make_unique<BlockerBound>(*level->world, level->kept, frame_);
+          std::make_unique<BlockerBound>(kernel_edges_, level->kept, frame_);
     }
     if (level->blockers->empty()) return -kUnbounded;
     const QuerySlices& q = *level->slices;
@@ -296,7 +266,8 @@ class PlanarSource final : public MergeSource {
     return absl::OkStatus();
   }
 
-  const EdgeArrays& scene_edges_;
+  const EdgeArrays& kernel_edges_;  // Mapped: the scene's, or grown by the radius.
+  const EdgeArrays& scene_edges_;   // Checked against.
   const QueryFrame& frame_;
   const LazyShortestOptions& options_;
   ThreadPool* pool_;
@@ -315,13 +286,14 @@ class PlanarSource final : public MergeSource {
 
 }  // namespace
 
-absl::StatusOr<LazyShortestResult> FindShortestPath(const EdgeArrays& scene_edges,
+absl::StatusOr<LazyShortestResult> FindShortestPath(const EdgeArrays& kernel_edges,
+                                                    const EdgeArrays& scene_edges,
                                                     const QueryFrame& frame,
                                                     const LazyShortestOptions& options,
                                                     ThreadPool* pool,
                                                     const StopToken& stop) {
   if (absl::Status s = stop.Check(); !s.ok()) return s;
-  PlanarSource source(scene_edges, frame, options, pool, stop);
+  PlanarSource source(kernel_edges, scene_edges, frame, options, pool, stop);
   const double base = frame.length();
   LazyShortestResult result;
   // Any level holds every edge near ST (they meet every ellipse), so its

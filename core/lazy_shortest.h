@@ -43,7 +43,6 @@ inline constexpr double kFullLevelFraction = 0.6;
 
 struct LazyShortestOptions {
   uint32_t theta_slices = 360;
-  double robot_radius = 0.0;        // >= 0: the kernel maps the edges grown by it.
   double required_clearance = 0.0;  // RequiredClearance(robot_radius, R*).
   std::optional<double> max_curvature;
 };
@@ -76,14 +75,16 @@ struct LazyShortestResult {
   double full_clear_fraction = 0.0;
 };
 
-// `scene_edges` in world coordinates: the kernel maps them (grown by the
-// radius), and candidates are verified against them (CheckCurve,
-// JudgeCandidate). Stops with CANCELLED or DEADLINE_EXCEEDED when `stop`
+// In world coordinates: the kernel maps `kernel_edges` (the scene's edges,
+// or with a robot radius the scene's GrownEdges, so that a subset level is
+// exactly the part of the full kernel that meets its ellipse), and
+// candidates are verified against `scene_edges` (CheckCurve, JudgeCandidate).
+// Edges with an index (EdgeArrays::has_index) are selected through it. Stops with CANCELLED or DEADLINE_EXCEEDED when `stop`
 // says so. `pool` may be null.
 // REQUIRES: a query that ValidateQuery accepts; frame from it.
 [[nodiscard]] absl::StatusOr<LazyShortestResult> FindShortestPath(
-    const EdgeArrays& scene_edges, const QueryFrame& frame,
-    const LazyShortestOptions& options, ThreadPool* pool,
+    const EdgeArrays& kernel_edges, const EdgeArrays& scene_edges,
+    const QueryFrame& frame, const LazyShortestOptions& options, ThreadPool* pool,
     const StopToken& stop = StopToken());
 
 }  // namespace parapath

@@ -88,7 +88,7 @@ absl::StatusOr<Cps> MapQuery(
   mapper_options.theta_slices = options.theta_slices;
   mapper_options.on_slices = std::move(on_slices);
   if (options.robot_radius > 0.0) {
-    return CpsMapper(pool).Map(GrowEdges(scene.edges(), options.robot_radius), frame,
+    return CpsMapper(pool).Map(*scene.GrownEdges(options.robot_radius), frame,
                                mapper_options, stop);
   }
   return CpsMapper(pool).Map(scene.edges(), frame, mapper_options, stop);
@@ -129,7 +129,7 @@ absl::StatusOr<std::variant<PlanResult, Cps>> FirstFound(const Scene& scene, Poi
   const EdgeArrays& edges = scene.edges();
   absl::StatusOr<FirstFoundResult> ff =
       options.robot_radius > 0.0
-          ? FindFirstPath(GrowEdges(edges, options.robot_radius), edges, frame,
+          ? FindFirstPath(*scene.GrownEdges(options.robot_radius), edges, frame,
                           ff_options, pool, stop)
           : FindFirstPath(edges, edges, frame, ff_options, pool, stop);
   if (!ff.ok()) return ff.status();
@@ -149,7 +149,7 @@ absl::StatusOr<std::variant<PlanResult, Cps>> FirstFound(const Scene& scene, Poi
   result.stats.slices_mapped = ff->slices_mapped;
   result.stats.scene_edges = edges.num_edges();
   result.stats.kernel_edges = options.robot_radius > 0.0
-                                  ? GrownEdgeCount(edges, options.robot_radius)
+                                  ? scene.GrownEdges(options.robot_radius)->num_edges()
                                   : edges.num_edges();
   result.stats.clear_fraction = result.cps.theta_slices() == options.theta_slices
                                     ? result.cps.ClearFraction()
@@ -178,13 +178,14 @@ absl::StatusOr<LazyShortestPlan> LazyShortest(const Scene& scene, Point2 start,
   const QueryFrame frame = QueryFrame::Create(start, goal, scene.workspace());
   LazyShortestOptions lazy_options;
   lazy_options.theta_slices = options.theta_slices;
-  lazy_options.robot_radius = options.robot_radius;
   lazy_options.required_clearance =
       RequiredClearance(options.robot_radius, frame.r_star());
   lazy_options.max_curvature = options.max_curvature;
   const EdgeArrays& edges = scene.edges();
-  absl::StatusOr<LazyShortestResult> lazy =
-      FindShortestPath(edges, frame, lazy_options, pool, stop);
+  const std::shared_ptr<const EdgeArrays> grown =
+      options.robot_radius > 0.0 ? scene.GrownEdges(options.robot_radius) : nullptr;
+  absl::StatusOr<LazyShortestResult> lazy = FindShortestPath(
+      grown != nullptr ? *grown : edges, edges, frame, lazy_options, pool, stop);
   if (!lazy.ok()) return lazy.status();
   LazyShortestPlan plan;
   switch (lazy->outcome) {
@@ -216,7 +217,7 @@ absl::StatusOr<LazyShortestPlan> LazyShortest(const Scene& scene, Point2 start,
   result.stats.slices_mapped = lazy->slices_mapped;
   result.stats.scene_edges = edges.num_edges();
   result.stats.kernel_edges = options.robot_radius > 0.0
-                                  ? kGrownEdgesPerEdge * edges.num_edges()
+                                  ? scene.GrownEdges(options.robot_radius)->num_edges()
                                   : edges.num_edges();
   result.stats.edge_slices_mapped = lazy->edge_slices;
   result.stats.clear_fraction = lazy->full_clear_fraction;
@@ -267,7 +268,7 @@ absl::StatusOr<PlanResult> PlanParabola(const Scene& scene, Point2 start, Point2
   result.stats.slices_mapped = options.theta_slices;
   result.stats.scene_edges = edges.num_edges();
   result.stats.kernel_edges = options.robot_radius > 0.0
-                                  ? GrownEdgeCount(edges, options.robot_radius)
+                                  ? scene.GrownEdges(options.robot_radius)->num_edges()
                                   : edges.num_edges();
   result.stats.edge_slices_mapped =
       static_cast<uint64_t>(options.theta_slices) * result.stats.kernel_edges;

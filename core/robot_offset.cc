@@ -261,16 +261,6 @@ void GrowLoop(const std::vector<Step>& loop, double r, Sink& sink, Scratch& scra
   if (open) sink.Break();
 }
 
-struct CountSink {
-  size_t edges = 0;
-  bool any = false;
-  void Point(Point2) {
-    if (any) ++edges;
-    any = true;
-  }
-  void Break() { any = false; }
-};
-
 struct ArraysSink {
   EdgeArrays* out;
   bool any = false;
@@ -320,16 +310,6 @@ bool RingIsSimple(const EdgeArrays& edges, size_t begin, size_t end) {
 
 }  // namespace
 
-// The last GrowEdges of this thread, for GrownEdgeCount.
-struct LastGrowth {
-  const EdgeArrays* edges = nullptr;
-  const double* x = nullptr;
-  size_t num_edges = 0;
-  double r = 0.0;
-  size_t count = 0;
-};
-thread_local LastGrowth last_growth;
-
 EdgeArrays GrowEdges(const EdgeArrays& edges, double r) {
   EdgeArrays out;
   // About 2.5 grown edges per edge on staircases, 3.5 before the covered
@@ -344,21 +324,7 @@ EdgeArrays GrowEdges(const EdgeArrays& edges, double r) {
   Scratch scratch;
   ForEachLoop(edges,
               [&](const std::vector<Step>& loop) { GrowLoop(loop, r, sink, scratch); });
-  last_growth = {&edges, edges.x.data(), edges.num_edges(), r, out.num_edges()};
   return out;
-}
-
-size_t GrownEdgeCount(const EdgeArrays& edges, double r) {
-  const LastGrowth& g = last_growth;
-  if (g.edges == &edges && g.x == edges.x.data() && g.num_edges == edges.num_edges() &&
-      g.r == r) {
-    return g.count;
-  }
-  CountSink sink;
-  Scratch scratch;
-  ForEachLoop(edges,
-              [&](const std::vector<Step>& loop) { GrowLoop(loop, r, sink, scratch); });
-  return sink.edges;
 }
 
 std::vector<uint8_t> FreeSides(const Scene& scene) {

@@ -64,12 +64,6 @@ inline constexpr uint8_t kRightSide = 2;  // Right of it.
 // REQUIRES: r > 0, no zero-length edges.
 [[nodiscard]] EdgeArrays GrowEdges(const EdgeArrays& edges, double r);
 
-// GrowEdges(edges, r).num_edges(), without building them. The planner asks
-// right after growing the same edges for the mapper; the answer of the last
-// GrowEdges on the calling thread for the same EdgeArrays object (unchanged
-// size and storage) and radius is remembered, so it is not grown twice.
-[[nodiscard]] size_t GrownEdgeCount(const EdgeArrays& edges, double r);
-
 // The free sides of a built scene's edges (EdgeArrays::free_sides): the
 // workspace's inside; the outside of each obstacle ring that is simple (no
 // two of its edges meet except neighbours at their shared vertex, found

@@ -173,6 +173,12 @@ struct Scene::LazyMesh {
   NavMesh mesh;
 };
 
+struct Scene::GrownCache {
+  std::mutex mu;
+  double radius = 0.0;                       // GUARDED_BY(mu)
+  std::shared_ptr<const EdgeArrays> edges;   // GUARDED_BY(mu): null until built.
+};
+
 Scene Scene::Build(Polygon2 workspace, std::vector<Polygon2> obstacles,
                    std::vector<Polyline2> walls) {
   Scene scene;
@@ -203,6 +209,7 @@ Scene Scene::Build(Polygon2 workspace, std::vector<Polygon2> obstacles,
   scene.obstacle_boxes_ = PackedRTree::Build(boxes);
   scene.edges_.free_sides = FreeSides(scene);
   scene.mesh_ = std::make_shared<LazyMesh>();
+  scene.grown_ = std::make_shared<GrownCache>();
   return scene;
 }
 
@@ -212,6 +219,17 @@ const NavMesh& Scene::nav_mesh() const {
     mesh_->built.store(true, std::memory_order_release);
   });
   return mesh_->mesh;
+}
+
+std::shared_ptr<const EdgeArrays> Scene::GrownEdges(double r) const {
+  std::lock_guard<std::mutex> lock(grown_->mu);
+  if (grown_->edges == nullptr || grown_->radius != r) {
+    auto grown = std::make_shared<EdgeArrays>(GrowEdges(edges_, r));
+    grown->index = EdgeIndex::Build(*grown);
+    grown_->edges = std::move(grown);
+    grown_->radius = r;
+  }
+  return grown_->edges;
 }
 
 bool Scene::has_nav_mesh() const {
@@ -227,18 +245,26 @@ size_t Scene::ObstacleOfEdge(size_t e) const {
   return i;
 }
 
+size_t EdgeArrays::ByteSize() const {
+  auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
+  return bytes(x) + bytes(y) + bytes(from) + bytes(to) + bytes(chains.vertex) +
+         bytes(chains.link) + bytes(free_sides) + (index.ByteSize() - sizeof(EdgeIndex));
+}
+
 size_t Scene::ByteSize() const {
   size_t points = workspace_.points.capacity();
   for (const Polygon2& o : obstacles_) points += o.points.capacity();
   for (const Polyline2& w : walls_) points += w.points.capacity();
   auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
+  size_t grown = 0;
+  if (grown_ != nullptr) {
+    std::lock_guard<std::mutex> lock(grown_->mu);
+    if (grown_->edges != nullptr) grown = sizeof(EdgeArrays) + grown_->edges->ByteSize();
+  }
   return sizeof(Scene) + points * sizeof(Point2) + bytes(obstacles_) + bytes(walls_) +
-         bytes(edges_.x) + bytes(edges_.y) + bytes(edges_.from) + bytes(edges_.to) +
-         bytes(edges_.chains.vertex) + bytes(edges_.chains.link) +
-         bytes(edges_.free_sides) + (edges_.index.ByteSize() - sizeof(EdgeIndex)) +
-         bytes(obstacle_edge_begin_) +
+         edges_.ByteSize() + bytes(obstacle_edge_begin_) +
          (obstacle_boxes_.ByteSize() - sizeof(PackedRTree)) +
-         (has_nav_mesh() ? mesh_->mesh.ByteSize() : 0);
+         (has_nav_mesh() ? mesh_->mesh.ByteSize() : 0) + grown;
 }
 
 }  // namespace parapath

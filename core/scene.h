@@ -81,6 +81,10 @@ struct EdgeArrays {
   // Scene::Build), so that GrowEdges offsets only those. Empty: both sides of
   // every edge.
   std::vector<uint8_t> free_sides;
+
+  // Heap footprint in bytes of the vectors above (capacities), the index
+  // included.
+  [[nodiscard]] size_t ByteSize() const;
 };
 
 class Scene {
@@ -116,6 +120,18 @@ class Scene {
   [[nodiscard]] const NavMesh& nav_mesh() const;
   [[nodiscard]] bool has_nav_mesh() const;
 
+  // The edges grown by the robot radius r (GrowEdges, robot_offset.h), with
+  // their own index and chains: what Geometry Mapping maps for a disc robot.
+  // Built on the first call for r and kept for the last radius asked (a
+  // robot's queries keep one radius), so that the queries of one robot on a
+  // stored scene grow the edges once, not every time; a call with another
+  // radius builds and keeps that one. Thread-safe: concurrent calls for the
+  // same radius build once; copies of a scene share the cache. ByteSize
+  // counts the kept edges (a store bounded in bytes recounts a scene after
+  // a plan on it).
+  // REQUIRES: r > 0.
+  [[nodiscard]] std::shared_ptr<const EdgeArrays> GrownEdges(double r) const;
+
   // Heap footprint in bytes (every vector's capacity, the index included), for
   // caches bounded in bytes.
   [[nodiscard]] size_t ByteSize() const;
@@ -129,6 +145,8 @@ class Scene {
   PackedRTree obstacle_boxes_;
   struct LazyMesh;
   std::shared_ptr<LazyMesh> mesh_;  // Never null once built by Build.
+  struct GrownCache;
+  std::shared_ptr<GrownCache> grown_;  // Never null once built by Build.
 };
 
 }  // namespace parapath

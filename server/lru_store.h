@@ -71,17 +71,27 @@ class LruStore {
     KindStats& added = kinds_[KindOf<Value>()];
     added.bytes += size;
     ++added.entries;
-    while (bytes_ > max_bytes_) {
-      const Entry& last = lru_.back();
-      KindStats& evicted = kinds_[last.value.index()];
-      evicted.bytes -= last.bytes;
-      --evicted.entries;
-      ++evicted.evictions;
-      bytes_ -= last.bytes;
-      index_.erase(last.id);
-      lru_.pop_back();
-    }
+    EvictOver(nullptr);
     return absl::OkStatus();
+  }
+
+  // Counts the bytes of the value stored under `id` again (for a value that
+  // grew a cache of its own since it was stored, Scene::GrownEdges), then
+  // evicts the least recently used other entries until the store is within
+  // its budget (the value itself stays: it was admitted, and is in use).
+  // Nothing when `id` is not stored.
+  void Recount(const std::string& id) {
+    std::lock_guard<std::mutex> lock(mu_);
+    auto it = index_.find(id);
+    if (it == index_.end()) return;
+    Entry& entry = *it->second;
+    const size_t size =
+        std::visit([](const auto& v) { return v->ByteSize(); }, entry.value) + id.size();
+    KindStats& kind = kinds_[entry.value.index()];
+    kind.bytes = kind.bytes - entry.bytes + size;
+    bytes_ = bytes_ - entry.bytes + size;
+    entry.bytes = size;
+    EvictOver(&*it->second);
   }
 
   // The value of kind Value stored under `id`, now the most recently used;
@@ -122,6 +132,23 @@ class LruStore {
     std::variant<std::shared_ptr<const Values>...> value;
     size_t bytes;
   };
+
+  // Evicts from the least recently used end until the store is within its
+  // budget, never `keep`. REQUIRES: mu_ held.
+  void EvictOver(const Entry* keep) {
+    auto victim = lru_.end();
+    while (bytes_ > max_bytes_ && victim != lru_.begin()) {
+      --victim;
+      if (&*victim == keep) continue;
+      KindStats& evicted = kinds_[victim->value.index()];
+      evicted.bytes -= victim->bytes;
+      --evicted.entries;
+      ++evicted.evictions;
+      bytes_ -= victim->bytes;
+      index_.erase(victim->id);
+      victim = lru_.erase(victim);
+    }
+  }
 
   // The position of Value in Values... (its variant index).
   template <typename Value>

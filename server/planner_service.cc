@@ -436,7 +436,7 @@ class BatchCall final : public StreamCall<typename Kind::Response> {
       return s;
     }
     absl::StatusOr<std::shared_ptr<const typename Kind::Scene>> scene =
-        service->ResolveScene(*request_);
+        service->ResolveScene(*request_, options->plan.robot_radius);
     if (!scene.ok()) return scene.status();
     Kind::Count(**scene, *options, &this->record());
     for (int i = 0; i < count; ++i) {
@@ -551,6 +551,7 @@ absl::StatusOr<PlanQuery> PlannerService::ResolveQuery(const v1::PlanRequest& re
     if (absl::Status s = CheckMapEndpoints(*stored, q->start, q->goal, ""); !s.ok()) {
       return s;
     }
+    GrowStored(q->scene_id, *stored, q->options.plan.robot_radius);
     // The scene inside the stored value, sharing its ownership.
     std::shared_ptr<const Scene> scene(stored, &stored->scene);
     if (absl::Status s = AttachScene(std::move(scene), &*q); !s.ok()) return s;
@@ -559,8 +560,16 @@ absl::StatusOr<PlanQuery> PlannerService::ResolveQuery(const v1::PlanRequest& re
   return q;
 }
 
+void PlannerService::GrowStored(const std::string& id, const StoredScene& stored,
+                                double robot_radius) {
+  if (!(robot_radius > 0.0)) return;
+  const size_t before = stored.ByteSize();
+  static_cast<void>(stored.scene.GrownEdges(robot_radius));
+  if (stored.ByteSize() != before) store_->Recount(id);
+}
+
 absl::StatusOr<std::shared_ptr<const StoredScene>> PlannerService::ResolveScene(
-    const v1::PlanBatchRequest& request) {
+    const v1::PlanBatchRequest& request, double robot_radius) {
   switch (request.scene_source_case()) {
     case v1::PlanBatchRequest::kScene: {
       SceneLimits limits;
@@ -579,6 +588,7 @@ absl::StatusOr<std::shared_ptr<const StoredScene>> PlannerService::ResolveScene(
             "\" is stored on this server (never stored here, or evicted); store it "
             "with PutScene or send it inline"));
       }
+      GrowStored(request.scene_id(), *scene, robot_radius);
       return scene;
     }
     case v1::PlanBatchRequest::SCENE_SOURCE_NOT_SET:
@@ -718,7 +728,7 @@ absl::StatusOr<PlanQuery3> PlannerService::ResolveQuery3(const v1::PlanRequest3&
 }
 
 absl::StatusOr<std::shared_ptr<const Scene3>> PlannerService::ResolveScene(
-    const v1::PlanBatch3Request& request) {
+    const v1::PlanBatch3Request& request, double /*robot_radius: 3D cuts per plane*/) {
   switch (request.scene_source_case()) {
     case v1::PlanBatch3Request::kScene: {
       Scene3Limits limits;

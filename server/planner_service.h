@@ -127,12 +127,18 @@ class PlannerService final : public v1::Planner::CallbackService {
               bool admitted);
   [[nodiscard]] absl::StatusOr<PlanQuery> ResolveQuery(const v1::PlanRequest& request,
                                                        CallRecord* record);
+  // `robot_radius`: the batch's (GrowStored).
   [[nodiscard]] absl::StatusOr<std::shared_ptr<const StoredScene>> ResolveScene(
-      const v1::PlanBatchRequest& request);
+      const v1::PlanBatchRequest& request, double robot_radius);
   [[nodiscard]] absl::StatusOr<PlanQuery3> ResolveQuery3(const v1::PlanRequest3& request,
                                                          CallRecord* record);
   [[nodiscard]] absl::StatusOr<std::shared_ptr<const Scene3>> ResolveScene(
-      const v1::PlanBatch3Request& request);
+      const v1::PlanBatch3Request& request, double robot_radius);
+  // A stored 2D scene keeps its edges grown by the last robot radius asked
+  // (Scene::GrownEdges): grows them for `robot_radius` (> 0) now, before the
+  // plan, and recounts the scene in the store, so that its byte budget holds
+  // what the scene keeps.
+  void GrowStored(const std::string& id, const StoredScene& stored, double robot_radius);
   // RESOURCE_EXHAUSTED naming options.theta_slices and --max-slices when
   // theta_slices is over this server's limit.
   [[nodiscard]] absl::Status CheckSliceLimit(uint32_t theta_slices) const;

@@ -12,6 +12,7 @@
 #include <set>
 #include <vector>
 
+#include "core/ellipse_filter.h"
 #include "core/geometry.h"
 #include "core/packed_rtree.h"
 #include "core/scene.h"
@@ -217,32 +218,11 @@ TEST(EdgeIndex, EllipseQueryNamesEveryEdgeThatMeetsTheEllipse) {
       if (meets) {
         ++hits;
         EXPECT_TRUE(got.count(i)) << "query " << q << " misses edge " << i;
-        EXPECT_TRUE(SegmentMeetsEllipse(segs[i], f1, f2, length));
+        EXPECT_LE(DistanceSum(segs[i], f1, f2), length * (1.0 + 1e-12));
       }
     }
   }
   EXPECT_GT(hits, 500);
-}
-
-TEST(EdgeIndex, EllipseSumOnSegmentIsTheSampledMinimum) {
-  Rand r(6);
-  for (int q = 0; q < 2000; ++q) {
-    const Segment2 s{{r.Uniform(-10, 10), r.Uniform(-10, 10)},
-                     {r.Uniform(-10, 10), r.Uniform(-10, 10)}};
-    Point2 f1{r.Uniform(-10, 10), r.Uniform(-10, 10)};
-    Point2 f2{r.Uniform(-10, 10), r.Uniform(-10, 10)};
-    if (q % 7 == 0) f1 = s.a + 0.3 * (s.b - s.a);   // A focus on the segment.
-    if (q % 11 == 0) f2 = s.a + 1.7 * (s.b - s.a);  // On its line, beyond.
-    double sampled = std::numeric_limits<double>::infinity();
-    for (int k = 0; k <= 20000; ++k) {
-      const Point2 p = s.a + (k / 20000.0) * (s.b - s.a);
-      sampled = std::min(sampled, Norm(p - f1) + Norm(p - f2));
-    }
-    const double got = EllipseSumOnSegment(s, f1, f2);
-    EXPECT_LE(got, sampled + 1e-12 * (1 + sampled)) << q;
-    // Sampling at 1/20000 of the length overestimates by at most that step.
-    EXPECT_GE(got, sampled - 2.0 * Norm(s.b - s.a) / 20000.0 - 1e-12) << q;
-  }
 }
 
 TEST(EdgeIndex, SceneBuildIndexesEveryEdge) {

@@ -9,6 +9,8 @@
 #include <random>
 #include <vector>
 
+#include "core/edge_index.h"
+#include "core/scene.h"
 #include "gtest/gtest.h"
 
 namespace parapath {
@@ -90,6 +92,56 @@ TEST(EllipseFilter, NoEdgeWithAPointInsideIsDropped) {
       }
     }
   }
+}
+
+// With an index (EdgeArrays::has_index) the filters ask it instead of reading
+// every edge: the same edges, in the same order, as the scan of a copy that
+// has no index, on scenes of every size and lengths from |ST| to far beyond.
+TEST(EllipseFilter, TheIndexGivesTheScansEdges) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  size_t compared = 0;
+  size_t kept_total = 0;
+  for (int trial = 0; trial < 120; ++trial) {
+    const double extent = trial % 3 == 0 ? 1e3 : 20.0;
+    std::uniform_real_distribution<double> c(-extent, extent);
+    EdgeArrays indexed;
+    const int n = 50 + static_cast<int>(unit(rng) * 4000);
+    for (int i = 0; i < n; ++i) {
+      const Point2 a{c(rng), c(rng)};
+      const double reach = trial % 5 == 0 ? 0.3 * extent : 0.02 * extent;
+      indexed.AppendSegment(a, {a.x + reach * (2 * unit(rng) - 1),
+                                a.y + reach * (2 * unit(rng) - 1)});
+    }
+    indexed.index = EdgeIndex::Build(indexed);
+    ASSERT_TRUE(indexed.has_index());
+    EdgeArrays plain = indexed;
+    plain.index = EdgeIndex{};
+    ASSERT_FALSE(plain.has_index());
+    const Point2 s{c(rng), c(rng)};
+    const Point2 t = trial % 7 == 0 ? s : Point2{s.x + 0.2 * c(rng), s.y + 0.2 * c(rng)};
+    EllipseEdgeFilter with_index(indexed, s, t);
+    EllipseEdgeFilter by_scan(plain, s, t);
+    for (const double grow : {1.0, 1.001, 1.05, 1.3, 2.0, 10.0}) {
+      const double length = std::hypot(t.x - s.x, t.y - s.y) * grow + 1e-3 * extent * (grow - 1);
+      std::vector<uint32_t> a;
+      std::vector<uint32_t> b;
+      EdgesMeetingEllipse(indexed, s, t, length, &a);
+      EdgesMeetingEllipse(plain, s, t, length, &b);
+      EXPECT_EQ(a, b) << "trial " << trial << " length " << length;
+      std::vector<uint32_t> x;
+      std::vector<uint32_t> y;
+      with_index.Select(length, &x);
+      by_scan.Select(length, &y);
+      EXPECT_EQ(x, y) << "trial " << trial << " length " << length;
+      EXPECT_EQ(x, b);
+      EXPECT_GE(with_index.CountCandidates(length), x.size());
+      ++compared;
+      kept_total += x.size();
+    }
+  }
+  EXPECT_EQ(compared, 720u);
+  EXPECT_GT(kept_total, 10000u);  // Not only empty selections.
 }
 
 }  // namespace

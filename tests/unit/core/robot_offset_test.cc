@@ -6,12 +6,13 @@
 //  - excess: every grown edge lies within r (1 + kMaxOffsetExcess) of an
 //    original edge (sampled densely), and the arcs' vertices reach that far;
 //  - sides: a simple ring grows on its free side only, a wall on both;
-//  - the count of GrownEdgeCount and the chain layout of the output.
+//  - the chain layout of the output, and Scene::GrownEdges's cache.
 
 #include "core/robot_offset.h"
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <numbers>
 #include <random>
 #include <vector>
@@ -208,7 +209,6 @@ TEST(GrowEdges, ASimpleRingGrowsOnItsFreeSideOnly) {
     EXPECT_FALSE(m.x > 4 && m.x < 6 && m.y > 4 && m.y < 6);
     EXPECT_TRUE(m.x > 0 && m.x < 10 && m.y > 0 && m.y < 10);
   }
-  EXPECT_EQ(GrownEdgeCount(e, r), grown.num_edges());
 }
 
 TEST(GrowEdges, AWallGrowsOnBothSidesAndRoundItsEnds) {
@@ -253,11 +253,35 @@ TEST(GrowEdges, StaircasesLoseTheirCoveredPieces) {
   // Digitized discs, radius 2 cells: most offsets and arcs lie inside the
   // neighbouring steps' capsules.
   const Scene blobs = big_scenes::Blobs(6, 3);
-  const size_t grown = GrownEdgeCount(blobs.edges(), 0.1);
+  const size_t grown = GrowEdges(blobs.edges(), 0.1).num_edges();
   std::printf("staircases: %zu edges grow into %zu (%.2f per edge; octagons: 8)\n",
               blobs.num_edges(), grown,
               static_cast<double>(grown) / static_cast<double>(blobs.num_edges()));
   EXPECT_LT(grown, 3 * blobs.num_edges());
+}
+
+// Scene::GrownEdges keeps the last radius's edges (with their index and
+// chains) and gives the same edges, bit for bit, as GrowEdges of the scene's;
+// another radius replaces them, and ByteSize counts what is kept.
+TEST(GrowEdges, TheScenesCacheGivesGrowEdgesOfItsEdges) {
+  const Scene blobs = big_scenes::Blobs(4, 3);
+  const size_t bare = blobs.ByteSize();
+  for (const double r : {0.1, 0.1, 0.25, 0.1}) {
+    const std::shared_ptr<const EdgeArrays> cached = blobs.GrownEdges(r);
+    const EdgeArrays direct = GrowEdges(blobs.edges(), r);
+    ASSERT_EQ(cached->num_edges(), direct.num_edges());
+    EXPECT_EQ(cached->x, direct.x);
+    EXPECT_EQ(cached->y, direct.y);
+    EXPECT_EQ(cached->from, direct.from);
+    EXPECT_EQ(cached->to, direct.to);
+    EXPECT_EQ(cached->chains.vertex, direct.chains.vertex);
+    EXPECT_EQ(cached->chains.link, direct.chains.link);
+    EXPECT_TRUE(cached->has_index());
+    EXPECT_EQ(blobs.GrownEdges(r), cached);  // Kept: the same object.
+    EXPECT_GE(blobs.ByteSize(), bare + cached->ByteSize());
+  }
+  const Scene copy = blobs;  // Copies share the cache.
+  EXPECT_EQ(copy.GrownEdges(0.1), blobs.GrownEdges(0.1));
 }
 
 }  // namespace

@@ -60,6 +60,36 @@ TEST(LruStoreTest, EvictsTheLeastRecentlyUsedEntryFirst) {
   EXPECT_EQ(store.bytes(), 33u);
 }
 
+// A value that grows a cache after it was stored (as a scene's grown edges):
+// Recount charges the growth and evicts others, never the value itself.
+struct Growing {
+  mutable size_t bytes;
+  [[nodiscard]] size_t ByteSize() const { return bytes; }
+};
+
+TEST(LruStoreTest, RecountChargesAValuesGrowthAndEvictsOthers) {
+  LruStore<Blob, Growing> store(3 * 11);
+  ASSERT_TRUE(store.Put("a", MakeBlob(10)).ok());
+  ASSERT_TRUE(store.Put("b", MakeBlob(10)).ok());
+  auto g = std::make_shared<const Growing>(Growing{10});
+  ASSERT_TRUE(store.Put("g", g).ok());
+  EXPECT_EQ(store.bytes(), 33u);
+  g->bytes = 15;  // Grew by 5: over the budget once counted.
+  store.Recount("g");
+  EXPECT_EQ(store.Get<Blob>("a"), nullptr);  // The least recently used went.
+  EXPECT_NE(store.Get<Blob>("b"), nullptr);
+  EXPECT_EQ(store.bytes(), 11u + 16u);
+  EXPECT_EQ(store.stats<Growing>().bytes, 16u);
+  EXPECT_EQ(store.stats<Blob>().evictions, 1u);
+  g->bytes = 40;  // Larger than the whole budget: it stays, alone.
+  store.Recount("g");
+  EXPECT_NE(store.Get<Growing>("g"), nullptr);
+  EXPECT_EQ(store.size(), 1u);
+  EXPECT_EQ(store.bytes(), 41u);
+  store.Recount("nobody");  // Unknown ids: nothing.
+  EXPECT_EQ(store.bytes(), 41u);
+}
+
 TEST(LruStoreTest, RepeatedPutKeepsTheFirstValueAndRefreshesIt) {
   LruStore<Blob> store(2 * 11);
   ASSERT_TRUE(store.Put("a", MakeBlob(10, 1)).ok());
