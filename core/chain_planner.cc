@@ -14,6 +14,7 @@
 #include "core/quadratic_bezier.h"
 #include "core/query_frame.h"
 #include "core/taut_route.h"
+#include "core/visibility_graph.h"
 
 namespace parapath {
 namespace {
@@ -299,13 +300,10 @@ absl::StatusOr<ChainResult> PlanChain(const Scene& scene, Point2 start, Point2 g
   if (options.max_curvature.has_value()) {
     route_options.min_margin = std::max(0.0, 1.25 / *options.max_curvature - r);
   }
-  for (int attempt = 0; attempt < 3; ++attempt, route_options.margin_scale /= 16.0) {
-    if (absl::Status s = stop.Check(); !s.ok()) return s;
-    const std::optional<Route> route =
-        RouteAroundTautPath(edges, taut->points, route_options);
-    if (!route) continue;
+  // The chain along a free route, when every leg fits.
+  auto chain_along = [&](const Route& route) -> bool {
     std::vector<Leg> legs;
-    if (!LegsForRoute(&builder, route->points, options, &legs)) continue;
+    if (!LegsForRoute(&builder, route.points, options, &legs)) return false;
     PlannedPath path;
     path.start = start;
     path.goal = goal;
@@ -326,7 +324,33 @@ absl::StatusOr<ChainResult> PlanChain(const Scene& scene, Point2 start, Point2 g
       }
     }
     result.path = std::move(path);
-    return result;
+    return true;
+  };
+  for (int attempt = 0; attempt < 3; ++attempt, route_options.margin_scale /= 16.0) {
+    if (absl::Status s = stop.Check(); !s.ok()) return s;
+    const std::optional<Route> route =
+        RouteAroundTautPath(edges, taut->points, route_options);
+    if (route && chain_along(*route)) return result;
+  }
+  // The fallback: the route of a visibility graph over every corner pushed
+  // out by a margin (visibility_graph.h), which finds a free route wherever
+  // one with that margin exists, but costs O(corners^2) link tests: only on
+  // scenes of up to kVisibilityFallbackEdges edges. On grids of pixel noise
+  // (corners a fraction of a cell apart) the taut string's corners can leave
+  // no margin that RouteAroundTautPath accepts.
+  if (edges.num_edges() > kVisibilityFallbackEdges) return result;
+  result.visibility_fallback = true;
+  const double spare =
+      std::min(DistanceToEdges(edges, start), DistanceToEdges(edges, goal)) - r;
+  double margin = std::min(0.01 * frame.r_star(), 64.0 * spare);
+  if (options.max_curvature.has_value()) {
+    margin = std::max(margin, 1.25 / *options.max_curvature - r);
+  }
+  for (int attempt = 0; attempt < 3; ++attempt, margin /= 16.0) {
+    if (absl::Status s = stop.Check(); !s.ok()) return s;
+    const VisibilityGraph graph = VisibilityGraph::Build(edges, r, margin);
+    const std::optional<Route> route = graph.ShortestRoute(start, goal);
+    if (route && chain_along(*route)) return result;
   }
   return result;
 }

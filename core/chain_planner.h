@@ -23,7 +23,10 @@
 //     less than the bound), on arcs whose points and links keep an exact
 //     clearance checked through the scene's index: a free polyline S, P1,
 //     ..., Pk, T. Margins that do not fit are cut locally; when the route or
-//     its legs still fail, every margin is cut by 16, twice.
+//     its legs still fail, every margin is cut by 16, twice. When that fails
+//     too, on scenes of at most kVisibilityFallbackEdges edges, the route of
+//     a visibility graph over every corner pushed out by a margin
+//     (visibility_graph.h, O(corners^2)), as a last resort.
 // The legs: corner i gets the leg (P_i - d_in a_in, P_i, P_i + d_out a_out),
 // a_in and a_out the unit directions of the route before and after P_i, with
 // d_in = d_out (a lopsided leg bends hard at its short end) at most half of
@@ -55,6 +58,7 @@
 #ifndef PARAPATH_CORE_CHAIN_PLANNER_H_
 #define PARAPATH_CORE_CHAIN_PLANNER_H_
 
+#include <cstddef>
 #include <cstdint>
 #include <optional>
 
@@ -74,7 +78,14 @@ struct ChainResult {
   double lower_bound = 0.0;
   bool connected = false;       // S and T lie in one free region.
   uint64_t nodes_expanded = 0;  // Search nodes of the any-angle searches.
+  // The taut string's routes failed and the visibility graph's was tried
+  // (small scenes only, PlanChain).
+  bool visibility_fallback = false;
 };
+
+// PlanChain falls back to a visibility graph's route (O(corners^2)) only on
+// scenes of at most this many edges.
+inline constexpr size_t kVisibilityFallbackEdges = 4000;
 
 // REQUIRES: ValidateQuery passed for these options.
 [[nodiscard]] absl::StatusOr<ChainResult> PlanChain(const Scene& scene, Point2 start,
