@@ -205,7 +205,7 @@ class Search {
     n.right_vertex = tr.v[side];
     n.next = tr.neighbour[side];
     n.g = g;
-    n.f = g + Heuristic(rp, t_, left, right);
+    n.f = g + options_.weight * Heuristic(rp, t_, left, right);
     n.parent = parent;
     pool_.push_back(n);
     open_.push({n.f, -n.g, static_cast<int32_t>(pool_.size() - 1)});
@@ -334,6 +334,10 @@ class Search {
       if ((++popped & 1023) == 0) {
         if (absl::Status st = stop.Check(); !st.ok()) return st;
       }
+      if (options_.max_nodes > 0 && popped > options_.max_nodes) {
+        least_open_f_ = pool_[static_cast<size_t>(k)].f;  // The least f: just popped.
+        return absl::ResourceExhaustedError("any-angle search: node budget reached");
+      }
       const Node& n = pool_[static_cast<size_t>(k)];
       if (n.root >= 0 && n.g > root_g_[static_cast<size_t>(n.root)] + Tolerance(n.g)) {
         continue;  // A cheaper way to its root was found since.
@@ -349,6 +353,7 @@ class Search {
     const Point2 r = RootPoint(n.root);
     AnyAnglePath path;
     path.nodes_expanded = popped;
+    path.exact = options_.weight == 1.0;
     // The goal outside the interval's view: the path turns at its end.
     std::vector<std::pair<Point2, int64_t>> tail{{t_, -1}};
     double length = n.g;
@@ -377,8 +382,12 @@ class Search {
       path.vertex.push_back(v);
     }
     path.length = length;
+    path.lower_bound = path.exact ? length : 0.0;
     return path;
   }
+
+  // After RESOURCE_EXHAUSTED: the least f on the open list when it stopped.
+  [[nodiscard]] double least_open_f() const { return least_open_f_; }
 
  private:
   const NavMesh& mesh_;
@@ -386,6 +395,7 @@ class Search {
   Point2 t_;
   AnyAngleOptions options_;
   double scale_ = 0.0;
+  double least_open_f_ = 0.0;
   std::vector<double> root_g_;
   SeenTable seen_;
   std::vector<Node> pool_;
@@ -416,6 +426,34 @@ absl::StatusOr<std::optional<AnyAnglePath>> ShortestMeshPath(
   }
   Search search(mesh, s, t, options);
   return search.Run(at_s, at_t, stop);
+}
+
+absl::StatusOr<std::optional<AnyAnglePath>> ShortestOrBoundedPath(
+    const NavMesh& mesh, const EdgeArrays& edges, Point2 s, Point2 t,
+    const AnyAngleOptions& options, uint64_t exact_nodes, double weight,
+    const StopToken& stop) {
+  if (mesh.num_triangles() == 0) return std::optional<AnyAnglePath>();
+  const NavMesh::Location at_s = mesh.Locate(s, edges);
+  const NavMesh::Location at_t = mesh.Locate(t, edges);
+  if (at_s.triangles.empty() || at_t.triangles.empty()) {
+    return std::optional<AnyAnglePath>();
+  }
+  AnyAngleOptions exact = options;
+  exact.weight = 1.0;
+  exact.max_nodes = exact_nodes;
+  Search first(mesh, s, t, exact);
+  absl::StatusOr<std::optional<AnyAnglePath>> path = first.Run(at_s, at_t, stop);
+  if (!absl::IsResourceExhausted(path.status())) return path;
+  AnyAngleOptions weighted = options;
+  weighted.weight = weight;
+  weighted.max_nodes = 0;
+  Search second(mesh, s, t, weighted);
+  path = second.Run(at_s, at_t, stop);
+  if (path.ok() && path->has_value()) {
+    (*path)->lower_bound = std::min(first.least_open_f(), (*path)->length);
+    (*path)->nodes_expanded += exact_nodes;
+  }
+  return path;
 }
 
 }  // namespace parapath

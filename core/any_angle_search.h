@@ -47,6 +47,11 @@ struct AnyAnglePath {
   std::vector<int64_t> vertex;  // Mesh vertex of each point (-1 for S and T).
   double length = 0.0;          // World units.
   uint64_t nodes_expanded = 0;  // Search nodes taken off the open list.
+  // A lower bound of the shortest path's length: `length` itself when the
+  // search was exact (weight 1); otherwise the exact search's least f when it
+  // reached its node budget (ShortestOrBoundedPath).
+  double lower_bound = 0.0;
+  bool exact = true;  // `length` is the shortest path's.
 };
 
 struct AnyAngleOptions {
@@ -54,6 +59,16 @@ struct AnyAngleOptions {
   // min_side (a robot of radius min_side / 2) cannot pass between the side's
   // ends. 0: every unconstrained side is open.
   double min_side = 0.0;
+  // f = g + weight * h (weighted A*): with weight > 1 the search heads for
+  // the goal and expands far fewer nodes on maps with many paths of nearly
+  // equal length (grids of shelves), and the path it returns is no longer
+  // guaranteed shortest (its `exact` is false and its `lower_bound` is 0).
+  double weight = 1.0;
+  // When > 0: the search stops with RESOURCE_EXHAUSTED after taking this
+  // many nodes off the open list, saying the least f there (a lower bound
+  // of the shortest path's length: some open node lies on a shortest path,
+  // and its f is at most that length).
+  uint64_t max_nodes = 0;
 };
 
 // The shortest path from s to t through the mesh, or nullopt when t is not
@@ -62,6 +77,16 @@ struct AnyAngleOptions {
 [[nodiscard]] absl::StatusOr<std::optional<AnyAnglePath>> ShortestMeshPath(
     const NavMesh& mesh, const EdgeArrays& edges, Point2 s, Point2 t,
     const AnyAngleOptions& options = AnyAngleOptions(),
+    const StopToken& stop = StopToken());
+
+// The exact shortest path when the exact search (`options` with weight 1)
+// ends within `exact_nodes` nodes; otherwise the path of a search weighted
+// by `weight` (> 1), whose `lower_bound` is the exact search's least f when
+// it stopped (so lower_bound <= the shortest length <= length). The search
+// nodes of both are counted.
+[[nodiscard]] absl::StatusOr<std::optional<AnyAnglePath>> ShortestOrBoundedPath(
+    const NavMesh& mesh, const EdgeArrays& edges, Point2 s, Point2 t,
+    const AnyAngleOptions& options, uint64_t exact_nodes, double weight,
     const StopToken& stop = StopToken());
 
 }  // namespace parapath

@@ -267,12 +267,13 @@ absl::StatusOr<ChainResult> PlanChain(const Scene& scene, Point2 start, Point2 g
   const EdgeArrays& edges = scene.edges();
   const QueryFrame frame = QueryFrame::Create(start, goal, scene.workspace());
   const NavMesh& mesh = scene.nav_mesh();
-  absl::StatusOr<std::optional<AnyAnglePath>> bound =
-      ShortestMeshPath(mesh, edges, start, goal, AnyAngleOptions(), stop);
+  absl::StatusOr<std::optional<AnyAnglePath>> bound = ShortestOrBoundedPath(
+      mesh, edges, start, goal, AnyAngleOptions(), kExactRouteNodes, kRouteWeight, stop);
   if (!bound.ok()) return bound.status();
   if (!bound->has_value()) return result;
   result.connected = true;
-  result.lower_bound = (*bound)->length;
+  result.lower_bound = (*bound)->lower_bound;
+  result.exact_bound = (*bound)->exact;
   result.nodes_expanded = (*bound)->nodes_expanded;
 
   const double r = options.robot_radius;
@@ -283,8 +284,8 @@ absl::StatusOr<ChainResult> PlanChain(const Scene& scene, Point2 start, Point2 g
   if (r > 0.0) {
     AnyAngleOptions robot;
     robot.min_side = 2.0 * r;
-    absl::StatusOr<std::optional<AnyAnglePath>> narrow =
-        ShortestMeshPath(mesh, edges, start, goal, robot, stop);
+    absl::StatusOr<std::optional<AnyAnglePath>> narrow = ShortestOrBoundedPath(
+        mesh, edges, start, goal, robot, kExactRouteNodes, kRouteWeight, stop);
     if (!narrow.ok()) return narrow.status();
     taut = *std::move(narrow);
     if (!taut.has_value()) return result;

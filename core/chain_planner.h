@@ -78,10 +78,21 @@ struct ChainResult {
   double lower_bound = 0.0;
   bool connected = false;       // S and T lie in one free region.
   uint64_t nodes_expanded = 0;  // Search nodes of the any-angle searches.
+  // lower_bound is the true shortest-path length (the exact search ended
+  // within kExactRouteNodes nodes); otherwise it is the exact search's least
+  // f when it stopped, and the string came from a weighted search.
+  bool exact_bound = false;
   // The taut string's routes failed and the visibility graph's was tried
   // (small scenes only, PlanChain).
   bool visibility_fallback = false;
 };
+
+// The route's searches (any_angle_search.h, ShortestOrBoundedPath): exact
+// within this many nodes, then weighted A* with this weight. On maps with
+// many paths of nearly the same length (a grid of shelves) the exact search
+// takes hundreds of thousands of nodes; the weighted one heads for the goal.
+inline constexpr uint64_t kExactRouteNodes = 20000;
+inline constexpr double kRouteWeight = 1.25;
 
 // PlanChain falls back to a visibility graph's route (O(corners^2)) only on
 // scenes of at most this many edges.

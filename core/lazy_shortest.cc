@@ -88,7 +88,8 @@ class PlanarSource final : public MergeSource {
     if (!full) {
       const double eta = kLevelMargin * (magnitude_ + length);
       const double x = length + 2.0 * eta;
-      full = static_cast<double>(filter_.CountCandidates(x)) >= kFullLevelFraction * total;
+      full =
+          static_cast<double>(filter_.CountCandidates(x)) >= kFullLevelFraction * total;
       if (!full) {
         filter_.Select(x, &kept);
         full = static_cast<double>(kept.size()) >= kFullLevelFraction * total;

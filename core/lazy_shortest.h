@@ -79,9 +79,9 @@ struct LazyShortestResult {
 // or with a robot radius the scene's GrownEdges, so that a subset level is
 // exactly the part of the full kernel that meets its ellipse), and
 // candidates are verified against `scene_edges` (CheckCurve, JudgeCandidate).
-// Edges with an index (EdgeArrays::has_index) are selected through it. Stops with CANCELLED or DEADLINE_EXCEEDED when `stop`
-// says so. `pool` may be null.
-// REQUIRES: a query that ValidateQuery accepts; frame from it.
+// Edges with an index (EdgeArrays::has_index) are selected through it. Stops with
+// CANCELLED or DEADLINE_EXCEEDED when `stop` says so. `pool` may be null. REQUIRES: a
+// query that ValidateQuery accepts; frame from it.
 [[nodiscard]] absl::StatusOr<LazyShortestResult> FindShortestPath(
     const EdgeArrays& kernel_edges, const EdgeArrays& scene_edges,
     const QueryFrame& frame, const LazyShortestOptions& options, ThreadPool* pool,

@@ -175,8 +175,8 @@ struct Scene::LazyMesh {
 
 struct Scene::GrownCache {
   std::mutex mu;
-  double radius = 0.0;                       // GUARDED_BY(mu)
-  std::shared_ptr<const EdgeArrays> edges;   // GUARDED_BY(mu): null until built.
+  double radius = 0.0;                      // GUARDED_BY(mu)
+  std::shared_ptr<const EdgeArrays> edges;  // GUARDED_BY(mu): null until built.
 };
 
 Scene Scene::Build(Polygon2 workspace, std::vector<Polygon2> obstacles,

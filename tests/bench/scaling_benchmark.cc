@@ -56,6 +56,12 @@ const Scene& ScalingScene(size_t far_edges) {
 }
 
 void SetEdges(benchmark::State& state, const Scene& scene) {
+  // Google Benchmark's CSV output needs every counter in every row: the
+  // ones another benchmark sets are 0 here.
+  for (const char* name :
+       {"clearance", "length", "chain_ms", "bound", "kernel_edges", "found_fraction"}) {
+    if (state.counters.find(name) == state.counters.end()) state.counters[name] = 0.0;
+  }
   state.counters["edges"] = static_cast<double>(scene.num_edges());
   state.counters["scene_bytes_per_edge"] =
       static_cast<double>(scene.ByteSize()) / static_cast<double>(scene.num_edges());

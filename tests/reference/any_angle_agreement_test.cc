@@ -186,5 +186,60 @@ TEST(AnyAngleAgreement, SyntheticGridScenes) {
               counts.queries, counts.connected, counts.bent);
 }
 
+// ShortestOrBoundedPath: within its node budget, the exact search's answer
+// bit for bit; past it, a weighted path no shorter than the shortest one,
+// with a lower bound no longer than it, both against the visibility graph's
+// exact length. Budgets of 1 to 400 nodes force the weighted search on most
+// of these queries.
+TEST(AnyAngleAgreement, BoundedSearchBracketsTheShortestLength) {
+  const Scene scenes[] = {big_scenes::Warehouse(10, 10, 3), big_scenes::Blobs(5, 4)};
+  int exact = 0;
+  int weighted = 0;
+  uint32_t seed = 40;
+  for (const Scene& scene : scenes) {
+    const NavMesh mesh = NavMesh::Build(scene.edges());
+    const VisibilityGraph graph = VisibilityGraph::Build(scene.edges(), 0.0, 0.0);
+    for (const big_scenes::Query& q : big_scenes::RandomQueries(scene, 30, ++seed, 0.0)) {
+      const std::optional<Route> want = graph.ShortestRoute(q.start, q.goal);
+      absl::StatusOr<std::optional<AnyAnglePath>> full =
+          ShortestMeshPath(mesh, scene.edges(), q.start, q.goal);
+      ASSERT_TRUE(full.ok());
+      for (const uint64_t budget : {1u, 20u, 400u, 1000000u}) {
+        absl::StatusOr<std::optional<AnyAnglePath>> got = ShortestOrBoundedPath(
+            mesh, scene.edges(), q.start, q.goal, AnyAngleOptions(), budget, 1.25);
+        ASSERT_TRUE(got.ok()) << got.status();
+        ASSERT_EQ(got->has_value(), want.has_value());
+        if (!want.has_value()) continue;
+        const AnyAnglePath& p = **got;
+        const double tol = 1e-9 * (1.0 + want->length);
+        EXPECT_LE(p.lower_bound, want->length + tol);
+        EXPECT_GE(p.length, want->length - tol);
+        EXPECT_GT(p.lower_bound, 0.0);
+        if (p.exact) {
+          ++exact;
+          EXPECT_EQ(p.length, (*full)->length);
+          EXPECT_EQ(p.points, (*full)->points);
+          EXPECT_EQ(p.lower_bound, p.length);
+        } else {
+          ++weighted;
+          ASSERT_GE(p.points.size(), 2u);
+          EXPECT_EQ(p.points.front(), q.start);
+          EXPECT_EQ(p.points.back(), q.goal);
+          // A path through the mesh: no segment crosses an edge.
+          for (size_t i = 0; i + 1 < p.points.size(); ++i) {
+            for (size_t e = 0; e < scene.num_edges(); ++e) {
+              ASSERT_FALSE(
+                  ProperlyCrosses(scene.edges().edge(e), p.points[i], p.points[i + 1]));
+            }
+          }
+        }
+      }
+    }
+  }
+  std::printf("bounded search: %d exact, %d weighted\n", exact, weighted);
+  EXPECT_GT(exact, 20);
+  EXPECT_GT(weighted, 20);
+}
+
 }  // namespace
 }  // namespace parapath::reference

@@ -169,11 +169,12 @@ TEST(MapPaths, NoPathOnRandomGridsTouchesACellThatIsNotFree) {
           if (connected) {
             ++counts.connected_unanswered;
             if (allow_chain) {
-              std::printf("unanswered, connected: seed %llu (%s) query %d, (%.17g, %.17g) "
-                          "to (%.17g, %.17g)\n",
-                          static_cast<unsigned long long>(seed), random.kind.c_str(), q,
-                          request.start().x(), request.start().y(), request.goal().x(),
-                          request.goal().y());
+              std::printf(
+                  "unanswered, connected: seed %llu (%s) query %d, (%.17g, %.17g) "
+                  "to (%.17g, %.17g)\n",
+                  static_cast<unsigned long long>(seed), random.kind.c_str(), q,
+                  request.start().x(), request.start().y(), request.goal().x(),
+                  request.goal().y());
             }
           }
           continue;

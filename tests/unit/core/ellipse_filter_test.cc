@@ -110,8 +110,8 @@ TEST(EllipseFilter, TheIndexGivesTheScansEdges) {
     for (int i = 0; i < n; ++i) {
       const Point2 a{c(rng), c(rng)};
       const double reach = trial % 5 == 0 ? 0.3 * extent : 0.02 * extent;
-      indexed.AppendSegment(a, {a.x + reach * (2 * unit(rng) - 1),
-                                a.y + reach * (2 * unit(rng) - 1)});
+      indexed.AppendSegment(
+          a, {a.x + reach * (2 * unit(rng) - 1), a.y + reach * (2 * unit(rng) - 1)});
     }
     indexed.index = EdgeIndex::Build(indexed);
     ASSERT_TRUE(indexed.has_index());
@@ -123,7 +123,8 @@ TEST(EllipseFilter, TheIndexGivesTheScansEdges) {
     EllipseEdgeFilter with_index(indexed, s, t);
     EllipseEdgeFilter by_scan(plain, s, t);
     for (const double grow : {1.0, 1.001, 1.05, 1.3, 2.0, 10.0}) {
-      const double length = std::hypot(t.x - s.x, t.y - s.y) * grow + 1e-3 * extent * (grow - 1);
+      const double length =
+          std::hypot(t.x - s.x, t.y - s.y) * grow + 1e-3 * extent * (grow - 1);
       std::vector<uint32_t> a;
       std::vector<uint32_t> b;
       EdgesMeetingEllipse(indexed, s, t, length, &a);
