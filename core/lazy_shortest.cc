@@ -219,6 +219,40 @@ class PlanarSource final : public MergeSource {
     return Cps(frame_, std::move(full_slices_), straight_clear);
   }
 
+  // The proof of NO_PARABOLIC_PATH from a subset of the edges: every slice
+  // of the widest subset level mapped, and none with a clear point. Adding
+  // edges only adds blocked intervals (each edge's are the same in any
+  // layout, slice_kernel.h), so the full CPS's slices are then empty too,
+  // and this is that CPS bit for bit (each slice's theta and no interval).
+  // nullopt when there is no subset level or some slice has a clear point.
+  absl::StatusOr<std::optional<Cps>> ProveEmpty() {
+    const Level* level = nullptr;
+    for (const std::unique_ptr<Level>& l : levels_) {
+      if (l->exact != kUnbounded) level = l.get();
+    }
+    if (level == nullptr) return std::optional<Cps>();
+    std::vector<CpsSlice> slices(options_.theta_slices);
+    std::atomic<bool> clear{false};
+    absl::Status s =
+        MapInParallel(options_.theta_slices, level->edges, [&](size_t b, size_t e) {
+          thread_local SliceScratch scratch;
+          for (size_t k = b; k < e && !clear.load(std::memory_order_relaxed); ++k) {
+            slices[k] = level->slices->Map(static_cast<uint32_t>(k), &scratch);
+            if (!slices[k].clear.empty()) clear.store(true, std::memory_order_relaxed);
+          }
+        });
+    if (!s.ok()) return s;
+    edge_slices_ += static_cast<uint64_t>(level->edges) * options_.theta_slices;
+    if (clear.load()) return std::optional<Cps>();
+    for (uint32_t k = 0; k < options_.theta_slices; ++k) {
+      if (!seen_[k]) {
+        seen_[k] = 1;
+        ++slices_mapped_;
+      }
+    }
+    return std::optional<Cps>(Cps(frame_, std::move(slices), false));
+  }
+
   // Stats, for LazyShortestResult.
   void Report(LazyShortestResult* r) const {
     r->slices_mapped = slices_mapped_;
@@ -334,6 +368,18 @@ absl::StatusOr<LazyShortestResult> FindShortestPath(const EdgeArrays& kernel_edg
     result.check = source.accepted_check();
     source.Report(&result);
     return result;
+  }
+  // No candidate, and ST blocked: the proof that no slice has a clear point,
+  // each slice with only the edges it takes (ProveEmpty).
+  if (outcome->kind == MergeOutcome::Kind::kNoCandidate && !result.straight_clear) {
+    absl::StatusOr<std::optional<Cps>> empty = source.ProveEmpty();
+    if (!empty.ok()) return empty.status();
+    if (empty->has_value()) {
+      source.Report(&result);
+      result.outcome = LazyOutcome::kProvedNearby;
+      result.cps = **std::move(empty);
+      return result;
+    }
   }
   // Nothing accepted, no candidate in the probe, or (against 3 of
   // shortest_merge.h) two levels disagreed: the full CPS, on which the

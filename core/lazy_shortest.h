@@ -53,6 +53,7 @@ enum class LazyOutcome {
   kExhausted,     // Every candidate was rejected.
   kNoCandidate,   // The probe found none (NO_PARABOLIC_PATH, narrow passages).
   kInconsistent,  // Two levels disagreed (never expected: shortest_merge.h, 3).
+  kProvedNearby,  // No candidate; every slice blocked at a subset level.
 };
 
 struct LazyShortestResult {

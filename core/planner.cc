@@ -201,6 +201,9 @@ absl::StatusOr<LazyShortestPlan> LazyShortest(const Scene& scene, Point2 start,
     case LazyOutcome::kInconsistent:
       plan.end = LazyShortestEnd::kInconsistent;
       break;
+    case LazyOutcome::kProvedNearby:
+      plan.end = LazyShortestEnd::kProvedNearby;
+      break;
   }
   if (!lazy->found) {
     plan.cps = *std::move(lazy->cps);  // Every slice mapped.

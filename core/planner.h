@@ -116,7 +116,10 @@ enum class LazyShortestEnd {
   kAccepted,
   kExhausted,
   kNoCandidate,
-  kInconsistent
+  kInconsistent,
+  // No candidate, and every slice blocked by the edges near S and T alone:
+  // NO_PARABOLIC_PATH proved without mapping the far edges.
+  kProvedNearby,
 };
 
 struct PlanStats {

@@ -52,6 +52,7 @@ struct Tally {
   int internal = 0;             // Of which kernel-verifier disagreements.
   int lazy_answered = 0;        // FOUND by the replay itself, without the full CPS.
   int rejected = 0;             // FOUND after candidates failed verification.
+  int proved_nearby = 0;        // NO_PARABOLIC_PATH proved by the edges near S, T.
   [[nodiscard]] int queries() const { return found + none + errors; }
   void Add(const Tally& o) {
     found += o.found;
@@ -62,6 +63,7 @@ struct Tally {
     internal += o.internal;
     lazy_answered += o.lazy_answered;
     rejected += o.rejected;
+    proved_nearby += o.proved_nearby;
   }
 };
 
@@ -87,6 +89,7 @@ void ExpectSameAnswer(const Scene& scene, Point2 start, Point2 goal, PlanOptions
     EXPECT_TRUE(full->cps == lazy->cps) << "NO_PARABOLIC_PATH on the same full CPS";
     EXPECT_EQ(full->stats.candidates_checked, lazy->stats.candidates_checked);
     ++tally->none;
+    if (lazy->stats.lazy_end == LazyShortestEnd::kProvedNearby) ++tally->proved_nearby;
     return;
   }
   ASSERT_TRUE(full->path.has_value());
@@ -115,10 +118,11 @@ void ExpectSameAnswer(const Scene& scene, Point2 start, Point2 goal, PlanOptions
 void Print(const char* what, const Tally& t) {
   std::printf(
       "%-46s %5d queries: %5d FOUND (%4d straight, %4d by the replay itself, %3d after "
-      "rejected candidates), %4d NO_PARABOLIC_PATH, %3d errors (%d FAILED_PRECONDITION, "
-      "%d INTERNAL); lazy = full on all\n",
+      "rejected candidates), %4d NO_PARABOLIC_PATH (%d proved by the edges near S and "
+      "T), "
+      "%3d errors (%d FAILED_PRECONDITION, %d INTERNAL)\n",
       what, t.queries(), t.found, t.straight, t.lazy_answered, t.rejected, t.none,
-      t.errors, t.failed_precondition, t.internal);
+      t.proved_nearby, t.errors, t.failed_precondition, t.internal);
   std::fflush(stdout);
 }
 
