@@ -100,15 +100,15 @@ set_tests_properties(loadgen_soak_short PROPERTIES LABELS soak TIMEOUT 600)
 # map_queries: the shared maps' random queries (../shared/maps), imported and
 # planned as `parapath plan --map` does, every path checked against the raw
 # cells by the independent checker (tests/reference/grid_path_check.h). The
-# test runs the first 3 queries of each map (chains can take seconds on these
-# maps); the program with no flags runs all 40 of each (docs/maps-usage.md).
+# test runs all 40 queries of each map, and fails when a path touches a cell
+# that is not free or a connected query has no path (docs/maps.md).
 add_executable(map_queries map_queries.cc)
 target_link_libraries(map_queries PRIVATE parapath_cli_lib parapath_reference_map
                       parapath_warnings)
 target_compile_definitions(map_queries PRIVATE
   PARAPATH_SHARED_MAPS="${PARAPATH_SHARED_MAPS}")
 set_target_properties(map_queries PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
-add_test(NAME map_queries_shared_maps COMMAND map_queries --max-queries 3)
+add_test(NAME map_queries_shared_maps COMMAND map_queries --require-answers)
 set_tests_properties(map_queries_shared_maps PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 
 # The map import: DecodeMapImage, GridToPolygons and the whole LoadMapFile +
