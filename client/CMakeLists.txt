@@ -1,4 +1,4 @@
-# parapath_client_lib: the C++ client of the parapath.v1.Planner service
+# parapath_client_lib: the C++ client of the parapath.v1.PlannerService service
 # (client/planner_client.h), with its scene-id cache.
 find_package(gRPC CONFIG REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)

@@ -11,14 +11,18 @@
 #include "grpcpp/security/credentials.h"
 #include "grpcpp/support/channel_arguments.h"
 #include "grpcpp/support/sync_stream.h"
+#include "proto/convert.h"
 
 namespace parapath {
 namespace {
 
 // The request with its inline scene replaced by `scene_id`, everything else
 // copied (the scene itself is not).
-v1::PlanRequest WithSceneId(const v1::PlanRequest& request, const std::string& scene_id) {
-  v1::PlanRequest out;
+// Request: PlanPathRequest, ComputeCpsRequest or StreamCpsRequest (the same
+// fields).
+template <typename Request>
+Request WithSceneId(const Request& request, const std::string& scene_id) {
+  Request out;
   out.set_scene_id(scene_id);
   if (request.has_start()) *out.mutable_start() = request.start();
   if (request.has_goal()) *out.mutable_goal() = request.goal();
@@ -90,7 +94,7 @@ PlannerClient::PlannerClient(std::shared_ptr<grpc::Channel> channel,
                              ClientOptions options)
     : options_(std::move(options)),
       channel_(std::move(channel)),
-      stub_(v1::Planner::NewStub(channel_)),
+      stub_(v1::PlannerService::NewStub(channel_)),
       scene_cache_(options_.scene_cache != nullptr ? options_.scene_cache
                                                    : std::make_shared<SceneIdCache>()) {}
 
@@ -162,53 +166,55 @@ absl::Status PlannerClient::CallWithScene(const Request& request,
   return StatusFromGrpc(attempt(request));
 }
 
-absl::StatusOr<v1::PlanResponse> PlannerClient::PlanPath(const v1::PlanRequest& request) {
-  v1::PlanResponse response;
+absl::StatusOr<v1::PlanPathResponse> PlannerClient::PlanPath(
+    const v1::PlanPathRequest& request) {
+  v1::PlanPathResponse response;
   const absl::Status status =
-      CallWithScene<v1::PlanRequest>(request,
-                                     [&](const v1::PlanRequest& r) {
-                                       grpc::ClientContext context;
-                                       Prepare(&context);
-                                       response.Clear();
-                                       return stub_->PlanPath(&context, r, &response);
-                                     },
-                                     {});
+      CallWithScene<v1::PlanPathRequest>(request,
+                                         [&](const v1::PlanPathRequest& r) {
+                                           grpc::ClientContext context;
+                                           Prepare(&context);
+                                           response.Clear();
+                                           return stub_->PlanPath(&context, r, &response);
+                                         },
+                                         {});
   if (!status.ok()) return status;
   return response;
 }
 
-absl::StatusOr<v1::CpsGrid> PlannerClient::ComputeCps(const v1::PlanRequest& request) {
-  v1::CpsGrid grid;
-  const absl::Status status =
-      CallWithScene<v1::PlanRequest>(request,
-                                     [&](const v1::PlanRequest& r) {
-                                       grpc::ClientContext context;
-                                       Prepare(&context);
-                                       grid.Clear();
-                                       return stub_->ComputeCps(&context, r, &grid);
-                                     },
-                                     {});
+absl::StatusOr<v1::CpsGrid> PlannerClient::ComputeCps(
+    const v1::PlanPathRequest& request) {
+  v1::ComputeCpsResponse response;
+  const absl::Status status = CallWithScene<v1::ComputeCpsRequest>(
+      ToComputeCpsRequest(request),
+      [&](const v1::ComputeCpsRequest& r) {
+        grpc::ClientContext context;
+        Prepare(&context);
+        response.Clear();
+        return stub_->ComputeCps(&context, r, &response);
+      },
+      {});
   if (!status.ok()) return status;
-  return grid;
+  return std::move(*response.mutable_cps());
 }
 
-absl::StatusOr<v1::CpsGrid> PlannerClient::StreamCps(const v1::PlanRequest& request,
+absl::StatusOr<v1::CpsGrid> PlannerClient::StreamCps(const v1::PlanPathRequest& request,
                                                      const ChunkCallback& on_chunk) {
   v1::CpsGrid grid;
   bool delivered = false;
-  const absl::Status status = CallWithScene<v1::PlanRequest>(
-      request,
-      [&](const v1::PlanRequest& r) {
+  const absl::Status status = CallWithScene<v1::StreamCpsRequest>(
+      ToStreamCpsRequest(request),
+      [&](const v1::StreamCpsRequest& r) {
         grpc::ClientContext context;
         Prepare(&context);
-        std::unique_ptr<grpc::ClientReader<v1::CpsChunk>> reader =
+        std::unique_ptr<grpc::ClientReader<v1::StreamCpsResponse>> reader =
             stub_->StreamCps(&context, r);
         google::protobuf::RepeatedPtrField<v1::CpsSlice> slices;
         v1::CpsGrid frame;
         bool have_frame = false;
         uint32_t total = 0;
         grpc::Status problem;  // Set when the stream itself is malformed.
-        v1::CpsChunk chunk;
+        v1::StreamCpsResponse chunk;
         while (reader->Read(&chunk)) {
           if (!delivered) total = chunk.theta_slices();
           const auto expected = static_cast<uint32_t>(slices.size());
@@ -274,9 +280,9 @@ absl::Status PlannerClient::PlanBatch(const v1::PlanBatchRequest& request,
       [&](const v1::PlanBatchRequest& r) {
         grpc::ClientContext context;
         Prepare(&context);
-        std::unique_ptr<grpc::ClientReader<v1::PlanResponse>> reader =
+        std::unique_ptr<grpc::ClientReader<v1::PlanBatchResponse>> reader =
             stub_->PlanBatch(&context, r);
-        v1::PlanResponse response;
+        v1::PlanBatchResponse response;
         while (reader->Read(&response)) {
           delivered = true;
           if (on_response) on_response(response);

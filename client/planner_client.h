@@ -1,9 +1,9 @@
-// PlannerClient: a C++ client of the parapath.v1.Planner gRPC service
+// PlannerClient: a C++ client of the parapath.v1.PlannerService gRPC service
 // (proto/parapath/v1/planner.proto), one method per rpc, every result an
 // absl::Status or absl::StatusOr carrying the call's gRPC code and message
 // (StatusFromGrpc). FOUND and NO_PARABOLIC_PATH are answers (OK), not errors.
 //
-// Scenes (design.md section 2): a PlanRequest or PlanBatchRequest with an
+// Scenes (design.md section 2): a PlanPathRequest or PlanBatchRequest with an
 // inline scene is sent by id. The client uploads the scene once with
 // PutScene, remembers the id in a SceneIdCache keyed by the scene's bytes, and
 // sends scene_id instead of the scene from then on. When the server answers
@@ -20,7 +20,7 @@
 //
 // Retries (design.md section 2, scaling out): the channel's service config
 // (ClientOptions::service_config, kRetryServiceConfig unless set otherwise)
-// makes gRPC itself retry every parapath.v1.Planner call that ends UNAVAILABLE
+// makes gRPC itself retry every parapath.v1.PlannerService call that ends UNAVAILABLE
 // (a replica that died or is draining, or a load balancer's 502/503/504), up
 // to 5 attempts with exponential backoff from 50 ms to 1 s. Every Planner rpc
 // is idempotent, so a retried call is safe. gRPC does not retry a call once
@@ -62,11 +62,11 @@ namespace parapath {
 [[nodiscard]] absl::Status StatusFromGrpc(const grpc::Status& status);
 
 // The default service config of PlannerClient's channels: every
-// parapath.v1.Planner method retries UNAVAILABLE, 5 attempts, backoff 0.05 s
+// parapath.v1.PlannerService method retries UNAVAILABLE, 5 attempts, backoff 0.05 s
 // doubling up to 1 s. The sample clients (client/python, client/node) use the
 // same JSON.
 inline constexpr char kRetryServiceConfig[] =
-    R"({"methodConfig":[{"name":[{"service":"parapath.v1.Planner"}],)"
+    R"({"methodConfig":[{"name":[{"service":"parapath.v1.PlannerService"}],)"
     R"("retryPolicy":{"maxAttempts":5,"initialBackoff":"0.05s","maxBackoff":"1s",)"
     R"("backoffMultiplier":2,"retryableStatusCodes":["UNAVAILABLE"]}}]})";
 
@@ -118,8 +118,8 @@ void PreparePlannerCall(const ClientOptions& options, grpc::ClientContext* conte
 
 class PlannerClient {
  public:
-  using ChunkCallback = std::function<void(const v1::CpsChunk& chunk)>;
-  using ResponseCallback = std::function<void(const v1::PlanResponse& response)>;
+  using ChunkCallback = std::function<void(const v1::StreamCpsResponse& chunk)>;
+  using ResponseCallback = std::function<void(const v1::PlanBatchResponse& response)>;
 
   // A channel to `target` ("HOST:PORT", or any gRPC target URI, e.g.
   // "dns:///parapath-headless:50051" with a round_robin service config) with
@@ -137,19 +137,21 @@ class PlannerClient {
   PlannerClient(const PlannerClient&) = delete;
   PlannerClient& operator=(const PlannerClient&) = delete;
 
-  // Plans one query: the PlanResponse (FOUND or NO_PARABOLIC_PATH).
-  [[nodiscard]] absl::StatusOr<v1::PlanResponse> PlanPath(const v1::PlanRequest& request);
+  // Plans one query: the PlanPathResponse (FOUND or NO_PARABOLIC_PATH).
+  [[nodiscard]] absl::StatusOr<v1::PlanPathResponse> PlanPath(
+      const v1::PlanPathRequest& request);
 
   // The query's whole CPS (with a raster when options.cps_raster_rho_cells > 0).
-  [[nodiscard]] absl::StatusOr<v1::CpsGrid> ComputeCps(const v1::PlanRequest& request);
+  [[nodiscard]] absl::StatusOr<v1::CpsGrid> ComputeCps(
+      const v1::PlanPathRequest& request);
 
   // The query's CPS, streamed: `on_chunk` (may be empty) sees every chunk in
-  // slice order as it arrives (CpsChunk.slices_done / theta_slices is the
+  // slice order as it arrives (StreamCpsResponse.slices_done / theta_slices is the
   // progress), and the chunks' slices and frame (the rest of the CpsGrid,
   // raster included, in whichever chunk carries it) are assembled into the
   // CpsGrid that is returned, the same as ComputeCps's. A chunk out of order,
   // or a stream that ends early or without a frame, is INTERNAL.
-  [[nodiscard]] absl::StatusOr<v1::CpsGrid> StreamCps(const v1::PlanRequest& request,
+  [[nodiscard]] absl::StatusOr<v1::CpsGrid> StreamCps(const v1::PlanPathRequest& request,
                                                       const ChunkCallback& on_chunk = {});
 
   // Stores `scene` on the server and returns its content-addressed id
@@ -158,14 +160,14 @@ class PlannerClient {
 
   // Imports an occupancy-grid map (raw cells or an image file with its YAML
   // fields, map.proto) and returns the stored scene's id and the import's
-  // stats. Plan with a PlanRequest carrying that scene_id; a replica that does
+  // stats. Plan with a PlanPathRequest carrying that scene_id; a replica that does
   // not hold it answers NOT_FOUND, and the map must be imported again (there
   // is no inline form to fall back on).
   [[nodiscard]] absl::StatusOr<v1::ImportMapResponse> ImportMap(
       const v1::ImportMapRequest& request);
 
   // Plans `queries` against `scene` with `options`; `on_response` sees one
-  // PlanResponse per query, in input order, each with its index, and with
+  // PlanBatchResponse per query, in input order, each with its index, and with
   // `error` set for a query the server refused (the others still run). A
   // non-OK return is the stream's status (e.g. a bad scene or bad options,
   // before any response).
@@ -205,8 +207,8 @@ class PlannerClient {
   // Constant after construction.
   const ClientOptions options_;
   const std::shared_ptr<grpc::Channel> channel_;
-  const std::unique_ptr<v1::Planner::Stub> stub_;    // Thread-safe.
-  const std::shared_ptr<SceneIdCache> scene_cache_;  // Thread-safe.
+  const std::unique_ptr<v1::PlannerService::Stub> stub_;  // Thread-safe.
+  const std::shared_ptr<SceneIdCache> scene_cache_;       // Thread-safe.
 };
 
 }  // namespace parapath

@@ -57,7 +57,7 @@ RUN apt-get update -qq \
 COPY --from=build /build/parapath_server /build/parapath /build/parapath_health_probe \
      /usr/local/bin/
 LABEL org.opencontainers.image.title="parapath" \
-      org.opencontainers.image.description="Parapath: collision-free parabolic paths by Geometry Mapping, over gRPC (parapath.v1.Planner)"
+      org.opencontainers.image.description="Parapath: collision-free parabolic paths by Geometry Mapping, over gRPC (parapath.v1.PlannerService)"
 # Numeric, so that Kubernetes' runAsNonRoot can check it.
 USER 10001:10001
 EXPOSE 50051

@@ -10,14 +10,30 @@ set(PARAPATH_PROTO_ROOT "${PROJECT_SOURCE_DIR}/proto" CACHE INTERNAL "protoc -I 
 set(PARAPATH_PROTO_GEN_DIR "${CMAKE_CURRENT_BINARY_DIR}/gen" CACHE INTERNAL
     "Generated C++ from the protos")
 
+# google/rpc/status.proto (PlanBatchResponse.error) comes from googleapis,
+# which Debian ships in golang-github-gogo-googleapis-dev (grpc-proto and
+# libgrpc-dev do not have it). Its folder is a second protoc include root for
+# every language; its C++ is generated once, into parapath_proto.
+find_path(PARAPATH_GOOGLEAPIS_ROOT google/rpc/status.proto
+  PATHS /usr/share/gocode/src/github.com/gogo/googleapis
+  DOC "Include root holding google/rpc/status.proto")
+if(NOT PARAPATH_GOOGLEAPIS_ROOT)
+  message(FATAL_ERROR "google/rpc/status.proto not found: install Debian's "
+                      "golang-github-gogo-googleapis-dev (scripts/install-deps.sh)")
+endif()
+
 # parapath_generate_cpp(<srcs_var> <hdrs_var> PROTOS <files relative to the root>...
-#                       [GRPC])
+#                       [GRPC] [ROOT <include root of the files>])
 # Runs protoc on each file: <name>.pb.{h,cc}, and with GRPC also
 # <name>.grpc.pb.{h,cc} through gRPC::grpc_cpp_plugin (the caller must have run
 # find_package(gRPC CONFIG REQUIRED)). Outputs go to PARAPATH_PROTO_GEN_DIR,
 # mirroring the files' paths under the root.
 function(parapath_generate_cpp srcs_var hdrs_var)
-  cmake_parse_arguments(ARG "GRPC" "" "PROTOS" ${ARGN})
+  cmake_parse_arguments(ARG "GRPC" "ROOT" "PROTOS" ${ARGN})
+  set(root ${PARAPATH_PROTO_ROOT})
+  if(ARG_ROOT)
+    set(root ${ARG_ROOT})
+  endif()
   set(srcs)
   set(hdrs)
   foreach(proto ${ARG_PROTOS})
@@ -36,9 +52,9 @@ function(parapath_generate_cpp srcs_var hdrs_var)
     add_custom_command(
       OUTPUT ${outputs}
       COMMAND ${CMAKE_COMMAND} -E make_directory ${PARAPATH_PROTO_GEN_DIR}
-      COMMAND protobuf::protoc -I ${PARAPATH_PROTO_ROOT} ${args}
-              ${PARAPATH_PROTO_ROOT}/${proto}
-      DEPENDS ${PARAPATH_PROTO_ROOT}/${proto} ${deps}
+      COMMAND protobuf::protoc -I ${PARAPATH_PROTO_ROOT} -I ${PARAPATH_GOOGLEAPIS_ROOT}
+              ${args} ${root}/${proto}
+      DEPENDS ${root}/${proto} ${deps}
       COMMENT "protoc ${proto}"
       VERBATIM)
     foreach(out ${outputs})
@@ -65,8 +81,10 @@ set(PARAPATH_MESSAGE_PROTOS
   parapath/v1/map.proto
 )
 parapath_generate_cpp(message_srcs message_hdrs PROTOS ${PARAPATH_MESSAGE_PROTOS})
+parapath_generate_cpp(status_srcs status_hdrs PROTOS google/rpc/status.proto
+                      ROOT ${PARAPATH_GOOGLEAPIS_ROOT})
 
-add_library(parapath_proto ${message_srcs} ${message_hdrs})
+add_library(parapath_proto ${message_srcs} ${message_hdrs} ${status_srcs} ${status_hdrs})
 # SYSTEM: generated headers are not held to the project's warning flags.
 target_include_directories(parapath_proto SYSTEM PUBLIC ${PARAPATH_PROTO_GEN_DIR})
 target_link_libraries(parapath_proto PUBLIC protobuf::libprotobuf)

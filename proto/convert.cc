@@ -80,22 +80,24 @@ absl::StatusOr<Scene> SceneFromProto(const v1::Scene& scene, const SceneLimits& 
 absl::StatusOr<Objective> ObjectiveFromProto(v1::Objective objective,
                                              absl::string_view field) {
   switch (objective) {
-    case v1::SHORTEST:
+    case v1::OBJECTIVE_UNSPECIFIED:
+    case v1::OBJECTIVE_SHORTEST:
       return Objective::kShortest;
-    case v1::SAFEST:
+    case v1::OBJECTIVE_SAFEST:
       return Objective::kSafest;
-    case v1::CPS_CENTER:
+    case v1::OBJECTIVE_CPS_CENTER:
       return Objective::kCpsCenter;
-    case v1::WIDEST_RANGE:
+    case v1::OBJECTIVE_WIDEST_RANGE:
       return Objective::kWidestRange;
-    case v1::FIRST_FOUND:
+    case v1::OBJECTIVE_FIRST_FOUND:
       return Objective::kFirstFound;
     default:
       break;
   }
   return absl::InvalidArgumentError(absl::StrCat(
       field, ": unknown value ", static_cast<int>(objective),
-      " (expected SHORTEST, SAFEST, CPS_CENTER, WIDEST_RANGE or FIRST_FOUND)"));
+      " (expected OBJECTIVE_SHORTEST, OBJECTIVE_SAFEST, OBJECTIVE_CPS_CENTER, "
+      "OBJECTIVE_WIDEST_RANGE or OBJECTIVE_FIRST_FOUND)"));
 }
 
 absl::StatusOr<RequestOptions> OptionsFromProto(const v1::PlanOptions& options) {
@@ -170,21 +172,26 @@ absl::Status ValidateSceneId(absl::string_view scene_id) {
   return absl::OkStatus();
 }
 
-absl::StatusOr<PlanQuery> PlanQueryFromProto(const v1::PlanRequest& request,
-                                             const SceneLimits& limits) {
+namespace {
+
+// PlanQueryFromProto for any of the three requests with PlanPathRequest's
+// fields.
+template <typename Request>
+absl::StatusOr<PlanQuery> QueryOfRequest(const Request& request,
+                                         const SceneLimits& limits) {
   PlanQuery query;
   switch (request.scene_source_case()) {
-    case v1::PlanRequest::kScene: {
+    case Request::kScene: {
       absl::StatusOr<Scene> scene = SceneFromProto(request.scene(), limits);
       if (!scene.ok()) return scene.status();
       query.scene = std::make_shared<const Scene>(*std::move(scene));
       break;
     }
-    case v1::PlanRequest::kSceneId:
+    case Request::kSceneId:
       if (absl::Status s = ValidateSceneId(request.scene_id()); !s.ok()) return s;
       query.scene_id = request.scene_id();
       break;
-    case v1::PlanRequest::SCENE_SOURCE_NOT_SET:
+    case Request::SCENE_SOURCE_NOT_SET:
       return absl::InvalidArgumentError("scene: missing (give scene or scene_id)");
   }
   absl::StatusOr<RequestOptions> options = OptionsFromProto(request.options());
@@ -209,13 +216,70 @@ absl::StatusOr<PlanQuery> PlanQueryFromProto(const v1::PlanRequest& request,
   return query;
 }
 
-absl::StatusOr<PlanQuery> InlinePlanQueryFromProto(const v1::PlanRequest& request,
-                                                   const SceneLimits& limits) {
-  if (request.scene_source_case() == v1::PlanRequest::kSceneId) {
+template <typename Request>
+absl::StatusOr<PlanQuery> InlineQueryOfRequest(const Request& request,
+                                               const SceneLimits& limits) {
+  if (request.scene_source_case() == Request::kSceneId) {
     return absl::InvalidArgumentError(
         "scene_id: stored scenes need a server; send the scene inline");
   }
-  return PlanQueryFromProto(request, limits);
+  return QueryOfRequest(request, limits);
+}
+
+// `to` gets `from`'s fields (the same in every request with PlanPathRequest's
+// fields), moved.
+template <typename To>
+To MoveQueryFields(v1::PlanPathRequest* from) {
+  To to;
+  switch (from->scene_source_case()) {
+    case v1::PlanPathRequest::kScene:
+      to.mutable_scene()->Swap(from->mutable_scene());
+      break;
+    case v1::PlanPathRequest::kSceneId:
+      to.set_scene_id(std::move(*from->mutable_scene_id()));
+      break;
+    case v1::PlanPathRequest::SCENE_SOURCE_NOT_SET:
+      break;
+  }
+  if (from->has_start()) to.mutable_start()->Swap(from->mutable_start());
+  if (from->has_goal()) to.mutable_goal()->Swap(from->mutable_goal());
+  if (from->has_options()) to.mutable_options()->Swap(from->mutable_options());
+  return to;
+}
+
+}  // namespace
+
+absl::StatusOr<PlanQuery> PlanQueryFromProto(const v1::PlanPathRequest& request,
+                                             const SceneLimits& limits) {
+  return QueryOfRequest(request, limits);
+}
+
+absl::StatusOr<PlanQuery> PlanQueryFromProto(const v1::ComputeCpsRequest& request,
+                                             const SceneLimits& limits) {
+  return QueryOfRequest(request, limits);
+}
+
+absl::StatusOr<PlanQuery> PlanQueryFromProto(const v1::StreamCpsRequest& request,
+                                             const SceneLimits& limits) {
+  return QueryOfRequest(request, limits);
+}
+
+absl::StatusOr<PlanQuery> InlinePlanQueryFromProto(const v1::PlanPathRequest& request,
+                                                   const SceneLimits& limits) {
+  return InlineQueryOfRequest(request, limits);
+}
+
+absl::StatusOr<PlanQuery> InlinePlanQueryFromProto(const v1::ComputeCpsRequest& request,
+                                                   const SceneLimits& limits) {
+  return InlineQueryOfRequest(request, limits);
+}
+
+v1::ComputeCpsRequest ToComputeCpsRequest(v1::PlanPathRequest request) {
+  return MoveQueryFields<v1::ComputeCpsRequest>(&request);
+}
+
+v1::StreamCpsRequest ToStreamCpsRequest(v1::PlanPathRequest request) {
+  return MoveQueryFields<v1::StreamCpsRequest>(&request);
 }
 
 absl::Status AttachScene(std::shared_ptr<const Scene> scene, PlanQuery* query) {
@@ -278,17 +342,17 @@ v1::Scene ToProto(const Scene& scene) {
 v1::Objective ToProto(Objective objective) {
   switch (objective) {
     case Objective::kShortest:
-      return v1::SHORTEST;
+      return v1::OBJECTIVE_SHORTEST;
     case Objective::kSafest:
-      return v1::SAFEST;
+      return v1::OBJECTIVE_SAFEST;
     case Objective::kCpsCenter:
-      return v1::CPS_CENTER;
+      return v1::OBJECTIVE_CPS_CENTER;
     case Objective::kWidestRange:
-      return v1::WIDEST_RANGE;
+      return v1::OBJECTIVE_WIDEST_RANGE;
     case Objective::kFirstFound:
-      return v1::FIRST_FOUND;
+      return v1::OBJECTIVE_FIRST_FOUND;
   }
-  return v1::SHORTEST;
+  return v1::OBJECTIVE_SHORTEST;
 }
 
 v1::PlanOptions ToProto(const RequestOptions& options) {
@@ -309,11 +373,11 @@ v1::PlanOptions ToProto(const RequestOptions& options) {
 v1::PlanStatus ToProto(PlanStatus status) {
   switch (status) {
     case PlanStatus::kFound:
-      return v1::FOUND;
+      return v1::PLAN_STATUS_FOUND;
     case PlanStatus::kNoParabolicPath:
-      return v1::NO_PARABOLIC_PATH;
+      return v1::PLAN_STATUS_NO_PARABOLIC_PATH;
     case PlanStatus::kFoundChain:
-      return v1::FOUND_CHAIN;
+      return v1::PLAN_STATUS_FOUND_CHAIN;
   }
   return v1::PLAN_STATUS_UNSPECIFIED;
 }
@@ -391,8 +455,8 @@ v1::CpsGrid ToProto(const Cps& cps, uint32_t raster_rho_cells) {
   return out;
 }
 
-v1::PlanResponse ToProto(const PlanResult& result, const RequestOptions& options) {
-  v1::PlanResponse out;
+v1::PlanPathResponse ToProto(const PlanResult& result, const RequestOptions& options) {
+  v1::PlanPathResponse out;
   out.set_status(ToProto(result.status));
   if ((result.status == PlanStatus::kFound || result.status == PlanStatus::kFoundChain) &&
       result.path.has_value()) {
@@ -402,6 +466,24 @@ v1::PlanResponse ToProto(const PlanResult& result, const RequestOptions& options
     *out.mutable_cps() = ToProto(result.cps, options.cps_raster_rho_cells);
   }
   *out.mutable_stats() = ToProto(result.stats);
+  return out;
+}
+
+v1::PlanBatchResponse ToBatchResponse(v1::PlanPathResponse response, uint32_t index) {
+  v1::PlanBatchResponse out;
+  out.set_status(response.status());
+  if (response.has_path()) out.mutable_path()->Swap(response.mutable_path());
+  if (response.has_cps()) out.mutable_cps()->Swap(response.mutable_cps());
+  if (response.has_stats()) out.mutable_stats()->Swap(response.mutable_stats());
+  out.set_index(index);
+  return out;
+}
+
+v1::PlanBatchResponse BatchErrorResponse(uint32_t index, const absl::Status& error) {
+  v1::PlanBatchResponse out;
+  out.set_index(index);
+  out.mutable_error()->set_code(static_cast<int32_t>(error.code()));
+  out.mutable_error()->set_message(std::string(error.message()));
   return out;
 }
 

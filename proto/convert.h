@@ -45,17 +45,17 @@ inline constexpr uint32_t kDefaultThetaSlices = 360;
 // (theta_slices x rho_cells) is RESOURCE_EXHAUSTED.
 inline constexpr uint32_t kMaxCpsRasterRhoCells = 4096;
 inline constexpr uint64_t kMaxCpsRasterCells = uint64_t{1} << 26;
-// Longest accepted PlanRequest.scene_id, in bytes.
+// Longest accepted PlanPathRequest.scene_id, in bytes.
 inline constexpr size_t kMaxSceneIdBytes = 256;
 
 // The options of one request in core terms, plus what the response carries.
 struct RequestOptions {
   PlanOptions plan;                   // theta_slices already defaulted (0 -> 360).
-  bool include_cps = false;           // PlanResponse.cps is filled.
+  bool include_cps = false;           // PlanPathResponse.cps is filled.
   uint32_t cps_raster_rho_cells = 0;  // 0: no raster in the CpsGrid.
 };
 
-// A converted PlanRequest. Either `scene` is set (an inline scene; start and
+// A converted PlanPathRequest. Either `scene` is set (an inline scene; start and
 // goal have been validated against it) or `scene_id` is (the caller looks the
 // scene up and calls AttachScene before planning).
 struct PlanQuery {
@@ -84,8 +84,9 @@ struct Endpoints {
 [[nodiscard]] absl::StatusOr<Scene> SceneFromProto(
     const v1::Scene& scene, const SceneLimits& limits = SceneLimits());
 
-// Core objective of a proto enum value; unknown values (proto3 enums are open)
-// are INVALID_ARGUMENT naming `field`.
+// Core objective of a proto enum value (OBJECTIVE_UNSPECIFIED is the default,
+// shortest); unknown values (proto3 enums are open) are INVALID_ARGUMENT naming
+// `field`.
 [[nodiscard]] absl::StatusOr<Objective> ObjectiveFromProto(
     v1::Objective objective, absl::string_view field = "options.objective");
 
@@ -100,15 +101,27 @@ struct Endpoints {
 // Converts a whole request: the scene (or its id), options, start and goal,
 // and, for an inline scene, the endpoints against the scene (core
 // ValidateQuery with "scene." names). A request with neither scene nor
-// scene_id is INVALID_ARGUMENT naming "scene".
+// scene_id is INVALID_ARGUMENT naming "scene". The requests of PlanPath,
+// ComputeCps and StreamCps have the same fields and convert alike.
 [[nodiscard]] absl::StatusOr<PlanQuery> PlanQueryFromProto(
-    const v1::PlanRequest& request, const SceneLimits& limits = SceneLimits());
+    const v1::PlanPathRequest& request, const SceneLimits& limits = SceneLimits());
+[[nodiscard]] absl::StatusOr<PlanQuery> PlanQueryFromProto(
+    const v1::ComputeCpsRequest& request, const SceneLimits& limits = SceneLimits());
+[[nodiscard]] absl::StatusOr<PlanQuery> PlanQueryFromProto(
+    const v1::StreamCpsRequest& request, const SceneLimits& limits = SceneLimits());
 
 // As PlanQueryFromProto, for planners without stored scenes (the CLI's
 // embedded mode): a scene_id is INVALID_ARGUMENT naming "scene_id". The
 // result's scene is always set.
 [[nodiscard]] absl::StatusOr<PlanQuery> InlinePlanQueryFromProto(
-    const v1::PlanRequest& request, const SceneLimits& limits = SceneLimits());
+    const v1::PlanPathRequest& request, const SceneLimits& limits = SceneLimits());
+[[nodiscard]] absl::StatusOr<PlanQuery> InlinePlanQueryFromProto(
+    const v1::ComputeCpsRequest& request, const SceneLimits& limits = SceneLimits());
+
+// The request of ComputeCps or StreamCps for the query of a PlanPath request
+// (the same fields), taking them from `request` without copying.
+[[nodiscard]] v1::ComputeCpsRequest ToComputeCpsRequest(v1::PlanPathRequest request);
+[[nodiscard]] v1::StreamCpsRequest ToStreamCpsRequest(v1::PlanPathRequest request);
 
 // Completes a query converted from a scene_id request with the stored scene
 // and validates start and goal against it (messages as PlanQueryFromProto's).
@@ -151,8 +164,18 @@ struct Endpoints {
 
 // The response to a request with `options`: the path when FOUND, the CpsGrid
 // only when options.include_cps, and the stats.
-[[nodiscard]] v1::PlanResponse ToProto(const PlanResult& result,
-                                       const RequestOptions& options);
+[[nodiscard]] v1::PlanPathResponse ToProto(const PlanResult& result,
+                                           const RequestOptions& options);
+
+// One answer of a batch: query `index`'s response, taken without copying.
+[[nodiscard]] v1::PlanBatchResponse ToBatchResponse(v1::PlanPathResponse response,
+                                                    uint32_t index);
+
+// One refused query of a batch: its index and error (a google.rpc.Status with
+// the status's code and message), status PLAN_STATUS_UNSPECIFIED.
+// REQUIRES: !error.ok().
+[[nodiscard]] v1::PlanBatchResponse BatchErrorResponse(uint32_t index,
+                                                       const absl::Status& error);
 
 }  // namespace parapath
 

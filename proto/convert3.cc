@@ -77,18 +77,41 @@ absl::StatusOr<Scene3> Scene3FromProto(const v1::Scene3& scene,
   return Scene3::Build(workspace, meshes, boxes);
 }
 
-absl::StatusOr<RequestOptions3> OptionsFromProto(const v1::PlanOptions3& options) {
+absl::StatusOr<RequestOptions3> OptionsFromProto(const v1::PlanOptions3& options3) {
+  const v1::PlanOptions& options = options3.plan();
+  // The 2D-only options (proto/parapath/v1/plan3.proto): set is refused, not
+  // ignored, so that a request never means more than the plan does.
+  if (options.cps_raster_rho_cells() != 0) {
+    return absl::InvalidArgumentError(
+        "options.plan.cps_raster_rho_cells: is for 2D requests only (must be 0)");
+  }
+  if (options.has_start_heading()) {
+    return absl::InvalidArgumentError(
+        "options.plan.start_heading: is for 2D requests only (must be unset)");
+  }
+  if (options.has_goal_heading()) {
+    return absl::InvalidArgumentError(
+        "options.plan.goal_heading: is for 2D requests only (must be unset)");
+  }
+  if (options.has_max_curvature()) {
+    return absl::InvalidArgumentError(
+        "options.plan.max_curvature: is for 2D requests only (must be unset)");
+  }
+  if (options.allow_chain()) {
+    return absl::InvalidArgumentError(
+        "options.plan.allow_chain: is for 2D requests only (must be false)");
+  }
   RequestOptions3 out;
   out.plan.theta_slices =
       options.theta_slices() == 0 ? kDefaultThetaSlices : options.theta_slices();
   if (out.plan.theta_slices < kMinThetaSlices ||
       out.plan.theta_slices > kMaxThetaSlices) {
     return absl::InvalidArgumentError(absl::StrCat(
-        "options.theta_slices: ", out.plan.theta_slices, " is outside [", kMinThetaSlices,
-        ", ", kMaxThetaSlices, "] (0 means ", kDefaultThetaSlices, ")"));
+        "options.plan.theta_slices: ", out.plan.theta_slices, " is outside [",
+        kMinThetaSlices, ", ", kMaxThetaSlices, "] (0 means ", kDefaultThetaSlices, ")"));
   }
   out.plan.phi_slices =
-      options.phi_slices() == 0 ? kDefaultPhiSlices : options.phi_slices();
+      options3.phi_slices() == 0 ? kDefaultPhiSlices : options3.phi_slices();
   if (out.plan.phi_slices > kMaxPhiSlices) {
     return absl::InvalidArgumentError(
         absl::StrCat("options.phi_slices: ", out.plan.phi_slices, " is outside [1, ",
@@ -97,33 +120,35 @@ absl::StatusOr<RequestOptions3> OptionsFromProto(const v1::PlanOptions3& options
   if (static_cast<uint64_t>(out.plan.phi_slices) * out.plan.theta_slices >
       kMaxCps3Slices) {
     return absl::ResourceExhaustedError(absl::StrCat(
-        "options.phi_slices: ", out.plan.phi_slices, " x options.theta_slices ",
+        "options.phi_slices: ", out.plan.phi_slices, " x options.plan.theta_slices ",
         out.plan.theta_slices, " exceeds the limit of ", kMaxCps3Slices, " slices"));
   }
-  absl::StatusOr<Objective> objective = ObjectiveFromProto(options.objective());
+  absl::StatusOr<Objective> objective =
+      ObjectiveFromProto(options.objective(), "options.plan.objective");
   if (!objective.ok()) return objective.status();
   if (*objective == Objective::kFirstFound) {
     // The 3D planner maps every phi-plane before it ranks; it has no lazy
     // mapping to stop early.
     return absl::InvalidArgumentError(
-        "options.objective: FIRST_FOUND is for 2D requests only (use SHORTEST)");
+        "options.plan.objective: OBJECTIVE_FIRST_FOUND is for 2D requests only (use "
+        "OBJECTIVE_SHORTEST)");
   }
   out.plan.objective = *objective;
   out.plan.robot_radius = options.robot_radius();
   if (!std::isfinite(out.plan.robot_radius) || out.plan.robot_radius < 0.0) {
     return absl::InvalidArgumentError(
-        absl::StrCat("options.robot_radius: must be a finite number >= 0, got ",
+        absl::StrCat("options.plan.robot_radius: must be a finite number >= 0, got ",
                      out.plan.robot_radius));
   }
   out.plan.path_samples = options.path_samples();
   if (out.plan.path_samples == 1 || out.plan.path_samples > kMaxPathSamples) {
     return absl::InvalidArgumentError(
-        absl::StrCat("options.path_samples: ", out.plan.path_samples,
+        absl::StrCat("options.plan.path_samples: ", out.plan.path_samples,
                      " is neither 0 nor in [2, ", kMaxPathSamples, "]"));
   }
-  if (options.has_reference_normal()) {
+  if (options3.has_reference_normal()) {
     absl::StatusOr<Point3> n =
-        PointFromProto(options.reference_normal(), "options.reference_normal");
+        PointFromProto(options3.reference_normal(), "options.reference_normal");
     if (!n.ok()) return n.status();
     out.plan.reference_normal = *n;
   }
@@ -132,21 +157,25 @@ absl::StatusOr<RequestOptions3> OptionsFromProto(const v1::PlanOptions3& options
   return out;
 }
 
-absl::StatusOr<PlanQuery3> PlanQuery3FromProto(const v1::PlanRequest3& request,
-                                               const Scene3Limits& limits) {
+namespace {
+
+// PlanQuery3FromProto for either request with PlanPath3Request's fields.
+template <typename Request>
+absl::StatusOr<PlanQuery3> QueryOfRequest3(const Request& request,
+                                           const Scene3Limits& limits) {
   PlanQuery3 query;
   switch (request.scene_source_case()) {
-    case v1::PlanRequest3::kScene: {
+    case Request::kScene: {
       absl::StatusOr<Scene3> scene = Scene3FromProto(request.scene(), limits);
       if (!scene.ok()) return scene.status();
       query.scene = std::make_shared<const Scene3>(*std::move(scene));
       break;
     }
-    case v1::PlanRequest3::kSceneId:
+    case Request::kSceneId:
       if (absl::Status s = ValidateSceneId(request.scene_id()); !s.ok()) return s;
       query.scene_id = request.scene_id();
       break;
-    case v1::PlanRequest3::SCENE_SOURCE_NOT_SET:
+    case Request::SCENE_SOURCE_NOT_SET:
       return absl::InvalidArgumentError("scene: missing (give scene or scene_id)");
   }
   absl::StatusOr<RequestOptions3> options = OptionsFromProto(request.options());
@@ -171,13 +200,54 @@ absl::StatusOr<PlanQuery3> PlanQuery3FromProto(const v1::PlanRequest3& request,
   return query;
 }
 
-absl::StatusOr<PlanQuery3> InlinePlanQuery3FromProto(const v1::PlanRequest3& request,
-                                                     const Scene3Limits& limits) {
-  if (request.scene_source_case() == v1::PlanRequest3::kSceneId) {
+template <typename Request>
+absl::StatusOr<PlanQuery3> InlineQueryOfRequest3(const Request& request,
+                                                 const Scene3Limits& limits) {
+  if (request.scene_source_case() == Request::kSceneId) {
     return absl::InvalidArgumentError(
         "scene_id: stored scenes need a server; send the scene inline");
   }
-  return PlanQuery3FromProto(request, limits);
+  return QueryOfRequest3(request, limits);
+}
+
+}  // namespace
+
+absl::StatusOr<PlanQuery3> PlanQuery3FromProto(const v1::PlanPath3Request& request,
+                                               const Scene3Limits& limits) {
+  return QueryOfRequest3(request, limits);
+}
+
+absl::StatusOr<PlanQuery3> PlanQuery3FromProto(const v1::ComputeCps3Request& request,
+                                               const Scene3Limits& limits) {
+  return QueryOfRequest3(request, limits);
+}
+
+absl::StatusOr<PlanQuery3> InlinePlanQuery3FromProto(const v1::PlanPath3Request& request,
+                                                     const Scene3Limits& limits) {
+  return InlineQueryOfRequest3(request, limits);
+}
+
+absl::StatusOr<PlanQuery3> InlinePlanQuery3FromProto(
+    const v1::ComputeCps3Request& request, const Scene3Limits& limits) {
+  return InlineQueryOfRequest3(request, limits);
+}
+
+v1::ComputeCps3Request ToComputeCps3Request(v1::PlanPath3Request request) {
+  v1::ComputeCps3Request out;
+  switch (request.scene_source_case()) {
+    case v1::PlanPath3Request::kScene:
+      out.mutable_scene()->Swap(request.mutable_scene());
+      break;
+    case v1::PlanPath3Request::kSceneId:
+      out.set_scene_id(std::move(*request.mutable_scene_id()));
+      break;
+    case v1::PlanPath3Request::SCENE_SOURCE_NOT_SET:
+      break;
+  }
+  if (request.has_start()) out.mutable_start()->Swap(request.mutable_start());
+  if (request.has_goal()) out.mutable_goal()->Swap(request.mutable_goal());
+  if (request.has_options()) out.mutable_options()->Swap(request.mutable_options());
+  return out;
 }
 
 absl::Status AttachScene3(std::shared_ptr<const Scene3> scene, PlanQuery3* query) {
@@ -274,15 +344,34 @@ v1::Cps3Grid ToProto(const Cps3& cps) {
   return out;
 }
 
-v1::PlanResponse3 ToProto(const Plan3Result& result, const RequestOptions3& options) {
-  v1::PlanResponse3 out;
-  out.set_status(result.status == PlanStatus3::kFound ? v1::FOUND
-                                                      : v1::NO_PARABOLIC_PATH);
+v1::PlanPath3Response ToProto(const Plan3Result& result, const RequestOptions3& options) {
+  v1::PlanPath3Response out;
+  out.set_status(result.status == PlanStatus3::kFound
+                     ? v1::PLAN_STATUS_FOUND
+                     : v1::PLAN_STATUS_NO_PARABOLIC_PATH);
   if (result.status == PlanStatus3::kFound && result.path.has_value()) {
     *out.mutable_path() = ToProto(*result.path);
   }
   if (options.include_cps) *out.mutable_cps() = ToProto(result.cps);
   *out.mutable_stats() = ToProto(result.stats);
+  return out;
+}
+
+v1::PlanBatch3Response ToBatchResponse(v1::PlanPath3Response response, uint32_t index) {
+  v1::PlanBatch3Response out;
+  out.set_status(response.status());
+  if (response.has_path()) out.mutable_path()->Swap(response.mutable_path());
+  if (response.has_cps()) out.mutable_cps()->Swap(response.mutable_cps());
+  if (response.has_stats()) out.mutable_stats()->Swap(response.mutable_stats());
+  out.set_index(index);
+  return out;
+}
+
+v1::PlanBatch3Response Batch3ErrorResponse(uint32_t index, const absl::Status& error) {
+  v1::PlanBatch3Response out;
+  out.set_index(index);
+  out.mutable_error()->set_code(static_cast<int32_t>(error.code()));
+  out.mutable_error()->set_message(std::string(error.message()));
   return out;
 }
 

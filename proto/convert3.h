@@ -29,7 +29,7 @@ struct RequestOptions3 {
   bool include_cps = false;
 };
 
-// A converted PlanRequest3: `scene` set (inline, endpoints validated) or
+// A converted PlanPath3Request: `scene` set (inline, endpoints validated) or
 // `scene_id` set (the caller looks it up and calls AttachScene3).
 struct PlanQuery3 {
   std::shared_ptr<const Scene3> scene;
@@ -52,16 +52,28 @@ struct Endpoints3 {
 [[nodiscard]] absl::StatusOr<Scene3> Scene3FromProto(
     const v1::Scene3& scene, const Scene3Limits& limits = Scene3Limits());
 
-// Options alone; 0 slices become 360 (theta) and kDefaultPhiSlices (phi).
+// Options alone; 0 slices become 360 (theta) and kDefaultPhiSlices (phi). The
+// 2D-only options of options.plan (cps_raster_rho_cells, headings,
+// max_curvature, allow_chain) are INVALID_ARGUMENT when set.
 [[nodiscard]] absl::StatusOr<RequestOptions3> OptionsFromProto(
     const v1::PlanOptions3& options);
 
+// The requests of PlanPath3 and ComputeCps3 have the same fields and convert
+// alike.
 [[nodiscard]] absl::StatusOr<PlanQuery3> PlanQuery3FromProto(
-    const v1::PlanRequest3& request, const Scene3Limits& limits = Scene3Limits());
+    const v1::PlanPath3Request& request, const Scene3Limits& limits = Scene3Limits());
+[[nodiscard]] absl::StatusOr<PlanQuery3> PlanQuery3FromProto(
+    const v1::ComputeCps3Request& request, const Scene3Limits& limits = Scene3Limits());
 
 // For planners without stored scenes (the CLI's embedded mode).
 [[nodiscard]] absl::StatusOr<PlanQuery3> InlinePlanQuery3FromProto(
-    const v1::PlanRequest3& request, const Scene3Limits& limits = Scene3Limits());
+    const v1::PlanPath3Request& request, const Scene3Limits& limits = Scene3Limits());
+[[nodiscard]] absl::StatusOr<PlanQuery3> InlinePlanQuery3FromProto(
+    const v1::ComputeCps3Request& request, const Scene3Limits& limits = Scene3Limits());
+
+// The ComputeCps3 request for the query of a PlanPath3 request (the same
+// fields), taking them from `request` without copying.
+[[nodiscard]] v1::ComputeCps3Request ToComputeCps3Request(v1::PlanPath3Request request);
 
 // Completes a scene_id query with the stored scene and validates the
 // endpoints. REQUIRES: scene != nullptr, query != nullptr.
@@ -78,8 +90,17 @@ struct Endpoints3 {
 [[nodiscard]] v1::Path3 ToProto(const PlannedPath3& path);
 [[nodiscard]] v1::PlanStats3 ToProto(const Plan3Stats& stats);
 [[nodiscard]] v1::Cps3Grid ToProto(const Cps3& cps);
-[[nodiscard]] v1::PlanResponse3 ToProto(const Plan3Result& result,
-                                        const RequestOptions3& options);
+[[nodiscard]] v1::PlanPath3Response ToProto(const Plan3Result& result,
+                                            const RequestOptions3& options);
+
+// One answer of a 3D batch: query `index`'s response, taken without copying.
+[[nodiscard]] v1::PlanBatch3Response ToBatchResponse(v1::PlanPath3Response response,
+                                                     uint32_t index);
+
+// One refused query of a 3D batch: its index and error (google.rpc.Status).
+// REQUIRES: !error.ok().
+[[nodiscard]] v1::PlanBatch3Response Batch3ErrorResponse(uint32_t index,
+                                                         const absl::Status& error);
 
 }  // namespace parapath
 

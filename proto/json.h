@@ -3,7 +3,13 @@
 //
 // Reading accepts both the proto field names ("theta_slices") and the JSON
 // names ("thetaSlices"), and refuses unknown fields so that a typo is
-// reported, with the file's name. Writing uses the proto field names and
+// reported, with the file's name. It also reads the files of v1's first
+// draft, which older tools and shared data still write:
+//   - enum values without their type's prefix ("SHORTEST" for
+//     OBJECTIVE_SHORTEST, "FOUND" for PLAN_STATUS_FOUND);
+//   - the flat 3D options: fields of PlanOptions (theta_slices, objective,
+//     ...) written straight into a PlanOptions3 are read into its `plan`.
+// Writing uses the proto field names and the current enum value names, and
 // prints every primitive field, defaults included.
 //
 // Every error is a status whose message starts with the source's name (the
@@ -22,6 +28,7 @@
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
+#include "google/protobuf/descriptor.h"
 #include "google/protobuf/message.h"
 
 namespace parapath {
@@ -46,6 +53,13 @@ enum class JsonStyle {
 [[nodiscard]] absl::Status ReadJsonFile(const std::string& path,
                                         google::protobuf::Message* message,
                                         size_t max_bytes = kMaxJsonFileBytes);
+
+// The value of `type` called `name`: its own name ("OBJECTIVE_SHORTEST"), or
+// the draft's name without the type's prefix ("SHORTEST"; the prefix is the
+// type's name in upper snake case, "OBJECTIVE_"). nullptr when neither
+// names a value.
+[[nodiscard]] const google::protobuf::EnumValueDescriptor* FindEnumValue(
+    const google::protobuf::EnumDescriptor& type, absl::string_view name);
 
 // The message as JSON, without a trailing newline.
 [[nodiscard]] absl::StatusOr<std::string> ToJson(const google::protobuf::Message& message,

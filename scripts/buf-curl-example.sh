@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Calls a parapath_server with `buf curl`, a generic gRPC client that learns
 # the API from the server's reflection service (no .proto files, no stubs):
-# lists the services, then plans REQUEST.json with Planner.PlanPath.
+# lists the services, then plans REQUEST.json with PlannerService.PlanPath.
 #
 #   scripts/buf-curl-example.sh [--server HOST:PORT] [REQUEST.json]
 #
@@ -13,7 +13,7 @@
 #   tools/buf/node_modules/.bin/buf curl --protocol grpc --http2-prior-knowledge \
 #       --list-services http://127.0.0.1:50051
 #   tools/buf/node_modules/.bin/buf curl --protocol grpc --http2-prior-knowledge \
-#       -d @examples/two_boxes.request.json http://127.0.0.1:50051/parapath.v1.Planner/PlanPath
+#       -d @examples/two_boxes.request.json http://127.0.0.1:50051/parapath.v1.PlannerService/PlanPath
 #
 # buf curl prints the protobuf JSON mapping with lowerCamelCase names
 # (maxCurvature), omits fields at their defaults and quotes 64-bit integers;
@@ -55,6 +55,6 @@ fi
 
 echo "== buf curl --list-services http://$address"
 "$BUF" curl --protocol grpc --http2-prior-knowledge --list-services "http://$address"
-echo "== buf curl -d @$request http://$address/parapath.v1.Planner/PlanPath"
+echo "== buf curl -d @$request http://$address/parapath.v1.PlannerService/PlanPath"
 "$BUF" curl --protocol grpc --http2-prior-knowledge -d "@$request" \
-  "http://$address/parapath.v1.Planner/PlanPath"
+  "http://$address/parapath.v1.PlannerService/PlanPath"

@@ -16,6 +16,7 @@ PACKAGES=(
   cmake pkg-config g++ make
   libgrpc++-dev libgrpc-dev protobuf-compiler-grpc libprotobuf-dev protobuf-compiler
   grpc-proto libabsl-dev
+  golang-github-gogo-googleapis-dev  # google/rpc/status.proto (PlanBatchResponse.error)
   libeigen3-dev libspdlog-dev libfmt-dev libcli11-dev
   libcgal-dev libboost-dev  # core/nav_mesh.cc: CGAL's triangulation, header-only
   libssl-dev libcivetweb-dev

@@ -7,7 +7,7 @@
 // digests with CRYPTO_memcmp: the time taken depends neither on where a wrong
 // token first differs nor on its length.
 //
-// Only parapath.v1.Planner calls are checked (server/planner_service.cc);
+// Only parapath.v1.PlannerService calls are checked (server/planner_service.cc);
 // grpc.health.v1 and reflection stay open (docs/security.md says why).
 //
 // A BearerTokens is immutable after construction: const methods may be called

@@ -260,10 +260,10 @@ class StreamCall : public grpc::ServerWriteReactor<Message>, public CallBase {
 };
 
 // StreamCps: slices are streamed in order as the mapper finishes them.
-class CpsStreamCall final : public StreamCall<v1::CpsChunk> {
+class CpsStreamCall final : public StreamCall<v1::StreamCpsResponse> {
  public:
   CpsStreamCall(PlannerService* service, grpc::CallbackServerContext* context,
-                const v1::PlanRequest* request)
+                const v1::StreamCpsRequest* request)
       : StreamCall(service, context, "StreamCps"), request_(request) {}
 
   void Start() {
@@ -288,7 +288,7 @@ class CpsStreamCall final : public StreamCall<v1::CpsChunk> {
                  });
     if (!cps.ok()) return cps.status();
     // The last chunk: the rest of the CpsGrid, no slices.
-    v1::CpsChunk last;
+    v1::StreamCpsResponse last;
     last.set_theta_slices(n);
     last.set_first_slice(n);
     last.set_slices_done(n);
@@ -305,7 +305,7 @@ class CpsStreamCall final : public StreamCall<v1::CpsChunk> {
   // From mapping threads: marks [begin, end) done and queues every slice that
   // is now done and follows the ones already queued.
   void OnSlices(const CpsSlice* slices, size_t begin, size_t end, uint32_t n) {
-    v1::CpsChunk chunk;
+    v1::StreamCpsResponse chunk;
     {
       std::lock_guard<std::mutex> lock(order_mu_);
       for (size_t i = begin; i < end; ++i) done_[i] = true;
@@ -319,7 +319,7 @@ class CpsStreamCall final : public StreamCall<v1::CpsChunk> {
     }
   }
 
-  const v1::PlanRequest* const request_;
+  const v1::StreamCpsRequest* const request_;
   std::mutex order_mu_;
   std::vector<bool> done_;  // GUARDED_BY(order_mu_)
   size_t next_ = 0;         // GUARDED_BY(order_mu_): first slice not yet queued.
@@ -329,12 +329,15 @@ class CpsStreamCall final : public StreamCall<v1::CpsChunk> {
 // query is converted and planned, and what the call record counts.
 struct Batch2D {
   using Request = v1::PlanBatchRequest;
-  using Response = v1::PlanResponse;
+  using Response = v1::PlanBatchResponse;
   using Scene = StoredScene;
   static constexpr const char* kRpc = "PlanBatch";
 
   static absl::StatusOr<RequestOptions> Options(const Request& request) {
     return OptionsFromProto(request.options());
+  }
+  static Response Refused(uint32_t index, const absl::Status& error) {
+    return BatchErrorResponse(index, error);
   }
   static void Count(const Scene& stored, const RequestOptions& options,
                     PlannerService::CallRecord* record) {
@@ -366,19 +369,22 @@ struct Batch2D {
     absl::StatusOr<PlanResult> r =
         Plan(stored.scene, q->start, q->goal, options.plan, pool, stop);
     if (!r.ok()) return r.status();
-    *response = ToProto(*r, options);
+    *response = ToBatchResponse(ToProto(*r, options), static_cast<uint32_t>(i));
     return absl::OkStatus();
   }
 };
 
 struct Batch3D {
   using Request = v1::PlanBatch3Request;
-  using Response = v1::PlanResponse3;
+  using Response = v1::PlanBatch3Response;
   using Scene = Scene3;
   static constexpr const char* kRpc = "PlanBatch3";
 
   static absl::StatusOr<RequestOptions3> Options(const Request& request) {
     return OptionsFromProto(request.options());
+  }
+  static Response Refused(uint32_t index, const absl::Status& error) {
+    return Batch3ErrorResponse(index, error);
   }
   static void Count(const Scene& scene, const RequestOptions3& options,
                     PlannerService::CallRecord* record) {
@@ -394,7 +400,7 @@ struct Batch3D {
     absl::StatusOr<Plan3Result> r =
         Plan3(scene, q->start, q->goal, options.plan, pool, stop);
     if (!r.ok()) return r.status();
-    *response = ToProto(*r, options);
+    *response = ToBatchResponse(ToProto(*r, options), static_cast<uint32_t>(i));
     return absl::OkStatus();
   }
 };
@@ -450,11 +456,8 @@ class BatchCall final : public StreamCall<typename Kind::Response> {
         return query_status;
       }
       if (!query_status.ok()) {
-        response.Clear();
-        response.mutable_error()->set_code(static_cast<int>(query_status.code()));
-        response.mutable_error()->set_message(std::string(query_status.message()));
+        response = Kind::Refused(static_cast<uint32_t>(i), query_status);
       }
-      response.set_index(static_cast<uint32_t>(i));
       if (!this->Push(std::move(response), /*block=*/true)) return this->stop().Check();
     }
     return absl::OkStatus();
@@ -532,7 +535,8 @@ absl::Status PlannerService::CheckSliceLimit(uint32_t theta_slices) const {
       config_.max_slices, " (--max-slices)"));
 }
 
-absl::StatusOr<PlanQuery> PlannerService::ResolveQuery(const v1::PlanRequest& request,
+template <typename Request>
+absl::StatusOr<PlanQuery> PlannerService::ResolveQuery(const Request& request,
                                                        CallRecord* record) {
   SceneLimits limits;
   limits.max_edges = config_.max_edges;
@@ -598,8 +602,8 @@ absl::StatusOr<std::shared_ptr<const StoredScene>> PlannerService::ResolveScene(
 }
 
 grpc::ServerUnaryReactor* PlannerService::PlanPath(grpc::CallbackServerContext* context,
-                                                   const v1::PlanRequest* request,
-                                                   v1::PlanResponse* response) {
+                                                   const v1::PlanPathRequest* request,
+                                                   v1::PlanPathResponse* response) {
   auto* call = new UnaryCall(this, context, "PlanPath");
   call->Run([this, request, response](UnaryCall* c) -> absl::Status {
     absl::StatusOr<PlanQuery> q = ResolveQuery(*request, &c->record());
@@ -614,8 +618,8 @@ grpc::ServerUnaryReactor* PlannerService::PlanPath(grpc::CallbackServerContext* 
 }
 
 grpc::ServerUnaryReactor* PlannerService::ComputeCps(grpc::CallbackServerContext* context,
-                                                     const v1::PlanRequest* request,
-                                                     v1::CpsGrid* response) {
+                                                     const v1::ComputeCpsRequest* request,
+                                                     v1::ComputeCpsResponse* response) {
   auto* call = new UnaryCall(this, context, "ComputeCps");
   call->Run([this, request, response](UnaryCall* c) -> absl::Status {
     absl::StatusOr<PlanQuery> q = ResolveQuery(*request, &c->record());
@@ -623,14 +627,14 @@ grpc::ServerUnaryReactor* PlannerService::ComputeCps(grpc::CallbackServerContext
     absl::StatusOr<Cps> cps =
         MapQuery(*q->scene, q->start, q->goal, q->options.plan, mapper_pool_, c->stop());
     if (!cps.ok()) return cps.status();
-    *response = ToProto(*cps, q->options.cps_raster_rho_cells);
+    *response->mutable_cps() = ToProto(*cps, q->options.cps_raster_rho_cells);
     return absl::OkStatus();
   });
   return call;
 }
 
-grpc::ServerWriteReactor<v1::CpsChunk>* PlannerService::StreamCps(
-    grpc::CallbackServerContext* context, const v1::PlanRequest* request) {
+grpc::ServerWriteReactor<v1::StreamCpsResponse>* PlannerService::StreamCps(
+    grpc::CallbackServerContext* context, const v1::StreamCpsRequest* request) {
   auto* call = new CpsStreamCall(this, context, request);
   call->Start();
   return call;
@@ -663,7 +667,7 @@ grpc::ServerUnaryReactor* PlannerService::PutScene(grpc::CallbackServerContext* 
   return call;
 }
 
-grpc::ServerWriteReactor<v1::PlanResponse>* PlannerService::PlanBatch(
+grpc::ServerWriteReactor<v1::PlanBatchResponse>* PlannerService::PlanBatch(
     grpc::CallbackServerContext* context, const v1::PlanBatchRequest* request) {
   auto* call = new BatchCall<Batch2D>(this, context, request);
   call->Start();
@@ -705,7 +709,8 @@ grpc::ServerUnaryReactor* PlannerService::ImportMap(grpc::CallbackServerContext*
 
 // ---- 3D ----
 
-absl::StatusOr<PlanQuery3> PlannerService::ResolveQuery3(const v1::PlanRequest3& request,
+template <typename Request>
+absl::StatusOr<PlanQuery3> PlannerService::ResolveQuery3(const Request& request,
                                                          CallRecord* record) {
   Scene3Limits limits;
   limits.max_triangles = config_.max_edges;
@@ -755,8 +760,8 @@ absl::StatusOr<std::shared_ptr<const Scene3>> PlannerService::ResolveScene(
 }
 
 grpc::ServerUnaryReactor* PlannerService::PlanPath3(grpc::CallbackServerContext* context,
-                                                    const v1::PlanRequest3* request,
-                                                    v1::PlanResponse3* response) {
+                                                    const v1::PlanPath3Request* request,
+                                                    v1::PlanPath3Response* response) {
   auto* call = new UnaryCall(this, context, "PlanPath3");
   call->Run([this, request, response](UnaryCall* c) -> absl::Status {
     absl::StatusOr<PlanQuery3> q = ResolveQuery3(*request, &c->record());
@@ -771,8 +776,8 @@ grpc::ServerUnaryReactor* PlannerService::PlanPath3(grpc::CallbackServerContext*
 }
 
 grpc::ServerUnaryReactor* PlannerService::ComputeCps3(
-    grpc::CallbackServerContext* context, const v1::PlanRequest3* request,
-    v1::Cps3Grid* response) {
+    grpc::CallbackServerContext* context, const v1::ComputeCps3Request* request,
+    v1::ComputeCps3Response* response) {
   auto* call = new UnaryCall(this, context, "ComputeCps3");
   call->Run([this, request, response](UnaryCall* c) -> absl::Status {
     absl::StatusOr<PlanQuery3> q = ResolveQuery3(*request, &c->record());
@@ -780,7 +785,7 @@ grpc::ServerUnaryReactor* PlannerService::ComputeCps3(
     absl::StatusOr<Cps3> cps =
         MapQuery3(*q->scene, q->start, q->goal, q->options.plan, mapper_pool_, c->stop());
     if (!cps.ok()) return cps.status();
-    *response = ToProto(*cps);
+    *response->mutable_cps() = ToProto(*cps);
     return absl::OkStatus();
   });
   return call;
@@ -809,7 +814,7 @@ grpc::ServerUnaryReactor* PlannerService::PutScene3(grpc::CallbackServerContext*
   return call;
 }
 
-grpc::ServerWriteReactor<v1::PlanResponse3>* PlannerService::PlanBatch3(
+grpc::ServerWriteReactor<v1::PlanBatch3Response>* PlannerService::PlanBatch3(
     grpc::CallbackServerContext* context, const v1::PlanBatch3Request* request) {
   auto* call = new BatchCall<Batch3D>(this, context, request);
   call->Start();

@@ -1,4 +1,4 @@
-// The parapath.v1.Planner service on gRPC's callback API.
+// The parapath.v1.PlannerService service on gRPC's callback API.
 //
 // Each call is first authenticated (when the server has a token file: a
 // missing or wrong bearer token is UNAUTHENTICATED, before it takes a place),
@@ -38,7 +38,7 @@
 
 namespace parapath {
 
-class PlannerService final : public v1::Planner::CallbackService {
+class PlannerService final : public v1::PlannerService::CallbackService {
  public:
   // `tokens` (may be nullptr: no authentication) must outlive the service.
   PlannerService(const ServerConfig& config, ThreadPool* mapper_pool,
@@ -46,17 +46,17 @@ class PlannerService final : public v1::Planner::CallbackService {
                  const BearerTokens* tokens = nullptr);
 
   grpc::ServerUnaryReactor* PlanPath(grpc::CallbackServerContext* context,
-                                     const v1::PlanRequest* request,
-                                     v1::PlanResponse* response) override;
+                                     const v1::PlanPathRequest* request,
+                                     v1::PlanPathResponse* response) override;
   grpc::ServerUnaryReactor* ComputeCps(grpc::CallbackServerContext* context,
-                                       const v1::PlanRequest* request,
-                                       v1::CpsGrid* response) override;
-  grpc::ServerWriteReactor<v1::CpsChunk>* StreamCps(
-      grpc::CallbackServerContext* context, const v1::PlanRequest* request) override;
+                                       const v1::ComputeCpsRequest* request,
+                                       v1::ComputeCpsResponse* response) override;
+  grpc::ServerWriteReactor<v1::StreamCpsResponse>* StreamCps(
+      grpc::CallbackServerContext* context, const v1::StreamCpsRequest* request) override;
   grpc::ServerUnaryReactor* PutScene(grpc::CallbackServerContext* context,
                                      const v1::PutSceneRequest* request,
                                      v1::PutSceneResponse* response) override;
-  grpc::ServerWriteReactor<v1::PlanResponse>* PlanBatch(
+  grpc::ServerWriteReactor<v1::PlanBatchResponse>* PlanBatch(
       grpc::CallbackServerContext* context, const v1::PlanBatchRequest* request) override;
   // Imports an occupancy-grid map (proto/convert_map.h) and stores its scene
   // with the cells, so that plans by its id check start and goal against
@@ -71,15 +71,15 @@ class PlannerService final : public v1::Planner::CallbackService {
   // triangles and --max-slices its theta_slices. Their log lines and records
   // count triangles as edges= and phi x theta slices as slices=.
   grpc::ServerUnaryReactor* PlanPath3(grpc::CallbackServerContext* context,
-                                      const v1::PlanRequest3* request,
-                                      v1::PlanResponse3* response) override;
+                                      const v1::PlanPath3Request* request,
+                                      v1::PlanPath3Response* response) override;
   grpc::ServerUnaryReactor* ComputeCps3(grpc::CallbackServerContext* context,
-                                        const v1::PlanRequest3* request,
-                                        v1::Cps3Grid* response) override;
+                                        const v1::ComputeCps3Request* request,
+                                        v1::ComputeCps3Response* response) override;
   grpc::ServerUnaryReactor* PutScene3(grpc::CallbackServerContext* context,
                                       const v1::PutScene3Request* request,
                                       v1::PutScene3Response* response) override;
-  grpc::ServerWriteReactor<v1::PlanResponse3>* PlanBatch3(
+  grpc::ServerWriteReactor<v1::PlanBatch3Response>* PlanBatch3(
       grpc::CallbackServerContext* context,
       const v1::PlanBatch3Request* request) override;
 
@@ -125,12 +125,16 @@ class PlannerService final : public v1::Planner::CallbackService {
   // Logs and records a finished call; frees its place when it was `admitted`.
   void Record(const CallRecord& record, const absl::Status& status, double seconds,
               bool admitted);
-  [[nodiscard]] absl::StatusOr<PlanQuery> ResolveQuery(const v1::PlanRequest& request,
+  // Request: PlanPathRequest, ComputeCpsRequest or StreamCpsRequest.
+  template <typename Request>
+  [[nodiscard]] absl::StatusOr<PlanQuery> ResolveQuery(const Request& request,
                                                        CallRecord* record);
   // `robot_radius`: the batch's (GrowStored).
   [[nodiscard]] absl::StatusOr<std::shared_ptr<const StoredScene>> ResolveScene(
       const v1::PlanBatchRequest& request, double robot_radius);
-  [[nodiscard]] absl::StatusOr<PlanQuery3> ResolveQuery3(const v1::PlanRequest3& request,
+  // Request: PlanPath3Request or ComputeCps3Request.
+  template <typename Request>
+  [[nodiscard]] absl::StatusOr<PlanQuery3> ResolveQuery3(const Request& request,
                                                          CallRecord* record);
   [[nodiscard]] absl::StatusOr<std::shared_ptr<const Scene3>> ResolveScene(
       const v1::PlanBatch3Request& request, double robot_radius);

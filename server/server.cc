@@ -33,7 +33,7 @@ namespace parapath {
 
 namespace {
 
-constexpr char kServiceName[] = "parapath.v1.Planner";
+constexpr char kServiceName[] = "parapath.v1.PlannerService";
 
 // The host and port of a "HOST:PORT" listening address, where HOST is a name,
 // an IPv4 address or a bracketed IPv6 address ("[::1]"); INVALID_ARGUMENT

@@ -1,4 +1,4 @@
-// The Parapath gRPC server: the parapath.v1.Planner service, health
+// The Parapath gRPC server: the parapath.v1.PlannerService service, health
 // (grpc.health.v1), server reflection, limits, logging and metrics, over one
 // mapper thread pool that lives as long as the server.
 //

@@ -40,7 +40,7 @@ inline constexpr const char* kOmplWorlds[] = {"BugTrap", "Maze", "RandomPolygons
     return s;
   absl::StatusOr<Scene> scene = SceneFromProto(scene_proto);
   if (!scene.ok()) return scene.status();
-  v1::PlanRequest own;
+  v1::PlanPathRequest own;
   if (absl::Status s = ReadJsonFile(prefix + ".request.json", &own); !s.ok()) return s;
   v1::QuerySet set;
   if (absl::Status s = ReadJsonFile(prefix + ".queries.json", &set); !s.ok()) return s;

@@ -13,9 +13,9 @@
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "client/render/svg_render.h"
-#include "google/protobuf/struct.pb.h"
 #include "parapath/v1/queries.pb.h"
 #include "parapath/v1/scene.pb.h"
+#include "proto/convert.h"
 #include "proto/json.h"
 
 namespace parapath::cli {
@@ -28,10 +28,10 @@ int Fail(std::ostream& err, absl::string_view where, const absl::Status& status)
   return ExitCodeFor(status);
 }
 
-// Reads a PlanRequest file and applies the command-line overrides.
-absl::StatusOr<v1::PlanRequest> ReadRequest(const std::string& path,
-                                            const RequestOverrides& overrides) {
-  v1::PlanRequest request;
+// Reads a PlanPathRequest file and applies the command-line overrides.
+absl::StatusOr<v1::PlanPathRequest> ReadRequest(const std::string& path,
+                                                const RequestOverrides& overrides) {
+  v1::PlanPathRequest request;
   if (absl::Status s = ReadJsonFile(path, &request); !s.ok()) return s;
   if (overrides.theta_slices.has_value()) {
     request.mutable_options()->set_theta_slices(*overrides.theta_slices);
@@ -51,19 +51,14 @@ int Print(const google::protobuf::Message& message, JsonStyle style, std::ostrea
   return kExitOk;
 }
 
-// `text` as a JSON string literal, quotes included.
-std::string JsonQuote(absl::string_view text) {
-  google::protobuf::Value value;
-  value.set_string_value(std::string(text));
-  absl::StatusOr<std::string> json = ToJson(value, JsonStyle::kCompact);
-  return json.ok() ? *json : "\"\"";
-}
-
-// The batch line of a query that failed: {"index":i,"error":{"code":..,"message":..}}.
+// The batch line of a query that failed: a PlanBatchResponse with its index
+// and error (google.rpc.Status: the numeric code and the message).
 std::string ErrorLine(size_t index, const absl::Status& status) {
-  return absl::StrCat("{\"index\":", index, ",\"error\":{\"code\":",
-                      JsonQuote(absl::StatusCodeToString(status.code())),
-                      ",\"message\":", JsonQuote(status.message()), "}}");
+  absl::StatusOr<std::string> json = ToJson(
+      BatchErrorResponse(static_cast<uint32_t>(index), status), JsonStyle::kCompact);
+  return json.ok() ? *json
+                   : absl::StrCat("{\"index\":", index, ",\"error\":{\"code\":",
+                                  static_cast<int>(status.code()), "}}");
 }
 
 // "mapping [#####.....] 180/360 slices", redrawn in place on a terminal.
@@ -147,13 +142,13 @@ int ExitCodeFor(const absl::Status& status) {
 int RunPlan(PlannerBackend& backend, const std::string& request_path,
             const RequestOverrides& overrides, std::ostream& out, std::ostream& err,
             const SvgOutput& svg) {
-  absl::StatusOr<v1::PlanRequest> request = ReadRequest(request_path, overrides);
+  absl::StatusOr<v1::PlanPathRequest> request = ReadRequest(request_path, overrides);
   if (!request.ok()) return Fail(err, "", request.status());
   const bool draw = !svg.path.empty();
   const bool user_cps = request->options().include_cps();
-  v1::PlanRequest sent = *request;
+  v1::PlanPathRequest sent = *request;
   if (draw) sent.mutable_options()->set_include_cps(true);
-  absl::StatusOr<v1::PlanResponse> response = backend.Plan(sent);
+  absl::StatusOr<v1::PlanPathResponse> response = backend.Plan(sent);
   if (!response.ok()) return Fail(err, request_path, response.status());
   if (draw) {
     const std::string drawing = render::RenderPlanSvg(
@@ -169,7 +164,7 @@ int RunPlan(PlannerBackend& backend, const std::string& request_path,
 int RunCps(PlannerBackend& backend, const std::string& request_path,
            const RequestOverrides& overrides, std::ostream& out, std::ostream& err,
            bool draw_progress, const SvgOutput& svg) {
-  absl::StatusOr<v1::PlanRequest> request = ReadRequest(request_path, overrides);
+  absl::StatusOr<v1::PlanPathRequest> request = ReadRequest(request_path, overrides);
   if (!request.ok()) return Fail(err, "", request.status());
   ProgressBar bar(err);
   PlannerBackend::Progress progress;
@@ -201,7 +196,7 @@ int RunBatch(PlannerBackend& backend, const std::string& scene_path,
   int exit_code = kExitOk;
   const absl::Status batch = backend.PlanBatch(
       scene, queries, options,
-      [&](size_t index, const absl::StatusOr<v1::PlanResponse>& response) {
+      [&](size_t index, const absl::StatusOr<v1::PlanBatchResponse>& response) {
         // Every query gets its line: a response, or why there is none.
         absl::StatusOr<std::string> line =
             response.ok() ? ToJson(*response, JsonStyle::kCompact) : response.status();

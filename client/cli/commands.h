@@ -14,7 +14,7 @@
 //
 // batch: line i of `out` answers queries[i], so no query is ever dropped. A
 // query that fails gets, on its line, {"index": i, "error": {"code": "...",
-// "message": "queries[i]...."}} instead of a PlanResponse, and the same
+// "message": "queries[i]...."}} instead of a PlanPathResponse, and the same
 // message goes to `err`; the other queries are still planned, and the exit code
 // is the worst one over all queries (2 before 1 before 0). A bad scene or bad
 // options fail the whole batch before any line is printed.
@@ -55,7 +55,7 @@ struct SvgOutput {
   bool bundle = false;  // plan --svg-bundle: the bundle of the path's theta.
 };
 
-// `parapath plan REQUEST.json`: prints the PlanResponse, pretty.
+// `parapath plan REQUEST.json`: prints the PlanPathResponse, pretty.
 //
 // With svg.path set, the request goes to the backend with
 // options.include_cps set, so that the drawing has the CPS even when the

@@ -12,8 +12,8 @@
 #include "client/cli/commands.h"
 #include "client/render/svg_render3.h"
 #include "client/render/viewer3d.h"
-#include "google/protobuf/struct.pb.h"
 #include "parapath/v1/scene3.pb.h"
+#include "proto/convert3.h"
 #include "proto/json.h"
 
 namespace parapath::cli {
@@ -52,12 +52,12 @@ bool HasZ(const std::string& path) {
   return absl::StrContains(text.str(), "\"z\"");
 }
 
-absl::StatusOr<v1::PlanRequest3> ReadRequest3(const std::string& path,
-                                              const Request3Overrides& overrides) {
-  v1::PlanRequest3 request;
+absl::StatusOr<v1::PlanPath3Request> ReadRequest3(const std::string& path,
+                                                  const Request3Overrides& overrides) {
+  v1::PlanPath3Request request;
   if (absl::Status s = ReadJsonFile(path, &request); !s.ok()) return s;
   if (overrides.theta_slices.has_value()) {
-    request.mutable_options()->set_theta_slices(*overrides.theta_slices);
+    request.mutable_options()->mutable_plan()->set_theta_slices(*overrides.theta_slices);
   }
   if (overrides.phi_slices.has_value()) {
     request.mutable_options()->set_phi_slices(*overrides.phi_slices);
@@ -68,7 +68,7 @@ absl::StatusOr<v1::PlanRequest3> ReadRequest3(const std::string& path,
 }  // namespace
 
 bool IsPlanRequest3File(const std::string& path) {
-  v1::PlanRequest3 request;
+  v1::PlanPath3Request request;
   return ReadJsonFile(path, &request).ok() && HasZ(path);
 }
 
@@ -80,13 +80,13 @@ bool IsScene3File(const std::string& path) {
 int RunPlan3(Planner3Backend& backend, const std::string& request_path,
              const Request3Overrides& overrides, std::ostream& out, std::ostream& err,
              const Picture3Output& pictures) {
-  absl::StatusOr<v1::PlanRequest3> request = ReadRequest3(request_path, overrides);
+  absl::StatusOr<v1::PlanPath3Request> request = ReadRequest3(request_path, overrides);
   if (!request.ok()) return Fail(err, "", request.status());
   const bool draw = !pictures.svg_path.empty() || !pictures.html_path.empty();
-  const bool user_cps = request->options().include_cps();
-  v1::PlanRequest3 sent = *request;
-  if (draw) sent.mutable_options()->set_include_cps(true);
-  absl::StatusOr<v1::PlanResponse3> response = backend.Plan(sent);
+  const bool user_cps = request->options().plan().include_cps();
+  v1::PlanPath3Request sent = *request;
+  if (draw) sent.mutable_options()->mutable_plan()->set_include_cps(true);
+  absl::StatusOr<v1::PlanPath3Response> response = backend.Plan(sent);
   if (!response.ok()) return Fail(err, request_path, response.status());
   const std::string title = absl::StrCat(
       "parapath plan ", std::filesystem::path(request_path).filename().string());
@@ -119,7 +119,7 @@ int RunPlan3(Planner3Backend& backend, const std::string& request_path,
 
 int RunCps3(Planner3Backend& backend, const std::string& request_path,
             const Request3Overrides& overrides, std::ostream& out, std::ostream& err) {
-  absl::StatusOr<v1::PlanRequest3> request = ReadRequest3(request_path, overrides);
+  absl::StatusOr<v1::PlanPath3Request> request = ReadRequest3(request_path, overrides);
   if (!request.ok()) return Fail(err, "", request.status());
   absl::StatusOr<v1::Cps3Grid> grid = backend.ComputeCps(*request);
   if (!grid.ok()) return Fail(err, request_path, grid.status());
@@ -140,19 +140,19 @@ int RunBatch3(Planner3Backend& backend, const std::string& scene_path,
   *request.mutable_options() = options;
   int exit_code = kExitOk;
   const absl::Status batch = backend.PlanBatch(
-      request, [&](size_t index, const absl::StatusOr<v1::PlanResponse3>& response) {
+      request, [&](size_t index, const absl::StatusOr<v1::PlanBatch3Response>& response) {
         if (response.ok()) {
           absl::StatusOr<std::string> line = ToJson(*response, JsonStyle::kCompact);
           out << (line.ok() ? *line : std::string("{}")) << '\n';
         } else {
           const int code = Fail(err, "", response.status());
           if (code == kExitBadInput || exit_code == kExitOk) exit_code = code;
-          google::protobuf::Value message;
-          message.set_string_value(std::string(response.status().message()));
-          absl::StatusOr<std::string> quoted = ToJson(message, JsonStyle::kCompact);
-          out << "{\"index\":" << index << ",\"error\":{\"code\":\""
-              << absl::StatusCodeToString(response.status().code())
-              << "\",\"message\":" << (quoted.ok() ? *quoted : "\"\"") << "}}\n";
+          // The refused query's line: a PlanBatch3Response with its index and
+          // error (google.rpc.Status), as the server's stream carries it.
+          absl::StatusOr<std::string> line =
+              ToJson(Batch3ErrorResponse(static_cast<uint32_t>(index), response.status()),
+                     JsonStyle::kCompact);
+          out << (line.ok() ? *line : std::string("{}")) << '\n';
         }
         out.flush();
       });

@@ -1,11 +1,11 @@
-// The `parapath plan|cps|batch` subcommands for 3D files (PlanRequest3,
+// The `parapath plan|cps|batch` subcommands for 3D files (PlanPath3Request,
 // Scene3 + QuerySet3), which the CLI recognises by content (IsPlanRequest3File,
 // IsScene3File). Output, exit codes and error lines are as in commands.h.
 //
 //   plan  REQUEST3.json [--phi-slices M] [--slices N] [--svg OUT.svg]
 //                       [--html OUT.html]
 //   cps   REQUEST3.json [--phi-slices M] [--slices N]   prints the Cps3Grid
-//   batch SCENE3.json QUERIES3.json [--phi-slices M]    one PlanResponse3 a line
+//   batch SCENE3.json QUERIES3.json [--phi-slices M]    one PlanPath3Response a line
 //
 // --svg draws the chosen plane's cross-section, the path and that plane's CPS
 // (client/render/svg_render3.h); --html writes the self-contained three.js
@@ -25,7 +25,7 @@
 
 namespace parapath::cli {
 
-// True when the file parses as a PlanRequest3 (a Scene3) and has a "z"
+// True when the file parses as a PlanPath3Request (a Scene3) and has a "z"
 // coordinate, which no 2D file can have.
 [[nodiscard]] bool IsPlanRequest3File(const std::string& path);
 [[nodiscard]] bool IsScene3File(const std::string& path);

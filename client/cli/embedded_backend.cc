@@ -20,7 +20,8 @@ EmbeddedBackend::EmbeddedBackend(int num_threads, const SceneLimits& limits,
                                  uint32_t max_slices)
     : limits_(limits), max_slices_(max_slices), pool_(num_threads) {}
 
-absl::StatusOr<v1::PlanResponse> EmbeddedBackend::Plan(const v1::PlanRequest& request) {
+absl::StatusOr<v1::PlanPathResponse> EmbeddedBackend::Plan(
+    const v1::PlanPathRequest& request) {
   absl::StatusOr<PlanQuery> query = InlinePlanQueryFromProto(request, limits_);
   if (!query.ok()) return query.status();
   if (absl::Status s =
@@ -64,9 +65,9 @@ absl::Status EmbeddedBackend::PlanBatch(const v1::Scene& scene,
                         absl::StrCat("queries[", i, "]: ", result.status().message())));
       continue;
     }
-    v1::PlanResponse response = ToProto(*result, *core_options);
-    response.set_index(static_cast<uint32_t>(i));  // As in a PlanBatch stream.
-    sink(index, response);
+    // As in a PlanBatch stream.
+    sink(index,
+         ToBatchResponse(ToProto(*result, *core_options), static_cast<uint32_t>(i)));
   }
   return absl::OkStatus();
 }

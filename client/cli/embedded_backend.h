@@ -3,7 +3,7 @@
 // validated by proto/convert.h exactly as the server does, and theta_slices
 // over `max_slices` (the server's default --max-slices, kDefaultMaxSlices,
 // unless told otherwise) is RESOURCE_EXHAUSTED as on the server; stored
-// scenes (PlanRequest.scene_id) need a server and are INVALID_ARGUMENT here.
+// scenes (PlanPathRequest.scene_id) need a server and are INVALID_ARGUMENT here.
 //
 // Thread-safe: Plan and PlanBatch may be called from several threads at once;
 // the calls share the pool.
@@ -28,8 +28,8 @@ class EmbeddedBackend final : public PlannerBackend {
   explicit EmbeddedBackend(int num_threads, const SceneLimits& limits = SceneLimits(),
                            uint32_t max_slices = kDefaultMaxSlices);
 
-  [[nodiscard]] absl::StatusOr<v1::PlanResponse> Plan(
-      const v1::PlanRequest& request) override;
+  [[nodiscard]] absl::StatusOr<v1::PlanPathResponse> Plan(
+      const v1::PlanPathRequest& request) override;
   [[nodiscard]] absl::Status PlanBatch(const v1::Scene& scene,
                                        const v1::QuerySet& queries,
                                        const v1::PlanOptions& options,

@@ -1,17 +1,17 @@
 // `parapath`: plans collision-free parabolic paths (design.md section 3).
 //
 //   parapath plan  REQUEST.json [--svg OUT.svg [--svg-bundle]]
-//                                             prints the PlanResponse JSON
+//                                             prints the PlanPathResponse JSON
 //   parapath cps   REQUEST.json [--svg OUT.svg]
 //                                             prints the CpsGrid JSON
-//   parapath batch SCENE.json QUERIES.json    one PlanResponse JSON a line
+//   parapath batch SCENE.json QUERIES.json    one PlanPathResponse JSON a line
 //   parapath import MAP.yaml|MESH -o SCENE.json
 //                                             a map or mesh file as a Scene (Scene3)
 //   parapath plan --map MAP.yaml --start X,Y --goal X,Y [...]
 //                                             imports, then plans on the map
 //                                             (client/cli/map_commands.h)
 //
-// 3D files (PlanRequest3; Scene3 and QuerySet3) are recognised by content and
+// 3D files (PlanPath3Request; Scene3 and QuerySet3) are recognised by content and
 // planned by phi-plane slicing (client/cli/commands3.h), with --phi-slices,
 // and plan --html OUT.html for the three.js viewer.
 //
@@ -48,10 +48,21 @@
 #include "core/planner.h"
 #include "core/thread_pool.h"
 #include "parapath/v1/plan.pb.h"
+#include "proto/json.h"
 #include "version/build_info.h"
 
 namespace parapath::cli {
 namespace {
+
+// The --objective flag's value: SHORTEST, SAFEST, ... (the enum value names
+// without their OBJECTIVE_ prefix, proto/json.h's FindEnumValue).
+bool ParseObjective(const std::string& name, v1::Objective* objective) {
+  const google::protobuf::EnumValueDescriptor* value =
+      FindEnumValue(*v1::Objective_descriptor(), name);
+  if (value == nullptr) return false;
+  *objective = static_cast<v1::Objective>(value->number());
+  return true;
+}
 
 constexpr char kFooter[] =
     "Exit codes: 0 answered (FOUND or NO_PARABOLIC_PATH); 2 the input was refused:\n"
@@ -128,8 +139,9 @@ int Main(int argc, char** argv) {
   std::string html_path;
 
   std::string request_path;
-  CLI::App* plan = app.add_subcommand("plan", "Plan one request; print the PlanResponse");
-  plan->add_option("REQUEST", request_path, "PlanRequest JSON file (not with --map)")
+  CLI::App* plan =
+      app.add_subcommand("plan", "Plan one request; print the PlanPathResponse");
+  plan->add_option("REQUEST", request_path, "PlanPathRequest JSON file (not with --map)")
       ->check(CLI::ExistingFile);
   SvgOutput svg;
   CLI::Option* plan_svg = plan->add_option(
@@ -214,7 +226,7 @@ int Main(int argc, char** argv) {
 
   uint32_t rho_cells = 0;
   CLI::App* cps = app.add_subcommand("cps", "Map one request's CPS; print the CpsGrid");
-  cps->add_option("REQUEST", request_path, "PlanRequest JSON file")
+  cps->add_option("REQUEST", request_path, "PlanPathRequest JSON file")
       ->required()
       ->check(CLI::ExistingFile);
   CLI::Option* rho_cells_flag = cps->add_option(
@@ -231,7 +243,7 @@ int Main(int argc, char** argv) {
   bool allow_chain = false;
   double max_curvature = 0.0;
   CLI::App* batch = app.add_subcommand(
-      "batch", "Plan many queries against one scene; print one PlanResponse a line");
+      "batch", "Plan many queries against one scene; print one PlanPathResponse a line");
   batch->add_option("SCENE", scene_path, "Scene JSON file")
       ->required()
       ->check(CLI::ExistingFile);
@@ -291,7 +303,7 @@ int Main(int argc, char** argv) {
     return kExitBadInput;
   }
 
-  // 3D files (PlanRequest3, Scene3), recognised by content.
+  // 3D files (PlanPath3Request, Scene3), recognised by content.
   Request3Overrides overrides3;
   if (slices_flag->count() > 0) overrides3.theta_slices = slices;
   if (phi_flag->count() > 0) overrides3.phi_slices = phi_slices;
@@ -331,17 +343,17 @@ int Main(int argc, char** argv) {
       return RunCps3(*backend3, request_path, overrides3, std::cout, std::cerr);
     }
     v1::PlanOptions3 options3;
-    v1::Objective objective3 = v1::SHORTEST;
-    if (!v1::Objective_Parse(objective, &objective3)) {
+    v1::Objective objective3 = v1::OBJECTIVE_SHORTEST;
+    if (!ParseObjective(objective, &objective3)) {
       std::cerr << "parapath: --objective: unknown value " << objective << '\n';
       return kExitBadInput;
     }
-    options3.set_objective(objective3);
-    options3.set_robot_radius(robot_radius);
-    options3.set_include_cps(include_cps);
-    options3.set_path_samples(path_samples);
+    options3.mutable_plan()->set_objective(objective3);
+    options3.mutable_plan()->set_robot_radius(robot_radius);
+    options3.mutable_plan()->set_include_cps(include_cps);
+    options3.mutable_plan()->set_path_samples(path_samples);
     if (overrides3.theta_slices.has_value()) {
-      options3.set_theta_slices(*overrides3.theta_slices);
+      options3.mutable_plan()->set_theta_slices(*overrides3.theta_slices);
     }
     if (overrides3.phi_slices.has_value()) {
       options3.set_phi_slices(*overrides3.phi_slices);
@@ -367,8 +379,8 @@ int Main(int argc, char** argv) {
 
   if (plan_on_map) {
     map_plan.map_options = map_options;
-    v1::Objective map_objective_value = v1::SHORTEST;
-    if (!v1::Objective_Parse(map_objective, &map_objective_value)) {
+    v1::Objective map_objective_value = v1::OBJECTIVE_SHORTEST;
+    if (!ParseObjective(map_objective, &map_objective_value)) {
       std::cerr << "parapath: --objective: unknown value " << map_objective << '\n';
       return kExitBadInput;
     }
@@ -397,8 +409,8 @@ int Main(int argc, char** argv) {
   }
 
   v1::PlanOptions options;
-  v1::Objective objective_value = v1::SHORTEST;
-  if (!v1::Objective_Parse(objective, &objective_value)) {  // IsMember checked it.
+  v1::Objective objective_value = v1::OBJECTIVE_SHORTEST;
+  if (!ParseObjective(objective, &objective_value)) {  // IsMember checked it.
     std::cerr << "parapath: --objective: unknown value " << objective << '\n';
     return kExitBadInput;
   }

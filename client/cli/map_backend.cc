@@ -36,7 +36,7 @@ class EmbeddedMapBackend final : public MapBackend {
     return response;
   }
 
-  absl::StatusOr<v1::PlanResponse> Plan(const v1::PlanRequest& request) override {
+  absl::StatusOr<v1::PlanPathResponse> Plan(const v1::PlanPathRequest& request) override {
     absl::StatusOr<PlanQuery> query = PlanQueryFromProto(request);
     if (!query.ok()) return query.status();
     auto it = maps_.find(query->scene_id);
@@ -85,14 +85,14 @@ class ServerMapBackend final : public MapBackend {
     return response;
   }
 
-  absl::StatusOr<v1::PlanResponse> Plan(const v1::PlanRequest& request) override {
-    absl::StatusOr<v1::PlanResponse> response = client_->PlanPath(request);
+  absl::StatusOr<v1::PlanPathResponse> Plan(const v1::PlanPathRequest& request) override {
+    absl::StatusOr<v1::PlanPathResponse> response = client_->PlanPath(request);
     if (response.status().code() == absl::StatusCode::kNotFound &&
         last_import_.has_value() && request.scene_id() == last_id_) {
       // Another replica, or an evicted map: import it again, then retry once.
       absl::StatusOr<v1::ImportMapResponse> again = client_->ImportMap(*last_import_);
       if (!again.ok()) return Explain(again.status());
-      v1::PlanRequest retry = request;
+      v1::PlanPathRequest retry = request;
       retry.set_scene_id(again->scene_id());
       response = client_->PlanPath(retry);
     }

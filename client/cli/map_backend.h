@@ -33,8 +33,8 @@ class MapBackend {
       const v1::ImportMapRequest& request) = 0;
 
   // Plans a request whose scene_id came from ImportMap.
-  [[nodiscard]] virtual absl::StatusOr<v1::PlanResponse> Plan(
-      const v1::PlanRequest& request) = 0;
+  [[nodiscard]] virtual absl::StatusOr<v1::PlanPathResponse> Plan(
+      const v1::PlanPathRequest& request) = 0;
 };
 
 // In this process, on a pool of `num_threads` threads, without limits beyond

@@ -209,13 +209,13 @@ int RunPlanOnMap(MapBackend& backend, const MapPlanArgs& args, std::ostream& out
       << " polygons=" << st.obstacles() << " edges=" << st.edges() << " (exact "
       << st.edges_exact() << ") import_seconds=" << st.seconds() << '\n';
 
-  v1::PlanRequest request;
+  v1::PlanPathRequest request;
   request.set_scene_id(imported->scene_id());
   *request.mutable_start() = *start;
   *request.mutable_goal() = *goal;
   *request.mutable_options() = args.plan_options;
   const Clock::time_point plan_start = Clock::now();
-  absl::StatusOr<v1::PlanResponse> response = backend.Plan(request);
+  absl::StatusOr<v1::PlanPathResponse> response = backend.Plan(request);
   if (!response.ok()) return Fail(err, args.map_path, response.status());
   err << "parapath plan --map: " << v1::PlanStatus_Name(response->status())
       << " plan_seconds=" << SecondsSince(plan_start) << '\n';

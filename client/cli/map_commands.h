@@ -21,7 +21,7 @@
 //                 [--simplify TOL] [--occupied-threshold N] [--allow-unknown]
 //                 [--svg OUT.svg] [--server A]
 //       Imports the map (in-process, or ImportMap on the server) and plans one
-//       query on it by its scene id; prints the PlanResponse like `plan`, and
+//       query on it by its scene id; prints the PlanPathResponse like `plan`, and
 //       the import's numbers to stderr. A start or goal in a cell that is not
 //       free is INVALID_ARGUMENT (exit 2) naming the cell. --svg draws the
 //       cells, the polygons and the path (client/render/map_render.h).

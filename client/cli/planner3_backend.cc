@@ -16,7 +16,8 @@ class Embedded3Backend final : public Planner3Backend {
   Embedded3Backend(int threads, uint32_t max_slices)
       : max_slices_(max_slices), pool_(threads) {}
 
-  absl::StatusOr<v1::PlanResponse3> Plan(const v1::PlanRequest3& request) override {
+  absl::StatusOr<v1::PlanPath3Response> Plan(
+      const v1::PlanPath3Request& request) override {
     absl::StatusOr<PlanQuery3> q = InlinePlanQuery3FromProto(request);
     if (!q.ok()) return q.status();
     if (absl::Status s =
@@ -30,7 +31,7 @@ class Embedded3Backend final : public Planner3Backend {
     return ToProto(*r, q->options);
   }
 
-  absl::StatusOr<v1::Cps3Grid> ComputeCps(const v1::PlanRequest3& request) override {
+  absl::StatusOr<v1::Cps3Grid> ComputeCps(const v1::PlanPath3Request& request) override {
     absl::StatusOr<PlanQuery3> q = InlinePlanQuery3FromProto(request);
     if (!q.ok()) return q.status();
     if (absl::Status s =
@@ -71,9 +72,8 @@ class Embedded3Backend final : public Planner3Backend {
         sink(static_cast<size_t>(i), r.status());
         continue;
       }
-      v1::PlanResponse3 response = ToProto(*r, *options);
-      response.set_index(static_cast<uint32_t>(i));
-      sink(static_cast<size_t>(i), response);
+      sink(static_cast<size_t>(i),
+           ToBatchResponse(ToProto(*r, *options), static_cast<uint32_t>(i)));
     }
     return absl::OkStatus();
   }
@@ -98,12 +98,13 @@ class Server3Backend final : public Planner3Backend {
   Server3Backend(std::string target, ClientOptions options)
       : target_(std::move(target)),
         options_(std::move(options)),
-        stub_(v1::Planner::NewStub(MakePlannerChannel(target_, options_))) {}
+        stub_(v1::PlannerService::NewStub(MakePlannerChannel(target_, options_))) {}
 
-  absl::StatusOr<v1::PlanResponse3> Plan(const v1::PlanRequest3& request) override {
+  absl::StatusOr<v1::PlanPath3Response> Plan(
+      const v1::PlanPath3Request& request) override {
     grpc::ClientContext context;
     PreparePlannerCall(options_, &context);
-    v1::PlanResponse3 response;
+    v1::PlanPath3Response response;
     if (absl::Status s =
             FromGrpc(stub_->PlanPath3(&context, request, &response), target_);
         !s.ok()) {
@@ -112,16 +113,17 @@ class Server3Backend final : public Planner3Backend {
     return response;
   }
 
-  absl::StatusOr<v1::Cps3Grid> ComputeCps(const v1::PlanRequest3& request) override {
+  absl::StatusOr<v1::Cps3Grid> ComputeCps(const v1::PlanPath3Request& request) override {
     grpc::ClientContext context;
     PreparePlannerCall(options_, &context);
-    v1::Cps3Grid response;
-    if (absl::Status s =
-            FromGrpc(stub_->ComputeCps3(&context, request, &response), target_);
+    v1::ComputeCps3Response response;
+    if (absl::Status s = FromGrpc(
+            stub_->ComputeCps3(&context, ToComputeCps3Request(request), &response),
+            target_);
         !s.ok()) {
       return s;
     }
-    return response;
+    return std::move(*response.mutable_cps());
   }
 
   absl::Status PlanBatch(const v1::PlanBatch3Request& request,
@@ -129,7 +131,7 @@ class Server3Backend final : public Planner3Backend {
     grpc::ClientContext context;
     PreparePlannerCall(options_, &context);
     auto reader = stub_->PlanBatch3(&context, request);
-    v1::PlanResponse3 response;
+    v1::PlanBatch3Response response;
     int next = 0;
     while (reader->Read(&response)) {
       const size_t index = response.index();
@@ -154,7 +156,7 @@ class Server3Backend final : public Planner3Backend {
  private:
   const std::string target_;
   const ClientOptions options_;
-  std::unique_ptr<v1::Planner::Stub> stub_;
+  std::unique_ptr<v1::PlannerService::Stub> stub_;
 };
 
 }  // namespace

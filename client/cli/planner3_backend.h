@@ -30,12 +30,12 @@ namespace parapath::cli {
 class Planner3Backend {
  public:
   using BatchSink = std::function<void(
-      size_t index, const absl::StatusOr<v1::PlanResponse3>& response)>;
+      size_t index, const absl::StatusOr<v1::PlanBatch3Response>& response)>;
   virtual ~Planner3Backend() = default;
-  [[nodiscard]] virtual absl::StatusOr<v1::PlanResponse3> Plan(
-      const v1::PlanRequest3& request) = 0;
+  [[nodiscard]] virtual absl::StatusOr<v1::PlanPath3Response> Plan(
+      const v1::PlanPath3Request& request) = 0;
   [[nodiscard]] virtual absl::StatusOr<v1::Cps3Grid> ComputeCps(
-      const v1::PlanRequest3& request) = 0;
+      const v1::PlanPath3Request& request) = 0;
   // A non-OK return: the whole batch failed and `sink` was not called.
   [[nodiscard]] virtual absl::Status PlanBatch(const v1::PlanBatch3Request& request,
                                                const BatchSink& sink) = 0;

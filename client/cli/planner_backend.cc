@@ -4,11 +4,11 @@
 
 namespace parapath::cli {
 
-absl::StatusOr<v1::CpsGrid> PlannerBackend::ComputeCps(const v1::PlanRequest& request,
+absl::StatusOr<v1::CpsGrid> PlannerBackend::ComputeCps(const v1::PlanPathRequest& request,
                                                        const Progress& progress) {
-  v1::PlanRequest with_cps = request;
+  v1::PlanPathRequest with_cps = request;
   with_cps.mutable_options()->set_include_cps(true);
-  absl::StatusOr<v1::PlanResponse> response = Plan(with_cps);
+  absl::StatusOr<v1::PlanPathResponse> response = Plan(with_cps);
   if (!response.ok()) return response.status();
   return std::move(*response->mutable_cps());
 }

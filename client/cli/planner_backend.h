@@ -28,23 +28,23 @@ namespace parapath::cli {
 class PlannerBackend {
  public:
   // Receives the answer to queries[index], or why that query has none.
-  using BatchSink =
-      std::function<void(size_t index, const absl::StatusOr<v1::PlanResponse>& response)>;
+  using BatchSink = std::function<void(
+      size_t index, const absl::StatusOr<v1::PlanBatchResponse>& response)>;
   // Told how far mapping a CPS has got: `done` of `total` slices.
   using Progress = std::function<void(uint32_t done, uint32_t total)>;
 
   virtual ~PlannerBackend() = default;
 
   // Plans one request. FOUND and NO_PARABOLIC_PATH are both OK responses.
-  [[nodiscard]] virtual absl::StatusOr<v1::PlanResponse> Plan(
-      const v1::PlanRequest& request) = 0;
+  [[nodiscard]] virtual absl::StatusOr<v1::PlanPathResponse> Plan(
+      const v1::PlanPathRequest& request) = 0;
 
   // Maps one request's CPS (with a raster when
   // options.cps_raster_rho_cells > 0), calling `progress` (may be empty) as
   // slices are mapped when the backend can tell. The default plans the
   // request with include_cps set and returns the response's CpsGrid.
   [[nodiscard]] virtual absl::StatusOr<v1::CpsGrid> ComputeCps(
-      const v1::PlanRequest& request, const Progress& progress);
+      const v1::PlanPathRequest& request, const Progress& progress);
 
   // Plans every query of `queries` against `scene` with `options`, calling
   // `sink` once per query in input order. A non-OK return means the whole

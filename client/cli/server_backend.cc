@@ -10,8 +10,8 @@
 namespace parapath::cli {
 namespace {
 
-// The status a batch response's QueryError stands for.
-absl::Status QueryErrorStatus(const v1::QueryError& error) {
+// The status a batch response's error stands for.
+absl::Status QueryErrorStatus(const google::rpc::Status& error) {
   const absl::Status status =
       StatusFromGrpc(grpc::Status(static_cast<grpc::StatusCode>(error.code()), ""));
   const absl::StatusCode code = status.ok() ? absl::StatusCode::kUnknown : status.code();
@@ -52,16 +52,17 @@ absl::Status ServerBackend::Explain(const absl::Status& status) const {
       absl::StrCat("cannot reach server at ", target_, ": ", status.message()));
 }
 
-absl::StatusOr<v1::PlanResponse> ServerBackend::Plan(const v1::PlanRequest& request) {
-  absl::StatusOr<v1::PlanResponse> response = client_.PlanPath(request);
+absl::StatusOr<v1::PlanPathResponse> ServerBackend::Plan(
+    const v1::PlanPathRequest& request) {
+  absl::StatusOr<v1::PlanPathResponse> response = client_.PlanPath(request);
   if (!response.ok()) return Explain(response.status());
   return response;
 }
 
-absl::StatusOr<v1::CpsGrid> ServerBackend::ComputeCps(const v1::PlanRequest& request,
+absl::StatusOr<v1::CpsGrid> ServerBackend::ComputeCps(const v1::PlanPathRequest& request,
                                                       const Progress& progress) {
   absl::StatusOr<v1::CpsGrid> grid =
-      client_.StreamCps(request, [&](const v1::CpsChunk& chunk) {
+      client_.StreamCps(request, [&](const v1::StreamCpsResponse& chunk) {
         if (progress) progress(chunk.slices_done(), chunk.theta_slices());
       });
   if (!grid.ok()) return Explain(grid.status());
@@ -74,8 +75,8 @@ absl::Status ServerBackend::PlanBatch(const v1::Scene& scene, const v1::QuerySet
   const auto count = static_cast<size_t>(queries.queries_size());
   size_t next = 0;  // The query whose answer is due.
   absl::Status disorder;
-  const absl::Status status =
-      client_.PlanBatch(scene, queries, options, [&](const v1::PlanResponse& response) {
+  const absl::Status status = client_.PlanBatch(
+      scene, queries, options, [&](const v1::PlanBatchResponse& response) {
         if (!disorder.ok()) return;
         if (response.index() != next || next >= count) {
           disorder = absl::InternalError(absl::StrCat("the server answered queries[",

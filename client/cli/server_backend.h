@@ -4,7 +4,7 @@
 // same statuses), and a server that cannot be reached is UNAVAILABLE
 // "cannot reach server at HOST:PORT: ...".
 //
-// Scenes are uploaded once (PutScene) and referred to by id; a PlanRequest
+// Scenes are uploaded once (PutScene) and referred to by id; a PlanPathRequest
 // with a scene_id is sent as it is. ComputeCps streams the CPS (StreamCps)
 // and reports progress as the chunks arrive. PlanBatch checks that answers
 // come in input order; if the stream breaks (or goes out of order) after some
@@ -51,9 +51,9 @@ class ServerBackend final : public PlannerBackend {
   explicit ServerBackend(const std::string& target,
                          ClientOptions options = DefaultOptions());
 
-  [[nodiscard]] absl::StatusOr<v1::PlanResponse> Plan(
-      const v1::PlanRequest& request) override;
-  [[nodiscard]] absl::StatusOr<v1::CpsGrid> ComputeCps(const v1::PlanRequest& request,
+  [[nodiscard]] absl::StatusOr<v1::PlanPathResponse> Plan(
+      const v1::PlanPathRequest& request) override;
+  [[nodiscard]] absl::StatusOr<v1::CpsGrid> ComputeCps(const v1::PlanPathRequest& request,
                                                        const Progress& progress) override;
   [[nodiscard]] absl::Status PlanBatch(const v1::Scene& scene,
                                        const v1::QuerySet& queries,

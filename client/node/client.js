@@ -1,7 +1,7 @@
 #!/usr/bin/env node
-// A sample Node.js client of the parapath.v1.Planner gRPC service.
+// A sample Node.js client of the parapath.v1.PlannerService gRPC service.
 //
-//   node client/node/client.js --server HOST:PORT plan REQUEST.json   prints the PlanResponse
+//   node client/node/client.js --server HOST:PORT plan REQUEST.json   prints the PlanPathResponse
 //   node client/node/client.js --server HOST:PORT health [--service NAME]
 //
 // Security, as the C++ CLI names it: --tls-ca CA.pem connects over TLS
@@ -25,10 +25,10 @@
 // exits 1.
 //
 // Channels carry SERVICE_CONFIG (CHANNEL_OPTIONS): grpc-js retries every
-// parapath.v1.Planner call that ends UNAVAILABLE (a replica behind a load
+// parapath.v1.PlannerService call that ends UNAVAILABLE (a replica behind a load
 // balancer that died or is draining) up to 5 attempts with backoff from
 // 0.05 s to 1 s, the same policy as the C++ client library's
-// kRetryServiceConfig. All Planner calls are idempotent.
+// kRetryServiceConfig. All PlannerService calls are idempotent.
 //
 // As a module: readRequest(), plan(), checkHealth(), connectionFrom().
 
@@ -42,6 +42,10 @@ const protoLoader = require('@grpc/proto-loader');
 const REPO_ROOT = path.resolve(__dirname, '..', '..');
 const PROTO_ROOT = path.join(REPO_ROOT, 'proto');
 const GRPC_PROTO_ROOT = process.env.PARAPATH_GRPC_PROTO || '/usr/share/grpc-proto';
+// google/rpc/status.proto (PlanBatchResponse.error): Debian's
+// golang-github-gogo-googleapis-dev, as in proto/CMakeLists.txt.
+const GOOGLEAPIS_ROOT =
+  process.env.PARAPATH_GOOGLEAPIS || '/usr/share/gocode/src/github.com/gogo/googleapis';
 
 const EXIT_OK = 0;
 const EXIT_ERROR = 1;
@@ -52,10 +56,10 @@ const BAD_INPUT_CODES = new Set([
   grpc.status.RESOURCE_EXHAUSTED,
 ]);
 
-// The channels' service config: retry UNAVAILABLE on every Planner method.
+// The channels' service config: retry UNAVAILABLE on every PlannerService method.
 const SERVICE_CONFIG = {
   methodConfig: [{
-    name: [{ service: 'parapath.v1.Planner' }],
+    name: [{ service: 'parapath.v1.PlannerService' }],
     retryPolicy: {
       maxAttempts: 5,
       initialBackoff: '0.05s',
@@ -78,7 +82,7 @@ const LOADER_OPTIONS = {
   enums: String,
   defaults: true,
   oneofs: true,
-  includeDirs: [PROTO_ROOT, GRPC_PROTO_ROOT],
+  includeDirs: [PROTO_ROOT, GRPC_PROTO_ROOT, GOOGLEAPIS_ROOT],
 };
 
 // Input problems (exit 2), as opposed to I/O and transport errors.
@@ -90,12 +94,12 @@ function definitionOf(file) {
   return definitions.get(file);
 }
 
-// The client constructor of parapath.v1.Planner.
+// The client constructor of parapath.v1.PlannerService.
 function loadPlanner() {
-  return grpc.loadPackageDefinition(definitionOf('parapath/v1/planner.proto')).parapath.v1.Planner;
+  return grpc.loadPackageDefinition(definitionOf('parapath/v1/planner.proto')).parapath.v1.PlannerService;
 }
 
-// The PlanRequest in a JSON file, with proto field names (toProtoNames).
+// The PlanPathRequest in a JSON file, with proto field names (toProtoNames).
 // Throws InputError for a file that is not JSON or has an unknown field.
 function readRequest(file) {
   const text = fs.readFileSync(file, 'utf8');
@@ -106,7 +110,7 @@ function readRequest(file) {
     throw new InputError(`${file}: not JSON: ${e.message}`);
   }
   try {
-    return toProtoNames(definitionOf('parapath/v1/planner.proto'), 'parapath.v1.PlanRequest', json, '');
+    return toProtoNames(definitionOf('parapath/v1/planner.proto'), 'parapath.v1.PlanPathRequest', json, '');
   } catch (e) {
     if (e instanceof InputError) e.message = `${file}: ${e.message}`;
     throw e;
@@ -157,11 +161,11 @@ function connectionFrom(flags = {}) {
   return { credentials, options, metadata };
 }
 
-// Calls Planner.PlanPath with a request object (proto or lowerCamelCase field
-// names, as the JSON files have them); resolves to the PlanResponse object.
+// Calls PlannerService.PlanPath with a request object (proto or lowerCamelCase field
+// names, as the JSON files have them); resolves to the PlanPathResponse object.
 function plan(address, request, timeoutSeconds = 30, connection = connectionFrom()) {
-  const Planner = loadPlanner();
-  const client = new Planner(address, connection.credentials, connection.options);
+  const PlannerService = loadPlanner();
+  const client = new PlannerService(address, connection.credentials, connection.options);
   return new Promise((resolve, reject) => {
     client.PlanPath(request, connection.metadata, { deadline: deadline(timeoutSeconds) },
       (err, response) => {
@@ -192,20 +196,46 @@ function checkHealth(address, service = '', timeoutSeconds = 30, connection = co
 // this turns a request read from JSON into proto names, walking the message
 // types of the package definition, and rejects keys that are no field, as the
 // C++ CLI does ("options.objectiv: no field of parapath.v1.PlanOptions").
+// It also reads the forms of v1's first draft, as the C++ reader does
+// (proto/json.h): enum values without their type's prefix ("SHORTEST" for
+// OBJECTIVE_SHORTEST) and the flat 3D options (read into PlanOptions3.plan).
 function toProtoNames(definition, typeName, value, where) {
   if (value === null || typeof value !== 'object' || Array.isArray(value)) return value;
   const type = definition[typeName].type;
   const scope = typeName.slice(0, typeName.lastIndexOf('.') + 1);
+  const fieldOf = (t, key) => t.field.find((f) => f.name === key || camelCase(f.name) === key);
+  const typeOf = (field) => {
+    const name = field.typeName.replace(/^\./, '');
+    return definition[name] ? name : scope + name;
+  };
+  const plan = type.field.find((f) => f.name === 'plan' && f.type === 'TYPE_MESSAGE');
+  if (plan) {
+    const planType = definition[typeOf(plan)].type;
+    const moved = Object.keys(value).filter((k) => !fieldOf(type, k) && fieldOf(planType, k));
+    if (moved.length > 0) {
+      value = { ...value, plan: { ...(value.plan || {}) } };
+      for (const key of moved) {
+        if (!(key in value.plan)) value.plan[key] = value[key];
+        delete value[key];
+      }
+    }
+  }
   const out = {};
   for (const [key, v] of Object.entries(value)) {
-    const field = type.field.find((f) => f.name === key || camelCase(f.name) === key);
+    const field = fieldOf(type, key);
     const at = where ? `${where}.${key}` : key;
     if (!field) throw new InputError(`${at}: no field of ${typeName}`);
     let convert = (x) => x;
     if (field.type === 'TYPE_MESSAGE') {
-      const name = field.typeName.replace(/^\./, '');
-      const sub = definition[name] ? name : scope + name;
+      const sub = typeOf(field);
       convert = (x, i) => toProtoNames(definition, sub, x, i === undefined ? at : `${at}[${i}]`);
+    } else if (field.type === 'TYPE_ENUM') {
+      const enumName = typeOf(field);
+      const values = definition[enumName].type.value.map((e) => e.name);
+      const prefix = enumName.slice(enumName.lastIndexOf('.') + 1)
+        .replace(/(?!^)([A-Z])/g, '_$1').toUpperCase() + '_';
+      convert = (x) => (typeof x === 'string' && !values.includes(x) &&
+                        values.includes(prefix + x) ? prefix + x : x);
     }
     out[field.name] = Array.isArray(v) ? v.map(convert) : convert(v);
   }
@@ -223,7 +253,7 @@ const USAGE = `usage: client.js --server HOST:PORT [--timeout SECONDS] [--tls-ca
                  [--auth-token-file FILE] COMMAND
 
 commands:
-  plan REQUEST.json        plan one request; print the PlanResponse JSON
+  plan REQUEST.json        plan one request; print the PlanPathResponse JSON
   health [--service NAME]  print the health status (default service "": the server)
 `;
 

@@ -3,6 +3,8 @@
 # build/python/ and never committed:
 #   parapath/v1/<name>_pb2.py and planner_pb2_grpc.py   include root proto/, so
 #       the files register as "parapath/v1/<name>.proto", as in C++ and Node;
+#   google/rpc/status_pb2.py   from googleapis (PARAPATH_GOOGLEAPIS_ROOT, see
+#       proto/CMakeLists.txt), imported by plan_pb2.py and plan3_pb2.py;
 #   grpc_std/health/v1/health_pb2{,_grpc}.py and
 #   grpc_std/reflection/v1alpha/reflection_pb2{,_grpc}.py   from grpc-proto,
 #       mapped to the package grpc_std (protoc -I grpc_std=<grpc-proto>/grpc)
@@ -37,18 +39,30 @@ endforeach()
 add_custom_command(
   OUTPUT ${message_outputs}
   COMMAND ${CMAKE_COMMAND} -E make_directory ${out}
-  COMMAND protobuf::protoc -I ${PARAPATH_PROTO_ROOT} --python_out=${out} ${message_sources}
+  COMMAND protobuf::protoc -I ${PARAPATH_PROTO_ROOT} -I ${PARAPATH_GOOGLEAPIS_ROOT}
+          --python_out=${out} ${message_sources}
   DEPENDS ${message_sources} protobuf::protoc
   COMMENT "protoc --python_out parapath/v1 messages"
   VERBATIM)
 add_custom_command(
   OUTPUT ${out}/parapath/v1/planner_pb2.py ${out}/parapath/v1/planner_pb2_grpc.py
   COMMAND ${CMAKE_COMMAND} -E make_directory ${out}
-  COMMAND protobuf::protoc -I ${PARAPATH_PROTO_ROOT} --python_out=${out}
-          --grpc_python_out=${out} ${plugin} ${PARAPATH_PROTO_ROOT}/parapath/v1/planner.proto
+  COMMAND protobuf::protoc -I ${PARAPATH_PROTO_ROOT} -I ${PARAPATH_GOOGLEAPIS_ROOT}
+          --python_out=${out} --grpc_python_out=${out} ${plugin}
+          ${PARAPATH_PROTO_ROOT}/parapath/v1/planner.proto
   DEPENDS ${PARAPATH_PROTO_ROOT}/parapath/v1/planner.proto protobuf::protoc
           ${PARAPATH_GRPC_PYTHON_PLUGIN}
   COMMENT "protoc --python_out --grpc_python_out parapath/v1/planner.proto"
+  VERBATIM)
+
+# google.rpc.Status, from googleapis.
+add_custom_command(
+  OUTPUT ${out}/google/rpc/status_pb2.py
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${out}
+  COMMAND protobuf::protoc -I ${PARAPATH_GOOGLEAPIS_ROOT} --python_out=${out}
+          ${PARAPATH_GOOGLEAPIS_ROOT}/google/rpc/status.proto
+  DEPENDS ${PARAPATH_GOOGLEAPIS_ROOT}/google/rpc/status.proto protobuf::protoc
+  COMMENT "protoc --python_out google/rpc/status.proto"
   VERBATIM)
 
 # Health and reflection v1alpha from grpc-proto, as the package grpc_std.
@@ -71,5 +85,5 @@ add_custom_command(
   VERBATIM)
 
 add_custom_target(parapath_python_stubs ALL
-  DEPENDS ${message_outputs} ${out}/parapath/v1/planner_pb2.py
+  DEPENDS ${message_outputs} ${out}/google/rpc/status_pb2.py ${out}/parapath/v1/planner_pb2.py
           ${out}/parapath/v1/planner_pb2_grpc.py ${std_outputs})

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
-"""A sample Python client of the parapath.v1.Planner gRPC service.
+"""A sample Python client of the parapath.v1.PlannerService gRPC service.
 
-    parapath_client.py --server HOST:PORT plan REQUEST.json   prints the PlanResponse
+    parapath_client.py --server HOST:PORT plan REQUEST.json   prints the PlanPathResponse
     parapath_client.py --server HOST:PORT health [--service NAME]
     parapath_client.py --server HOST:PORT services            lists services (reflection)
 
@@ -26,7 +26,7 @@ grpc, so that they do not shadow the grpc package itself. The stubs folder is
 As a module: call load_stubs(folder) once, then plan(), check_health() and
 list_services() take a grpc.Channel (and a bearer token, token=); insecure_channel(address)
 and tls_channel(address, ca, cert, key, server_name) make one with
-SERVICE_CONFIG, which retries every parapath.v1.Planner call that ends
+SERVICE_CONFIG, which retries every parapath.v1.PlannerService call that ends
 UNAVAILABLE (a replica behind a load balancer that died or is draining) up to
 5 attempts with backoff from 0.05 s to 1 s, as the C++ client library does
 (client/planner_client.h, kRetryServiceConfig). All Planner calls are
@@ -34,13 +34,14 @@ idempotent, so retrying them is safe. Output and exit codes follow the C++
 `parapath` CLI: JSON with the proto field names (primitive fields printed even
 when zero); exit 0 when answered (FOUND and NO_PARABOLIC_PATH alike), 2 for bad
 input (INVALID_ARGUMENT, OUT_OF_RANGE, RESOURCE_EXHAUSTED, a file that is not a
-PlanRequest), 1 otherwise. A health status other than SERVING exits 1.
+PlanPathRequest), 1 otherwise. A health status other than SERVING exits 1.
 """
 
 import argparse
 import importlib
 import json
 import os
+import re
 import sys
 
 import grpc
@@ -63,7 +64,7 @@ _BAD_INPUT_CODES = (
 # method (the same JSON as the C++ client library's kRetryServiceConfig).
 SERVICE_CONFIG = {
     "methodConfig": [{
-        "name": [{"service": "parapath.v1.Planner"}],
+        "name": [{"service": "parapath.v1.PlannerService"}],
         "retryPolicy": {
             "maxAttempts": 5,
             "initialBackoff": "0.05s",
@@ -176,17 +177,82 @@ def channel_from_args(args):
 
 
 def read_request(path):
-    """Reads a PlanRequest from a JSON file (proto or lowerCamelCase names).
+    """Reads a PlanPathRequest from a JSON file (proto or lowerCamelCase names).
     Raises OSError, or json_format.ParseError naming the file."""
     with open(path, encoding="utf-8") as f:
         text = f.read()
-    request = plan_pb2.PlanRequest()
+    request = plan_pb2.PlanPathRequest()
     try:
-        json_format.Parse(text, request)
+        try:
+            json_format.Parse(text, request)
+        except json_format.ParseError:
+            # Perhaps a file of v1's first draft (as the C++ reader, proto/json.h).
+            try:
+                tree = json.loads(text)
+            except ValueError:
+                tree = None
+            if not isinstance(tree, dict) or not upgrade_draft(request.DESCRIPTOR, tree):
+                raise
+            request.Clear()
+            json_format.ParseDict(tree, request)
     except json_format.ParseError as e:
-        raise json_format.ParseError(f"{path}: not a valid parapath.v1.PlanRequest "
+        raise json_format.ParseError(f"{path}: not a valid parapath.v1.PlanPathRequest "
                                      f"in JSON: {e}") from None
     return request
+
+
+def _enum_prefix(enum_type):
+    """"PlanStatus" -> "PLAN_STATUS_": the prefix of the type's value names."""
+    return re.sub(r"(?<!^)(?=[A-Z])", "_", enum_type.name).upper() + "_"
+
+
+def _field_of(descriptor, key):
+    """The field a JSON key names: its proto name or its JSON name."""
+    field = descriptor.fields_by_name.get(key)
+    if field is None:
+        field = next((f for f in descriptor.fields if f.json_name == key), None)
+    return field
+
+
+def _upgrade_value(field, value):
+    if field.enum_type is not None and isinstance(value, str):
+        if value not in field.enum_type.values_by_name:
+            name = _enum_prefix(field.enum_type) + value
+            if name in field.enum_type.values_by_name:
+                return name, True
+        return value, False
+    if field.message_type is not None and isinstance(value, dict):
+        return value, upgrade_draft(field.message_type, value)
+    return value, False
+
+
+def upgrade_draft(descriptor, obj):
+    """Rewrites a JSON object of v1's first draft into the current form, in
+    place, as the C++ reader does (proto/json.h): enum values without their
+    type's prefix ("SHORTEST" -> "OBJECTIVE_SHORTEST"), and the flat 3D
+    options read into PlanOptions3.plan. Returns whether anything changed."""
+    changed = False
+    plan_field = descriptor.fields_by_name.get("plan")
+    if plan_field is not None and plan_field.message_type is not None:
+        moved = [k for k in obj if _field_of(descriptor, k) is None
+                 and _field_of(plan_field.message_type, k) is not None]
+        if moved:
+            inner = obj.setdefault("plan", {})
+            for key in moved:
+                inner.setdefault(key, obj.pop(key))
+            changed = True
+    for key, value in list(obj.items()):
+        field = _field_of(descriptor, key)
+        if field is None:
+            continue
+        if isinstance(value, list):
+            for i, element in enumerate(value):
+                value[i], c = _upgrade_value(field, element)
+                changed |= c
+        else:
+            obj[key], c = _upgrade_value(field, value)
+            changed |= c
+    return changed
 
 
 def to_json(message):
@@ -201,8 +267,8 @@ def token_metadata(token):
 
 
 def plan(channel, request, timeout=None, token=None):
-    """Calls Planner.PlanPath; returns the PlanResponse or raises grpc.RpcError."""
-    return planner_pb2_grpc.PlannerStub(channel).PlanPath(
+    """Calls PlannerService.PlanPath; returns the PlanPathResponse or raises grpc.RpcError."""
+    return planner_pb2_grpc.PlannerServiceStub(channel).PlanPath(
         request, timeout=timeout, metadata=token_metadata(token))
 
 
@@ -230,7 +296,7 @@ def list_services(channel, timeout=None, token=None):
 def _parse_args(argv):
     parser = argparse.ArgumentParser(
         prog="parapath_client.py",
-        description="Sample Python client of the parapath.v1.Planner gRPC service.")
+        description="Sample Python client of the parapath.v1.PlannerService gRPC service.")
     parser.add_argument("--server", required=True, metavar="HOST:PORT",
                         help="address of a parapath_server")
     parser.add_argument("--stubs", default=None, metavar="DIR",
@@ -249,8 +315,8 @@ def _parse_args(argv):
     parser.add_argument("--auth-token-file", default=None, metavar="FILE",
                         help="send the bearer token in this file with every call")
     commands = parser.add_subparsers(dest="command", required=True)
-    plan_cmd = commands.add_parser("plan", help="plan one request; print the PlanResponse")
-    plan_cmd.add_argument("request", metavar="REQUEST.json", help="PlanRequest JSON file")
+    plan_cmd = commands.add_parser("plan", help="plan one request; print the PlanPathResponse")
+    plan_cmd.add_argument("request", metavar="REQUEST.json", help="PlanPathRequest JSON file")
     health_cmd = commands.add_parser("health", help="print the health status")
     health_cmd.add_argument("--service", default="",
                             help='service to check (default: "", the whole server)')

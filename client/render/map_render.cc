@@ -123,10 +123,11 @@ struct View {
 std::string XY(Pt p) { return absl::StrCat(Num(p.x), " ", Num(p.y)); }
 
 // The legs of the answer's path as (start, control, goal) triples.
-std::vector<std::array<v1::Point2, 3>> Legs(const v1::PlanResponse* response) {
+std::vector<std::array<v1::Point2, 3>> Legs(const v1::PlanPathResponse* response) {
   std::vector<std::array<v1::Point2, 3>> legs;
   if (response == nullptr || !response->has_path() ||
-      (response->status() != v1::FOUND && response->status() != v1::FOUND_CHAIN)) {
+      (response->status() != v1::PLAN_STATUS_FOUND &&
+       response->status() != v1::PLAN_STATUS_FOUND_CHAIN)) {
     return legs;
   }
   const v1::Path& path = response->path();
@@ -239,7 +240,7 @@ absl::StatusOr<std::string> RenderMapSvg(const MapDrawing& drawing,
                   Escape(options.title), "</text>\n");
   std::string line;
   if (drawing.response != nullptr) {
-    const v1::PlanResponse& r = *drawing.response;
+    const v1::PlanPathResponse& r = *drawing.response;
     line = v1::PlanStatus_Name(r.status());
     if (!legs.empty()) {
       absl::StrAppend(&line, ", length ", Sig(r.path().length()), ", clearance ",

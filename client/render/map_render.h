@@ -51,7 +51,7 @@ struct MapDrawing {
   v1::Point2 start;
   v1::Point2 goal;
   // The answer; nullptr draws the map, start and goal only.
-  const v1::PlanResponse* response = nullptr;
+  const v1::PlanPathResponse* response = nullptr;
 };
 
 struct MapSvgOptions {

@@ -306,7 +306,7 @@ struct QueryGeometry {
   }
 };
 
-QueryGeometry MakeGeometry(const v1::PlanRequest& request, const v1::CpsGrid* grid) {
+QueryGeometry MakeGeometry(const v1::PlanPathRequest& request, const v1::CpsGrid* grid) {
   QueryGeometry g;
   const bool from_grid = grid != nullptr && grid->max_control_distance() > 0.0;
   g.start = FromProto(from_grid ? grid->start() : request.start());
@@ -499,7 +499,7 @@ void AppendRing(PathData& d, const v1::Polygon2& ring, const WorldView& view,
 }
 
 struct Drawing {
-  const v1::PlanRequest* request = nullptr;
+  const v1::PlanPathRequest* request = nullptr;
   const v1::CpsGrid* grid = nullptr;  // May be null.
   const v1::Path* path = nullptr;     // May be null.
   bool chain = false;                 // path is a FOUND_CHAIN path: draw its segments.
@@ -1165,7 +1165,7 @@ void PanelChart(SvgWriter& svg, const Drawing& dr) {
 
 // ---- Header and legend ------------------------------------------------------
 
-void Header(SvgWriter& svg, const Drawing& dr, const v1::PlanResponse* response) {
+void Header(SvgWriter& svg, const Drawing& dr, const v1::PlanPathResponse* response) {
   const std::string title =
       dr.options.title.empty() ? std::string("parapath") : dr.options.title;
   Text(svg, {20, 28}, title, "start", 17, "font-weight:bold");
@@ -1185,7 +1185,7 @@ void Header(SvgWriter& svg, const Drawing& dr, const v1::PlanResponse* response)
                 Fixed(p.theta() * 180 / kPi, 1) + "°), ρ = " + Fixed(p.rho(), 4) +
                 ", length " + Significant(p.length(), 4) + ", clearance " +
                 Significant(p.clearance(), 4);
-    } else if (response->status() == v1::NO_PARABOLIC_PATH) {
+    } else if (response->status() == v1::PLAN_STATUS_NO_PARABOLIC_PATH) {
       status += ": no parabola joins S and T at this θ resolution";
     }
   } else {
@@ -1282,7 +1282,7 @@ void Legend(SvgWriter& svg, const Drawing& dr) {
   svg.End("g");
 }
 
-std::string Render(const Drawing& dr, const v1::PlanResponse* response) {
+std::string Render(const Drawing& dr, const v1::PlanPathResponse* response) {
   SvgWriter svg;
   svg.Raw("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
   svg.Open("svg", {{"xmlns", "http://www.w3.org/2000/svg"},
@@ -1312,17 +1312,19 @@ std::string Render(const Drawing& dr, const v1::PlanResponse* response) {
 
 }  // namespace
 
-std::string RenderPlanSvg(const v1::PlanRequest& request,
-                          const v1::PlanResponse& response, const SvgOptions& options) {
+std::string RenderPlanSvg(const v1::PlanPathRequest& request,
+                          const v1::PlanPathResponse& response,
+                          const SvgOptions& options) {
   Drawing dr;
   dr.request = &request;
   // A grid without slices (FIRST_FOUND stopped before mapping them) draws as
   // no CPS: it says nothing of any slice.
   dr.grid =
       response.has_cps() && response.cps().slices_size() > 0 ? &response.cps() : nullptr;
-  dr.path =
-      response.status() == v1::FOUND && response.has_path() ? &response.path() : nullptr;
-  if (response.status() == v1::FOUND_CHAIN && response.has_path() &&
+  dr.path = response.status() == v1::PLAN_STATUS_FOUND && response.has_path()
+                ? &response.path()
+                : nullptr;
+  if (response.status() == v1::PLAN_STATUS_FOUND_CHAIN && response.has_path() &&
       response.path().segments_size() > 0) {
     dr.path = &response.path();
     dr.chain = true;
@@ -1332,7 +1334,7 @@ std::string RenderPlanSvg(const v1::PlanRequest& request,
   return Render(dr, &response);
 }
 
-std::string RenderCpsSvg(const v1::PlanRequest& request, const v1::CpsGrid& grid,
+std::string RenderCpsSvg(const v1::PlanPathRequest& request, const v1::CpsGrid& grid,
                          const SvgOptions& options) {
   Drawing dr;
   dr.request = &request;

@@ -85,12 +85,12 @@ struct SvgOptions {
 // request by scene_id draws without it, and says so); the CPS from
 // response.cps (without one, panels b and c say that there is none); the path
 // from response.path when response.status is FOUND or FOUND_CHAIN.
-[[nodiscard]] std::string RenderPlanSvg(const v1::PlanRequest& request,
-                                        const v1::PlanResponse& response,
+[[nodiscard]] std::string RenderPlanSvg(const v1::PlanPathRequest& request,
+                                        const v1::PlanPathResponse& response,
                                         const SvgOptions& options);
 
 // The drawing of a `cps` answer: the scene, S and T, and the grid; no path.
-[[nodiscard]] std::string RenderCpsSvg(const v1::PlanRequest& request,
+[[nodiscard]] std::string RenderCpsSvg(const v1::PlanPathRequest& request,
                                        const v1::CpsGrid& grid,
                                        const SvgOptions& options);
 

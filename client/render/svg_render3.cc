@@ -23,12 +23,12 @@ v1::Point2 P2(double x, double y) {
 
 }  // namespace
 
-std::string RenderPlane3Svg(const v1::PlanRequest3& request,
-                            const v1::PlanResponse3& response,
+std::string RenderPlane3Svg(const v1::PlanPath3Request& request,
+                            const v1::PlanPath3Response& response,
                             const SvgOptions& options) {
   const v1::Cps3Grid& cps = response.cps();
   if (cps.planes_size() == 0) return "<svg xmlns=\"http://www.w3.org/2000/svg\"/>\n";
-  const bool found = response.status() == v1::FOUND;
+  const bool found = response.status() == v1::PLAN_STATUS_FOUND;
   const int j = found ? static_cast<int>(response.path().phi_index()) : 0;
   const v1::CpsPlane& plane = cps.planes(j < cps.planes_size() ? j : 0);
   // Plane coordinates: origin C, axes u = L / |L| and v (plane.v_axis).
@@ -44,7 +44,7 @@ std::string RenderPlane3Svg(const v1::PlanRequest3& request,
     return P2(Dot(d, u), Dot(d, v));
   };
 
-  v1::PlanRequest flat;
+  v1::PlanPathRequest flat;
   for (const v1::Point2& q : plane.workspace_section()) {
     *flat.mutable_scene()->mutable_workspace()->add_points() = q;
   }
@@ -53,7 +53,7 @@ std::string RenderPlane3Svg(const v1::PlanRequest3& request,
   *flat.mutable_goal() = P2(0.5 * len, 0.0);
   flat.mutable_options()->set_theta_slices(plane.grid().theta_slices());
 
-  v1::PlanResponse answer;
+  v1::PlanPathResponse answer;
   answer.set_status(response.status());
   if (found) {
     const v1::Path3& p = response.path();

@@ -19,8 +19,8 @@ namespace parapath::render {
 
 // The plane drawn is the path's (phi_index) when FOUND, else plane 0.
 // REQUIRES: response.cps has the planes (options.include_cps).
-[[nodiscard]] std::string RenderPlane3Svg(const v1::PlanRequest3& request,
-                                          const v1::PlanResponse3& response,
+[[nodiscard]] std::string RenderPlane3Svg(const v1::PlanPath3Request& request,
+                                          const v1::PlanPath3Response& response,
                                           const SvgOptions& options);
 
 }  // namespace parapath::render

@@ -133,8 +133,8 @@ constexpr char kScript[] = R"JS(
 
 }  // namespace
 
-std::string RenderViewerHtml(const v1::PlanRequest3& request,
-                             const v1::PlanResponse3& response,
+std::string RenderViewerHtml(const v1::PlanPath3Request& request,
+                             const v1::PlanPath3Response& response,
                              absl::string_view three_js, absl::string_view title) {
   std::string data = "window.PARAPATH_DATA = {ws: [";
   const v1::Box3& ws = request.scene().workspace();
@@ -164,7 +164,7 @@ std::string RenderViewerHtml(const v1::PlanRequest3& request,
   data += "], goal: [";
   AppendPoint(request.goal(), &data);
   data += "]";
-  if (response.status() == v1::FOUND) {
+  if (response.status() == v1::PLAN_STATUS_FOUND) {
     data += ", control: [";
     AppendPoint(response.path().control(), &data);
     data += "]";

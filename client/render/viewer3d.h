@@ -20,8 +20,8 @@ namespace parapath::render {
 // `three_js` is the text of three.js's classic build (build/three.min.js,
 // which defines the global THREE). The plane is drawn when response.cps has
 // the path's plane.
-[[nodiscard]] std::string RenderViewerHtml(const v1::PlanRequest3& request,
-                                           const v1::PlanResponse3& response,
+[[nodiscard]] std::string RenderViewerHtml(const v1::PlanPath3Request& request,
+                                           const v1::PlanPath3Response& response,
                                            absl::string_view three_js,
                                            absl::string_view title);
 

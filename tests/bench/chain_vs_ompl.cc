@@ -173,7 +173,7 @@ int Main(int argc, char** argv) {
   std::printf("%-19s %-26s %7s %10s %9s %7s %10s %6s  %s\n", "world", "planner", "solved",
               "median ms", "length", "/bound", "max jump", "pieces", "curvature");
   for (const char* world : kWorlds) {
-    v1::PlanRequest request;
+    v1::PlanPathRequest request;
     if (absl::Status s = ReadJsonFile(scenes + "/" + world + ".request.json", &request);
         !s.ok()) {
       std::fprintf(stderr, "chain_vs_ompl: %s\n", std::string(s.message()).c_str());

@@ -49,7 +49,7 @@ struct BenchScene {
 std::unique_ptr<BenchScene> LoadRandomPolygons() {
   const std::string path =
       std::string(PARAPATH_SHARED_SCENES) + "/ompl/RandomPolygons.request.json";
-  v1::PlanRequest request;
+  v1::PlanPathRequest request;
   if (absl::Status s = ReadJsonFile(path, &request); !s.ok()) {
     std::fprintf(stderr, "skipping RandomPolygons: %s\n",
                  std::string(s.message()).c_str());

@@ -17,7 +17,7 @@
 // line, and at the end stops it with SIGTERM and reports its exit code and
 // CPU time.
 //
-// The request is a PlanRequest JSON file, or a scene file and one query of a
+// The request is a PlanPathRequest JSON file, or a scene file and one query of a
 // queries file (QuerySet JSON; by default the scene's name with .queries.json
 // for .scene.json). With --scene-id the scene is stored once with PutScene and
 // every call sends only its id. With --all-queries every query of the
@@ -298,9 +298,9 @@ class ServerProcess {
 
 // ---- The request and the expected answer -----------------------------------
 
-absl::StatusOr<std::vector<v1::PlanRequest>> LoadRequests(const Flags& flags) {
-  v1::PlanRequest request;
-  std::vector<v1::PlanRequest> out;
+absl::StatusOr<std::vector<v1::PlanPathRequest>> LoadRequests(const Flags& flags) {
+  v1::PlanPathRequest request;
+  std::vector<v1::PlanPathRequest> out;
   if (flags.scene_path.empty()) {
     if (absl::Status s = ReadJsonFile(flags.request_path, &request); !s.ok()) return s;
     if (flags.slices != 0) request.mutable_options()->set_theta_slices(flags.slices);
@@ -357,13 +357,13 @@ struct Expected {
 };
 
 // "" when the call is as expected; else its status code's name, or MISMATCH.
-std::string CheckCall(const grpc::Status& status, const v1::PlanResponse& response,
+std::string CheckCall(const grpc::Status& status, const v1::PlanPathResponse& response,
                       const Expected& expected) {
   if (!status.ok()) {
     return absl::StatusCodeToString(static_cast<absl::StatusCode>(status.error_code()));
   }
   if (response.status() != expected.status) return "MISMATCH";
-  if (expected.status == v1::FOUND &&
+  if (expected.status == v1::PLAN_STATUS_FOUND &&
       (response.path().control().x() != expected.control_x ||
        response.path().control().y() != expected.control_y)) {
     return "MISMATCH";
@@ -393,7 +393,7 @@ class Tickets {
 // The requests calls take in turn, what each must answer, and counts shared
 // by the client threads.
 struct Workload {
-  const std::vector<v1::PlanRequest>* requests = nullptr;
+  const std::vector<v1::PlanPathRequest>* requests = nullptr;
   const std::vector<Expected>* expected = nullptr;
   std::atomic<uint64_t> next{0};      // The next call's sequence number.
   std::atomic<int64_t> completed{0};  // Calls completed in the current phase.
@@ -411,17 +411,17 @@ struct ThreadResult {
 struct Call {
   size_t request = 0;  // Index into Workload::requests.
   grpc::ClientContext context;
-  v1::PlanResponse response;
+  v1::PlanPathResponse response;
   grpc::Status status;
   Clock::time_point sent;
-  std::unique_ptr<grpc::ClientAsyncResponseReader<v1::PlanResponse>> reader;
+  std::unique_ptr<grpc::ClientAsyncResponseReader<v1::PlanPathResponse>> reader;
 };
 
 // Keeps `in_flight` calls going on its own CompletionQueue until `tickets`
 // runs out, then waits for the last of them.
-ThreadResult DriveCalls(const std::vector<std::unique_ptr<v1::Planner::Stub>>& stubs,
-                        Workload* work, std::chrono::milliseconds deadline, int in_flight,
-                        Tickets* tickets) {
+ThreadResult DriveCalls(
+    const std::vector<std::unique_ptr<v1::PlannerService::Stub>>& stubs, Workload* work,
+    std::chrono::milliseconds deadline, int in_flight, Tickets* tickets) {
   ThreadResult result;
   grpc::CompletionQueue cq;
   int outstanding = 0;
@@ -432,7 +432,7 @@ ThreadResult DriveCalls(const std::vector<std::unique_ptr<v1::Planner::Stub>>& s
     call->request = static_cast<size_t>(
         work->next.fetch_add(1, std::memory_order_relaxed) % work->requests->size());
     call->context.set_deadline(std::chrono::system_clock::now() + deadline);
-    v1::Planner::Stub* stub = stubs[next_stub++ % stubs.size()].get();
+    v1::PlannerService::Stub* stub = stubs[next_stub++ % stubs.size()].get();
     call->sent = Clock::now();
     call->reader =
         stub->PrepareAsyncPlanPath(&call->context, (*work->requests)[call->request], &cq);
@@ -507,7 +507,7 @@ double PercentileUs(const std::vector<int64_t>& sorted, double p) {
 
 // Runs one phase at `concurrency` on up to `client_threads` threads.
 std::vector<ThreadResult> RunPhase(
-    const std::vector<std::unique_ptr<v1::Planner::Stub>>& stubs, Workload* work,
+    const std::vector<std::unique_ptr<v1::PlannerService::Stub>>& stubs, Workload* work,
     const Flags& flags, int concurrency, Tickets* tickets) {
   const int threads = std::min(flags.client_threads, concurrency);
   std::vector<ThreadResult> results(static_cast<size_t>(threads));
@@ -568,7 +568,7 @@ class RssSampler {
   std::thread thread_;           // Last: starts after the members it uses.
 };
 
-LevelResult RunLevel(const std::vector<std::unique_ptr<v1::Planner::Stub>>& stubs,
+LevelResult RunLevel(const std::vector<std::unique_ptr<v1::PlannerService::Stub>>& stubs,
                      Workload* work, const Flags& flags, int concurrency,
                      const ServerProcess* server) {
   LevelResult level;
@@ -717,7 +717,7 @@ void PrintLevel(const LevelResult& l) {
 // ---- Main ------------------------------------------------------------------
 
 int Run(const Flags& flags) {
-  absl::StatusOr<std::vector<v1::PlanRequest>> requests = LoadRequests(flags);
+  absl::StatusOr<std::vector<v1::PlanPathRequest>> requests = LoadRequests(flags);
   if (!requests.ok()) {
     std::fprintf(stderr, "parapath_loadgen: %s\n",
                  std::string(requests.status().message()).c_str());
@@ -758,7 +758,7 @@ int Run(const Flags& flags) {
     std::printf("server: %s\n", target.c_str());
   }
 
-  std::vector<std::unique_ptr<v1::Planner::Stub>> stubs;
+  std::vector<std::unique_ptr<v1::PlannerService::Stub>> stubs;
   for (int i = 0; i < flags.channels; ++i) {
     grpc::ChannelArguments args;
     args.SetMaxReceiveMessageSize(-1);
@@ -771,7 +771,7 @@ int Run(const Flags& flags) {
       std::fprintf(stderr, "parapath_loadgen: cannot connect to %s\n", target.c_str());
       return 1;
     }
-    stubs.push_back(v1::Planner::NewStub(channel));
+    stubs.push_back(v1::PlannerService::NewStub(channel));
   }
 
   const std::string source =
@@ -792,7 +792,7 @@ int Run(const Flags& flags) {
     }
     scene_id = stored.scene_id();
     // All requests share the scene (one scene file); set_scene_id clears it.
-    for (v1::PlanRequest& r : *requests) r.set_scene_id(scene_id);
+    for (v1::PlanPathRequest& r : *requests) r.set_scene_id(scene_id);
   }
 
   // The first response to each request: what every later one must repeat.
@@ -802,7 +802,7 @@ int Run(const Flags& flags) {
   for (size_t i = 0; i < requests->size(); ++i) {
     grpc::ClientContext context;
     context.set_deadline(std::chrono::system_clock::now() + kSetupCallTimeout);
-    v1::PlanResponse first;
+    v1::PlanPathResponse first;
     if (grpc::Status s = stubs[0]->PlanPath(&context, (*requests)[i], &first); !s.ok()) {
       std::fprintf(
           stderr, "parapath_loadgen: first PlanPath of request %zu: %s: %s\n", i,
@@ -813,7 +813,7 @@ int Run(const Flags& flags) {
     expected[i].status = first.status();
     expected[i].control_x = first.path().control().x();
     expected[i].control_y = first.path().control().y();
-    if (first.status() == v1::FOUND) ++found;
+    if (first.status() == v1::PLAN_STATUS_FOUND) ++found;
     if (i > 0) continue;
     slices = first.stats().theta_slices();
     std::printf(
@@ -822,7 +822,7 @@ int Run(const Flags& flags) {
         scene_id.empty() ? "scene inline" : ("scene_id " + scene_id).c_str(),
         first.stats().theta_slices(), first.stats().scene_edges(),
         (*requests)[0].ByteSizeLong(), v1::PlanStatus_Name(first.status()).c_str(),
-        first.status() == v1::FOUND
+        first.status() == v1::PLAN_STATUS_FOUND
             ? absl::StrFormat(" control (%.17g, %.17g)", expected[0].control_x,
                               expected[0].control_y)
                   .c_str()
@@ -910,8 +910,9 @@ int main(int argc, char** argv) {
   CLI::App app{"parapath_loadgen: closed-loop PlanPath load against parapath_server"};
   app.add_option("--target", flags.target,
                  "Server HOST:PORT; when absent, start --server-binary on 127.0.0.1:0");
-  auto* request = app.add_option("--request", flags.request_path, "PlanRequest JSON file")
-                      ->capture_default_str();
+  auto* request =
+      app.add_option("--request", flags.request_path, "PlanPathRequest JSON file")
+          ->capture_default_str();
   auto* scene = app.add_option("--scene", flags.scene_path,
                                "Scene JSON file; the request is one query of --queries");
   app.add_option("--queries", flags.queries_path,

@@ -146,14 +146,14 @@ int RunMap(const Options& options, const std::string& name) {
   for (int i = 0; i < n; ++i) {
     const google::protobuf::Struct& q = list.values(i).struct_value();
     const bool connected = q.fields().at("connected").bool_value();
-    v1::PlanRequest plan;
+    v1::PlanPathRequest plan;
     plan.set_scene_id(imported->scene_id());
     *plan.mutable_start() = PointOf(q.fields().at("start"));
     *plan.mutable_goal() = PointOf(q.fields().at("goal"));
     plan.mutable_options()->set_allow_chain(options.chain);
     plan.mutable_options()->set_theta_slices(options.slices);
     const Clock::time_point start = Clock::now();
-    absl::StatusOr<v1::PlanResponse> response = backend->Plan(plan);
+    absl::StatusOr<v1::PlanPathResponse> response = backend->Plan(plan);
     const double s = std::chrono::duration<double>(Clock::now() - start).count();
     seconds.push_back(s);
     const double grid8 = Field(q, "grid8_length");
@@ -168,7 +168,8 @@ int RunMap(const Options& options, const std::string& name) {
       continue;
     }
     const std::string status = v1::PlanStatus_Name(response->status());
-    if (response->status() != v1::FOUND && response->status() != v1::FOUND_CHAIN) {
+    if (response->status() != v1::PLAN_STATUS_FOUND &&
+        response->status() != v1::PLAN_STATUS_FOUND_CHAIN) {
       ++none;
       if (connected) {
         ++unanswered;
@@ -178,7 +179,7 @@ int RunMap(const Options& options, const std::string& name) {
                   s);
       continue;
     }
-    ++(response->status() == v1::FOUND ? found : chain);
+    ++(response->status() == v1::PLAN_STATUS_FOUND ? found : chain);
     const parapath::reference::GridPathReport report =
         parapath::reference::CheckGridPath(raw, LegsOf(response->path()));
     if (report.touches) ++touching;

@@ -1,4 +1,4 @@
-// libFuzzer target: bytes -> v1::PlanRequest (ParseFromArray) -> conversion
+// libFuzzer target: bytes -> v1::PlanPathRequest (ParseFromArray) -> conversion
 // and validation (PlanQueryFromProto, InlinePlanQueryFromProto; proto/
 // convert.h) -> parapath::Plan (core/planner.h) -> the response (ToProto), the
 // whole path of a PlanPath call without gRPC.
@@ -11,7 +11,7 @@
 //
 // Checks:
 //  - an error is INVALID_ARGUMENT or RESOURCE_EXHAUSTED with a message that
-//    starts with a PlanRequest field (convert.h's contract), and
+//    starts with a PlanPathRequest field (convert.h's contract), and
 //    PlanQueryFromProto and InlinePlanQueryFromProto agree on inline scenes;
 //  - a converted query plans without error, or with FAILED_PRECONDITION
 //    (every candidate within the rounding margin of an edge; planner.h) and
@@ -190,7 +190,7 @@ struct Outcomes {
 Outcomes outcomes;
 
 void CheckOne(const uint8_t* data, size_t size) {
-  v1::PlanRequest request;
+  v1::PlanPathRequest request;
   if (!request.ParseFromArray(data, static_cast<int>(size))) {
     ++outcomes.unparsed;
     return;
@@ -201,7 +201,7 @@ void CheckOne(const uint8_t* data, size_t size) {
 
   absl::StatusOr<PlanQuery> query = PlanQueryFromProto(request, limits);
   absl::StatusOr<PlanQuery> inline_query = InlinePlanQueryFromProto(request, limits);
-  if (request.scene_source_case() == v1::PlanRequest::kSceneId) {
+  if (request.scene_source_case() == v1::PlanPathRequest::kSceneId) {
     ++outcomes.scene_id;
     PARAPATH_FUZZ_CHECK(!inline_query.ok() &&
                             absl::IsInvalidArgument(inline_query.status()) &&
@@ -296,9 +296,10 @@ void CheckOne(const uint8_t* data, size_t size) {
     SpotCheckClear(result->cps, *query->scene);
   }
 
-  const v1::PlanResponse response = ToProto(*result, query->options);
+  const v1::PlanPathResponse response = ToProto(*result, query->options);
   PARAPATH_FUZZ_CHECK(
-      response.status() == (result->path.has_value() ? v1::FOUND : v1::NO_PARABOLIC_PATH),
+      response.status() == (result->path.has_value() ? v1::PLAN_STATUS_FOUND
+                                                     : v1::PLAN_STATUS_NO_PARABOLIC_PATH),
       "response status %d", static_cast<int>(response.status()));
   PARAPATH_FUZZ_CHECK(response.has_path() == result->path.has_value(),
                       "response path present: %d", static_cast<int>(response.has_path()));

@@ -1,4 +1,4 @@
-// make_corpus: seed corpora for the fuzz targets from PlanRequest JSON files
+// make_corpus: seed corpora for the fuzz targets from PlanPathRequest JSON files
 // (examples/*.request.json), written at build time into the build dir (binary
 // corpora are not committed).
 //
@@ -55,7 +55,7 @@ double Extent(const Scene& scene, Point2 start, Point2 goal) {
 }
 
 bool WriteSeeds(const fs::path& out_dir, const fs::path& json) {
-  v1::PlanRequest request;
+  v1::PlanPathRequest request;
   if (absl::Status s = ReadJsonFile(json.string(), &request); !s.ok()) {
     std::cerr << "make_corpus: " << s << "\n";
     return false;
@@ -66,10 +66,11 @@ bool WriteSeeds(const fs::path& out_dir, const fs::path& json) {
   // fuzz_plan_request: the request and a few variants of its options.
   bool ok =
       WriteFile(out_dir / "plan_request" / (name + ".pb"), request.SerializeAsString());
-  const v1::Objective objectives[] = {v1::SAFEST, v1::CPS_CENTER, v1::WIDEST_RANGE,
-                                      v1::FIRST_FOUND};
+  const v1::Objective objectives[] = {v1::OBJECTIVE_SAFEST, v1::OBJECTIVE_CPS_CENTER,
+                                      v1::OBJECTIVE_WIDEST_RANGE,
+                                      v1::OBJECTIVE_FIRST_FOUND};
   for (v1::Objective objective : objectives) {
-    v1::PlanRequest variant = request;
+    v1::PlanPathRequest variant = request;
     variant.mutable_options()->set_objective(objective);
     variant.mutable_options()->set_theta_slices(16);
     ok &= WriteFile(
@@ -77,7 +78,7 @@ bool WriteSeeds(const fs::path& out_dir, const fs::path& json) {
         variant.SerializeAsString());
   }
   {
-    v1::PlanRequest variant = request;
+    v1::PlanPathRequest variant = request;
     variant.mutable_options()->set_robot_radius(0.05);
     variant.mutable_options()->set_include_cps(true);
     variant.mutable_options()->set_cps_raster_rho_cells(8);

@@ -133,7 +133,7 @@ TEST(ChainWorlds, OwnProblemsAreSolvedByG1Chains) {
   std::vector<double> ratios;
   for (const char* world : kWorlds) {
     SCOPED_TRACE(world);
-    v1::PlanRequest request;
+    v1::PlanPathRequest request;
     ASSERT_TRUE(ReadJsonFile(OmplDir() + "/" + world + ".request.json", &request).ok());
     request.mutable_options()->set_allow_chain(true);
     absl::StatusOr<PlanQuery> q = InlinePlanQueryFromProto(request);

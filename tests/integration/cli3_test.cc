@@ -90,9 +90,9 @@ class Cli3Test : public ::testing::Test {
 TEST_F(Cli3Test, PlanRecognisesA3DRequestAndTakesPhiSlices) {
   const CliRun r = Cli(absl::StrCat("plan ", request_, " --threads 2 --phi-slices 5"));
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  v1::PlanResponse3 response;
+  v1::PlanPath3Response response;
   ASSERT_TRUE(ParseJson(r.out, "stdout", &response).ok()) << r.out;
-  EXPECT_EQ(response.status(), v1::FOUND);
+  EXPECT_EQ(response.status(), v1::PLAN_STATUS_FOUND);
   EXPECT_EQ(response.stats().phi_slices(), 5u);
   EXPECT_GT(response.path().clearance(), 0.0);
   EXPECT_FALSE(response.has_cps());
@@ -113,10 +113,16 @@ TEST_F(Cli3Test, BatchPrintsOneLineAQueryAndNamesABadOne) {
   EXPECT_EQ(r.exit_code, 2) << r.err;  // queries[1] starts inside the box.
   const std::vector<std::string> lines = absl::StrSplit(r.out, '\n', absl::SkipEmpty());
   ASSERT_EQ(lines.size(), 3u) << r.out;
-  v1::PlanResponse3 first;
+  v1::PlanBatch3Response first;
   ASSERT_TRUE(ParseJson(lines[0], "line 0", &first).ok());
-  EXPECT_EQ(first.status(), v1::FOUND);
-  EXPECT_TRUE(absl::StrContains(lines[1], "queries[1].start")) << lines[1];
+  EXPECT_EQ(first.status(), v1::PLAN_STATUS_FOUND);
+  // The refused query's line parses back too: its index and a google.rpc.Status.
+  v1::PlanBatch3Response refused;
+  ASSERT_TRUE(ParseJson(lines[1], "line 1", &refused).ok()) << lines[1];
+  EXPECT_EQ(refused.index(), 1u);
+  EXPECT_EQ(refused.error().code(), static_cast<int>(absl::StatusCode::kInvalidArgument));
+  EXPECT_TRUE(absl::StartsWith(refused.error().message(), "queries[1].start"))
+      << lines[1];
   EXPECT_TRUE(
       absl::StrContains(r.err, "queries[1].start: (5, 5, 5) is inside scene.boxes[0]"))
       << r.err;
@@ -150,7 +156,7 @@ TEST_F(Cli3Test, SvgAndHtmlPictures) {
   EXPECT_TRUE(absl::StrContains(page, "PARAPATH_DATA"));
   EXPECT_TRUE(absl::StrContains(page, "WebGLRenderer"));  // three.js, inlined.
   EXPECT_FALSE(absl::StrContains(page, "<script src"));   // Nothing fetched.
-  v1::PlanResponse3 response;
+  v1::PlanPath3Response response;
   ASSERT_TRUE(ParseJson(r.out, "stdout", &response).ok());
   EXPECT_FALSE(response.has_cps());  // Fetched for the pictures only.
 
@@ -232,8 +238,8 @@ TEST_F(Cli3Test, ServerModeAnswersAsEmbeddedMode) {
       Cli(absl::StrCat("plan ", request_, " --phi-slices 5 --server ", server.target()));
   ASSERT_EQ(embedded.exit_code, 0) << embedded.err;
   ASSERT_EQ(remote.exit_code, 0) << remote.err;
-  v1::PlanResponse3 a;
-  v1::PlanResponse3 b;
+  v1::PlanPath3Response a;
+  v1::PlanPath3Response b;
   ASSERT_TRUE(ParseJson(embedded.out, "embedded", &a).ok());
   ASSERT_TRUE(ParseJson(remote.out, "remote", &b).ok());
   a.clear_stats();

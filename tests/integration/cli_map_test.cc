@@ -228,7 +228,7 @@ std::vector<reference::Leg> LegsOf(const v1::Path& path) {
   return legs;
 }
 
-void ClearTimings(v1::PlanResponse* r) {
+void ClearTimings(v1::PlanPathResponse* r) {
   r->mutable_stats()->clear_map_seconds();
   r->mutable_stats()->clear_select_seconds();
   r->mutable_stats()->clear_chain_seconds();
@@ -244,9 +244,10 @@ TEST_F(CliMapTest, PlanOnTheMapEmbeddedAndOnAServerGiveTheSamePath) {
   EXPECT_TRUE(
       absl::StrContains(embedded.err, "cells=200 (20 x 10) blocked=17 polygons=2"))
       << embedded.err;
-  v1::PlanResponse a;
+  v1::PlanPathResponse a;
   ASSERT_TRUE(ParseJson(embedded.out, "embedded", &a).ok()) << embedded.out;
-  ASSERT_TRUE(a.status() == v1::FOUND || a.status() == v1::FOUND_CHAIN);
+  ASSERT_TRUE(a.status() == v1::PLAN_STATUS_FOUND ||
+              a.status() == v1::PLAN_STATUS_FOUND_CHAIN);
   EXPECT_FALSE(reference::CheckGridPath(g, LegsOf(a.path())).touches);
 
   ServerProcess server;
@@ -255,7 +256,7 @@ TEST_F(CliMapTest, PlanOnTheMapEmbeddedAndOnAServerGiveTheSamePath) {
   remote_args.insert(remote_args.end(), {"--server", server.target()});
   const CliRun remote = RunCli(remote_args);
   ASSERT_EQ(remote.exit_code, 0) << remote.err;
-  v1::PlanResponse b;
+  v1::PlanPathResponse b;
   ASSERT_TRUE(ParseJson(remote.out, "remote", &b).ok()) << remote.out;
   ClearTimings(&a);
   ClearTimings(&b);

@@ -106,12 +106,14 @@ std::vector<std::string> Lines(const std::string& text) {
 }
 
 // Timing fields differ from run to run; everything else must not.
-void ClearTimings(v1::PlanResponse* r) {
+template <typename Response>  // PlanPathResponse or PlanBatchResponse.
+void ClearTimings(Response* r) {
   r->mutable_stats()->clear_map_seconds();
   r->mutable_stats()->clear_select_seconds();
 }
 
-bool SameIgnoringTimings(v1::PlanResponse a, v1::PlanResponse b) {
+template <typename Response>
+bool SameIgnoringTimings(Response a, Response b) {
   ClearTimings(&a);
   ClearTimings(&b);
   return google::protobuf::util::MessageDifferencer::Equals(a, b);
@@ -130,10 +132,11 @@ TEST(CliPlan, AnswersEveryExample) {
     SCOPED_TRACE(file.string());
     const CliRun run = RunCli({"plan", file.string()});
     EXPECT_EQ(run.exit_code, 0) << run.err;
-    v1::PlanResponse response;
+    v1::PlanPathResponse response;
     ASSERT_TRUE(ParseJson(run.out, "stdout", &response).ok()) << run.out;
     const bool blocked = file.filename() == "blocked.request.json";
-    EXPECT_EQ(response.status(), blocked ? v1::NO_PARABOLIC_PATH : v1::FOUND);
+    EXPECT_EQ(response.status(),
+              blocked ? v1::PLAN_STATUS_NO_PARABOLIC_PATH : v1::PLAN_STATUS_FOUND);
     EXPECT_EQ(response.has_path(), !blocked);
     EXPECT_GT(response.stats().theta_slices(), 0u);
     if (!blocked) {
@@ -155,7 +158,7 @@ TEST(CliPlan, HonoursSlices) {
   const CliRun run =
       RunCli({"plan", Example("two_boxes.request.json"), "--slices", "90"});
   ASSERT_EQ(run.exit_code, 0) << run.err;
-  v1::PlanResponse response;
+  v1::PlanPathResponse response;
   ASSERT_TRUE(ParseJson(run.out, "stdout", &response).ok()) << run.out;
   EXPECT_EQ(response.stats().theta_slices(), 90u);
 
@@ -163,7 +166,7 @@ TEST(CliPlan, HonoursSlices) {
   const CliRun before =
       RunCli({"--slices", "90", "plan", Example("two_boxes.request.json")});
   ASSERT_EQ(before.exit_code, 0) << before.err;
-  v1::PlanResponse response_before;
+  v1::PlanPathResponse response_before;
   ASSERT_TRUE(ParseJson(before.out, "stdout", &response_before).ok()) << before.out;
   EXPECT_TRUE(SameIgnoringTimings(response, response_before));
 }
@@ -176,8 +179,8 @@ TEST(CliPlan, SameAnswerAtOneAndTwoThreads) {
     const CliRun two = RunCli({"plan", Example(name), "--threads", "2"});
     ASSERT_EQ(one.exit_code, 0) << one.err;
     ASSERT_EQ(two.exit_code, 0) << two.err;
-    v1::PlanResponse a;
-    v1::PlanResponse b;
+    v1::PlanPathResponse a;
+    v1::PlanPathResponse b;
     ASSERT_TRUE(ParseJson(one.out, "one", &a).ok());
     ASSERT_TRUE(ParseJson(two.out, "two", &b).ok());
     EXPECT_TRUE(SameIgnoringTimings(a, b)) << one.out << "\n---\n" << two.out;
@@ -253,10 +256,10 @@ TEST_F(CliBatchOmpl, PrintsOneResponseAQuery) {
   int found = 0;
   for (size_t i = 0; i < lines.size(); ++i) {
     SCOPED_TRACE(i);
-    v1::PlanResponse response;
+    v1::PlanBatchResponse response;
     ASSERT_TRUE(ParseJson(lines[i], "line", &response).ok()) << lines[i];
     EXPECT_NE(response.status(), v1::PLAN_STATUS_UNSPECIFIED);
-    if (response.status() == v1::FOUND) {
+    if (response.status() == v1::PLAN_STATUS_FOUND) {
       ++found;
       // In input order: line i answers queries[i].
       EXPECT_EQ(response.path().start().x(),
@@ -281,8 +284,8 @@ TEST_F(CliBatchOmpl, SameAnswersAtOneAndTwoThreads) {
   ASSERT_EQ(b.size(), 40u);
   for (size_t i = 0; i < a.size(); ++i) {
     SCOPED_TRACE(i);
-    v1::PlanResponse ra;
-    v1::PlanResponse rb;
+    v1::PlanBatchResponse ra;
+    v1::PlanBatchResponse rb;
     ASSERT_TRUE(ParseJson(a[i], "one", &ra).ok());
     ASSERT_TRUE(ParseJson(b[i], "two", &rb).ok());
     EXPECT_EQ(ra.stats().theta_slices(), 120u);
@@ -298,11 +301,11 @@ TEST_F(CliBatchOmpl, TakesOptionsFromFlags) {
   const std::vector<std::string> lines = Lines(run.out);
   ASSERT_EQ(lines.size(), 40u);
   for (const std::string& line : lines) {
-    v1::PlanResponse r;
+    v1::PlanBatchResponse r;
     ASSERT_TRUE(ParseJson(line, "line", &r).ok());
     EXPECT_EQ(r.cps().slices_size(), 36);
     EXPECT_GT(r.stats().kernel_edges(), r.stats().scene_edges());  // Grown by the radius.
-    if (r.status() == v1::FOUND) {
+    if (r.status() == v1::PLAN_STATUS_FOUND) {
       EXPECT_GE(r.path().clearance(), 0.25);
       EXPECT_EQ(r.path().samples_size(), 4);
     }
@@ -325,16 +328,22 @@ TEST(CliBatch, ReportsABadQueryOnItsOwnLine) {
   EXPECT_EQ(run.exit_code, 2);
   const std::vector<std::string> lines = Lines(run.out);
   ASSERT_EQ(lines.size(), 3u) << run.out;
-  v1::PlanResponse first;
-  v1::PlanResponse last;
-  EXPECT_TRUE(ParseJson(lines[0], "line 0", &first).ok()) << lines[0];
-  EXPECT_TRUE(ParseJson(lines[2], "line 2", &last).ok()) << lines[2];
-  EXPECT_EQ(first.status(), v1::FOUND);
-  EXPECT_EQ(last.status(), v1::FOUND);
-  EXPECT_TRUE(
-      absl::StartsWith(lines[1], R"({"index":1,"error":{"code":"INVALID_ARGUMENT")"))
+  // Every line, the refused query's too, is a PlanBatchResponse in proto JSON.
+  std::vector<v1::PlanBatchResponse> answers(lines.size());
+  for (size_t i = 0; i < lines.size(); ++i) {
+    ASSERT_TRUE(ParseJson(lines[i], absl::StrCat("line ", i), &answers[i]).ok())
+        << lines[i];
+    EXPECT_EQ(answers[i].index(), i) << lines[i];
+  }
+  EXPECT_EQ(answers[0].status(), v1::PLAN_STATUS_FOUND);
+  EXPECT_EQ(answers[2].status(), v1::PLAN_STATUS_FOUND);
+  EXPECT_FALSE(answers[0].has_error());
+  EXPECT_EQ(answers[1].status(), v1::PLAN_STATUS_UNSPECIFIED);
+  ASSERT_TRUE(answers[1].has_error()) << lines[1];
+  EXPECT_EQ(answers[1].error().code(),
+            static_cast<int>(absl::StatusCode::kInvalidArgument))
       << lines[1];
-  EXPECT_TRUE(absl::StrContains(lines[1], "queries[1].start: inside scene.obstacles[0]"))
+  EXPECT_EQ(answers[1].error().message(), "queries[1].start: inside scene.obstacles[0]")
       << lines[1];
   EXPECT_TRUE(absl::StrContains(run.err, "queries[1].start: inside scene.obstacles[0]"))
       << run.err;
@@ -372,9 +381,9 @@ TEST(CliBatch, AcceptsFirstFound) {
     ASSERT_EQ(lines.size(), 3u) << run.out;
     for (size_t i = 0; i < lines.size(); ++i) {
       SCOPED_TRACE(i);
-      v1::PlanResponse r;
+      v1::PlanBatchResponse r;
       ASSERT_TRUE(ParseJson(lines[i], "line", &r).ok()) << lines[i];
-      EXPECT_EQ(r.status(), v1::FOUND);
+      EXPECT_EQ(r.status(), v1::PLAN_STATUS_FOUND);
       EXPECT_GT(r.path().clearance(), 0.0);
       EXPECT_EQ(r.stats().theta_slices(), 360u);
       if (include_cps) {
@@ -396,9 +405,9 @@ TEST(CliPlan, AcceptsFirstFoundInTheRequest) {
                                                    "options": {"objective": "FIRST_FOUND"}})"));
   const CliRun run = RunCli({"plan", request});
   ASSERT_EQ(run.exit_code, 0) << run.err;
-  v1::PlanResponse r;
+  v1::PlanPathResponse r;
   ASSERT_TRUE(ParseJson(run.out, "out", &r).ok()) << run.out;
-  EXPECT_EQ(r.status(), v1::FOUND);
+  EXPECT_EQ(r.status(), v1::PLAN_STATUS_FOUND);
   EXPECT_GT(r.stats().slices_mapped(), 0u);
   EXPECT_LT(r.stats().slices_mapped(), 360u);
 }
@@ -427,7 +436,7 @@ TEST(CliErrors, BadInputNamesTheFieldAndExitsWithTwo) {
                         "options": {"theta_slices": 2}})"),
        "options.theta_slices: 2 is outside"},
       {"typo", R"({"scene": {}, "strat": {"x": 1}})", "strat"},
-      {"not JSON", "{{", "not a valid parapath.v1.PlanRequest"},
+      {"not JSON", "{{", "not a valid parapath.v1.PlanPathRequest"},
       {"scene_id", R"({"scene_id": "abc", "start": {"x": 1}, "goal": {"x": 2}})",
        "scene_id: stored scenes need a server"},
   };
@@ -638,7 +647,7 @@ TEST_F(CliServer, BatchPrintsWhatEmbeddedPrints) {
   for (const std::string& file : RequestFiles()) {
     if (!absl::StartsWith(file, absl::StrCat(PARAPATH_SOURCE_DIR, "/examples"))) continue;
     SCOPED_TRACE(file);
-    v1::PlanRequest request;
+    v1::PlanPathRequest request;
     ASSERT_TRUE(ReadJsonFile(file, &request).ok());
     v1::QuerySet queries;
     v1::Query* forth = queries.add_queries();
@@ -690,7 +699,11 @@ TEST_F(CliServer, BatchReportsABadQueryOnItsOwnLine) {
   ASSERT_EQ(lines.size(), 4u) << run.out;
   EXPECT_TRUE(absl::StrContains(lines[1], "queries[1].start: inside scene.obstacles[0]"))
       << lines[1];
-  EXPECT_TRUE(absl::StartsWith(lines[3], R"({"index":3,"error":)")) << lines[3];
+  v1::PlanBatchResponse refused;
+  ASSERT_TRUE(ParseJson(lines[3], "line 3", &refused).ok()) << lines[3];
+  EXPECT_EQ(refused.index(), 3u);
+  ASSERT_TRUE(refused.has_error()) << lines[3];
+  EXPECT_EQ(refused.error().code(), static_cast<int>(absl::StatusCode::kInvalidArgument));
 }
 
 TEST_F(CliServer, BadInputReadsAsInEmbeddedMode) {
@@ -1076,9 +1089,9 @@ TEST(CliSvg, PlanWritesAnSvgThatParses) {
     EXPECT_NE(doc.root->FindById(id), nullptr) << id;
   }
   // Q where the printed path's control point maps.
-  v1::PlanResponse response;
+  v1::PlanPathResponse response;
   ASSERT_TRUE(ParseJson(run.out, "stdout", &response).ok()) << run.out;
-  ASSERT_EQ(response.status(), v1::FOUND);
+  ASSERT_EQ(response.status(), v1::PLAN_STATUS_FOUND);
   const testing_svg::Element* panel = doc.root->FindById("panel-workspace");
   const std::optional<testing_svg::Point> q = testing_svg::ParseTranslate(
       doc.root->FindById("q-marker-workspace")->Attr("transform").value_or(""));
@@ -1097,9 +1110,9 @@ TEST(CliSvg, PlanWritesAnSvgThatParses) {
   // much was mapped differ.
   EXPECT_FALSE(response.has_cps());
   const CliRun plain = RunCli({"plan", Example("two_boxes.request.json")});
-  v1::PlanResponse plain_response;
+  v1::PlanPathResponse plain_response;
   ASSERT_TRUE(ParseJson(plain.out, "stdout", &plain_response).ok());
-  for (v1::PlanResponse* r : {&response, &plain_response}) {
+  for (v1::PlanPathResponse* r : {&response, &plain_response}) {
     r->mutable_stats()->clear_slices_mapped();
     r->mutable_stats()->clear_clear_fraction();
   }
@@ -1113,7 +1126,7 @@ TEST(CliSvg, PrintsTheCpsWhenTheRequestAsksForIt) {
   const CliRun run =
       RunCli({"plan", Example("hexagon_workspace.request.json"), "--svg", svg});
   ASSERT_EQ(run.exit_code, 0) << run.err;
-  v1::PlanResponse response;
+  v1::PlanPathResponse response;
   ASSERT_TRUE(ParseJson(run.out, "stdout", &response).ok());
   EXPECT_EQ(response.cps().slices_size(), 720);
   const testing_svg::Document doc = ReadSvg(svg);
@@ -1126,9 +1139,9 @@ TEST(CliSvg, ABlockedPlanStillDrawsTheWholeCps) {
   const std::string svg = SvgPath("blocked.svg");
   const CliRun run = RunCli({"plan", Example("blocked.request.json"), "--svg", svg});
   ASSERT_EQ(run.exit_code, 0) << run.err;
-  v1::PlanResponse response;
+  v1::PlanPathResponse response;
   ASSERT_TRUE(ParseJson(run.out, "stdout", &response).ok());
-  EXPECT_EQ(response.status(), v1::NO_PARABOLIC_PATH);
+  EXPECT_EQ(response.status(), v1::PLAN_STATUS_NO_PARABOLIC_PATH);
   EXPECT_FALSE(response.has_cps());
   const testing_svg::Document doc = ReadSvg(svg);
   ASSERT_NE(doc.root, nullptr);

@@ -19,18 +19,18 @@ namespace parapath {
 namespace {
 
 // Answers PlanPath with `failure` for the first `failures` calls, then FOUND.
-class FlakyPlanner final : public v1::Planner::Service {
+class FlakyPlanner final : public v1::PlannerService::Service {
  public:
   FlakyPlanner(int failures, grpc::Status failure)
       : failures_(failures), failure_(std::move(failure)) {}
 
   grpc::Status PlanPath(grpc::ServerContext* /*context*/,
-                        const v1::PlanRequest* /*request*/,
-                        v1::PlanResponse* response) override {
+                        const v1::PlanPathRequest* /*request*/,
+                        v1::PlanPathResponse* response) override {
     absl::MutexLock lock(&mutex_);
     ++calls_;
     if (calls_ <= failures_) return failure_;
-    response->set_status(v1::FOUND);
+    response->set_status(v1::PLAN_STATUS_FOUND);
     return grpc::Status::OK;
   }
 
@@ -66,8 +66,8 @@ class ClientRetryTest : public ::testing::Test {
   }
 
   // A request by scene id, so that the client sends no PutScene first.
-  static v1::PlanRequest Request() {
-    v1::PlanRequest request;
+  static v1::PlanPathRequest Request() {
+    v1::PlanPathRequest request;
     request.set_scene_id("sha256:any");
     return request;
   }
@@ -80,15 +80,15 @@ const grpc::Status kUnavailable(grpc::StatusCode::UNAVAILABLE, "draining");
 
 TEST_F(ClientRetryTest, RetriesUnavailableUntilTheServerAnswers) {
   PlannerClient client(Serve(3, kUnavailable));
-  absl::StatusOr<v1::PlanResponse> response = client.PlanPath(Request());
+  absl::StatusOr<v1::PlanPathResponse> response = client.PlanPath(Request());
   ASSERT_TRUE(response.ok()) << response.status();
-  EXPECT_EQ(response->status(), v1::FOUND);
+  EXPECT_EQ(response->status(), v1::PLAN_STATUS_FOUND);
   EXPECT_EQ(planner_->calls(), 4);
 }
 
 TEST_F(ClientRetryTest, GivesUpAfterFiveAttempts) {
   PlannerClient client(Serve(100, kUnavailable));
-  absl::StatusOr<v1::PlanResponse> response = client.PlanPath(Request());
+  absl::StatusOr<v1::PlanPathResponse> response = client.PlanPath(Request());
   EXPECT_EQ(response.status().code(), absl::StatusCode::kUnavailable);
   EXPECT_EQ(response.status().message(), "draining");
   EXPECT_EQ(planner_->calls(), 5);
@@ -97,7 +97,7 @@ TEST_F(ClientRetryTest, GivesUpAfterFiveAttempts) {
 TEST_F(ClientRetryTest, DoesNotRetryOtherCodes) {
   PlannerClient client(
       Serve(1, grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, "start: outside")));
-  absl::StatusOr<v1::PlanResponse> response = client.PlanPath(Request());
+  absl::StatusOr<v1::PlanPathResponse> response = client.PlanPath(Request());
   EXPECT_EQ(response.status().code(), absl::StatusCode::kInvalidArgument);
   EXPECT_EQ(planner_->calls(), 1);
 }
@@ -106,7 +106,7 @@ TEST_F(ClientRetryTest, EmptyServiceConfigMeansNoRetries) {
   ClientOptions options;
   options.service_config = "";
   PlannerClient client(Serve(1, kUnavailable), options);
-  absl::StatusOr<v1::PlanResponse> response = client.PlanPath(Request());
+  absl::StatusOr<v1::PlanPathResponse> response = client.PlanPath(Request());
   EXPECT_EQ(response.status().code(), absl::StatusCode::kUnavailable);
   EXPECT_EQ(planner_->calls(), 1);
 }

@@ -35,7 +35,7 @@ namespace {
 
 // ---- Counting calls by method -----------------------------------------------
 
-// Calls started on a channel, by method name ("/parapath.v1.Planner/PutScene").
+// Calls started on a channel, by method name ("/parapath.v1.PlannerService/PutScene").
 class CallCounter {
  public:
   void Add(const std::string& method) {
@@ -44,7 +44,7 @@ class CallCounter {
   }
   int Count(const std::string& rpc) const {
     absl::MutexLock lock(&mutex_);
-    const auto it = counts_.find(absl::StrCat("/parapath.v1.Planner/", rpc));
+    const auto it = counts_.find(absl::StrCat("/parapath.v1.PlannerService/", rpc));
     return it == counts_.end() ? 0 : it->second;
   }
 
@@ -104,8 +104,8 @@ std::string Target(const PlannerServer& server) {
   return absl::StrCat("127.0.0.1:", server.port());
 }
 
-v1::PlanRequest Example(const std::string& name) {
-  v1::PlanRequest request;
+v1::PlanPathRequest Example(const std::string& name) {
+  v1::PlanPathRequest request;
   const absl::Status s =
       ReadJsonFile(absl::StrCat(PARAPATH_SOURCE_DIR, "/examples/", name), &request);
   EXPECT_TRUE(s.ok()) << s;
@@ -135,8 +135,9 @@ v1::Scene SquareScene(double size = 2) {
   return scene;
 }
 
-v1::PlanRequest SquareRequest(double start_y, const v1::Scene& scene = SquareScene()) {
-  v1::PlanRequest request;
+v1::PlanPathRequest SquareRequest(double start_y,
+                                  const v1::Scene& scene = SquareScene()) {
+  v1::PlanPathRequest request;
   *request.mutable_scene() = scene;
   *request.mutable_start() = Point(1, start_y);
   *request.mutable_goal() = Point(9, 9 - start_y);
@@ -144,12 +145,22 @@ v1::PlanRequest SquareRequest(double start_y, const v1::Scene& scene = SquareSce
   return request;
 }
 
-void ClearTimings(v1::PlanResponse* r) {
+void ClearTimings(v1::PlanPathResponse* r) {
   r->mutable_stats()->clear_map_seconds();
   r->mutable_stats()->clear_select_seconds();
 }
 
-bool SameIgnoringTimings(v1::PlanResponse a, v1::PlanResponse b) {
+// The plan of a batch answer, as PlanPath would answer it (no index, no error).
+v1::PlanPathResponse PlanOf(const v1::PlanBatchResponse& answer) {
+  v1::PlanPathResponse plan;
+  plan.set_status(answer.status());
+  if (answer.has_path()) *plan.mutable_path() = answer.path();
+  if (answer.has_cps()) *plan.mutable_cps() = answer.cps();
+  if (answer.has_stats()) *plan.mutable_stats() = answer.stats();
+  return plan;
+}
+
+bool SameIgnoringTimings(v1::PlanPathResponse a, v1::PlanPathResponse b) {
   ClearTimings(&a);
   ClearTimings(&b);
   return google::protobuf::util::MessageDifferencer::Equals(a, b);
@@ -180,11 +191,11 @@ class ClientTest : public testing::Test {
 
 TEST_F(ClientTest, EveryRpcAnswers) {
   const std::unique_ptr<PlannerClient> client = Client();
-  const v1::PlanRequest request = Example("two_boxes.request.json");
+  const v1::PlanPathRequest request = Example("two_boxes.request.json");
 
-  absl::StatusOr<v1::PlanResponse> plan = client->PlanPath(request);
+  absl::StatusOr<v1::PlanPathResponse> plan = client->PlanPath(request);
   ASSERT_TRUE(plan.ok()) << plan.status();
-  EXPECT_EQ(plan->status(), v1::FOUND);
+  EXPECT_EQ(plan->status(), v1::PLAN_STATUS_FOUND);
   EXPECT_GT(plan->path().length(), 0);
 
   absl::StatusOr<v1::CpsGrid> grid = client->ComputeCps(request);
@@ -205,15 +216,15 @@ TEST_F(ClientTest, EveryRpcAnswers) {
   v1::Query* query = queries.add_queries();
   *query->mutable_start() = request.start();
   *query->mutable_goal() = request.goal();
-  std::vector<v1::PlanResponse> responses;
+  std::vector<v1::PlanBatchResponse> responses;
   const absl::Status batch =
       client->PlanBatch(request.scene(), queries, request.options(),
-                        [&](const v1::PlanResponse& r) { responses.push_back(r); });
+                        [&](const v1::PlanBatchResponse& r) { responses.push_back(r); });
   ASSERT_TRUE(batch.ok()) << batch;
   ASSERT_EQ(responses.size(), 1u);
-  v1::PlanResponse from_batch = responses[0];
-  from_batch.clear_index();
-  EXPECT_TRUE(SameIgnoringTimings(from_batch, *plan));
+  EXPECT_EQ(responses[0].index(), 0u);
+  EXPECT_FALSE(responses[0].has_error());
+  EXPECT_TRUE(SameIgnoringTimings(PlanOf(responses[0]), *plan));
 }
 
 TEST_F(ClientTest, ByIdAndInlineGiveTheSameAnswers) {
@@ -225,10 +236,10 @@ TEST_F(ClientTest, ByIdAndInlineGiveTheSameAnswers) {
        {"two_boxes.request.json", "walls.request.json", "blocked.request.json",
         "hexagon_workspace.request.json", "u_trap_outside.request.json"}) {
     SCOPED_TRACE(name);
-    v1::PlanRequest request = Example(name);
+    v1::PlanPathRequest request = Example(name);
     request.mutable_options()->set_include_cps(true);
-    absl::StatusOr<v1::PlanResponse> a = by_id->PlanPath(request);
-    absl::StatusOr<v1::PlanResponse> b = inline_client->PlanPath(request);
+    absl::StatusOr<v1::PlanPathResponse> a = by_id->PlanPath(request);
+    absl::StatusOr<v1::PlanPathResponse> b = inline_client->PlanPath(request);
     ASSERT_TRUE(a.ok()) << a.status();
     ASSERT_TRUE(b.ok()) << b.status();
     EXPECT_TRUE(SameIgnoringTimings(*a, *b));
@@ -244,16 +255,16 @@ TEST_F(ClientTest, ErrorsKeepTheirCodeAndNameTheField) {
     options.scenes_by_id = by_id;
     const std::unique_ptr<PlannerClient> client = Client(options);
 
-    v1::PlanRequest bad_scene = SquareRequest(1);
+    v1::PlanPathRequest bad_scene = SquareRequest(1);
     bad_scene.mutable_scene()->mutable_obstacles(0)->mutable_points()->RemoveLast();
     bad_scene.mutable_scene()->mutable_obstacles(0)->mutable_points()->RemoveLast();
-    absl::StatusOr<v1::PlanResponse> plan = client->PlanPath(bad_scene);
+    absl::StatusOr<v1::PlanPathResponse> plan = client->PlanPath(bad_scene);
     EXPECT_EQ(plan.status().code(), absl::StatusCode::kInvalidArgument);
     EXPECT_TRUE(absl::StartsWith(plan.status().message(),
                                  "scene.obstacles[0].points: has 2 points"))
         << plan.status();
 
-    v1::PlanRequest bad_start = SquareRequest(1);
+    v1::PlanPathRequest bad_start = SquareRequest(1);
     *bad_start.mutable_start() = Point(5, 5);
     for (const absl::Status& status :
          {client->PlanPath(bad_start).status(), client->ComputeCps(bad_start).status(),
@@ -262,7 +273,7 @@ TEST_F(ClientTest, ErrorsKeepTheirCodeAndNameTheField) {
       EXPECT_EQ(status.message(), "start: inside scene.obstacles[0]");
     }
 
-    v1::PlanRequest bad_slices = SquareRequest(1);
+    v1::PlanPathRequest bad_slices = SquareRequest(1);
     bad_slices.mutable_options()->set_theta_slices(2);
     EXPECT_TRUE(absl::StartsWith(client->PlanPath(bad_slices).status().message(),
                                  "options.theta_slices: 2 is outside"));
@@ -275,10 +286,10 @@ TEST_F(ClientTest, UploadsTheSceneOnceForManyCalls) {
   const std::unique_ptr<PlannerClient> client = Client();
   for (int i = 0; i < 10; ++i) {
     SCOPED_TRACE(i);
-    absl::StatusOr<v1::PlanResponse> response =
+    absl::StatusOr<v1::PlanPathResponse> response =
         client->PlanPath(SquareRequest(1 + 0.2 * i));
     ASSERT_TRUE(response.ok()) << response.status();
-    EXPECT_EQ(response->status(), v1::FOUND);
+    EXPECT_EQ(response->status(), v1::PLAN_STATUS_FOUND);
   }
   EXPECT_TRUE(client->ComputeCps(SquareRequest(1)).ok());
   EXPECT_TRUE(client->StreamCps(SquareRequest(1)).ok());
@@ -291,18 +302,19 @@ TEST_F(ClientTest, UploadsTheSceneOnceForManyCalls) {
   absl::StatusOr<std::string> id = other->PutScene(SquareScene());
   ASSERT_TRUE(id.ok()) << id.status();
   EXPECT_EQ(client->scene_cache()->Find(SceneIdCache::KeyOf(SquareScene())), *id);
-  v1::PlanRequest by_id = SquareRequest(1);
+  v1::PlanPathRequest by_id = SquareRequest(1);
   by_id.set_scene_id(*id);
-  absl::StatusOr<v1::PlanResponse> named = other->PlanPath(by_id);
+  absl::StatusOr<v1::PlanPathResponse> named = other->PlanPath(by_id);
   ASSERT_TRUE(named.ok()) << named.status();
-  absl::StatusOr<v1::PlanResponse> with_scene = client->PlanPath(SquareRequest(1));
+  absl::StatusOr<v1::PlanPathResponse> with_scene = client->PlanPath(SquareRequest(1));
   ASSERT_TRUE(with_scene.ok()) << with_scene.status();
   EXPECT_TRUE(SameIgnoringTimings(*named, *with_scene));
 }
 
 TEST_F(ClientTest, OneClientServesManyThreads) {
   const std::unique_ptr<PlannerClient> client = Client();
-  const absl::StatusOr<v1::PlanResponse> expected = client->PlanPath(SquareRequest(1));
+  const absl::StatusOr<v1::PlanPathResponse> expected =
+      client->PlanPath(SquareRequest(1));
   ASSERT_TRUE(expected.ok()) << expected.status();
   std::vector<std::thread> threads;
   std::atomic<int> failures{0};
@@ -311,7 +323,8 @@ TEST_F(ClientTest, OneClientServesManyThreads) {
       for (int i = 0; i < 10; ++i) {
         // Two scenes: the first is cached, the second is new to every thread.
         const v1::Scene scene = SquareScene(i % 2 == 0 ? 2 : 2.5);
-        absl::StatusOr<v1::PlanResponse> r = client->PlanPath(SquareRequest(1, scene));
+        absl::StatusOr<v1::PlanPathResponse> r =
+            client->PlanPath(SquareRequest(1, scene));
         if (!r.ok() || (i % 2 == 0 && !SameIgnoringTimings(*r, *expected))) {
           ++failures;
         }
@@ -332,7 +345,7 @@ TEST_F(ClientTest, OneClientServesManyThreads) {
 
 TEST_F(ClientTest, SendsSceneIdRequestsAsTheyAre) {
   const std::unique_ptr<PlannerClient> client = Client();
-  v1::PlanRequest request = SquareRequest(1);
+  v1::PlanPathRequest request = SquareRequest(1);
   request.set_scene_id("sha256:0000");
   const absl::Status status = client->PlanPath(request).status();
   EXPECT_EQ(status.code(), absl::StatusCode::kNotFound);
@@ -354,9 +367,9 @@ TEST(ClientRecovery, UploadsToAReplicaThatNeverSawTheScene) {
   PlannerClient to_a(CountedChannel(Target(*a), on_a), options);
   PlannerClient to_b(CountedChannel(Target(*b), on_b), options);
 
-  absl::StatusOr<v1::PlanResponse> from_a = to_a.PlanPath(SquareRequest(1));
+  absl::StatusOr<v1::PlanPathResponse> from_a = to_a.PlanPath(SquareRequest(1));
   ASSERT_TRUE(from_a.ok()) << from_a.status();
-  absl::StatusOr<v1::PlanResponse> from_b = to_b.PlanPath(SquareRequest(1));
+  absl::StatusOr<v1::PlanPathResponse> from_b = to_b.PlanPath(SquareRequest(1));
   ASSERT_TRUE(from_b.ok()) << from_b.status();
   EXPECT_TRUE(SameIgnoringTimings(*from_a, *from_b));
   EXPECT_EQ(on_a->Count("PutScene"), 1);
@@ -382,7 +395,7 @@ TEST(ClientRecovery, UploadsToAReplicaThatNeverSawTheScene) {
       *queries.mutable_queries(0)->mutable_goal() = Point(9, 8);
       int responses = 0;
       status = to_c.PlanBatch(SquareScene(), queries, {},
-                              [&](const v1::PlanResponse&) { ++responses; });
+                              [&](const v1::PlanBatchResponse&) { ++responses; });
       EXPECT_EQ(responses, 1);
     }
     EXPECT_TRUE(status.ok()) << status;
@@ -402,7 +415,7 @@ TEST(ClientRecovery, UploadsAgainAnEvictedScene) {
     const std::unique_ptr<PlannerServer> probe = StartServer();
     ASSERT_NE(probe, nullptr);
     // A raw stub, to read stored_bytes.
-    auto stub = v1::Planner::NewStub(
+    auto stub = v1::PlannerService::NewStub(
         grpc::CreateChannel(Target(*probe), grpc::InsecureChannelCredentials()));
     auto stored_bytes = [&](const v1::Scene& scene) -> uint64_t {
       grpc::ClientContext context;
@@ -427,7 +440,7 @@ TEST(ClientRecovery, UploadsAgainAnEvictedScene) {
   ASSERT_TRUE(client.PlanPath(SquareRequest(1, small)).ok());
   ASSERT_TRUE(client.PlanPath(SquareRequest(1, large)).ok());  // Evicts `small`.
   EXPECT_EQ(counter->Count("PutScene"), 2);
-  absl::StatusOr<v1::PlanResponse> again = client.PlanPath(SquareRequest(1, small));
+  absl::StatusOr<v1::PlanPathResponse> again = client.PlanPath(SquareRequest(1, small));
   ASSERT_TRUE(again.ok()) << again.status();
   EXPECT_EQ(counter->Count("PutScene"), 3);
   EXPECT_EQ(counter->Count("PlanPath"), 4);  // NOT_FOUND, then the retry.
@@ -449,9 +462,10 @@ TEST(ClientRecovery, AnswersThroughARoundRobinOverTwoReplicas) {
   for (int i = 0; i < 12; ++i) {
     SCOPED_TRACE(i);
     v1::Scene scene = SquareScene(1 + 0.1 * (i % 4));  // Four scenes, three times.
-    absl::StatusOr<v1::PlanResponse> response = client.PlanPath(SquareRequest(1, scene));
+    absl::StatusOr<v1::PlanPathResponse> response =
+        client.PlanPath(SquareRequest(1, scene));
     ASSERT_TRUE(response.ok()) << response.status();
-    EXPECT_EQ(response->status(), v1::FOUND);
+    EXPECT_EQ(response->status(), v1::PLAN_STATUS_FOUND);
   }
   EXPECT_LE(counter->Count("PlanPath"), 12 * 3);
   EXPECT_LE(counter->Count("PutScene"), 12 * 2);
@@ -465,14 +479,14 @@ TEST_F(ClientTest, StreamCpsChunksComeInOrderAndAssembleIntoComputeCps) {
     for (const char* name :
          {"two_boxes.request.json", "walls.request.json", "blocked.request.json"}) {
       SCOPED_TRACE(absl::StrCat(name, " rho_cells ", rho_cells));
-      v1::PlanRequest request = Example(name);
+      v1::PlanPathRequest request = Example(name);
       request.mutable_options()->set_theta_slices(720);
       request.mutable_options()->set_cps_raster_rho_cells(rho_cells);
       uint32_t next = 0;
       uint32_t last_done = 0;
       int chunks = 0;
       absl::StatusOr<v1::CpsGrid> streamed =
-          client->StreamCps(request, [&](const v1::CpsChunk& chunk) {
+          client->StreamCps(request, [&](const v1::StreamCpsResponse& chunk) {
             ++chunks;
             EXPECT_EQ(chunk.theta_slices(), 720u);
             EXPECT_EQ(chunk.first_slice(), next);
@@ -491,7 +505,7 @@ TEST_F(ClientTest, StreamCpsChunksComeInOrderAndAssembleIntoComputeCps) {
 
       // And the CPS that PlanPath carries with include_cps.
       request.mutable_options()->set_include_cps(true);
-      absl::StatusOr<v1::PlanResponse> planned = client->PlanPath(request);
+      absl::StatusOr<v1::PlanPathResponse> planned = client->PlanPath(request);
       ASSERT_TRUE(planned.ok()) << planned.status();
       EXPECT_TRUE(Same(planned->cps(), *whole));
     }
@@ -515,16 +529,16 @@ TEST_F(ClientTest, PlanBatchAnswersInOrderWithPerQueryErrors) {
   }
   v1::PlanOptions options;
   options.set_theta_slices(120);
-  options.set_objective(v1::SAFEST);
-  std::vector<v1::PlanResponse> responses;
+  options.set_objective(v1::OBJECTIVE_SAFEST);
+  std::vector<v1::PlanBatchResponse> responses;
   const absl::Status status =
       client->PlanBatch(SquareScene(), queries, options,
-                        [&](const v1::PlanResponse& r) { responses.push_back(r); });
+                        [&](const v1::PlanBatchResponse& r) { responses.push_back(r); });
   ASSERT_TRUE(status.ok()) << status;
   ASSERT_EQ(responses.size(), pairs.size());
   for (size_t i = 0; i < pairs.size(); ++i) {
     SCOPED_TRACE(i);
-    const v1::PlanResponse& r = responses[i];
+    const v1::PlanBatchResponse& r = responses[i];
     EXPECT_EQ(r.index(), i);
     const bool bad = i == 1 || i == 3 || i == 5;
     EXPECT_EQ(r.has_error(), bad);
@@ -536,15 +550,14 @@ TEST_F(ClientTest, PlanBatchAnswersInOrderWithPerQueryErrors) {
       continue;
     }
     // The same answer as PlanPath for that query.
-    v1::PlanRequest single = SquareRequest(1);
+    v1::PlanPathRequest single = SquareRequest(1);
     *single.mutable_start() = pairs[i].first;
     *single.mutable_goal() = pairs[i].second;
     *single.mutable_options() = options;
-    absl::StatusOr<v1::PlanResponse> alone = client->PlanPath(single);
+    absl::StatusOr<v1::PlanPathResponse> alone = client->PlanPath(single);
     ASSERT_TRUE(alone.ok()) << alone.status();
-    v1::PlanResponse from_batch = r;
-    from_batch.clear_index();
-    EXPECT_TRUE(SameIgnoringTimings(from_batch, *alone));
+    EXPECT_FALSE(r.has_error());
+    EXPECT_TRUE(SameIgnoringTimings(PlanOf(r), *alone));
   }
   EXPECT_EQ(responses[1].error().message(),
             "queries[1].start: inside scene.obstacles[0]");
@@ -557,7 +570,7 @@ TEST_F(ClientTest, PlanBatchWithABadSceneOrBadOptionsFailsWhole) {
   *queries.add_queries()->mutable_start() = Point(1, 1);
   *queries.mutable_queries(0)->mutable_goal() = Point(9, 8);
   int responses = 0;
-  auto count = [&](const v1::PlanResponse&) { ++responses; };
+  auto count = [&](const v1::PlanBatchResponse&) { ++responses; };
 
   v1::Scene bad = SquareScene();
   bad.mutable_workspace()->mutable_points()->RemoveLast();

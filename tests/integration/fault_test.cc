@@ -36,6 +36,7 @@
 #include "grpcpp/grpcpp.h"
 #include "gtest/gtest.h"
 #include "parapath/v1/planner.grpc.pb.h"
+#include "proto/convert.h"
 #include "server/server.h"
 #include "tests/integration/server_test_util.h"
 
@@ -188,8 +189,8 @@ class TcpProxy {
   std::vector<std::thread> pumps_;  // GUARDED_BY(mu_)
 };
 
-v1::PlanRequest EmptyRoomRequest() {
-  v1::PlanRequest request;
+v1::PlanPathRequest EmptyRoomRequest() {
+  v1::PlanPathRequest request;
   v1::Polygon2* workspace = request.mutable_scene()->mutable_workspace();
   for (const auto& [x, y] : {std::pair{0, 0}, {10, 0}, {10, 10}, {0, 10}}) {
     v1::Point2* p = workspace->add_points();
@@ -204,7 +205,7 @@ v1::PlanRequest EmptyRoomRequest() {
 }
 
 // A batch of `queries` copies of `request`'s query on its scene.
-v1::PlanBatchRequest BatchOf(const v1::PlanRequest& request, int queries) {
+v1::PlanBatchRequest BatchOf(const v1::PlanPathRequest& request, int queries) {
   v1::PlanBatchRequest batch;
   *batch.mutable_scene() = request.scene();
   *batch.mutable_options() = request.options();
@@ -229,7 +230,7 @@ class FaultTest : public ::testing::Test {
     ASSERT_TRUE(server.ok()) << server.status();
     server_ = *std::move(server);
     channel_ = LocalChannel(server_->port());
-    stub_ = v1::Planner::NewStub(channel_);
+    stub_ = v1::PlannerService::NewStub(channel_);
   }
 
   std::string Scrape() const {
@@ -275,19 +276,20 @@ class FaultTest : public ::testing::Test {
   void ExpectServes() {
     grpc::ClientContext context;
     context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(10));
-    v1::PlanResponse response;
+    v1::PlanPathResponse response;
     const grpc::Status s = stub_->PlanPath(&context, EmptyRoomRequest(), &response);
     ASSERT_TRUE(s.ok()) << StatusText(s);
-    EXPECT_EQ(response.status(), v1::FOUND);
+    EXPECT_EQ(response.status(), v1::PLAN_STATUS_FOUND);
     HealthResponse::ServingStatus serving = HealthResponse::UNKNOWN;
-    const grpc::Status health = HealthCheck(channel_, "parapath.v1.Planner", &serving);
+    const grpc::Status health =
+        HealthCheck(channel_, "parapath.v1.PlannerService", &serving);
     ASSERT_TRUE(health.ok()) << StatusText(health);
     EXPECT_EQ(serving, HealthResponse::SERVING);
   }
 
   std::unique_ptr<PlannerServer> server_;
   std::shared_ptr<grpc::Channel> channel_;
-  std::unique_ptr<v1::Planner::Stub> stub_;
+  std::unique_ptr<v1::PlannerService::Stub> stub_;
 };
 
 // ---- Clients that disconnect mid-stream ----
@@ -300,11 +302,11 @@ TEST_F(FaultTest, StreamCpsClientThatDisconnectsMidStreamStopsTheMapping) {
   TcpProxy proxy(server_->port());
   ASSERT_GT(proxy.port(), 0);
   {
-    auto stub = v1::Planner::NewStub(LocalChannel(proxy.port()));
+    auto stub = v1::PlannerService::NewStub(LocalChannel(proxy.port()));
     grpc::ClientContext context;
     context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(60));
-    auto reader = stub->StreamCps(&context, GridRequest(100, 36000));
-    v1::CpsChunk chunk;
+    auto reader = stub->StreamCps(&context, ToStreamCpsRequest(GridRequest(100, 36000)));
+    v1::StreamCpsResponse chunk;
     ASSERT_TRUE(reader->Read(&chunk));
     ASSERT_TRUE(reader->Read(&chunk));
     EXPECT_LT(chunk.slices_done(), 36000u) << "the stream ended before the cut";
@@ -330,14 +332,14 @@ TEST_F(FaultTest, PlanBatchClientThatStopsReadingThenDisconnectsStopsTheBatch) {
   ASSERT_NO_FATAL_FAILURE(StartServer());
   TcpProxy proxy(server_->port());
   ASSERT_GT(proxy.port(), 0);
-  v1::PlanRequest request = GridRequest(10, 36000);
+  v1::PlanPathRequest request = GridRequest(10, 36000);
   request.mutable_options()->set_include_cps(true);
   {
-    auto stub = v1::Planner::NewStub(LocalChannel(proxy.port()));
+    auto stub = v1::PlannerService::NewStub(LocalChannel(proxy.port()));
     grpc::ClientContext context;
     context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(60));
     auto reader = stub->PlanBatch(&context, BatchOf(request, 500));
-    v1::PlanResponse response;
+    v1::PlanBatchResponse response;
     ASSERT_TRUE(reader->Read(&response));
     EXPECT_EQ(response.index(), 0u);
     EXPECT_GT(response.cps().slices_size(), 0);
@@ -360,12 +362,12 @@ TEST_F(FaultTest, PlanBatchClientThatDisconnectsMidStreamStopsTheBatch) {
   TcpProxy proxy(server_->port());
   ASSERT_GT(proxy.port(), 0);
   {
-    auto stub = v1::Planner::NewStub(LocalChannel(proxy.port()));
+    auto stub = v1::PlannerService::NewStub(LocalChannel(proxy.port()));
     grpc::ClientContext context;
     context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(60));
     // 200 queries of about 1 s each (see GridRequest): minutes of work.
     auto reader = stub->PlanBatch(&context, BatchOf(GridRequest(70, 9000), 200));
-    v1::PlanResponse response;
+    v1::PlanBatchResponse response;
     ASSERT_TRUE(reader->Read(&response));
     proxy.Cut();
     while (reader->Read(&response)) {
@@ -381,7 +383,7 @@ TEST_F(FaultTest, PlanBatchClientThatDisconnectsMidStreamStopsTheBatch) {
 
 TEST_F(FaultTest, UnaryCallsCancelledDuringMappingStopTheWork) {
   ASSERT_NO_FATAL_FAILURE(StartServer());
-  const v1::PlanRequest request = GridRequest(100, 36000);  // About 8 s.
+  const v1::PlanPathRequest request = GridRequest(100, 36000);  // About 8 s.
   for (const std::string method : {"PlanPath", "ComputeCps"}) {
     SCOPED_TRACE(method);
     grpc::ClientContext context;
@@ -389,11 +391,11 @@ TEST_F(FaultTest, UnaryCallsCancelledDuringMappingStopTheWork) {
     grpc::Status status;
     std::thread call([&] {
       if (method == "PlanPath") {
-        v1::PlanResponse response;
+        v1::PlanPathResponse response;
         status = stub_->PlanPath(&context, request, &response);
       } else {
-        v1::CpsGrid grid;
-        status = stub_->ComputeCps(&context, request, &grid);
+        v1::ComputeCpsResponse grid;
+        status = stub_->ComputeCps(&context, ToComputeCpsRequest(request), &grid);
       }
     });
     // Mapping: admitted, and the mapper pool busy for a while.
@@ -421,7 +423,7 @@ TEST_F(FaultTest, UnaryCallsCancelledDuringMappingStopTheWork) {
 // mapping when its turn comes.
 TEST_F(FaultTest, CallCancelledWhileQueuedNeverMaps) {
   ASSERT_NO_FATAL_FAILURE(StartServer(/*call_threads=*/1));
-  const v1::PlanRequest request = GridRequest(100, 36000);
+  const v1::PlanPathRequest request = GridRequest(100, 36000);
   grpc::ClientContext first_context;
   grpc::ClientContext queued_context;
   for (grpc::ClientContext* c : {&first_context, &queued_context}) {
@@ -430,7 +432,7 @@ TEST_F(FaultTest, CallCancelledWhileQueuedNeverMaps) {
   grpc::Status first_status;
   grpc::Status queued_status;
   std::thread first([&] {
-    v1::PlanResponse response;
+    v1::PlanPathResponse response;
     first_status = stub_->PlanPath(&first_context, request, &response);
   });
   // Running: admitted and taken off the call queue by the only call thread.
@@ -442,7 +444,7 @@ TEST_F(FaultTest, CallCancelledWhileQueuedNeverMaps) {
       },
       std::chrono::seconds(5)));
   std::thread queued([&] {
-    v1::PlanResponse response;
+    v1::PlanPathResponse response;
     queued_status = stub_->PlanPath(&queued_context, request, &response);
   });
   const bool waiting = WaitFor(
@@ -475,7 +477,7 @@ TEST_F(FaultTest, CallCancelledWhileQueuedNeverMaps) {
 // serves the next call at once.
 TEST_F(FaultTest, DeadlineStormLeavesNoWorkAndTheServerServesPromptly) {
   ASSERT_NO_FATAL_FAILURE(StartServer());
-  const v1::PlanRequest request = GridRequest(40, 9000);  // 6,404 edges.
+  const v1::PlanPathRequest request = GridRequest(40, 9000);  // 6,404 edges.
   const v1::PlanBatchRequest batch = BatchOf(request, 5);
   constexpr int kCalls = 200;
   std::mutex mu;
@@ -494,17 +496,17 @@ TEST_F(FaultTest, DeadlineStormLeavesNoWorkAndTheServerServesPromptly) {
                            std::chrono::milliseconds(1 + i % 100));
       grpc::Status s;
       if (i % 5 < 3) {
-        v1::PlanResponse response;
+        v1::PlanPathResponse response;
         s = stub_->PlanPath(&context, request, &response);
       } else if (i % 5 == 3) {
-        auto reader = stub_->StreamCps(&context, request);
-        v1::CpsChunk chunk;
+        auto reader = stub_->StreamCps(&context, ToStreamCpsRequest(request));
+        v1::StreamCpsResponse chunk;
         while (reader->Read(&chunk)) {
         }
         s = reader->Finish();
       } else {
         auto reader = stub_->PlanBatch(&context, batch);
-        v1::PlanResponse response;
+        v1::PlanBatchResponse response;
         while (reader->Read(&response)) {
         }
         s = reader->Finish();
@@ -536,10 +538,10 @@ TEST_F(FaultTest, DeadlineStormLeavesNoWorkAndTheServerServesPromptly) {
   // The next call is not held up by leftover work: it meets a 2 s deadline.
   grpc::ClientContext context;
   context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(2));
-  v1::PlanResponse response;
+  v1::PlanPathResponse response;
   const grpc::Status s = stub_->PlanPath(&context, EmptyRoomRequest(), &response);
   ASSERT_TRUE(s.ok()) << StatusText(s);
-  EXPECT_EQ(response.status(), v1::FOUND);
+  EXPECT_EQ(response.status(), v1::PLAN_STATUS_FOUND);
   ExpectServes();
 }
 

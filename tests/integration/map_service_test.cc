@@ -22,6 +22,7 @@
 #include "gtest/gtest.h"
 #include "parapath/v1/map.pb.h"
 #include "parapath/v1/planner.grpc.pb.h"
+#include "proto/convert.h"
 #include "server/server.h"
 #include "tests/integration/server_test_util.h"
 #include "tests/reference/grid_path_check.h"
@@ -149,7 +150,7 @@ class MapServiceTest : public ::testing::Test {
     ASSERT_TRUE(server.ok()) << server.status();
     server_ = *std::move(server);
     channel_ = integration::LocalChannel(server_->port());
-    stub_ = v1::Planner::NewStub(channel_);
+    stub_ = v1::PlannerService::NewStub(channel_);
   }
   void SetUp() override {
     ServerConfig config;
@@ -164,13 +165,13 @@ class MapServiceTest : public ::testing::Test {
     context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(60));
     return stub_->ImportMap(&context, request, response);
   }
-  grpc::Status Plan(const v1::PlanRequest& request, v1::PlanResponse* response) {
+  grpc::Status Plan(const v1::PlanPathRequest& request, v1::PlanPathResponse* response) {
     grpc::ClientContext context;
     context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(60));
     return stub_->PlanPath(&context, request, response);
   }
-  v1::PlanRequest ById(const std::string& id, v1::Point2 start, v1::Point2 goal) {
-    v1::PlanRequest request;
+  v1::PlanPathRequest ById(const std::string& id, v1::Point2 start, v1::Point2 goal) {
+    v1::PlanPathRequest request;
     request.set_scene_id(id);
     *request.mutable_start() = start;
     *request.mutable_goal() = goal;
@@ -180,7 +181,7 @@ class MapServiceTest : public ::testing::Test {
 
   std::unique_ptr<PlannerServer> server_;
   std::shared_ptr<grpc::Channel> channel_;
-  std::unique_ptr<v1::Planner::Stub> stub_;
+  std::unique_ptr<v1::PlannerService::Stub> stub_;
 };
 
 TEST_F(MapServiceTest, ImportedMapIsPlannedByIdAroundItsCells) {
@@ -203,13 +204,14 @@ TEST_F(MapServiceTest, ImportedMapIsPlannedByIdAroundItsCells) {
   EXPECT_GE(imported.stored_bytes(), 200u);
 
   // Left of the wall to right of it: through the gap in rows 8-9.
-  v1::PlanRequest plan =
+  v1::PlanPathRequest plan =
       ById(imported.scene_id(), map.CellCentre(2, 4), map.CellCentre(2, 13));
   plan.mutable_options()->set_allow_chain(true);
-  v1::PlanResponse response;
+  v1::PlanPathResponse response;
   s = Plan(plan, &response);
   ASSERT_TRUE(s.ok()) << StatusText(s);
-  ASSERT_TRUE(response.status() == v1::FOUND || response.status() == v1::FOUND_CHAIN)
+  ASSERT_TRUE(response.status() == v1::PLAN_STATUS_FOUND ||
+              response.status() == v1::PLAN_STATUS_FOUND_CHAIN)
       << v1::PlanStatus_Name(response.status());
   const reference::GridPathReport report =
       reference::CheckGridPath(map.Raw(), LegsOf(response.path()));
@@ -232,8 +234,8 @@ TEST_F(MapServiceTest, ImportedMapIsPlannedByIdAroundItsCells) {
   }
   grpc::ClientContext context;
   auto reader = stub_->PlanBatch(&context, batch);
-  std::vector<v1::PlanResponse> answers;
-  for (v1::PlanResponse answer; reader->Read(&answer);) answers.push_back(answer);
+  std::vector<v1::PlanBatchResponse> answers;
+  for (v1::PlanBatchResponse answer; reader->Read(&answer);) answers.push_back(answer);
   s = reader->Finish();
   ASSERT_TRUE(s.ok()) << StatusText(s);
   ASSERT_EQ(answers.size(), 3u);
@@ -246,19 +248,21 @@ TEST_F(MapServiceTest, ImportedMapIsPlannedByIdAroundItsCells) {
   EXPECT_TRUE(absl::StrContains(answers[1].error().message(), "(row 3, col 10)"))
       << answers[1].error().message();
   for (int i : {0, 2}) {
-    ASSERT_TRUE(answers[i].status() == v1::FOUND ||
-                answers[i].status() == v1::FOUND_CHAIN);
+    ASSERT_TRUE(answers[i].status() == v1::PLAN_STATUS_FOUND ||
+                answers[i].status() == v1::PLAN_STATUS_FOUND_CHAIN);
     EXPECT_FALSE(reference::CheckGridPath(map.Raw(), LegsOf(answers[i].path())).touches);
   }
 
   // ComputeCps by id.
   grpc::ClientContext cps_context;
-  v1::CpsGrid cps;
+  v1::ComputeCpsResponse cps;
   s = stub_->ComputeCps(
-      &cps_context, ById(imported.scene_id(), map.CellCentre(1, 1), map.CellCentre(6, 8)),
+      &cps_context,
+      ToComputeCpsRequest(
+          ById(imported.scene_id(), map.CellCentre(1, 1), map.CellCentre(6, 8))),
       &cps);
   ASSERT_TRUE(s.ok()) << StatusText(s);
-  EXPECT_EQ(cps.slices_size(), 180);
+  EXPECT_EQ(cps.cps().slices_size(), 180);
 }
 
 TEST_F(MapServiceTest, AStartOrGoalInACellThatIsNotFreeIsInvalidArgumentNamingTheCell) {
@@ -285,7 +289,7 @@ TEST_F(MapServiceTest, AStartOrGoalInACellThatIsNotFreeIsInvalidArgumentNamingTh
   };
   for (const Endpoint& c : cases) {
     SCOPED_TRACE(c.name);
-    v1::PlanResponse response;
+    v1::PlanPathResponse response;
     s = Plan(ById(imported.scene_id(), c.start, c.goal), &response);
     EXPECT_EQ(s.error_code(), Code::INVALID_ARGUMENT) << StatusText(s);
     EXPECT_TRUE(absl::StartsWith(s.error_message(), c.prefix)) << s.error_message();
@@ -294,7 +298,7 @@ TEST_F(MapServiceTest, AStartOrGoalInACellThatIsNotFreeIsInvalidArgumentNamingTh
     std::printf("%s: %s\n", c.name, s.error_message().c_str());
   }
   // The occupancy-40 cell is free at the default threshold, blocked at 30.
-  v1::PlanResponse response;
+  v1::PlanPathResponse response;
   s = Plan(ById(imported.scene_id(), map.CellCentre(5, 3), map.CellCentre(1, 1)),
            &response);
   EXPECT_TRUE(s.ok()) << StatusText(s);
@@ -534,13 +538,13 @@ TEST_F(MapServiceTest, BadInputGetsItsCodeNamingTheFieldAndTheServerKeepsServing
         absl::StatusCodeToString(static_cast<absl::StatusCode>(s.error_code())).c_str(),
         s.error_message().c_str());
     // Still serving: the map stored before plans by id.
-    v1::PlanResponse plan;
+    v1::PlanPathResponse plan;
     const grpc::Status ok =
         Plan(ById(good.scene_id(), map.CellCentre(1, 1), map.CellCentre(6, 8)), &plan);
     ASSERT_TRUE(ok.ok()) << "the server stopped serving: " << StatusText(ok);
   }
   HealthResponse::ServingStatus serving = HealthResponse::UNKNOWN;
-  const grpc::Status s = HealthCheck(channel_, "parapath.v1.Planner", &serving);
+  const grpc::Status s = HealthCheck(channel_, "parapath.v1.PlannerService", &serving);
   ASSERT_TRUE(s.ok()) << StatusText(s);
   EXPECT_EQ(serving, HealthResponse::SERVING);
 }
@@ -563,11 +567,11 @@ TEST_F(MapServiceTest, AGridOverMaxMessageBytesIsResourceExhaustedAndTheServerSe
   EXPECT_LT(request.ByteSizeLong(), size_t{64} << 10);
   s = Import(request, &response);
   ASSERT_TRUE(s.ok()) << StatusText(s);
-  v1::PlanResponse plan;
+  v1::PlanPathResponse plan;
   s = Plan(ById(response.scene_id(), big.CellCentre(1, 1), big.CellCentre(290, 290)),
            &plan);
   ASSERT_TRUE(s.ok()) << StatusText(s);
-  EXPECT_EQ(plan.status(), v1::FOUND);
+  EXPECT_EQ(plan.status(), v1::PLAN_STATUS_FOUND);
 }
 
 }  // namespace

@@ -94,7 +94,7 @@ TEST(OmplWorlds, OwnProblemsHaveNoSingleParabola) {
   ThreadPool pool(ThreadPool::HardwareThreads());
   for (const char* world : worlds::kOmplWorlds) {
     SCOPED_TRACE(world);
-    v1::PlanRequest request;
+    v1::PlanPathRequest request;
     ASSERT_TRUE(
         ReadJsonFile(worlds::OmplDir() + "/" + world + ".request.json", &request).ok());
     absl::StatusOr<PlanQuery> q = InlinePlanQueryFromProto(request);

@@ -6,13 +6,13 @@
         [--node NODE] [--buf BUF]
 
 For each of examples/{two_boxes,walls,blocked}.request.json the chosen client
-calls Planner.PlanPath and must print the same PlanResponse as the embedded CLI
+calls PlannerService.PlanPath and must print the same PlanPathResponse as the embedded CLI
 (`parapath plan FILE`), apart from the PlanStats timings (map_seconds,
 select_seconds):
   python  client/python/parapath_client.py plan, then `services` and `health`;
   node    client/node/client.js plan, then `health`;
   buf     `buf curl` through server reflection, then `buf curl --list-services`.
-The services seen through reflection must include parapath.v1.Planner,
+The services seen through reflection must include parapath.v1.PlannerService,
 grpc.health.v1.Health and grpc.reflection.v1alpha.ServerReflection.
 
 Python and Node then talk to a second server with TLS (--tls-cert, --tls-key)
@@ -45,8 +45,9 @@ import threading
 EXIT_FAIL = 1
 EXIT_SKIP = 77
 EXAMPLES = ("two_boxes", "walls", "blocked")
-EXPECTED_STATUS = {"two_boxes": "FOUND", "walls": "FOUND", "blocked": "NO_PARABOLIC_PATH"}
-SERVICES = ("parapath.v1.Planner", "grpc.health.v1.Health",
+EXPECTED_STATUS = {"two_boxes": "PLAN_STATUS_FOUND", "walls": "PLAN_STATUS_FOUND",
+                   "blocked": "PLAN_STATUS_NO_PARABOLIC_PATH"}
+SERVICES = ("parapath.v1.PlannerService", "grpc.health.v1.Health",
             "grpc.reflection.v1alpha.ServerReflection")
 TIMING_FIELDS = ("map_seconds", "select_seconds")
 CALL_TIMEOUT_S = 30
@@ -109,7 +110,7 @@ class Server:
             return None
 
 
-# --- Normalising and comparing PlanResponse JSON -------------------------------
+# --- Normalising and comparing PlanPathResponse JSON -------------------------------
 
 def proto_field_names(descriptor):
     """Every field name of the message type and the types it contains."""
@@ -137,14 +138,14 @@ def keys_of(value):
 
 
 def normalise(text, stubs, what):
-    """The PlanResponse printed as `text` (any JSON form), as a dict with proto
+    """The PlanPathResponse printed as `text` (any JSON form), as a dict with proto
     field names and every primitive field, without the timing fields."""
     from google.protobuf import json_format
-    response = stubs.PlanResponse()
+    response = stubs.PlanPathResponse()
     try:
         json_format.Parse(text, response)
     except json_format.ParseError as e:
-        raise Failure(f"{what}: not a PlanResponse in JSON: {e}\n{text}") from None
+        raise Failure(f"{what}: not a PlanPathResponse in JSON: {e}\n{text}") from None
     d = json_format.MessageToDict(response, preserving_proto_field_name=True,
                                   including_default_value_fields=True)
     for field in TIMING_FIELDS:
@@ -277,7 +278,7 @@ def secure_test(args, stubs):
 def buf_curl(args, address, *rest):
     return run([args.buf, "curl", "--protocol", "grpc", "--http2-prior-knowledge", *rest,
                 f"http://{address}" if "--list-services" in rest else
-                f"http://{address}/parapath.v1.Planner/PlanPath"], "buf curl")
+                f"http://{address}/parapath.v1.PlannerService/PlanPath"], "buf curl")
 
 
 def buf_plan(args, address, request):
@@ -310,7 +311,7 @@ def check_tools(args):
 
 def test(args, stubs):
     plan = {"python": python_plan, "node": node_plan, "buf": buf_plan}[args.client]
-    proto_names = proto_field_names(stubs.PlanResponse.DESCRIPTOR)
+    proto_names = proto_field_names(stubs.PlanPathResponse.DESCRIPTOR)
     failures = []
     server = Server(args.server_bin)
     try:

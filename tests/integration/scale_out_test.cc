@@ -335,7 +335,7 @@ TEST_F(ScaleOutTest, KillingAReplicaMidwayFailsNoCall) {
     GTEST_SKIP() << "no nginx (apt-get install nginx, or scripts/install-test-deps.sh; "
                     "$PARAPATH_NGINX names another)";
   }
-  absl::StatusOr<v1::PlanRequest> request =
+  absl::StatusOr<v1::PlanPathRequest> request =
       ReadRequest(ExamplesDir() + "/two_boxes.request.json");
   ASSERT_TRUE(request.ok()) << request.status();
 
@@ -367,12 +367,12 @@ TEST_F(ScaleOutTest, KillingAReplicaMidwayFailsNoCall) {
   for (int t = 0; t < kClientThreads; ++t) {
     threads.emplace_back([&] {
       for (int i = next++; i < kCalls; i = next++) {
-        absl::StatusOr<v1::PlanResponse> response = client->PlanPath(*request);
+        absl::StatusOr<v1::PlanPathResponse> response = client->PlanPath(*request);
         std::lock_guard<std::mutex> lock(mutex);
         if (!response.ok()) {
           failures.push_back(
               absl::StrCat("call ", i, ": ", response.status().ToString()));
-        } else if (response->status() != v1::FOUND) {
+        } else if (response->status() != v1::PLAN_STATUS_FOUND) {
           failures.push_back(absl::StrCat("call ", i, ": not FOUND"));
         } else {
           const std::string path = response->path().SerializeAsString();

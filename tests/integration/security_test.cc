@@ -27,6 +27,8 @@
 #include "grpcpp/grpcpp.h"
 #include "gtest/gtest.h"
 #include "parapath/v1/planner.grpc.pb.h"
+#include "proto/convert.h"
+#include "proto/convert3.h"
 #include "server/server.h"
 #include "tests/integration/server_test_util.h"
 #include "tests/integration/test_certificates.h"
@@ -53,8 +55,8 @@ v1::Point2 MakePoint(double x, double y) {
 }
 
 // An empty 10 x 10 room, from (1, 1) to (9, 9): FOUND.
-v1::PlanRequest EmptyRoomRequest() {
-  v1::PlanRequest request;
+v1::PlanPathRequest EmptyRoomRequest() {
+  v1::PlanPathRequest request;
   v1::Polygon2* workspace = request.mutable_scene()->mutable_workspace();
   for (const auto& [x, y] : {std::pair{0, 0}, {10, 0}, {10, 10}, {0, 10}}) {
     *workspace->add_points() = MakePoint(x, y);
@@ -79,13 +81,13 @@ std::shared_ptr<grpc::Channel> Channel(
 // deadline so that a refused handshake ends the call.
 grpc::Status PlanOn(const std::shared_ptr<grpc::Channel>& channel,
                     const std::optional<std::string>& authorization = std::nullopt) {
-  auto stub = v1::Planner::NewStub(channel);
+  auto stub = v1::PlannerService::NewStub(channel);
   grpc::ClientContext context;
   context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(5));
   if (authorization.has_value()) context.AddMetadata("authorization", *authorization);
-  v1::PlanResponse response;
+  v1::PlanPathResponse response;
   grpc::Status s = stub->PlanPath(&context, EmptyRoomRequest(), &response);
-  if (s.ok() && response.status() != v1::FOUND) {
+  if (s.ok() && response.status() != v1::PLAN_STATUS_FOUND) {
     return grpc::Status(grpc::StatusCode::INTERNAL, "not FOUND");
   }
   return s;
@@ -95,30 +97,31 @@ grpc::Status PlanOn(const std::shared_ptr<grpc::Channel>& channel,
 // set); returns the statuses in the order PlanPath, ComputeCps, StreamCps,
 // PutScene, PlanBatch.
 std::vector<std::pair<const char*, grpc::Status>> EveryRpc(
-    v1::Planner::Stub* stub, const std::optional<std::string>& authorization) {
+    v1::PlannerService::Stub* stub, const std::optional<std::string>& authorization) {
   auto prepare = [&](grpc::ClientContext* context) {
     context->set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(10));
     if (authorization.has_value()) context->AddMetadata("authorization", *authorization);
   };
-  const v1::PlanRequest request = EmptyRoomRequest();
+  const v1::PlanPathRequest request = EmptyRoomRequest();
   std::vector<std::pair<const char*, grpc::Status>> out;
   {
     grpc::ClientContext context;
     prepare(&context);
-    v1::PlanResponse response;
+    v1::PlanPathResponse response;
     out.emplace_back("PlanPath", stub->PlanPath(&context, request, &response));
   }
   {
     grpc::ClientContext context;
     prepare(&context);
-    v1::CpsGrid grid;
-    out.emplace_back("ComputeCps", stub->ComputeCps(&context, request, &grid));
+    v1::ComputeCpsResponse grid;
+    out.emplace_back("ComputeCps",
+                     stub->ComputeCps(&context, ToComputeCpsRequest(request), &grid));
   }
   {
     grpc::ClientContext context;
     prepare(&context);
-    auto reader = stub->StreamCps(&context, request);
-    v1::CpsChunk chunk;
+    auto reader = stub->StreamCps(&context, ToStreamCpsRequest(request));
+    v1::StreamCpsResponse chunk;
     while (reader->Read(&chunk)) {
     }
     out.emplace_back("StreamCps", reader->Finish());
@@ -141,13 +144,13 @@ std::vector<std::pair<const char*, grpc::Status>> EveryRpc(
     *q->mutable_start() = request.start();
     *q->mutable_goal() = request.goal();
     auto reader = stub->PlanBatch(&context, batch);
-    v1::PlanResponse response;
+    v1::PlanBatchResponse response;
     while (reader->Read(&response)) {
     }
     out.emplace_back("PlanBatch", reader->Finish());
   }
   // The 3D calls: a 10^3 room with a cube in the middle.
-  v1::PlanRequest3 request3;
+  v1::PlanPath3Request request3;
   {
     auto point = [](double x, double y, double z) {
       v1::Point3 p;
@@ -164,19 +167,20 @@ std::vector<std::pair<const char*, grpc::Status>> EveryRpc(
     *request3.mutable_start() = point(1, 5, 5);
     *request3.mutable_goal() = point(9, 5, 5);
     request3.mutable_options()->set_phi_slices(4);
-    request3.mutable_options()->set_theta_slices(90);
+    request3.mutable_options()->mutable_plan()->set_theta_slices(90);
   }
   {
     grpc::ClientContext context;
     prepare(&context);
-    v1::PlanResponse3 response;
+    v1::PlanPath3Response response;
     out.emplace_back("PlanPath3", stub->PlanPath3(&context, request3, &response));
   }
   {
     grpc::ClientContext context;
     prepare(&context);
-    v1::Cps3Grid grid;
-    out.emplace_back("ComputeCps3", stub->ComputeCps3(&context, request3, &grid));
+    v1::ComputeCps3Response grid;
+    out.emplace_back("ComputeCps3",
+                     stub->ComputeCps3(&context, ToComputeCps3Request(request3), &grid));
   }
   {
     grpc::ClientContext context;
@@ -196,7 +200,7 @@ std::vector<std::pair<const char*, grpc::Status>> EveryRpc(
     *q->mutable_start() = request3.start();
     *q->mutable_goal() = request3.goal();
     auto reader = stub->PlanBatch3(&context, batch);
-    v1::PlanResponse3 response;
+    v1::PlanBatch3Response response;
     while (reader->Read(&response)) {
     }
     out.emplace_back("PlanBatch3", reader->Finish());
@@ -297,7 +301,8 @@ std::string* SecurityTest::make_error_ = nullptr;
 TEST_F(SecurityTest, TlsServesAClientThatTrustsTheCa) {
   ASSERT_NO_FATAL_FAILURE(Start(TlsConfig()));
   std::shared_ptr<grpc::Channel> channel = Channel(port(), Tls("ca.pem"));
-  for (const auto& [rpc, status] : EveryRpc(v1::Planner::NewStub(channel).get(), {})) {
+  for (const auto& [rpc, status] :
+       EveryRpc(v1::PlannerService::NewStub(channel).get(), {})) {
     EXPECT_TRUE(status.ok()) << rpc << ": " << StatusText(status);
   }
   HealthResponse::ServingStatus serving = HealthResponse::UNKNOWN;
@@ -312,9 +317,9 @@ TEST_F(SecurityTest, TlsServesAClientThatTrustsTheCa) {
   options.credentials = Tls("ca.pem");
   options.tls_server_name = "localhost";
   PlannerClient client(absl::StrCat("127.0.0.1:", port()), options);
-  absl::StatusOr<v1::PlanResponse> response = client.PlanPath(EmptyRoomRequest());
+  absl::StatusOr<v1::PlanPathResponse> response = client.PlanPath(EmptyRoomRequest());
   ASSERT_TRUE(response.ok()) << response.status();
-  EXPECT_EQ(response->status(), v1::FOUND);
+  EXPECT_EQ(response->status(), v1::PLAN_STATUS_FOUND);
   options.tls_server_name = "other.example";
   PlannerClient misnamed(absl::StrCat("127.0.0.1:", port()), options);
   response = misnamed.PlanPath(EmptyRoomRequest());
@@ -374,11 +379,13 @@ TEST_F(SecurityTest, MutualTlsRefusesACertificateFromAnotherCa) {
 TEST_F(SecurityTest, MutualTlsServesAClientWithACertificate) {
   ASSERT_NO_FATAL_FAILURE(Start(MutualTlsConfig()));
   std::shared_ptr<grpc::Channel> channel = Channel(port(), Tls("ca.pem", "client"));
-  for (const auto& [rpc, status] : EveryRpc(v1::Planner::NewStub(channel).get(), {})) {
+  for (const auto& [rpc, status] :
+       EveryRpc(v1::PlannerService::NewStub(channel).get(), {})) {
     EXPECT_TRUE(status.ok()) << rpc << ": " << StatusText(status);
   }
   HealthResponse::ServingStatus serving = HealthResponse::UNKNOWN;
-  const grpc::Status health = HealthCheck(channel, "parapath.v1.Planner", &serving);
+  const grpc::Status health =
+      HealthCheck(channel, "parapath.v1.PlannerService", &serving);
   ASSERT_TRUE(health.ok()) << StatusText(health);
   EXPECT_EQ(serving, HealthResponse::SERVING);
 }
@@ -389,7 +396,7 @@ TEST_F(SecurityTest, MissingOrBadTokenIsUnauthenticatedForEveryPlannerRpc) {
   ASSERT_NO_FATAL_FAILURE(Start(TokenConfig()));
   std::shared_ptr<grpc::Channel> channel =
       Channel(port(), grpc::InsecureChannelCredentials());
-  auto stub = v1::Planner::NewStub(channel);
+  auto stub = v1::PlannerService::NewStub(channel);
   const std::string token = kToken;
   const std::vector<std::pair<const char*, std::optional<std::string>>> bad = {
       {"no authorization metadata", std::nullopt},
@@ -433,7 +440,7 @@ TEST_F(SecurityTest, GoodTokenIsServedAndHealthNeedsNone) {
   ASSERT_NO_FATAL_FAILURE(Start(TokenConfig()));
   std::shared_ptr<grpc::Channel> channel =
       Channel(port(), grpc::InsecureChannelCredentials());
-  auto stub = v1::Planner::NewStub(channel);
+  auto stub = v1::PlannerService::NewStub(channel);
   for (const std::string& authorization :
        {absl::StrCat("Bearer ", kToken), absl::StrCat("bearer ", kToken),
         absl::StrCat("Bearer ", kRotatedToken)}) {
@@ -442,7 +449,7 @@ TEST_F(SecurityTest, GoodTokenIsServedAndHealthNeedsNone) {
       EXPECT_TRUE(status.ok()) << rpc << ": " << StatusText(status);
     }
   }
-  for (const std::string service : {"", "parapath.v1.Planner"}) {
+  for (const std::string service : {"", "parapath.v1.PlannerService"}) {
     SCOPED_TRACE("health of \"" + service + "\" without a token");
     HealthResponse::ServingStatus serving = HealthResponse::UNKNOWN;
     const grpc::Status health = HealthCheck(channel, service, &serving);
@@ -458,9 +465,9 @@ TEST_F(SecurityTest, GoodTokenIsServedAndHealthNeedsNone) {
   ClientOptions options;
   options.auth_token = *token;
   PlannerClient client(absl::StrCat("127.0.0.1:", port()), options);
-  absl::StatusOr<v1::PlanResponse> response = client.PlanPath(EmptyRoomRequest());
+  absl::StatusOr<v1::PlanPathResponse> response = client.PlanPath(EmptyRoomRequest());
   ASSERT_TRUE(response.ok()) << response.status();
-  EXPECT_EQ(response->status(), v1::FOUND);
+  EXPECT_EQ(response->status(), v1::PLAN_STATUS_FOUND);
   EXPECT_EQ(Metric("parapath_scene_store_scenes{kind=\"2d\"}"),
             1.0);  // Uploaded with the token.
 

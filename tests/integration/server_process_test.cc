@@ -229,8 +229,8 @@ class ServerProcess {
   bool eof_ = false;    // GUARDED_BY(mu_)
 };
 
-v1::PlanRequest EmptyRoomRequest() {
-  v1::PlanRequest request;
+v1::PlanPathRequest EmptyRoomRequest() {
+  v1::PlanPathRequest request;
   v1::Polygon2* workspace = request.mutable_scene()->mutable_workspace();
   for (const auto& [x, y] : {std::pair{0, 0}, {10, 0}, {10, 10}, {0, 10}}) {
     v1::Point2* p = workspace->add_points();
@@ -245,9 +245,10 @@ v1::PlanRequest EmptyRoomRequest() {
 }
 
 grpc::Status PlanPathOn(const std::shared_ptr<grpc::Channel>& channel,
-                        const v1::PlanRequest& request, v1::PlanResponse* response,
+                        const v1::PlanPathRequest& request,
+                        v1::PlanPathResponse* response,
                         std::chrono::milliseconds timeout = std::chrono::seconds(30)) {
-  auto stub = v1::Planner::NewStub(channel);
+  auto stub = v1::PlannerService::NewStub(channel);
   grpc::ClientContext context;
   context.set_deadline(std::chrono::system_clock::now() + timeout);
   return stub->PlanPath(&context, request, response);
@@ -267,21 +268,21 @@ TEST(ServerProcess, ServesHealthAndPlansLikeTheEmbeddedPlanner) {
   ServerProcess server;
   ASSERT_NO_FATAL_FAILURE(server.Start({"--log-level", "warn"}));
   std::shared_ptr<grpc::Channel> channel = LocalChannel(server.port());
-  for (const std::string service : {"", "parapath.v1.Planner"}) {
+  for (const std::string service : {"", "parapath.v1.PlannerService"}) {
     HealthResponse::ServingStatus serving = HealthResponse::UNKNOWN;
     const grpc::Status s = HealthCheck(channel, service, &serving);
     ASSERT_TRUE(s.ok()) << StatusText(s);
     EXPECT_EQ(serving, HealthResponse::SERVING) << service;
   }
 
-  absl::StatusOr<v1::PlanRequest> request =
+  absl::StatusOr<v1::PlanPathRequest> request =
       ReadRequest(std::string(PARAPATH_SOURCE_DIR) + "/examples/two_boxes.request.json");
   ASSERT_TRUE(request.ok()) << request.status();
   request->mutable_options()->set_include_cps(true);
-  v1::PlanResponse served;
+  v1::PlanPathResponse served;
   const grpc::Status s = PlanPathOn(channel, *request, &served);
   ASSERT_TRUE(s.ok()) << StatusText(s);
-  EXPECT_EQ(served.status(), v1::FOUND);
+  EXPECT_EQ(served.status(), v1::PLAN_STATUS_FOUND);
 
   absl::StatusOr<PlanQuery> q = InlinePlanQueryFromProto(*request);
   ASSERT_TRUE(q.ok()) << q.status();
@@ -289,8 +290,8 @@ TEST(ServerProcess, ServesHealthAndPlansLikeTheEmbeddedPlanner) {
   absl::StatusOr<PlanResult> r =
       Plan(*q->scene, q->start, q->goal, q->options.plan, &pool);
   ASSERT_TRUE(r.ok()) << r.status();
-  v1::PlanResponse embedded = ToProto(*r, q->options);
-  for (v1::PlanResponse* response : {&served, &embedded}) {
+  v1::PlanPathResponse embedded = ToProto(*r, q->options);
+  for (v1::PlanPathResponse* response : {&served, &embedded}) {
     response->mutable_stats()->clear_map_seconds();
     response->mutable_stats()->clear_select_seconds();
   }
@@ -341,7 +342,7 @@ TEST(ServerProcess, ReflectionListsPlannerHealthAndReflection) {
   for (const auto& service : response->list_services_response().service()) {
     services.push_back(service.name());
   }
-  for (const char* expected : {"parapath.v1.Planner", "grpc.health.v1.Health",
+  for (const char* expected : {"parapath.v1.PlannerService", "grpc.health.v1.Health",
                                "grpc.reflection.v1alpha.ServerReflection"}) {
     EXPECT_NE(std::find(services.begin(), services.end(), expected), services.end())
         << expected << " is not listed";
@@ -350,7 +351,7 @@ TEST(ServerProcess, ReflectionListsPlannerHealthAndReflection) {
   // The services' files are described, under their include-root names, with
   // their dependencies.
   for (const auto& [symbol, file, methods] :
-       {std::tuple{"parapath.v1.Planner", "parapath/v1/planner.proto", 10},
+       {std::tuple{"parapath.v1.PlannerService", "parapath/v1/planner.proto", 10},
         {"grpc.health.v1.Health", "grpc/health/v1/health.proto", 2}}) {
     SCOPED_TRACE(symbol);
     request.set_file_containing_symbol(symbol);
@@ -379,10 +380,10 @@ void ExpectDrainOn(int signal) {
   std::shared_ptr<grpc::Channel> channel = LocalChannel(server.port());
 
   // 19,604 edges at 18,000 slices: about 2 s.
-  const v1::PlanRequest slow_request = GridRequest(70, 18000);
+  const v1::PlanPathRequest slow_request = GridRequest(70, 18000);
   std::atomic<bool> slow_done{false};
   grpc::Status slow_status;
-  v1::PlanResponse slow_response;
+  v1::PlanPathResponse slow_response;
   std::thread slow([&] {
     slow_status = PlanPathOn(channel, slow_request, &slow_response);
     slow_done = true;
@@ -400,13 +401,13 @@ void ExpectDrainOn(int signal) {
                       std::chrono::seconds(3)))
       << "no drain 3 s after the signal";
   {
-    v1::PlanResponse response;
+    v1::PlanPathResponse response;
     const grpc::Status s = PlanPathOn(LocalChannel(server.port()), EmptyRoomRequest(),
                                       &response, std::chrono::seconds(2));
     EXPECT_EQ(s.error_code(), grpc::StatusCode::UNAVAILABLE) << StatusText(s);
   }
   {
-    v1::PlanResponse response;
+    v1::PlanPathResponse response;
     const grpc::Status s =
         PlanPathOn(channel, EmptyRoomRequest(), &response, std::chrono::seconds(2));
     EXPECT_EQ(s.error_code(), grpc::StatusCode::UNAVAILABLE) << StatusText(s);
@@ -415,7 +416,7 @@ void ExpectDrainOn(int signal) {
 
   slow.join();
   EXPECT_TRUE(slow_status.ok()) << StatusText(slow_status);
-  EXPECT_EQ(slow_response.status(), v1::NO_PARABOLIC_PATH);
+  EXPECT_EQ(slow_response.status(), v1::PLAN_STATUS_NO_PARABOLIC_PATH);
   EXPECT_EQ(slow_response.stats().theta_slices(), 18000u);
   channel.reset();
   // Exits within 5 s of the call's end. How long the call itself takes after
@@ -444,7 +445,7 @@ TEST(ServerProcess, ShutdownGraceCancelsLongerCalls) {
   std::shared_ptr<grpc::Channel> channel = LocalChannel(server.port());
   grpc::Status status;
   std::thread slow([&] {
-    v1::PlanResponse response;
+    v1::PlanPathResponse response;
     status = PlanPathOn(channel, GridRequest(100, 36000), &response);  // About 8 s.
   });
   const bool in_flight =
@@ -479,12 +480,13 @@ TEST(ServerProcess, DrainDelayTurnsHealthNotServingFirst) {
   HealthResponse::ServingStatus serving = HealthResponse::SERVING;
   const bool not_serving = WaitFor(
       [&] {
-        const grpc::Status s = HealthCheck(channel, "parapath.v1.Planner", &serving);
+        const grpc::Status s =
+            HealthCheck(channel, "parapath.v1.PlannerService", &serving);
         return s.ok() && serving == HealthResponse::NOT_SERVING;
       },
       std::chrono::seconds(1));
   EXPECT_TRUE(not_serving);
-  v1::PlanResponse response;
+  v1::PlanPathResponse response;
   const grpc::Status during = PlanPathOn(channel, EmptyRoomRequest(), &response);
   if (Clock::now() - signalled < kDelay - std::chrono::milliseconds(300)) {
     EXPECT_TRUE(during.ok()) << "refused within the drain delay: " << StatusText(during);
@@ -504,7 +506,7 @@ TEST(ServerProcess, SigtermWithAnIdleConnectionExitsPromptly) {
   ServerProcess server;
   ASSERT_NO_FATAL_FAILURE(server.Start({"--log-level", "warn"}));
   std::shared_ptr<grpc::Channel> channel = LocalChannel(server.port());
-  v1::PlanResponse response;
+  v1::PlanPathResponse response;
   const grpc::Status s = PlanPathOn(channel, EmptyRoomRequest(), &response);
   ASSERT_TRUE(s.ok()) << StatusText(s);
   const Clock::time_point signalled = Clock::now();
@@ -527,7 +529,7 @@ TEST(ServerProcess, CallsDuringTheDrainAreUnavailableNotCancelled) {
                       "--shutdown-grace-ms", "20000"}));
     std::shared_ptr<grpc::Channel> slow_channel = LocalChannel(server.port());
     grpc::Status slow_status;
-    v1::PlanResponse slow_response;
+    v1::PlanPathResponse slow_response;
     std::thread slow([&] {
       // About 1 s (see GridRequest).
       slow_status = PlanPathOn(slow_channel, GridRequest(70, 9000), &slow_response);
@@ -543,7 +545,7 @@ TEST(ServerProcess, CallsDuringTheDrainAreUnavailableNotCancelled) {
         std::shared_ptr<grpc::Channel> channel = LocalChannel(server.port());
         while (!stop) {
           if (c % 2 == 0) channel = LocalChannel(server.port());  // A new connection.
-          v1::PlanResponse response;
+          v1::PlanPathResponse response;
           const grpc::Status s =
               PlanPathOn(channel, EmptyRoomRequest(), &response, std::chrono::seconds(2));
           std::lock_guard<std::mutex> lock(mu);
@@ -589,13 +591,13 @@ TEST(ServerProcess, SigtermDuringLoadCompletesEveryAcceptedCall) {
       server.Start({"--log-level", "warn", "--metrics-listen", "127.0.0.1:0",
                     "--call-threads", "1", "--shutdown-grace-ms", "60000"}));
   std::shared_ptr<grpc::Channel> channel = LocalChannel(server.port());
-  auto stub = v1::Planner::NewStub(channel);
+  auto stub = v1::PlannerService::NewStub(channel);
   constexpr auto kTimeout = std::chrono::seconds(60);
 
   std::atomic<bool> blocker_done{false};
   grpc::Status blocker_status;
   std::thread blocker([&] {
-    v1::PlanResponse response;
+    v1::PlanPathResponse response;
     blocker_status = PlanPathOn(channel, GridRequest(70, 9000), &response, kTimeout);
     blocker_done = true;
   });
@@ -603,7 +605,7 @@ TEST(ServerProcess, SigtermDuringLoadCompletesEveryAcceptedCall) {
                       std::chrono::seconds(5)));
 
   // 1,604 edges at 3,600 slices: tens of milliseconds a query.
-  const v1::PlanRequest request = GridRequest(20, 3600);
+  const v1::PlanPathRequest request = GridRequest(20, 3600);
   v1::PlanBatchRequest batch;
   *batch.mutable_scene() = request.scene();
   *batch.mutable_options() = request.options();
@@ -621,14 +623,14 @@ TEST(ServerProcess, SigtermDuringLoadCompletesEveryAcceptedCall) {
       grpc::ClientContext context;
       context.set_deadline(std::chrono::system_clock::now() + kTimeout);
       if (i % 4 < 2) {
-        v1::PlanResponse response;
+        v1::PlanPathResponse response;
         statuses[i] = stub->PlanPath(&context, request, &response);
         if (statuses[i].ok() && response.stats().theta_slices() != 3600) {
           problems[i] = "PlanPath answered without its stats";
         }
       } else if (i % 4 == 2) {
-        auto reader = stub->StreamCps(&context, request);
-        v1::CpsChunk chunk;
+        auto reader = stub->StreamCps(&context, ToStreamCpsRequest(request));
+        v1::StreamCpsResponse chunk;
         uint32_t slices_done = 0;
         while (reader->Read(&chunk)) slices_done = chunk.slices_done();
         statuses[i] = reader->Finish();
@@ -637,7 +639,7 @@ TEST(ServerProcess, SigtermDuringLoadCompletesEveryAcceptedCall) {
         }
       } else {
         auto reader = stub->PlanBatch(&context, batch);
-        v1::PlanResponse response;
+        v1::PlanBatchResponse response;
         int answers = 0;
         while (reader->Read(&response)) ++answers;
         statuses[i] = reader->Finish();
@@ -661,7 +663,7 @@ TEST(ServerProcess, SigtermDuringLoadCompletesEveryAcceptedCall) {
   std::vector<std::thread> probes;
   for (int i = 0; i < kAfter; ++i) {
     probes.emplace_back([&, i] {
-      v1::PlanResponse response;
+      v1::PlanPathResponse response;
       after[i] = PlanPathOn(i % 2 == 0 ? LocalChannel(server.port()) : channel,
                             EmptyRoomRequest(), &response, kTimeout)
                      .error_code();
@@ -712,7 +714,7 @@ struct CallCounts {
 // call when `fresh_connections`, and counts every call's status. `kind` 0 is
 // PlanPath, 1 StreamCps, 2 PlanBatch.
 void CallUntilExited(int port, int kind, bool fresh_connections,
-                     const v1::PlanRequest& request, const std::atomic<bool>& exited,
+                     const v1::PlanPathRequest& request, const std::atomic<bool>& exited,
                      std::atomic<int>* ok_calls, CallCounts* counts) {
   v1::PlanBatchRequest batch;
   *batch.mutable_scene() = request.scene();
@@ -725,22 +727,22 @@ void CallUntilExited(int port, int kind, bool fresh_connections,
   std::shared_ptr<grpc::Channel> channel = LocalChannel(port);
   while (!exited) {
     if (fresh_connections) channel = LocalChannel(port);
-    auto stub = v1::Planner::NewStub(channel);
+    auto stub = v1::PlannerService::NewStub(channel);
     grpc::ClientContext context;
     context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(30));
     grpc::Status s;
     if (kind == 0) {
-      v1::PlanResponse response;
+      v1::PlanPathResponse response;
       s = stub->PlanPath(&context, request, &response);
     } else if (kind == 1) {
-      auto reader = stub->StreamCps(&context, request);
-      v1::CpsChunk chunk;
+      auto reader = stub->StreamCps(&context, ToStreamCpsRequest(request));
+      v1::StreamCpsResponse chunk;
       while (reader->Read(&chunk)) {
       }
       s = reader->Finish();
     } else {
       auto reader = stub->PlanBatch(&context, batch);
-      v1::PlanResponse response;
+      v1::PlanBatchResponse response;
       while (reader->Read(&response)) {
       }
       s = reader->Finish();
@@ -782,7 +784,7 @@ int LoggedOkCalls(const std::string& log) {
 TEST(ServerProcess, DrainsUnderLoadEndEveryCallOkOrUnavailable) {
   constexpr int kRounds = 20;
   constexpr int kCallers = 8;
-  const v1::PlanRequest request = GridRequest(10, 720);  // 404 edges.
+  const v1::PlanPathRequest request = GridRequest(10, 720);  // 404 edges.
   std::map<grpc::StatusCode, int> total;
   int total_refused = 0;
   std::vector<int> exit_codes;
@@ -896,7 +898,7 @@ TEST(ServerProcess, BusyPortOrNoPortStopsTheStartNamingTheAddress) {
         << output;
     EXPECT_FALSE(absl::StrContains(output, "listening on")) << output;
   }
-  v1::PlanResponse response;
+  v1::PlanPathResponse response;
   const grpc::Status s =
       PlanPathOn(LocalChannel(first.port()), EmptyRoomRequest(), &response);
   EXPECT_TRUE(s.ok()) << "the first server stopped serving: " << StatusText(s);
@@ -1055,11 +1057,11 @@ TEST_F(ServerProcessSecurity, TlsWithATokenKeepsHealthAndReflectionOpen) {
       std::chrono::seconds(5)))
       << server.output();
 
-  auto stub = v1::Planner::NewStub(channel);
+  auto stub = v1::PlannerService::NewStub(channel);
   {
     grpc::ClientContext context;
     context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(10));
-    v1::PlanResponse response;
+    v1::PlanPathResponse response;
     const grpc::Status s = stub->PlanPath(&context, EmptyRoomRequest(), &response);
     EXPECT_EQ(s.error_code(), grpc::StatusCode::UNAUTHENTICATED) << StatusText(s);
   }
@@ -1067,13 +1069,14 @@ TEST_F(ServerProcessSecurity, TlsWithATokenKeepsHealthAndReflectionOpen) {
     grpc::ClientContext context;
     context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(10));
     context.AddMetadata("authorization", absl::StrCat("Bearer ", kProcessToken));
-    v1::PlanResponse response;
+    v1::PlanPathResponse response;
     const grpc::Status s = stub->PlanPath(&context, EmptyRoomRequest(), &response);
     ASSERT_TRUE(s.ok()) << StatusText(s);
-    EXPECT_EQ(response.status(), v1::FOUND);
+    EXPECT_EQ(response.status(), v1::PLAN_STATUS_FOUND);
   }
   HealthResponse::ServingStatus serving = HealthResponse::UNKNOWN;
-  const grpc::Status health = HealthCheck(channel, "parapath.v1.Planner", &serving);
+  const grpc::Status health =
+      HealthCheck(channel, "parapath.v1.PlannerService", &serving);
   ASSERT_TRUE(health.ok()) << StatusText(health);
   EXPECT_EQ(serving, HealthResponse::SERVING);
 

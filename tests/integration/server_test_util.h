@@ -39,8 +39,8 @@ inline std::string ExamplesDir() {
 inline std::string OmplDir() { return std::string(PARAPATH_SHARED_SCENES) + "/ompl"; }
 
 // The request in a JSON file, e.g. examples/two_boxes.request.json.
-inline absl::StatusOr<v1::PlanRequest> ReadRequest(const std::string& path) {
-  v1::PlanRequest request;
+inline absl::StatusOr<v1::PlanPathRequest> ReadRequest(const std::string& path) {
+  v1::PlanPathRequest request;
   if (absl::Status s = ReadJsonFile(path, &request); !s.ok()) return s;
   return request;
 }
@@ -155,8 +155,8 @@ inline std::string StatusText(const grpc::Status& s) {
 // CPS is full (the diagonal crosses every diagonal square). On 2 cores, when
 // written: k = 70 (19,604 edges) at 18,000 slices maps in about 2 s, and
 // k = 100 (40,004 edges, a 0.8 MB request) at 36,000 slices in about 8 s.
-inline v1::PlanRequest GridRequest(int k, uint32_t theta_slices) {
-  v1::PlanRequest request;
+inline v1::PlanPathRequest GridRequest(int k, uint32_t theta_slices) {
+  v1::PlanPathRequest request;
   auto add = [](v1::Polygon2* ring, double x, double y) {
     v1::Point2* p = ring->add_points();
     p->set_x(x);

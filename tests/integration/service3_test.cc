@@ -1,4 +1,4 @@
-// The 3D calls of parapath.v1.Planner (PlanPath3, ComputeCps3, PutScene3,
+// The 3D calls of parapath.v1.PlannerService (PlanPath3, ComputeCps3, PutScene3,
 // PlanBatch3) on a real server on 127.0.0.1:0 with the generated stub:
 // answers match the in-process planner, stored scenes work by id, bad fields
 // are named, deadlines stop a call.
@@ -35,8 +35,8 @@ v1::Point3 P(double x, double y, double z) {
 }
 
 // A 10^3 room with a cube in the middle, start and goal on either side.
-v1::PlanRequest3 CubeRequest() {
-  v1::PlanRequest3 r;
+v1::PlanPath3Request CubeRequest() {
+  v1::PlanPath3Request r;
   *r.mutable_scene()->mutable_workspace()->mutable_min() = P(0, 0, 0);
   *r.mutable_scene()->mutable_workspace()->mutable_max() = P(10, 10, 10);
   v1::Box3* box = r.mutable_scene()->add_boxes();
@@ -45,7 +45,7 @@ v1::PlanRequest3 CubeRequest() {
   *r.mutable_start() = P(1, 5, 5);
   *r.mutable_goal() = P(9, 5, 5);
   r.mutable_options()->set_phi_slices(8);
-  r.mutable_options()->set_theta_slices(90);
+  r.mutable_options()->mutable_plan()->set_theta_slices(90);
   return r;
 }
 
@@ -61,7 +61,7 @@ class PlannerService3Test : public ::testing::Test {
     absl::StatusOr<std::unique_ptr<PlannerServer>> server = PlannerServer::Start(config);
     ASSERT_TRUE(server.ok()) << server.status();
     server_ = *std::move(server);
-    stub_ = v1::Planner::NewStub(integration::LocalChannel(server_->port()));
+    stub_ = v1::PlannerService::NewStub(integration::LocalChannel(server_->port()));
   }
 
   static std::unique_ptr<grpc::ClientContext> Context() {
@@ -71,14 +71,14 @@ class PlannerService3Test : public ::testing::Test {
   }
 
   std::unique_ptr<PlannerServer> server_;
-  std::unique_ptr<v1::Planner::Stub> stub_;
+  std::unique_ptr<v1::PlannerService::Stub> stub_;
 };
 
 TEST_F(PlannerService3Test, PlanPath3MatchesTheInProcessPlanner) {
-  const v1::PlanRequest3 request = CubeRequest();
-  v1::PlanResponse3 response;
+  const v1::PlanPath3Request request = CubeRequest();
+  v1::PlanPath3Response response;
   ASSERT_TRUE(stub_->PlanPath3(Context().get(), request, &response).ok());
-  ASSERT_EQ(response.status(), v1::FOUND);
+  ASSERT_EQ(response.status(), v1::PLAN_STATUS_FOUND);
   absl::StatusOr<PlanQuery3> q = InlinePlanQuery3FromProto(request);
   ASSERT_TRUE(q.ok());
   absl::StatusOr<Plan3Result> local =
@@ -92,8 +92,11 @@ TEST_F(PlannerService3Test, PlanPath3MatchesTheInProcessPlanner) {
 }
 
 TEST_F(PlannerService3Test, ComputeCps3ReturnsEveryPlane) {
-  v1::Cps3Grid grid;
-  ASSERT_TRUE(stub_->ComputeCps3(Context().get(), CubeRequest(), &grid).ok());
+  v1::ComputeCps3Response response;
+  ASSERT_TRUE(
+      stub_->ComputeCps3(Context().get(), ToComputeCps3Request(CubeRequest()), &response)
+          .ok());
+  const v1::Cps3Grid& grid = response.cps();
   EXPECT_EQ(grid.phi_slices(), 8u);
   ASSERT_EQ(grid.planes_size(), 8);
   EXPECT_EQ(grid.planes(3).grid().slices_size(), 90);
@@ -101,7 +104,7 @@ TEST_F(PlannerService3Test, ComputeCps3ReturnsEveryPlane) {
 }
 
 TEST_F(PlannerService3Test, StoredSceneWorksByIdAndInBatches) {
-  v1::PlanRequest3 request = CubeRequest();
+  v1::PlanPath3Request request = CubeRequest();
   v1::PutScene3Request put;
   *put.mutable_scene() = request.scene();
   v1::PutScene3Response stored;
@@ -109,9 +112,9 @@ TEST_F(PlannerService3Test, StoredSceneWorksByIdAndInBatches) {
   EXPECT_TRUE(absl::StartsWith(stored.scene_id(), "sha256:"));
   EXPECT_EQ(stored.triangles(), 12u);
   request.set_scene_id(stored.scene_id());
-  v1::PlanResponse3 response;
+  v1::PlanPath3Response response;
   ASSERT_TRUE(stub_->PlanPath3(Context().get(), request, &response).ok());
-  EXPECT_EQ(response.status(), v1::FOUND);
+  EXPECT_EQ(response.status(), v1::PLAN_STATUS_FOUND);
 
   v1::PlanBatch3Request batch;
   batch.set_scene_id(stored.scene_id());
@@ -126,21 +129,21 @@ TEST_F(PlannerService3Test, StoredSceneWorksByIdAndInBatches) {
   *bad->mutable_goal() = P(9, 5, 5);
   auto context = Context();
   auto reader = stub_->PlanBatch3(context.get(), batch);
-  std::vector<v1::PlanResponse3> out;
-  v1::PlanResponse3 r;
+  std::vector<v1::PlanBatch3Response> out;
+  v1::PlanBatch3Response r;
   while (reader->Read(&r)) out.push_back(r);
   ASSERT_TRUE(reader->Finish().ok());
   ASSERT_EQ(out.size(), 4u);
-  for (int i = 0; i < 3; ++i) EXPECT_EQ(out[i].status(), v1::FOUND) << i;
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(out[i].status(), v1::PLAN_STATUS_FOUND) << i;
   EXPECT_EQ(out[3].index(), 3u);
   EXPECT_TRUE(absl::StartsWith(out[3].error().message(), "queries[3].start"))
       << out[3].error().message();
 }
 
 TEST_F(PlannerService3Test, ErrorsNameTheField) {
-  v1::PlanRequest3 request = CubeRequest();
+  v1::PlanPath3Request request = CubeRequest();
   request.mutable_scene()->mutable_workspace()->mutable_max()->set_x(-1);
-  v1::PlanResponse3 response;
+  v1::PlanPath3Response response;
   grpc::Status s = stub_->PlanPath3(Context().get(), request, &response);
   EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
   EXPECT_TRUE(absl::StartsWith(s.error_message(), "scene.workspace"))
@@ -154,8 +157,8 @@ TEST_F(PlannerService3Test, ErrorsNameTheField) {
 // ---- One scene-store budget for 2D and 3D scenes ----
 
 // A 10 x 10 room with a 1 x 1 box, from (1, 1) to (9, 9).
-v1::PlanRequest RoomRequest() {
-  v1::PlanRequest r;
+v1::PlanPathRequest RoomRequest() {
+  v1::PlanPathRequest r;
   for (const auto& [x, y] : {std::pair{0, 0}, {10, 0}, {10, 10}, {0, 10}}) {
     v1::Point2* p = r.mutable_scene()->mutable_workspace()->add_points();
     p->set_x(x);
@@ -188,7 +191,7 @@ struct StoreServer {
     EXPECT_TRUE(started.ok()) << started.status();
     if (!started.ok()) return;
     server = *std::move(started);
-    stub = v1::Planner::NewStub(integration::LocalChannel(server->port()));
+    stub = v1::PlannerService::NewStub(integration::LocalChannel(server->port()));
   }
 
   // PutScene of the room: its stored bytes, and its id in *id.
@@ -214,16 +217,16 @@ struct StoreServer {
   }
   // The code of a PlanPath or PlanPath3 by id.
   grpc::StatusCode Plan2D(const std::string& id) {
-    v1::PlanRequest r = RoomRequest();
+    v1::PlanPathRequest r = RoomRequest();
     r.set_scene_id(id);
-    v1::PlanResponse response;
+    v1::PlanPathResponse response;
     auto context = std::make_unique<grpc::ClientContext>();
     return stub->PlanPath(context.get(), r, &response).error_code();
   }
   grpc::StatusCode Plan3D(const std::string& id) {
-    v1::PlanRequest3 r = CubeRequest();
+    v1::PlanPath3Request r = CubeRequest();
     r.set_scene_id(id);
-    v1::PlanResponse3 response;
+    v1::PlanPath3Response response;
     auto context = std::make_unique<grpc::ClientContext>();
     return stub->PlanPath3(context.get(), r, &response).error_code();
   }
@@ -235,7 +238,7 @@ struct StoreServer {
   }
 
   std::unique_ptr<PlannerServer> server;
-  std::unique_ptr<v1::Planner::Stub> stub;
+  std::unique_ptr<v1::PlannerService::Stub> stub;
 };
 
 // --scene-store-bytes bounds the 2D and the 3D scenes together: with room

@@ -1,4 +1,4 @@
-// The parapath.v1.Planner service end to end: a real PlannerServer in-process
+// The parapath.v1.PlannerService service end to end: a real PlannerServer in-process
 // on 127.0.0.1:0, called through the generated stub over a real channel.
 //
 // Every rpc is called; the server's answers are compared, field for field
@@ -74,8 +74,8 @@ v1::Polygon2 MakeRing(std::initializer_list<std::pair<double, double>> points) {
 
 // An empty 10 x 10 room (4 edges), from (1, 1) to (9, 9): FOUND (the
 // straight segment), under every limit the tests set.
-v1::PlanRequest EmptyRoomRequest() {
-  v1::PlanRequest request;
+v1::PlanPathRequest EmptyRoomRequest() {
+  v1::PlanPathRequest request;
   *request.mutable_scene()->mutable_workspace() =
       MakeRing({{0, 0}, {10, 0}, {10, 10}, {0, 10}});
   *request.mutable_start() = MakePoint(1, 1);
@@ -91,16 +91,27 @@ v1::Scene RoomWithBox(double x, double y) {
   return scene;
 }
 
-v1::PlanRequest ExampleRequest(const std::string& name) {
-  absl::StatusOr<v1::PlanRequest> request =
+v1::PlanPathRequest ExampleRequest(const std::string& name) {
+  absl::StatusOr<v1::PlanPathRequest> request =
       ReadRequest(ExamplesDir() + "/" + name + ".request.json");
   EXPECT_TRUE(request.ok()) << request.status();
-  return request.ok() ? *request : v1::PlanRequest();
+  return request.ok() ? *request : v1::PlanPathRequest();
 }
 
-void ClearTimings(v1::PlanResponse* response) {
+template <typename Response>  // PlanPathResponse or PlanBatchResponse.
+void ClearTimings(Response* response) {
   response->mutable_stats()->clear_map_seconds();
   response->mutable_stats()->clear_select_seconds();
+}
+
+// The plan of a batch answer, as PlanPath would answer it (no index, no error).
+v1::PlanPathResponse PlanOf(const v1::PlanBatchResponse& answer) {
+  v1::PlanPathResponse plan;
+  plan.set_status(answer.status());
+  if (answer.has_path()) *plan.mutable_path() = answer.path();
+  if (answer.has_cps()) *plan.mutable_cps() = answer.cps();
+  if (answer.has_stats()) *plan.mutable_stats() = answer.stats();
+  return plan;
 }
 
 // Exact equality (doubles bit for bit), with the differences in the failure.
@@ -112,7 +123,8 @@ void ExpectSameMessage(const google::protobuf::Message& expected,
   EXPECT_TRUE(differencer.Compare(expected, actual)) << differences;
 }
 
-void ExpectSameResponse(v1::PlanResponse expected, v1::PlanResponse actual) {
+template <typename Response>  // PlanPathResponse or PlanBatchResponse.
+void ExpectSameResponse(Response expected, Response actual) {
   ClearTimings(&expected);
   ClearTimings(&actual);
   ExpectSameMessage(expected, actual);
@@ -120,8 +132,8 @@ void ExpectSameResponse(v1::PlanResponse expected, v1::PlanResponse actual) {
 
 // ---- The embedded planner, through the same conversion as the server ----
 
-absl::StatusOr<v1::PlanResponse> EmbeddedPlan(const v1::PlanRequest& request,
-                                              ThreadPool* pool) {
+absl::StatusOr<v1::PlanPathResponse> EmbeddedPlan(const v1::PlanPathRequest& request,
+                                                  ThreadPool* pool) {
   absl::StatusOr<PlanQuery> q = InlinePlanQueryFromProto(request);
   if (!q.ok()) return q.status();
   absl::StatusOr<PlanResult> r =
@@ -130,7 +142,7 @@ absl::StatusOr<v1::PlanResponse> EmbeddedPlan(const v1::PlanRequest& request,
   return ToProto(*r, q->options);
 }
 
-absl::StatusOr<v1::CpsGrid> EmbeddedCps(const v1::PlanRequest& request,
+absl::StatusOr<v1::CpsGrid> EmbeddedCps(const v1::PlanPathRequest& request,
                                         ThreadPool* pool) {
   absl::StatusOr<PlanQuery> q = InlinePlanQueryFromProto(request);
   if (!q.ok()) return q.status();
@@ -141,16 +153,16 @@ absl::StatusOr<v1::CpsGrid> EmbeddedCps(const v1::PlanRequest& request,
 
 // What PlanBatch should stream: one response per query, in order, with its
 // index, and the error in place of a refused query.
-absl::StatusOr<std::vector<v1::PlanResponse>> EmbeddedBatch(
+absl::StatusOr<std::vector<v1::PlanBatchResponse>> EmbeddedBatch(
     const v1::Scene& scene_proto, const v1::QuerySet& queries,
     const v1::PlanOptions& options, ThreadPool* pool) {
   absl::StatusOr<Scene> scene = SceneFromProto(scene_proto);
   if (!scene.ok()) return scene.status();
   absl::StatusOr<RequestOptions> opts = OptionsFromProto(options);
   if (!opts.ok()) return opts.status();
-  std::vector<v1::PlanResponse> out;
+  std::vector<v1::PlanBatchResponse> out;
   for (int i = 0; i < queries.queries_size(); ++i) {
-    v1::PlanResponse response;
+    v1::PlanPathResponse response;
     absl::Status status;
     absl::StatusOr<Endpoints> q = QueryFromProto(queries.queries(i), *scene, opts->plan,
                                                  absl::StrCat("queries[", i, "]"));
@@ -164,12 +176,9 @@ absl::StatusOr<std::vector<v1::PlanResponse>> EmbeddedBatch(
     } else {
       status = q.status();
     }
-    if (!status.ok()) {
-      response.mutable_error()->set_code(static_cast<int>(status.code()));
-      response.mutable_error()->set_message(std::string(status.message()));
-    }
-    response.set_index(static_cast<uint32_t>(i));
-    out.push_back(std::move(response));
+    out.push_back(status.ok()
+                      ? ToBatchResponse(std::move(response), static_cast<uint32_t>(i))
+                      : BatchErrorResponse(static_cast<uint32_t>(i), status));
   }
   return out;
 }
@@ -194,7 +203,7 @@ class PlannerServiceTest : public ::testing::Test {
     server_ = *std::move(server);
     ASSERT_GT(server_->port(), 0);
     channel_ = integration::LocalChannel(server_->port());
-    stub_ = v1::Planner::NewStub(channel_);
+    stub_ = v1::PlannerService::NewStub(channel_);
   }
 
   static std::unique_ptr<grpc::ClientContext> Context(
@@ -204,15 +213,20 @@ class PlannerServiceTest : public ::testing::Test {
     return context;
   }
 
-  grpc::Status PlanPath(const v1::PlanRequest& request, v1::PlanResponse* response,
+  grpc::Status PlanPath(const v1::PlanPathRequest& request,
+                        v1::PlanPathResponse* response,
                         std::chrono::microseconds timeout = kCallTimeout) {
     auto context = Context(timeout);
     return stub_->PlanPath(context.get(), request, response);
   }
 
-  grpc::Status ComputeCps(const v1::PlanRequest& request, v1::CpsGrid* response) {
+  grpc::Status ComputeCps(const v1::PlanPathRequest& request, v1::CpsGrid* response) {
     auto context = Context();
-    return stub_->ComputeCps(context.get(), request, response);
+    v1::ComputeCpsResponse answer;
+    grpc::Status status =
+        stub_->ComputeCps(context.get(), ToComputeCpsRequest(request), &answer);
+    *response = std::move(*answer.mutable_cps());
+    return status;
   }
 
   grpc::Status PutScene(const v1::Scene& scene, v1::PutSceneResponse* response) {
@@ -222,24 +236,24 @@ class PlannerServiceTest : public ::testing::Test {
     return stub_->PutScene(context.get(), request, response);
   }
 
-  grpc::Status StreamCps(const v1::PlanRequest& request,
-                         std::vector<v1::CpsChunk>* chunks,
+  grpc::Status StreamCps(const v1::PlanPathRequest& request,
+                         std::vector<v1::StreamCpsResponse>* chunks,
                          std::chrono::microseconds timeout = kCallTimeout) {
     auto context = Context(timeout);
-    std::unique_ptr<grpc::ClientReader<v1::CpsChunk>> reader =
-        stub_->StreamCps(context.get(), request);
-    v1::CpsChunk chunk;
+    std::unique_ptr<grpc::ClientReader<v1::StreamCpsResponse>> reader =
+        stub_->StreamCps(context.get(), ToStreamCpsRequest(request));
+    v1::StreamCpsResponse chunk;
     while (reader->Read(&chunk)) chunks->push_back(chunk);
     return reader->Finish();
   }
 
   grpc::Status PlanBatch(const v1::PlanBatchRequest& request,
-                         std::vector<v1::PlanResponse>* responses,
+                         std::vector<v1::PlanBatchResponse>* responses,
                          std::chrono::microseconds timeout = kCallTimeout) {
     auto context = Context(timeout);
-    std::unique_ptr<grpc::ClientReader<v1::PlanResponse>> reader =
+    std::unique_ptr<grpc::ClientReader<v1::PlanBatchResponse>> reader =
         stub_->PlanBatch(context.get(), request);
-    v1::PlanResponse response;
+    v1::PlanBatchResponse response;
     while (reader->Read(&response)) responses->push_back(response);
     return reader->Finish();
   }
@@ -272,22 +286,22 @@ class PlannerServiceTest : public ::testing::Test {
   // the server and the Planner service), and a small PlanPath is FOUND.
   void ExpectHealthy() {
     EXPECT_TRUE(WaitIdle(std::chrono::seconds(5))) << Scrape();
-    for (const std::string service : {"", "parapath.v1.Planner"}) {
+    for (const std::string service : {"", "parapath.v1.PlannerService"}) {
       SCOPED_TRACE("health of \"" + service + "\"");
       HealthResponse::ServingStatus serving = HealthResponse::UNKNOWN;
       const grpc::Status s = HealthCheck(channel_, service, &serving);
       ASSERT_TRUE(s.ok()) << StatusText(s);
       EXPECT_EQ(serving, HealthResponse::SERVING);
     }
-    v1::PlanResponse response;
+    v1::PlanPathResponse response;
     const grpc::Status s = PlanPath(EmptyRoomRequest(), &response);
     ASSERT_TRUE(s.ok()) << StatusText(s);
-    EXPECT_EQ(response.status(), v1::FOUND);
+    EXPECT_EQ(response.status(), v1::PLAN_STATUS_FOUND);
   }
 
   std::unique_ptr<PlannerServer> server_;
   std::shared_ptr<grpc::Channel> channel_;
-  std::unique_ptr<v1::Planner::Stub> stub_;
+  std::unique_ptr<v1::PlannerService::Stub> stub_;
   ThreadPool pool_{2};
 };
 
@@ -295,13 +309,13 @@ class PlannerServiceTest : public ::testing::Test {
 
 TEST_F(PlannerServiceTest, PlanPathFindsAPathAndIncludesTheCps) {
   ASSERT_NO_FATAL_FAILURE(StartServer());
-  v1::PlanRequest request = ExampleRequest("two_boxes");
+  v1::PlanPathRequest request = ExampleRequest("two_boxes");
   request.mutable_options()->set_include_cps(true);
   request.mutable_options()->set_path_samples(16);
-  v1::PlanResponse response;
+  v1::PlanPathResponse response;
   const grpc::Status s = PlanPath(request, &response);
   ASSERT_TRUE(s.ok()) << StatusText(s);
-  EXPECT_EQ(response.status(), v1::FOUND);
+  EXPECT_EQ(response.status(), v1::PLAN_STATUS_FOUND);
   ASSERT_TRUE(response.has_path());
   EXPECT_EQ(response.path().samples_size(), 16);
   EXPECT_GT(response.path().length(), 8.0);  // |T - S| = 8, and the box is in the way.
@@ -310,19 +324,17 @@ TEST_F(PlannerServiceTest, PlanPathFindsAPathAndIncludesTheCps) {
   EXPECT_EQ(response.cps().slices_size(), 360);
   EXPECT_EQ(response.stats().theta_slices(), 360u);
   EXPECT_EQ(response.stats().scene_edges(), 12u);
-  EXPECT_FALSE(response.has_error());
-  EXPECT_EQ(response.index(), 0u);
   ExpectHealthy();
 }
 
 TEST_F(PlannerServiceTest, PlanPathReportsNoParabolicPathAsAnAnswer) {
   ASSERT_NO_FATAL_FAILURE(StartServer());
-  v1::PlanRequest request = ExampleRequest("blocked");
+  v1::PlanPathRequest request = ExampleRequest("blocked");
   request.mutable_options()->set_include_cps(true);
-  v1::PlanResponse response;
+  v1::PlanPathResponse response;
   const grpc::Status s = PlanPath(request, &response);
   ASSERT_TRUE(s.ok()) << StatusText(s);
-  EXPECT_EQ(response.status(), v1::NO_PARABOLIC_PATH);
+  EXPECT_EQ(response.status(), v1::PLAN_STATUS_NO_PARABOLIC_PATH);
   EXPECT_FALSE(response.has_path());
   ASSERT_EQ(response.cps().slices_size(), 360);
   for (const v1::CpsSlice& slice : response.cps().slices()) {
@@ -335,7 +347,7 @@ TEST_F(PlannerServiceTest, PlanPathReportsNoParabolicPathAsAnAnswer) {
 TEST_F(PlannerServiceTest, PlanPathPassesChainsHeadingsAndCurvatureThrough) {
   ASSERT_NO_FATAL_FAILURE(StartServer());
   // Two walls force an S-bend: no single parabola.
-  v1::PlanRequest request;
+  v1::PlanPathRequest request;
   for (auto [x, y] : {std::pair{0.0, 0.0}, {20.0, 0.0}, {20.0, 10.0}, {0.0, 10.0}}) {
     v1::Point2* p = request.mutable_scene()->mutable_workspace()->add_points();
     p->set_x(x);
@@ -357,10 +369,10 @@ TEST_F(PlannerServiceTest, PlanPathPassesChainsHeadingsAndCurvatureThrough) {
   request.mutable_goal()->set_y(5);
   request.mutable_options()->set_allow_chain(true);
   request.mutable_options()->set_max_curvature(2.0);
-  v1::PlanResponse response;
+  v1::PlanPathResponse response;
   grpc::Status s = PlanPath(request, &response);
   ASSERT_TRUE(s.ok()) << StatusText(s);
-  ASSERT_EQ(response.status(), v1::FOUND_CHAIN);
+  ASSERT_EQ(response.status(), v1::PLAN_STATUS_FOUND_CHAIN);
   EXPECT_GE(response.path().segments_size(), 2);
   EXPECT_LE(response.path().max_curvature(), 2.0);
   EXPECT_GT(response.stats().route_lower_bound(), 0.0);
@@ -370,7 +382,7 @@ TEST_F(PlannerServiceTest, PlanPathPassesChainsHeadingsAndCurvatureThrough) {
   request.mutable_options()->set_start_heading(-1.5707963267948966);
   s = PlanPath(request, &response);
   ASSERT_TRUE(s.ok()) << StatusText(s);
-  ASSERT_EQ(response.status(), v1::FOUND_CHAIN);
+  ASSERT_EQ(response.status(), v1::PLAN_STATUS_FOUND_CHAIN);
   const v1::PathSegment& first = response.path().segments(0);
   EXPECT_NEAR(first.control().x(), 3.0, 1e-12);  // Leaves S straight down.
   EXPECT_LT(first.control().y(), 5.0);
@@ -385,7 +397,7 @@ TEST_F(PlannerServiceTest, PlanPathPassesChainsHeadingsAndCurvatureThrough) {
 
 TEST_F(PlannerServiceTest, ComputeCpsReturnsTheSlicesAndTheRaster) {
   ASSERT_NO_FATAL_FAILURE(StartServer());
-  v1::PlanRequest request = ExampleRequest("two_boxes");
+  v1::PlanPathRequest request = ExampleRequest("two_boxes");
   request.mutable_options()->set_theta_slices(720);
   request.mutable_options()->set_cps_raster_rho_cells(64);
   v1::CpsGrid grid;
@@ -408,11 +420,11 @@ TEST_F(PlannerServiceTest, ComputeCpsReturnsTheSlicesAndTheRaster) {
 
 TEST_F(PlannerServiceTest, StreamCpsChunksConcatenateToComputeCps) {
   ASSERT_NO_FATAL_FAILURE(StartServer());
-  v1::PlanRequest request = ExampleRequest("two_boxes");
+  v1::PlanPathRequest request = ExampleRequest("two_boxes");
   constexpr uint32_t kSlices = 36000;
   request.mutable_options()->set_theta_slices(kSlices);
   request.mutable_options()->set_cps_raster_rho_cells(8);
-  std::vector<v1::CpsChunk> chunks;
+  std::vector<v1::StreamCpsResponse> chunks;
   const grpc::Status s = StreamCps(request, &chunks);
   ASSERT_TRUE(s.ok()) << StatusText(s);
   ASSERT_GE(chunks.size(), 2u);
@@ -422,7 +434,7 @@ TEST_F(PlannerServiceTest, StreamCpsChunksConcatenateToComputeCps) {
   uint32_t slice_chunks = 0;
   for (size_t i = 0; i < chunks.size(); ++i) {
     SCOPED_TRACE(absl::StrCat("chunk ", i));
-    const v1::CpsChunk& chunk = chunks[i];
+    const v1::StreamCpsResponse& chunk = chunks[i];
     EXPECT_EQ(chunk.theta_slices(), kSlices);
     EXPECT_EQ(chunk.first_slice(), next);
     EXPECT_EQ(chunk.slices_done(), chunk.first_slice() + chunk.slices_size());
@@ -451,7 +463,7 @@ TEST_F(PlannerServiceTest, StreamCpsChunksConcatenateToComputeCps) {
 
 TEST_F(PlannerServiceTest, PutSceneIsContentAddressed) {
   ASSERT_NO_FATAL_FAILURE(StartServer());
-  const v1::PlanRequest two_boxes = ExampleRequest("two_boxes");
+  const v1::PlanPathRequest two_boxes = ExampleRequest("two_boxes");
   v1::PutSceneResponse first;
   v1::PutSceneResponse again;
   v1::PutSceneResponse other;
@@ -479,7 +491,7 @@ TEST_F(PlannerServiceTest, PutSceneIsContentAddressed) {
         PlannerServer::Start(TestConfig());
     ASSERT_TRUE(replica.ok()) << replica.status();
     auto replica_stub =
-        v1::Planner::NewStub(integration::LocalChannel((*replica)->port()));
+        v1::PlannerService::NewStub(integration::LocalChannel((*replica)->port()));
     grpc::ClientContext context;
     v1::PutSceneRequest put;
     *put.mutable_scene() = two_boxes.scene();
@@ -490,15 +502,15 @@ TEST_F(PlannerServiceTest, PutSceneIsContentAddressed) {
   }
 
   // PlanPath, ComputeCps and StreamCps by id answer as with the scene inline.
-  v1::PlanRequest by_id = two_boxes;
+  v1::PlanPathRequest by_id = two_boxes;
   by_id.set_scene_id(first.scene_id());
-  v1::PlanResponse inline_response;
-  v1::PlanResponse id_response;
+  v1::PlanPathResponse inline_response;
+  v1::PlanPathResponse id_response;
   s = PlanPath(two_boxes, &inline_response);
   ASSERT_TRUE(s.ok()) << StatusText(s);
   s = PlanPath(by_id, &id_response);
   ASSERT_TRUE(s.ok()) << StatusText(s);
-  EXPECT_EQ(id_response.status(), v1::FOUND);
+  EXPECT_EQ(id_response.status(), v1::PLAN_STATUS_FOUND);
   ExpectSameResponse(inline_response, id_response);
 
   v1::CpsGrid inline_grid;
@@ -509,7 +521,7 @@ TEST_F(PlannerServiceTest, PutSceneIsContentAddressed) {
   ASSERT_TRUE(s.ok()) << StatusText(s);
   ExpectSameMessage(inline_grid, id_grid);
 
-  std::vector<v1::CpsChunk> chunks;
+  std::vector<v1::StreamCpsResponse> chunks;
   s = StreamCps(by_id, &chunks);
   ASSERT_TRUE(s.ok()) << StatusText(s);
   ASSERT_FALSE(chunks.empty());
@@ -534,9 +546,9 @@ TEST_F(PlannerServiceTest, PlanBatchAnswersInOrderAndReportsBadQueriesInPlace) {
   add(MakePoint(1, 5), MakePoint(11, 5));     // 5: goal outside the workspace.
   v1::PlanOptions options;
   options.set_path_samples(4);
-  options.set_objective(v1::SAFEST);
+  options.set_objective(v1::OBJECTIVE_SAFEST);
 
-  absl::StatusOr<std::vector<v1::PlanResponse>> expected =
+  absl::StatusOr<std::vector<v1::PlanBatchResponse>> expected =
       EmbeddedBatch(scene, queries, options, &pool_);
   ASSERT_TRUE(expected.ok()) << expected.status();
 
@@ -554,7 +566,7 @@ TEST_F(PlannerServiceTest, PlanBatchAnswersInOrderAndReportsBadQueriesInPlace) {
     }
     *request.mutable_queries() = queries.queries();
     *request.mutable_options() = options;
-    std::vector<v1::PlanResponse> responses;
+    std::vector<v1::PlanBatchResponse> responses;
     const grpc::Status s = PlanBatch(request, &responses);
     ASSERT_TRUE(s.ok()) << StatusText(s);
     ASSERT_EQ(responses.size(), 6u);
@@ -578,19 +590,19 @@ TEST_F(PlannerServiceTest, PlanBatchAnswersInOrderAndReportsBadQueriesInPlace) {
       EXPECT_FALSE(responses[good].has_error()) << good;
       EXPECT_NE(responses[good].status(), v1::PLAN_STATUS_UNSPECIFIED) << good;
     }
-    EXPECT_EQ(responses[0].status(), v1::FOUND);
+    EXPECT_EQ(responses[0].status(), v1::PLAN_STATUS_FOUND);
     EXPECT_EQ(responses[0].path().samples_size(), 4);
 
     // Each answer is also what PlanPath gives for that query alone.
-    v1::PlanRequest single;
+    v1::PlanPathRequest single;
     *single.mutable_scene() = scene;
     *single.mutable_start() = queries.queries(0).start();
     *single.mutable_goal() = queries.queries(0).goal();
     *single.mutable_options() = options;
-    v1::PlanResponse alone;
+    v1::PlanPathResponse alone;
     const grpc::Status ss = PlanPath(single, &alone);
     ASSERT_TRUE(ss.ok()) << StatusText(ss);
-    ExpectSameResponse(alone, responses[0]);
+    ExpectSameResponse(alone, PlanOf(responses[0]));
 
     // No queries: an empty stream.
     request.clear_queries();
@@ -615,13 +627,14 @@ TEST_F(PlannerServiceTest, ServerAnswersEqualEmbeddedOnTheExamples) {
   std::sort(files.begin(), files.end());
   ASSERT_GE(files.size(), 5u);
   for (const std::string& file : files) {
-    absl::StatusOr<v1::PlanRequest> base = ReadRequest(file);
+    absl::StatusOr<v1::PlanPathRequest> base = ReadRequest(file);
     ASSERT_TRUE(base.ok()) << base.status();
     // The request as written, then with the CPS and each objective.
-    std::vector<v1::PlanRequest> variants = {*base};
+    std::vector<v1::PlanPathRequest> variants = {*base};
     for (const v1::Objective objective :
-         {v1::SHORTEST, v1::SAFEST, v1::CPS_CENTER, v1::WIDEST_RANGE, v1::FIRST_FOUND}) {
-      v1::PlanRequest variant = *base;
+         {v1::OBJECTIVE_SHORTEST, v1::OBJECTIVE_SAFEST, v1::OBJECTIVE_CPS_CENTER,
+          v1::OBJECTIVE_WIDEST_RANGE, v1::OBJECTIVE_FIRST_FOUND}) {
+      v1::PlanPathRequest variant = *base;
       variant.mutable_options()->set_objective(objective);
       variant.mutable_options()->set_include_cps(true);
       variant.mutable_options()->set_cps_raster_rho_cells(32);
@@ -629,14 +642,14 @@ TEST_F(PlannerServiceTest, ServerAnswersEqualEmbeddedOnTheExamples) {
       variants.push_back(variant);
     }
     // FIRST_FOUND without the CPS: it may stop early.
-    v1::PlanRequest first_found = *base;
-    first_found.mutable_options()->set_objective(v1::FIRST_FOUND);
+    v1::PlanPathRequest first_found = *base;
+    first_found.mutable_options()->set_objective(v1::OBJECTIVE_FIRST_FOUND);
     variants.push_back(first_found);
     for (size_t v = 0; v < variants.size(); ++v) {
       SCOPED_TRACE(absl::StrCat(file, " variant ", v));
-      absl::StatusOr<v1::PlanResponse> embedded = EmbeddedPlan(variants[v], &pool_);
+      absl::StatusOr<v1::PlanPathResponse> embedded = EmbeddedPlan(variants[v], &pool_);
       ASSERT_TRUE(embedded.ok()) << embedded.status();
-      v1::PlanResponse served;
+      v1::PlanPathResponse served;
       const grpc::Status s = PlanPath(variants[v], &served);
       ASSERT_TRUE(s.ok()) << StatusText(s);
       ExpectSameResponse(*embedded, served);
@@ -653,14 +666,15 @@ TEST_F(PlannerServiceTest, ServerAnswersEqualEmbeddedOnTheOmplWorlds) {
   for (const char* world : kOmplWorlds) {
     SCOPED_TRACE(world);
     const std::string prefix = OmplDir() + "/" + world;
-    absl::StatusOr<v1::PlanRequest> request = ReadRequest(prefix + ".request.json");
+    absl::StatusOr<v1::PlanPathRequest> request = ReadRequest(prefix + ".request.json");
     ASSERT_TRUE(request.ok()) << request.status();
-    absl::StatusOr<v1::PlanResponse> embedded = EmbeddedPlan(*request, &pool_);
+    absl::StatusOr<v1::PlanPathResponse> embedded = EmbeddedPlan(*request, &pool_);
     ASSERT_TRUE(embedded.ok()) << embedded.status();
-    v1::PlanResponse served;
+    v1::PlanPathResponse served;
     grpc::Status s = PlanPath(*request, &served);
     ASSERT_TRUE(s.ok()) << StatusText(s);
-    EXPECT_EQ(served.status(), v1::NO_PARABOLIC_PATH);  // design.md section 3.
+    EXPECT_EQ(served.status(),
+              v1::PLAN_STATUS_NO_PARABOLIC_PATH);  // design.md section 3.
     ExpectSameResponse(*embedded, served);
 
     v1::Scene scene;
@@ -670,7 +684,7 @@ TEST_F(PlannerServiceTest, ServerAnswersEqualEmbeddedOnTheOmplWorlds) {
     ASSERT_EQ(queries.queries_size(), 40);
     v1::PlanOptions options;
     options.set_path_samples(8);
-    absl::StatusOr<std::vector<v1::PlanResponse>> expected =
+    absl::StatusOr<std::vector<v1::PlanBatchResponse>> expected =
         EmbeddedBatch(scene, queries, options, &pool_);
     ASSERT_TRUE(expected.ok()) << expected.status();
 
@@ -687,7 +701,7 @@ TEST_F(PlannerServiceTest, ServerAnswersEqualEmbeddedOnTheOmplWorlds) {
       }
       *batch.mutable_queries() = queries.queries();
       *batch.mutable_options() = options;
-      std::vector<v1::PlanResponse> responses;
+      std::vector<v1::PlanBatchResponse> responses;
       s = PlanBatch(batch, &responses);
       ASSERT_TRUE(s.ok()) << StatusText(s);
       ASSERT_EQ(responses.size(), 40u);
@@ -695,7 +709,7 @@ TEST_F(PlannerServiceTest, ServerAnswersEqualEmbeddedOnTheOmplWorlds) {
       for (size_t i = 0; i < responses.size(); ++i) {
         SCOPED_TRACE(absl::StrCat("queries[", i, "]"));
         EXPECT_FALSE(responses[i].has_error()) << responses[i].error().message();
-        found += responses[i].status() == v1::FOUND;
+        found += responses[i].status() == v1::PLAN_STATUS_FOUND;
         ExpectSameResponse((*expected)[i], responses[i]);
       }
       EXPECT_GT(found, 0);
@@ -713,11 +727,11 @@ TEST_F(PlannerServiceTest, ServerAnswersEqualEmbeddedOnTheOmplWorlds) {
 TEST_F(PlannerServiceTest, ExpiredDeadlineIsDeadlineExceeded) {
   ASSERT_NO_FATAL_FAILURE(StartServer());
   constexpr auto kPast = std::chrono::microseconds(-1'000'000);
-  const v1::PlanRequest request = ExampleRequest("two_boxes");
-  v1::PlanResponse response;
+  const v1::PlanPathRequest request = ExampleRequest("two_boxes");
+  v1::PlanPathResponse response;
   grpc::Status s = PlanPath(request, &response, kPast);
   EXPECT_EQ(s.error_code(), grpc::StatusCode::DEADLINE_EXCEEDED) << StatusText(s);
-  std::vector<v1::CpsChunk> chunks;
+  std::vector<v1::StreamCpsResponse> chunks;
   s = StreamCps(request, &chunks, kPast);
   EXPECT_EQ(s.error_code(), grpc::StatusCode::DEADLINE_EXCEEDED) << StatusText(s);
   EXPECT_TRUE(chunks.empty());
@@ -726,7 +740,7 @@ TEST_F(PlannerServiceTest, ExpiredDeadlineIsDeadlineExceeded) {
   *batch.mutable_queries()->Add() = v1::Query();
   *batch.mutable_queries(0)->mutable_start() = request.start();
   *batch.mutable_queries(0)->mutable_goal() = request.goal();
-  std::vector<v1::PlanResponse> responses;
+  std::vector<v1::PlanBatchResponse> responses;
   s = PlanBatch(batch, &responses, kPast);
   EXPECT_EQ(s.error_code(), grpc::StatusCode::DEADLINE_EXCEEDED) << StatusText(s);
   EXPECT_TRUE(responses.empty());
@@ -738,11 +752,11 @@ TEST_F(PlannerServiceTest, ExpiredDeadlineIsDeadlineExceeded) {
 // DEADLINE_EXCEEDED at once, and the server stops mapping soon after.
 TEST_F(PlannerServiceTest, DeadlineStopsALargeMappingPromptly) {
   ASSERT_NO_FATAL_FAILURE(StartServer());
-  const v1::PlanRequest request = GridRequest(100, 36000);
+  const v1::PlanPathRequest request = GridRequest(100, 36000);
   constexpr auto kDeadline = std::chrono::milliseconds(50);
   {
     const Clock::time_point start = Clock::now();
-    v1::PlanResponse response;
+    v1::PlanPathResponse response;
     const grpc::Status s = PlanPath(request, &response, kDeadline);
     const auto elapsed = Clock::now() - start;
     EXPECT_EQ(s.error_code(), grpc::StatusCode::DEADLINE_EXCEEDED) << StatusText(s);
@@ -752,7 +766,7 @@ TEST_F(PlannerServiceTest, DeadlineStopsALargeMappingPromptly) {
         << Scrape();
   }
   {
-    std::vector<v1::CpsChunk> chunks;
+    std::vector<v1::StreamCpsResponse> chunks;
     const Clock::time_point start = Clock::now();
     const grpc::Status s = StreamCps(request, &chunks, kDeadline);
     EXPECT_EQ(s.error_code(), grpc::StatusCode::DEADLINE_EXCEEDED) << StatusText(s);
@@ -768,7 +782,7 @@ TEST_F(PlannerServiceTest, DeadlineStopsALargeMappingPromptly) {
       *q->mutable_start() = request.start();
       *q->mutable_goal() = request.goal();
     }
-    std::vector<v1::PlanResponse> responses;
+    std::vector<v1::PlanBatchResponse> responses;
     const Clock::time_point start = Clock::now();
     const grpc::Status s = PlanBatch(batch, &responses, kDeadline);
     EXPECT_EQ(s.error_code(), grpc::StatusCode::DEADLINE_EXCEEDED) << StatusText(s);
@@ -784,12 +798,12 @@ TEST_F(PlannerServiceTest, DeadlineStopsALargeMappingPromptly) {
 
 TEST_F(PlannerServiceTest, CancellingALargeStreamCpsStopsTheWork) {
   ASSERT_NO_FATAL_FAILURE(StartServer());
-  const v1::PlanRequest request = GridRequest(100, 36000);
+  const v1::PlanPathRequest request = GridRequest(100, 36000);
   grpc::ClientContext context;
   context.set_deadline(std::chrono::system_clock::now() + kCallTimeout);
-  std::unique_ptr<grpc::ClientReader<v1::CpsChunk>> reader =
-      stub_->StreamCps(&context, request);
-  v1::CpsChunk chunk;
+  std::unique_ptr<grpc::ClientReader<v1::StreamCpsResponse>> reader =
+      stub_->StreamCps(&context, ToStreamCpsRequest(request));
+  v1::StreamCpsResponse chunk;
   ASSERT_TRUE(reader->Read(&chunk));
   EXPECT_EQ(chunk.first_slice(), 0u);
   EXPECT_GT(chunk.slices_size(), 0);
@@ -814,25 +828,25 @@ TEST_F(PlannerServiceTest, CancellingALargeStreamCpsStopsTheWork) {
 TEST_F(PlannerServiceTest, UnknownSceneIdIsNotFoundNamingSceneId) {
   ASSERT_NO_FATAL_FAILURE(StartServer());
   const std::string unknown = "sha256:" + std::string(64, '0');
-  v1::PlanRequest request = ExampleRequest("two_boxes");
+  v1::PlanPathRequest request = ExampleRequest("two_boxes");
   request.set_scene_id(unknown);
   auto expect_not_found = [&](const grpc::Status& s) {
     EXPECT_EQ(s.error_code(), grpc::StatusCode::NOT_FOUND) << StatusText(s);
     EXPECT_TRUE(absl::StartsWith(s.error_message(), "scene_id")) << s.error_message();
     EXPECT_TRUE(absl::StrContains(s.error_message(), unknown)) << s.error_message();
   };
-  v1::PlanResponse response;
+  v1::PlanPathResponse response;
   expect_not_found(PlanPath(request, &response));
   v1::CpsGrid grid;
   expect_not_found(ComputeCps(request, &grid));
-  std::vector<v1::CpsChunk> chunks;
+  std::vector<v1::StreamCpsResponse> chunks;
   expect_not_found(StreamCps(request, &chunks));
   EXPECT_TRUE(chunks.empty());
   v1::PlanBatchRequest batch;
   batch.set_scene_id(unknown);
   *batch.add_queries()->mutable_start() = request.start();
   *batch.mutable_queries(0)->mutable_goal() = request.goal();
-  std::vector<v1::PlanResponse> responses;
+  std::vector<v1::PlanBatchResponse> responses;
   expect_not_found(PlanBatch(batch, &responses));
   EXPECT_TRUE(responses.empty());
   ExpectHealthy();
@@ -844,17 +858,17 @@ TEST_F(PlannerServiceTest, MaxEdgesIsResourceExhaustedNamingTheScene) {
   ServerConfig config = TestConfig();
   config.max_edges = 10;
   ASSERT_NO_FATAL_FAILURE(StartServer(config));
-  const v1::PlanRequest request = ExampleRequest("two_boxes");  // 12 edges.
+  const v1::PlanPathRequest request = ExampleRequest("two_boxes");  // 12 edges.
   auto expect_exhausted = [](const grpc::Status& s) {
     EXPECT_EQ(s.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED) << StatusText(s);
     EXPECT_TRUE(absl::StartsWith(s.error_message(), "scene")) << s.error_message();
     EXPECT_TRUE(absl::StrContains(s.error_message(), "10")) << s.error_message();
   };
-  v1::PlanResponse response;
+  v1::PlanPathResponse response;
   expect_exhausted(PlanPath(request, &response));
   v1::CpsGrid grid;
   expect_exhausted(ComputeCps(request, &grid));
-  std::vector<v1::CpsChunk> chunks;
+  std::vector<v1::StreamCpsResponse> chunks;
   expect_exhausted(StreamCps(request, &chunks));
   v1::PutSceneResponse stored;
   expect_exhausted(PutScene(request.scene(), &stored));
@@ -862,7 +876,7 @@ TEST_F(PlannerServiceTest, MaxEdgesIsResourceExhaustedNamingTheScene) {
   *batch.mutable_scene() = request.scene();
   *batch.add_queries()->mutable_start() = request.start();
   *batch.mutable_queries(0)->mutable_goal() = request.goal();
-  std::vector<v1::PlanResponse> responses;
+  std::vector<v1::PlanBatchResponse> responses;
   expect_exhausted(PlanBatch(batch, &responses));
   ExpectHealthy();
 }
@@ -871,25 +885,25 @@ TEST_F(PlannerServiceTest, MaxSlicesIsResourceExhaustedNamingThetaSlices) {
   ServerConfig config = TestConfig();
   config.max_slices = 1000;
   ASSERT_NO_FATAL_FAILURE(StartServer(config));
-  v1::PlanRequest request = ExampleRequest("two_boxes");
+  v1::PlanPathRequest request = ExampleRequest("two_boxes");
   request.mutable_options()->set_theta_slices(1001);
   auto expect_exhausted = [](const grpc::Status& s) {
     EXPECT_EQ(s.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED) << StatusText(s);
     EXPECT_TRUE(absl::StartsWith(s.error_message(), "options.theta_slices"))
         << s.error_message();
   };
-  v1::PlanResponse response;
+  v1::PlanPathResponse response;
   expect_exhausted(PlanPath(request, &response));
   v1::CpsGrid grid;
   expect_exhausted(ComputeCps(request, &grid));
-  std::vector<v1::CpsChunk> chunks;
+  std::vector<v1::StreamCpsResponse> chunks;
   expect_exhausted(StreamCps(request, &chunks));
   v1::PlanBatchRequest batch;
   *batch.mutable_scene() = request.scene();
   *batch.mutable_options() = request.options();
   *batch.add_queries()->mutable_start() = request.start();
   *batch.mutable_queries(0)->mutable_goal() = request.goal();
-  std::vector<v1::PlanResponse> responses;
+  std::vector<v1::PlanBatchResponse> responses;
   expect_exhausted(PlanBatch(batch, &responses));
 
   // The limit itself is allowed.
@@ -904,7 +918,7 @@ TEST_F(PlannerServiceTest, MaxSlicesIsResourceExhaustedNamingThetaSlices) {
 // cps_raster_rho_cells <= 2^26 (proto/convert.h).
 TEST_F(PlannerServiceTest, RasterOverTheCellLimitIsResourceExhausted) {
   ASSERT_NO_FATAL_FAILURE(StartServer());
-  v1::PlanRequest request = ExampleRequest("two_boxes");
+  v1::PlanPathRequest request = ExampleRequest("two_boxes");
   request.mutable_options()->set_theta_slices(36000);
   request.mutable_options()->set_cps_raster_rho_cells(4096);  // 1.5 x 2^26 cells.
   request.mutable_options()->set_include_cps(true);
@@ -912,7 +926,7 @@ TEST_F(PlannerServiceTest, RasterOverTheCellLimitIsResourceExhausted) {
   grpc::Status s = ComputeCps(request, &grid);
   EXPECT_EQ(s.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED) << StatusText(s);
   EXPECT_TRUE(absl::StartsWith(s.error_message(), "options.")) << s.error_message();
-  std::vector<v1::CpsChunk> chunks;
+  std::vector<v1::StreamCpsResponse> chunks;
   s = StreamCps(request, &chunks);
   EXPECT_EQ(s.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED) << StatusText(s);
   EXPECT_TRUE(chunks.empty());
@@ -923,9 +937,9 @@ TEST_F(PlannerServiceTest, MaxMessageBytesIsResourceExhaustedFromGrpc) {
   ServerConfig config = TestConfig();
   config.max_message_bytes = 4096;
   ASSERT_NO_FATAL_FAILURE(StartServer(config));
-  const v1::PlanRequest big = GridRequest(10, 360);  // About 8 KB.
+  const v1::PlanPathRequest big = GridRequest(10, 360);  // About 8 KB.
   ASSERT_GT(big.ByteSizeLong(), 4096u);
-  v1::PlanResponse response;
+  v1::PlanPathResponse response;
   grpc::Status s = PlanPath(big, &response);
   EXPECT_EQ(s.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED) << StatusText(s);
   v1::PutSceneResponse stored;
@@ -939,7 +953,7 @@ TEST_F(PlannerServiceTest, MaxMessageBytesIsResourceExhaustedFromGrpc) {
     *q->mutable_goal() = MakePoint(9, 9);
   }
   ASSERT_GT(batch.ByteSizeLong(), 4096u);
-  std::vector<v1::PlanResponse> responses;
+  std::vector<v1::PlanBatchResponse> responses;
   s = PlanBatch(batch, &responses);
   EXPECT_EQ(s.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED) << StatusText(s);
   ExpectHealthy();
@@ -952,22 +966,22 @@ TEST_F(PlannerServiceTest, MaxConcurrentCallsRefusesCallsBeyondIt) {
   // A slow call, known to be admitted once its first chunk arrives.
   grpc::ClientContext slow;
   slow.set_deadline(std::chrono::system_clock::now() + kCallTimeout);
-  std::unique_ptr<grpc::ClientReader<v1::CpsChunk>> reader =
-      stub_->StreamCps(&slow, GridRequest(100, 36000));
-  v1::CpsChunk chunk;
+  std::unique_ptr<grpc::ClientReader<v1::StreamCpsResponse>> reader =
+      stub_->StreamCps(&slow, ToStreamCpsRequest(GridRequest(100, 36000)));
+  v1::StreamCpsResponse chunk;
   ASSERT_TRUE(reader->Read(&chunk));
 
-  v1::PlanResponse response;
+  v1::PlanPathResponse response;
   grpc::Status s = PlanPath(EmptyRoomRequest(), &response);
   EXPECT_EQ(s.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED) << StatusText(s);
   EXPECT_TRUE(absl::StartsWith(s.error_message(), "server busy")) << s.error_message();
-  std::vector<v1::CpsChunk> chunks;
+  std::vector<v1::StreamCpsResponse> chunks;
   s = StreamCps(EmptyRoomRequest(), &chunks);
   EXPECT_EQ(s.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED) << StatusText(s);
   EXPECT_TRUE(absl::StartsWith(s.error_message(), "server busy")) << s.error_message();
   v1::PlanBatchRequest batch;
   *batch.mutable_scene() = EmptyRoomRequest().scene();
-  std::vector<v1::PlanResponse> responses;
+  std::vector<v1::PlanBatchResponse> responses;
   s = PlanBatch(batch, &responses);
   EXPECT_EQ(s.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED) << StatusText(s);
   // Health is not a planner call: it still answers.
@@ -995,7 +1009,7 @@ TEST_F(PlannerServiceTest, MaxBatchQueriesIsResourceExhaustedNamingQueries) {
     *q->mutable_start() = MakePoint(1, 1 + i);
     *q->mutable_goal() = MakePoint(9, 9 - i);
   }
-  std::vector<v1::PlanResponse> responses;
+  std::vector<v1::PlanBatchResponse> responses;
   grpc::Status s = PlanBatch(batch, &responses);
   EXPECT_EQ(s.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED) << StatusText(s);
   EXPECT_TRUE(absl::StartsWith(s.error_message(), "queries")) << s.error_message();
@@ -1034,11 +1048,11 @@ TEST_F(PlannerServiceTest, SceneStoreEvictsTheLeastRecentlyUsedScene) {
   ASSERT_GT(one, 0u);
 
   auto plan_by_id = [&](const std::string& id) {
-    v1::PlanRequest request = EmptyRoomRequest();
+    v1::PlanPathRequest request = EmptyRoomRequest();
     request.set_scene_id(id);
     *request.mutable_start() = MakePoint(0.5, 9.5);
     *request.mutable_goal() = MakePoint(9.5, 9.5);
-    v1::PlanResponse response;
+    v1::PlanPathResponse response;
     return PlanPath(request, &response);
   };
   auto put = [&](const v1::Scene& scene) {
@@ -1087,7 +1101,7 @@ TEST_F(PlannerServiceTest, SceneStoreEvictsTheLeastRecentlyUsedScene) {
 
 struct BadInput {
   const char* name;
-  std::function<void(v1::PlanRequest*)> spoil;
+  std::function<void(v1::PlanPathRequest*)> spoil;
   const char* field;  // The message starts with it.
 };
 
@@ -1095,76 +1109,83 @@ std::vector<BadInput> BadInputs() {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double inf = std::numeric_limits<double>::infinity();
   return {
-      {"NaN start", [=](v1::PlanRequest* r) { r->mutable_start()->set_x(nan); }, "start"},
+      {"NaN start", [=](v1::PlanPathRequest* r) { r->mutable_start()->set_x(nan); },
+       "start"},
       {"start outside the workspace",
-       [](v1::PlanRequest* r) { *r->mutable_start() = MakePoint(-1, 5); }, "start"},
-      {"missing start", [](v1::PlanRequest* r) { r->clear_start(); }, "start"},
+       [](v1::PlanPathRequest* r) { *r->mutable_start() = MakePoint(-1, 5); }, "start"},
+      {"missing start", [](v1::PlanPathRequest* r) { r->clear_start(); }, "start"},
       {"goal inside an obstacle",
-       [](v1::PlanRequest* r) { *r->mutable_goal() = MakePoint(5, 5); }, "goal"},
+       [](v1::PlanPathRequest* r) { *r->mutable_goal() = MakePoint(5, 5); }, "goal"},
       {"start on an obstacle's edge",
-       [](v1::PlanRequest* r) { *r->mutable_start() = MakePoint(4, 5); }, "start"},
-      {"start = goal", [](v1::PlanRequest* r) { *r->mutable_goal() = r->start(); },
+       [](v1::PlanPathRequest* r) { *r->mutable_start() = MakePoint(4, 5); }, "start"},
+      {"start = goal", [](v1::PlanPathRequest* r) { *r->mutable_goal() = r->start(); },
        "goal"},
       {"2-point obstacle ring",
-       [](v1::PlanRequest* r) {
+       [](v1::PlanPathRequest* r) {
          r->mutable_scene()->mutable_obstacles(0)->mutable_points()->DeleteSubrange(2, 2);
        },
        "scene.obstacles[0]"},
       {"self-intersecting workspace",
-       [](v1::PlanRequest* r) {
+       [](v1::PlanPathRequest* r) {
          *r->mutable_scene()->mutable_workspace() =
              MakeRing({{0, 0}, {10, 10}, {10, 0}, {0, 10}});
        },
        "scene.workspace"},
       {"infinite workspace point",
-       [=](v1::PlanRequest* r) {
+       [=](v1::PlanPathRequest* r) {
          r->mutable_scene()->mutable_workspace()->mutable_points(1)->set_y(inf);
        },
        "scene.workspace"},
       {"1-point wall",
-       [](v1::PlanRequest* r) {
+       [](v1::PlanPathRequest* r) {
          *r->mutable_scene()->add_walls()->add_points() = MakePoint(3, 3);
        },
        "scene.walls[0]"},
-      {"missing scene", [](v1::PlanRequest* r) { r->clear_scene(); }, "scene"},
-      {"empty scene_id", [](v1::PlanRequest* r) { r->set_scene_id(""); }, "scene_id"},
+      {"missing scene", [](v1::PlanPathRequest* r) { r->clear_scene(); }, "scene"},
+      {"empty scene_id", [](v1::PlanPathRequest* r) { r->set_scene_id(""); }, "scene_id"},
       {"scene_id of 257 bytes",
-       [](v1::PlanRequest* r) { r->set_scene_id("sha256:" + std::string(250, 'a')); },
+       [](v1::PlanPathRequest* r) { r->set_scene_id("sha256:" + std::string(250, 'a')); },
        "scene_id"},
       {"theta_slices 3",
-       [](v1::PlanRequest* r) { r->mutable_options()->set_theta_slices(3); },
+       [](v1::PlanPathRequest* r) { r->mutable_options()->set_theta_slices(3); },
        "options.theta_slices"},
       {"theta_slices 10^8",
-       [](v1::PlanRequest* r) { r->mutable_options()->set_theta_slices(100'000'000); },
+       [](v1::PlanPathRequest* r) {
+         r->mutable_options()->set_theta_slices(100'000'000);
+       },
        "options.theta_slices"},
       {"negative robot_radius",
-       [](v1::PlanRequest* r) { r->mutable_options()->set_robot_radius(-0.5); },
+       [](v1::PlanPathRequest* r) { r->mutable_options()->set_robot_radius(-0.5); },
        "options.robot_radius"},
       {"NaN robot_radius",
-       [=](v1::PlanRequest* r) { r->mutable_options()->set_robot_radius(nan); },
+       [=](v1::PlanPathRequest* r) { r->mutable_options()->set_robot_radius(nan); },
        "options.robot_radius"},
       {"start closer to an edge than robot_radius",
-       [](v1::PlanRequest* r) { r->mutable_options()->set_robot_radius(1.5); }, "start"},
+       [](v1::PlanPathRequest* r) { r->mutable_options()->set_robot_radius(1.5); },
+       "start"},
       {"unknown objective 17",
-       [](v1::PlanRequest* r) {
+       [](v1::PlanPathRequest* r) {
          r->mutable_options()->set_objective(static_cast<v1::Objective>(17));
        },
        "options.objective"},
       {"path_samples 1",
-       [](v1::PlanRequest* r) { r->mutable_options()->set_path_samples(1); },
+       [](v1::PlanPathRequest* r) { r->mutable_options()->set_path_samples(1); },
        "options.path_samples"},
       {"cps_raster_rho_cells 5000",
-       [](v1::PlanRequest* r) { r->mutable_options()->set_cps_raster_rho_cells(5000); },
+       [](v1::PlanPathRequest* r) {
+         r->mutable_options()->set_cps_raster_rho_cells(5000);
+       },
        "options.cps_raster_rho_cells"},
   };
 }
 
 TEST_F(PlannerServiceTest, BadInputsAreInvalidArgumentNamingTheField) {
   ASSERT_NO_FATAL_FAILURE(StartServer());
-  const v1::PlanRequest base = ExampleRequest("two_boxes");  // S = (1, 5), T = (9, 5).
+  const v1::PlanPathRequest base =
+      ExampleRequest("two_boxes");  // S = (1, 5), T = (9, 5).
   for (const BadInput& bad : BadInputs()) {
     SCOPED_TRACE(bad.name);
-    v1::PlanRequest request = base;
+    v1::PlanPathRequest request = base;
     bad.spoil(&request);
     auto expect_invalid = [&](const char* rpc, const grpc::Status& s) {
       SCOPED_TRACE(rpc);
@@ -1172,11 +1193,11 @@ TEST_F(PlannerServiceTest, BadInputsAreInvalidArgumentNamingTheField) {
       EXPECT_TRUE(absl::StartsWith(s.error_message(), bad.field))
           << "\"" << s.error_message() << "\" does not start with " << bad.field;
     };
-    v1::PlanResponse response;
+    v1::PlanPathResponse response;
     expect_invalid("PlanPath", PlanPath(request, &response));
     v1::CpsGrid grid;
     expect_invalid("ComputeCps", ComputeCps(request, &grid));
-    std::vector<v1::CpsChunk> chunks;
+    std::vector<v1::StreamCpsResponse> chunks;
     expect_invalid("StreamCps", StreamCps(request, &chunks));
     EXPECT_TRUE(chunks.empty());
 
@@ -1184,14 +1205,14 @@ TEST_F(PlannerServiceTest, BadInputsAreInvalidArgumentNamingTheField) {
     // refuses the whole call.
     v1::PlanBatchRequest batch;
     if (request.has_scene()) *batch.mutable_scene() = request.scene();
-    if (request.scene_source_case() == v1::PlanRequest::kSceneId) {
+    if (request.scene_source_case() == v1::PlanPathRequest::kSceneId) {
       batch.set_scene_id(request.scene_id());
     }
     *batch.mutable_options() = request.options();
     v1::Query* query = batch.add_queries();
     if (request.has_start()) *query->mutable_start() = request.start();
     if (request.has_goal()) *query->mutable_goal() = request.goal();
-    std::vector<v1::PlanResponse> responses;
+    std::vector<v1::PlanBatchResponse> responses;
     const grpc::Status s = PlanBatch(batch, &responses);
     const bool per_query =
         absl::StartsWith(bad.field, "start") || absl::StartsWith(bad.field, "goal");
@@ -1210,7 +1231,7 @@ TEST_F(PlannerServiceTest, BadInputsAreInvalidArgumentNamingTheField) {
   ExpectHealthy();
 }
 
-// PlanBatchRequest.scene_id is checked as PlanRequest.scene_id is, with the
+// PlanBatchRequest.scene_id is checked as PlanPathRequest.scene_id is, with the
 // same message: before ee41ef8 an empty id was NOT_FOUND, and an id of any
 // length was echoed whole in the NOT_FOUND message, so that at 20 kB the
 // client saw RESOURCE_EXHAUSTED "received initial metadata size exceeds
@@ -1219,9 +1240,9 @@ TEST_F(PlannerServiceTest, PlanBatchValidatesSceneIdLikePlanPath) {
   ASSERT_NO_FATAL_FAILURE(StartServer());
   for (const size_t length : {size_t{0}, kMaxSceneIdBytes + 1, size_t{20'000}}) {
     SCOPED_TRACE(absl::StrCat("scene_id of ", length, " bytes"));
-    v1::PlanRequest single = EmptyRoomRequest();
+    v1::PlanPathRequest single = EmptyRoomRequest();
     single.set_scene_id(std::string(length, 'a'));
-    v1::PlanResponse response;
+    v1::PlanPathResponse response;
     const grpc::Status expected = PlanPath(single, &response);
     ASSERT_EQ(expected.error_code(), grpc::StatusCode::INVALID_ARGUMENT)
         << StatusText(expected);
@@ -1230,7 +1251,7 @@ TEST_F(PlannerServiceTest, PlanBatchValidatesSceneIdLikePlanPath) {
     batch.set_scene_id(single.scene_id());
     *batch.add_queries()->mutable_start() = single.start();
     *batch.mutable_queries(0)->mutable_goal() = single.goal();
-    std::vector<v1::PlanResponse> responses;
+    std::vector<v1::PlanBatchResponse> responses;
     const grpc::Status s = PlanBatch(batch, &responses);
     EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT) << StatusText(s);
     EXPECT_EQ(s.error_message(), expected.error_message());
@@ -1244,13 +1265,13 @@ TEST_F(PlannerServiceTest, MetricsCountCallsAndExposeTheGauges) {
   ASSERT_NO_FATAL_FAILURE(StartServer());
   ASSERT_GT(server_->metrics_port(), 0);
   for (int i = 0; i < 3; ++i) {
-    v1::PlanResponse response;
+    v1::PlanPathResponse response;
     const grpc::Status s = PlanPath(EmptyRoomRequest(), &response);
     ASSERT_TRUE(s.ok()) << StatusText(s);
   }
-  v1::PlanRequest bad = EmptyRoomRequest();
+  v1::PlanPathRequest bad = EmptyRoomRequest();
   bad.mutable_options()->set_theta_slices(3);
-  v1::PlanResponse response;
+  v1::PlanPathResponse response;
   EXPECT_EQ(PlanPath(bad, &response).error_code(), grpc::StatusCode::INVALID_ARGUMENT);
   v1::PutSceneResponse stored;
   ASSERT_TRUE(PutScene(EmptyRoomRequest().scene(), &stored).ok());

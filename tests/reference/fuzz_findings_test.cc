@@ -43,14 +43,14 @@ namespace {
 const std::string kRegressions = PARAPATH_SOURCE_DIR "/tests/fuzz/regressions/";
 const std::string kTwoBoxes = PARAPATH_SOURCE_DIR "/examples/two_boxes.request.json";
 
-v1::PlanRequest ReadRequest(const std::string& path) {
-  v1::PlanRequest request;
+v1::PlanPathRequest ReadRequest(const std::string& path) {
+  v1::PlanPathRequest request;
   const absl::Status s = ReadJsonFile(path, &request);
   EXPECT_TRUE(s.ok()) << s;
   return request;
 }
 
-absl::StatusOr<PlanResult> PlanRequestProto(const v1::PlanRequest& request) {
+absl::StatusOr<PlanResult> PlanRequestProto(const v1::PlanPathRequest& request) {
   absl::StatusOr<PlanQuery> q = InlinePlanQueryFromProto(request);
   if (!q.ok()) return q.status();
   return Plan(*q->scene, q->start, q->goal, q->options.plan, /*pool=*/nullptr);
@@ -62,7 +62,7 @@ void ScalePoint(double k, v1::Point2* p) {
 }
 
 // The request with every coordinate multiplied by k.
-v1::PlanRequest Scaled(v1::PlanRequest r, double k) {
+v1::PlanPathRequest Scaled(v1::PlanPathRequest r, double k) {
   for (v1::Point2& p : *r.mutable_scene()->mutable_workspace()->mutable_points()) {
     ScalePoint(k, &p);
   }
@@ -111,7 +111,7 @@ TEST(FuzzFindingF1, TwoBoxesScaledBy1e90IsFoundLikeTheOriginal) {
 // Every scale down to min_extent plans like the original; exact powers of two
 // give a bit-identical CPS (the frame is scale-free and the scaling exact).
 TEST(FuzzFindingF1, EveryScaleDownToTheMinimumExtentPlansLikeTheOriginal) {
-  const v1::PlanRequest base = ReadRequest(kTwoBoxes);
+  const v1::PlanPathRequest base = ReadRequest(kTwoBoxes);
   const absl::StatusOr<PlanResult> original = PlanRequestProto(base);
   ASSERT_TRUE(original.ok()) << original.status();
   for (const double k : {1e-10, 1e-30, 1e-60, 1e-77, 1e-90, 1e-95, 1e-99,
@@ -319,7 +319,7 @@ TEST(FuzzFindingF4, GeometryBeyondTheReachIsInvalidArgument) {
   const Point2 goal{9, 3};
   for (const double far_y : {-131941395333120.0, -900.0}) {
     SCOPED_TRACE(far_y);
-    v1::PlanRequest request;
+    v1::PlanPathRequest request;
     auto add_point = [](v1::Point2* p, Point2 q) {
       p->set_x(q.x);
       p->set_y(q.y);
@@ -336,7 +336,7 @@ TEST(FuzzFindingF4, GeometryBeyondTheReachIsInvalidArgument) {
     add_point(w1->add_points(), {8, 9});
     add_point(request.mutable_start(), start);
     add_point(request.mutable_goal(), goal);
-    request.mutable_options()->set_objective(v1::SAFEST);
+    request.mutable_options()->set_objective(v1::OBJECTIVE_SAFEST);
     const absl::StatusOr<PlanResult> r = PlanRequestProto(request);
     if (far_y < -1e6) {
       ASSERT_EQ(r.status().code(), absl::StatusCode::kInvalidArgument) << r.status();

@@ -171,7 +171,7 @@ TEST(LazyShortest3Agreement, Ompl3dWorldsSharedQueries) {
     SCOPED_TRACE(world);
     v1::Scene3 scene_proto;
     v1::QuerySet3 queries;
-    v1::PlanRequest3 own;
+    v1::PlanPath3Request own;
     ASSERT_TRUE(ReadJsonFile(dir + "/" + world + ".scene.json", &scene_proto).ok());
     ASSERT_TRUE(ReadJsonFile(dir + "/" + world + ".queries.json", &queries).ok());
     ASSERT_TRUE(ReadJsonFile(dir + "/" + world + ".request.json", &own).ok());

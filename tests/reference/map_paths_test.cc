@@ -140,7 +140,7 @@ TEST(MapPaths, NoPathOnRandomGridsTouchesACellThatIsNotFree) {
       const auto [ra, ca] = free_cells[pick(rng)];
       const auto [rb, cb] = free_cells[pick(rng)];
       if (ra == rb && ca == cb) continue;
-      v1::PlanRequest request;
+      v1::PlanPathRequest request;
       request.set_scene_id(imported->scene_id());
       *request.mutable_start() = LatticePoint(g, ca + offset(rng), ra + offset(rng));
       *request.mutable_goal() = LatticePoint(g, cb + offset(rng), rb + offset(rng));
@@ -149,7 +149,7 @@ TEST(MapPaths, NoPathOnRandomGridsTouchesACellThatIsNotFree) {
       for (const bool allow_chain : {false, true}) {
         Counts& counts = allow_chain ? chained : single;
         request.mutable_options()->set_allow_chain(allow_chain);
-        absl::StatusOr<v1::PlanResponse> response = backend->Plan(request);
+        absl::StatusOr<v1::PlanPathResponse> response = backend->Plan(request);
         if (connected) ++counts.connected;
         if (!response.ok()) {
           // Start or goal inside a grown obstacle: a refusal, not a path.
@@ -164,23 +164,24 @@ TEST(MapPaths, NoPathOnRandomGridsTouchesACellThatIsNotFree) {
           if (connected) ++counts.connected_unanswered;
           continue;
         }
-        if (response->status() == v1::NO_PARABOLIC_PATH) {
+        if (response->status() == v1::PLAN_STATUS_NO_PARABOLIC_PATH) {
           ++counts.none;
           if (connected) {
             ++counts.connected_unanswered;
             if (allow_chain) {
-              std::printf("unanswered, connected: seed %llu (%s) query %d, (%.17g, %.17g) "
-                          "to (%.17g, %.17g)\n",
-                          static_cast<unsigned long long>(seed), random.kind.c_str(), q,
-                          request.start().x(), request.start().y(), request.goal().x(),
-                          request.goal().y());
+              std::printf(
+                  "unanswered, connected: seed %llu (%s) query %d, (%.17g, %.17g) "
+                  "to (%.17g, %.17g)\n",
+                  static_cast<unsigned long long>(seed), random.kind.c_str(), q,
+                  request.start().x(), request.start().y(), request.goal().x(),
+                  request.goal().y());
             }
           }
           continue;
         }
-        ASSERT_TRUE(response->status() == v1::FOUND ||
-                    response->status() == v1::FOUND_CHAIN);
-        ++(response->status() == v1::FOUND ? counts.found : counts.chain);
+        ASSERT_TRUE(response->status() == v1::PLAN_STATUS_FOUND ||
+                    response->status() == v1::PLAN_STATUS_FOUND_CHAIN);
+        ++(response->status() == v1::PLAN_STATUS_FOUND ? counts.found : counts.chain);
         const GridPathReport report = CheckGridPath(g, LegsOf(response->path()));
         least_gap_cells = std::min(least_gap_cells, report.min_distance / g.resolution);
         if (report.touches) {

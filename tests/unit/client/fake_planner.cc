@@ -86,8 +86,8 @@ grpc::Status FakePlanner::Admit(const Request& request) {
 }
 
 grpc::Status FakePlanner::PlanPath(grpc::ServerContext* /*context*/,
-                                   const v1::PlanRequest* request,
-                                   v1::PlanResponse* response) {
+                                   const v1::PlanPathRequest* request,
+                                   v1::PlanPathResponse* response) {
   if (grpc::Status s = Admit(*request); !s.ok()) return s;
   absl::Duration delay;
   {
@@ -95,33 +95,33 @@ grpc::Status FakePlanner::PlanPath(grpc::ServerContext* /*context*/,
     delay = delay_;
   }
   absl::SleepFor(delay);
-  response->set_status(v1::FOUND);
+  response->set_status(v1::PLAN_STATUS_FOUND);
   *response->mutable_path()->mutable_start() = request->start();
   *response->mutable_path()->mutable_goal() = request->goal();
   return grpc::Status::OK;
 }
 
 grpc::Status FakePlanner::ComputeCps(grpc::ServerContext* /*context*/,
-                                     const v1::PlanRequest* request,
-                                     v1::CpsGrid* response) {
+                                     const v1::ComputeCpsRequest* request,
+                                     v1::ComputeCpsResponse* response) {
   if (grpc::Status s = Admit(*request); !s.ok()) return s;
   absl::MutexLock lock(&mutex_);
-  *response = grid_;
+  *response->mutable_cps() = grid_;
   return grpc::Status::OK;
 }
 
 grpc::Status FakePlanner::StreamCps(grpc::ServerContext* /*context*/,
-                                    const v1::PlanRequest* request,
-                                    grpc::ServerWriter<v1::CpsChunk>* writer) {
+                                    const v1::StreamCpsRequest* request,
+                                    grpc::ServerWriter<v1::StreamCpsResponse>* writer) {
   if (grpc::Status s = Admit(*request); !s.ok()) return s;
-  std::vector<v1::CpsChunk> chunks;
+  std::vector<v1::StreamCpsResponse> chunks;
   std::vector<int> order;
   {
     absl::MutexLock lock(&mutex_);
     const auto n = static_cast<uint32_t>(grid_.slices_size());
     int next = 0;
     for (const int size : chunk_sizes_) {
-      v1::CpsChunk chunk;
+      v1::StreamCpsResponse chunk;
       chunk.set_theta_slices(n);
       chunk.set_first_slice(static_cast<uint32_t>(next));
       for (int i = 0; i < size && next < grid_.slices_size(); ++i) {
@@ -166,7 +166,7 @@ grpc::Status FakePlanner::PutScene(grpc::ServerContext* /*context*/,
 
 grpc::Status FakePlanner::PlanBatch(grpc::ServerContext* /*context*/,
                                     const v1::PlanBatchRequest* request,
-                                    grpc::ServerWriter<v1::PlanResponse>* writer) {
+                                    grpc::ServerWriter<v1::PlanBatchResponse>* writer) {
   if (grpc::Status s = Admit(*request); !s.ok()) return s;
   std::vector<uint32_t> indices;
   {
@@ -179,7 +179,7 @@ grpc::Status FakePlanner::PlanBatch(grpc::ServerContext* /*context*/,
     }
   }
   for (const uint32_t i : indices) {
-    v1::PlanResponse response;
+    v1::PlanBatchResponse response;
     response.set_index(i);
     const v1::Query& query = request->queries(static_cast<int>(i));
     if (query.start().x() < 0) {  // The fake's idea of a bad query.
@@ -187,7 +187,7 @@ grpc::Status FakePlanner::PlanBatch(grpc::ServerContext* /*context*/,
       response.mutable_error()->set_message(
           absl::StrCat("queries[", i, "].start: outside scene.workspace"));
     } else {
-      response.set_status(v1::FOUND);
+      response.set_status(v1::PLAN_STATUS_FOUND);
       *response.mutable_path()->mutable_start() = query.start();
       *response.mutable_path()->mutable_goal() = query.goal();
     }

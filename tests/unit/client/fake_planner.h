@@ -1,4 +1,4 @@
-// FakePlanner: a scriptable parapath.v1.Planner for the client's unit tests,
+// FakePlanner: a scriptable parapath.v1.PlannerService for the client's unit tests,
 // served in-process on 127.0.0.1 port 0. It plans nothing: PlanPath echoes
 // the request's start and goal in a FOUND path, ComputeCps and StreamCps
 // return `grid` (StreamCps in `chunk_sizes` chunks, the frame in the last
@@ -36,7 +36,7 @@ struct CallCounts {
   int not_found = 0;     // Calls answered NOT_FOUND.
 };
 
-class FakePlanner final : public v1::Planner::Service {
+class FakePlanner final : public v1::PlannerService::Service {
  public:
   FakePlanner();
   ~FakePlanner() override;
@@ -59,17 +59,19 @@ class FakePlanner final : public v1::Planner::Service {
   // server); empty: the default.
   void set_batch_indices(std::vector<uint32_t> indices);
 
-  grpc::Status PlanPath(grpc::ServerContext* context, const v1::PlanRequest* request,
-                        v1::PlanResponse* response) override;
-  grpc::Status ComputeCps(grpc::ServerContext* context, const v1::PlanRequest* request,
-                          v1::CpsGrid* response) override;
-  grpc::Status StreamCps(grpc::ServerContext* context, const v1::PlanRequest* request,
-                         grpc::ServerWriter<v1::CpsChunk>* writer) override;
+  grpc::Status PlanPath(grpc::ServerContext* context, const v1::PlanPathRequest* request,
+                        v1::PlanPathResponse* response) override;
+  grpc::Status ComputeCps(grpc::ServerContext* context,
+                          const v1::ComputeCpsRequest* request,
+                          v1::ComputeCpsResponse* response) override;
+  grpc::Status StreamCps(grpc::ServerContext* context,
+                         const v1::StreamCpsRequest* request,
+                         grpc::ServerWriter<v1::StreamCpsResponse>* writer) override;
   grpc::Status PutScene(grpc::ServerContext* context, const v1::PutSceneRequest* request,
                         v1::PutSceneResponse* response) override;
   grpc::Status PlanBatch(grpc::ServerContext* context,
                          const v1::PlanBatchRequest* request,
-                         grpc::ServerWriter<v1::PlanResponse>* writer) override;
+                         grpc::ServerWriter<v1::PlanBatchResponse>* writer) override;
 
  private:
   // OK when the call may go on: counts how the scene came and checks an id.

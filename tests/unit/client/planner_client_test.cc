@@ -34,8 +34,8 @@ v1::Scene Square(double size) {
   return scene;
 }
 
-v1::PlanRequest Request(const v1::Scene& scene, double start_x) {
-  v1::PlanRequest request;
+v1::PlanPathRequest Request(const v1::Scene& scene, double start_x) {
+  v1::PlanPathRequest request;
   *request.mutable_scene() = scene;
   request.mutable_start()->set_x(start_x);
   request.mutable_start()->set_y(1);
@@ -93,10 +93,10 @@ TEST(PlannerClient, UploadsASceneOnceForManyCalls) {
   FakePlanner server;
   PlannerClient client(server.target());
   for (int i = 0; i < 5; ++i) {
-    absl::StatusOr<v1::PlanResponse> response =
+    absl::StatusOr<v1::PlanPathResponse> response =
         client.PlanPath(Request(Square(10), 1 + i));
     ASSERT_TRUE(response.ok()) << response.status();
-    EXPECT_EQ(response->status(), v1::FOUND);
+    EXPECT_EQ(response->status(), v1::PLAN_STATUS_FOUND);
     EXPECT_EQ(response->path().start().x(), 1 + i);  // Start and goal went along.
     EXPECT_EQ(response->path().goal().y(), 9);
   }
@@ -134,9 +134,9 @@ TEST(PlannerClient, SendsInlineWhenAsked) {
 TEST(PlannerClient, SendsSceneIdRequestsAsTheyAre) {
   FakePlanner server;
   PlannerClient client(server.target());
-  v1::PlanRequest request = Request(Square(10), 1);
+  v1::PlanPathRequest request = Request(Square(10), 1);
   request.set_scene_id("id-unknown");
-  const absl::StatusOr<v1::PlanResponse> response = client.PlanPath(request);
+  const absl::StatusOr<v1::PlanPathResponse> response = client.PlanPath(request);
   EXPECT_EQ(response.status().code(), absl::StatusCode::kNotFound);
   EXPECT_TRUE(absl::StrContains(response.status().message(), "id-unknown"));
   EXPECT_EQ(server.counts().put_scene, 0);  // No scene to resend.
@@ -153,7 +153,7 @@ TEST(PlannerClient, UploadsAgainWhenTheServerForgot) {
   PlannerClient client(server.target());
   ASSERT_TRUE(client.PlanPath(Request(Square(10), 1)).ok());
   server.forget();  // Evicted, or a restarted replica.
-  const absl::StatusOr<v1::PlanResponse> response =
+  const absl::StatusOr<v1::PlanPathResponse> response =
       client.PlanPath(Request(Square(10), 2));
   ASSERT_TRUE(response.ok()) << response.status();
   EXPECT_EQ(response->path().start().x(), 2);
@@ -173,7 +173,7 @@ TEST(PlannerClient, UploadsAgainWhenTheServerForgot) {
   int responses = 0;
   EXPECT_TRUE(client
                   .PlanBatch(Square(10), queries, {},
-                             [&](const v1::PlanResponse&) { ++responses; })
+                             [&](const v1::PlanBatchResponse&) { ++responses; })
                   .ok());
   EXPECT_EQ(responses, 1);
   counts = server.counts();
@@ -202,7 +202,7 @@ TEST(PlannerClient, SendsTheSceneInlineWhenUploadsDoNotStick) {
   FakePlanner server;
   server.set_store_nothing(true);
   PlannerClient client(server.target());
-  const absl::StatusOr<v1::PlanResponse> response =
+  const absl::StatusOr<v1::PlanPathResponse> response =
       client.PlanPath(Request(Square(10), 1));
   ASSERT_TRUE(response.ok()) << response.status();
   const CallCounts counts = server.counts();
@@ -230,7 +230,7 @@ TEST(PlannerClient, ReportsABadSceneFromPutScene) {
       grpc::Status(grpc::StatusCode::INVALID_ARGUMENT,
                    "scene.workspace.points: has 2 points, fewer than 3"));
   PlannerClient client(server.target());
-  const absl::StatusOr<v1::PlanResponse> response =
+  const absl::StatusOr<v1::PlanPathResponse> response =
       client.PlanPath(Request(Square(10), 1));
   EXPECT_EQ(response.status().code(), absl::StatusCode::kInvalidArgument);
   EXPECT_EQ(response.status().message(),
@@ -248,7 +248,7 @@ TEST(PlannerClient, PassesCallErrorsThrough) {
     ClientOptions options;
     options.scenes_by_id = by_id;
     PlannerClient c(server.target(), options);
-    const absl::StatusOr<v1::PlanResponse> plan = c.PlanPath(Request(Square(10), 1));
+    const absl::StatusOr<v1::PlanPathResponse> plan = c.PlanPath(Request(Square(10), 1));
     EXPECT_EQ(plan.status().code(), absl::StatusCode::kInvalidArgument);
     EXPECT_EQ(plan.status().message(), "start: outside scene.workspace");
     EXPECT_EQ(c.ComputeCps(Request(Square(10), 1)).status().code(),
@@ -262,7 +262,7 @@ TEST(PlannerClient, UnreachableServerIsUnavailable) {
   auto server = std::make_unique<FakePlanner>();
   PlannerClient client(server->target());
   server.reset();  // Nothing listens there any more.
-  const absl::StatusOr<v1::PlanResponse> response =
+  const absl::StatusOr<v1::PlanPathResponse> response =
       client.PlanPath(Request(Square(10), 1));
   EXPECT_EQ(response.status().code(), absl::StatusCode::kUnavailable)
       << response.status();
@@ -287,7 +287,7 @@ TEST(PlannerClient, StreamCpsAssemblesTheChunksInOrder) {
   std::vector<uint32_t> firsts;
   std::vector<uint32_t> done;
   const absl::StatusOr<v1::CpsGrid> streamed =
-      client.StreamCps(Request(Square(10), 1), [&](const v1::CpsChunk& chunk) {
+      client.StreamCps(Request(Square(10), 1), [&](const v1::StreamCpsResponse& chunk) {
         firsts.push_back(chunk.first_slice());
         done.push_back(chunk.slices_done());
         EXPECT_EQ(chunk.theta_slices(), 10u);
@@ -308,8 +308,8 @@ TEST(PlannerClient, StreamCpsRefusesChunksOutOfOrder) {
   server.set_chunk_order({0, 2, 1});
   PlannerClient client(server.target());
   int chunks = 0;
-  const absl::StatusOr<v1::CpsGrid> grid =
-      client.StreamCps(Request(Square(10), 1), [&](const v1::CpsChunk&) { ++chunks; });
+  const absl::StatusOr<v1::CpsGrid> grid = client.StreamCps(
+      Request(Square(10), 1), [&](const v1::StreamCpsResponse&) { ++chunks; });
   EXPECT_EQ(grid.status().code(), absl::StatusCode::kInternal);
   EXPECT_TRUE(absl::StrContains(grid.status().message(), "from slice 4"))
       << grid.status();
@@ -338,11 +338,12 @@ TEST(PlannerClient, PlanBatchStreamsOneResponseAQueryInOrder) {
   }
   v1::PlanOptions options;
   options.set_theta_slices(16);
-  std::vector<v1::PlanResponse> responses;
-  ASSERT_TRUE(client
-                  .PlanBatch(Square(10), queries, options,
-                             [&](const v1::PlanResponse& r) { responses.push_back(r); })
-                  .ok());
+  std::vector<v1::PlanBatchResponse> responses;
+  ASSERT_TRUE(
+      client
+          .PlanBatch(Square(10), queries, options,
+                     [&](const v1::PlanBatchResponse& r) { responses.push_back(r); })
+          .ok());
   ASSERT_EQ(responses.size(), 5u);
   for (uint32_t i = 0; i < 5; ++i) {
     SCOPED_TRACE(i);

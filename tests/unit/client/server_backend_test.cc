@@ -43,7 +43,7 @@ v1::QuerySet Queries(const std::vector<double>& start_xs) {
 
 struct Line {
   size_t index;
-  absl::StatusOr<v1::PlanResponse> response;
+  absl::StatusOr<v1::PlanBatchResponse> response;
 };
 
 TEST(ServerBackend, ExplainsAnUnreachableServer) {
@@ -51,9 +51,9 @@ TEST(ServerBackend, ExplainsAnUnreachableServer) {
   const std::string target = server->target();
   server.reset();
   ServerBackend backend(target);
-  v1::PlanRequest request;
+  v1::PlanPathRequest request;
   *request.mutable_scene() = Square();
-  const absl::StatusOr<v1::PlanResponse> response = backend.Plan(request);
+  const absl::StatusOr<v1::PlanPathResponse> response = backend.Plan(request);
   EXPECT_EQ(response.status().code(), absl::StatusCode::kUnavailable);
   EXPECT_TRUE(absl::StartsWith(response.status().message(),
                                "cannot reach server at " + target + ": "))
@@ -62,7 +62,7 @@ TEST(ServerBackend, ExplainsAnUnreachableServer) {
   bool called = false;
   const absl::Status batch = backend.PlanBatch(
       Square(), Queries({1}), {},
-      [&](size_t, const absl::StatusOr<v1::PlanResponse>&) { called = true; });
+      [&](size_t, const absl::StatusOr<v1::PlanBatchResponse>&) { called = true; });
   EXPECT_EQ(batch.code(), absl::StatusCode::kUnavailable);
   EXPECT_TRUE(absl::StrContains(batch.message(), "cannot reach server at")) << batch;
   EXPECT_FALSE(called);
@@ -72,12 +72,13 @@ TEST(ServerBackend, BatchGivesEveryQueryItsAnswerOrItsError) {
   FakePlanner server;
   ServerBackend backend(server.target());
   std::vector<Line> lines;
-  ASSERT_TRUE(backend
-                  .PlanBatch(Square(), Queries({1, -1, 3}), {},
-                             [&](size_t i, const absl::StatusOr<v1::PlanResponse>& r) {
-                               lines.push_back({i, r});
-                             })
-                  .ok());
+  ASSERT_TRUE(
+      backend
+          .PlanBatch(Square(), Queries({1, -1, 3}), {},
+                     [&](size_t i, const absl::StatusOr<v1::PlanBatchResponse>& r) {
+                       lines.push_back({i, r});
+                     })
+          .ok());
   ASSERT_EQ(lines.size(), 3u);
   for (size_t i = 0; i < 3; ++i) EXPECT_EQ(lines[i].index, i);
   ASSERT_TRUE(lines[0].response.ok());
@@ -94,12 +95,13 @@ TEST(ServerBackend, BatchReportsAnswersOutOfOrderOnTheirLines) {
   server.set_batch_indices({0, 2});  // queries[1] is skipped.
   ServerBackend backend(server.target());
   std::vector<Line> lines;
-  ASSERT_TRUE(backend
-                  .PlanBatch(Square(), Queries({1, 2, 3}), {},
-                             [&](size_t i, const absl::StatusOr<v1::PlanResponse>& r) {
-                               lines.push_back({i, r});
-                             })
-                  .ok());
+  ASSERT_TRUE(
+      backend
+          .PlanBatch(Square(), Queries({1, 2, 3}), {},
+                     [&](size_t i, const absl::StatusOr<v1::PlanBatchResponse>& r) {
+                       lines.push_back({i, r});
+                     })
+          .ok());
   ASSERT_EQ(lines.size(), 3u);
   EXPECT_TRUE(lines[0].response.ok());
   EXPECT_EQ(lines[1].index, 1u);
@@ -119,7 +121,7 @@ TEST(ServerBackend, BatchFailsWholeBeforeAnyAnswer) {
   bool called = false;
   const absl::Status batch = backend.PlanBatch(
       Square(), Queries({1}), {},
-      [&](size_t, const absl::StatusOr<v1::PlanResponse>&) { called = true; });
+      [&](size_t, const absl::StatusOr<v1::PlanBatchResponse>&) { called = true; });
   EXPECT_EQ(batch.code(), absl::StatusCode::kInvalidArgument);
   EXPECT_EQ(batch.message(), "scene.workspace.points: has 2 points, fewer than 3");
   EXPECT_FALSE(called);
@@ -132,7 +134,7 @@ TEST(ServerBackend, ComputeCpsReportsProgress) {
   for (int k = 0; k < 5; ++k) grid.add_slices()->set_theta(k);
   server.set_grid(grid, {2, 3, 0});
   ServerBackend backend(server.target());
-  v1::PlanRequest request;
+  v1::PlanPathRequest request;
   *request.mutable_scene() = Square();
   std::vector<std::pair<uint32_t, uint32_t>> progress;
   const absl::StatusOr<v1::CpsGrid> streamed = backend.ComputeCps(

@@ -28,19 +28,20 @@ struct Attempt {
 
 // PlanPath and PlanPath3 answer UNAVAILABLE to the first `failures` attempts,
 // then OK, and remember every attempt.
-class FlakyPlanner final : public v1::Planner::Service {
+class FlakyPlanner final : public v1::PlannerService::Service {
  public:
   explicit FlakyPlanner(int failures) : failures_(failures) {}
 
-  grpc::Status PlanPath(grpc::ServerContext* context, const v1::PlanRequest* /*request*/,
-                        v1::PlanResponse* response) override {
-    response->set_status(v1::FOUND);
+  grpc::Status PlanPath(grpc::ServerContext* context,
+                        const v1::PlanPathRequest* /*request*/,
+                        v1::PlanPathResponse* response) override {
+    response->set_status(v1::PLAN_STATUS_FOUND);
     return Answer(context);
   }
   grpc::Status PlanPath3(grpc::ServerContext* context,
-                         const v1::PlanRequest3* /*request*/,
-                         v1::PlanResponse3* response) override {
-    response->set_status(v1::FOUND);
+                         const v1::PlanPath3Request* /*request*/,
+                         v1::PlanPath3Response* response) override {
+    response->set_status(v1::PLAN_STATUS_FOUND);
     return Answer(context);
   }
 
@@ -88,12 +89,12 @@ class ServerOptionsTest : public testing::TestWithParam<bool> {
   absl::Status Plan(const ClientOptions& options) {
     if (!GetParam()) {
       ServerBackend backend(target_, options);
-      v1::PlanRequest request;
+      v1::PlanPathRequest request;
       request.set_scene_id("sha256:" + std::string(64, '0'));  // Sent as it is.
       return backend.Plan(request).status();
     }
     std::unique_ptr<Planner3Backend> backend = MakeServer3Backend(target_, options);
-    return backend->Plan(v1::PlanRequest3()).status();
+    return backend->Plan(v1::PlanPath3Request()).status();
   }
 
   FlakyPlanner planner_{2};

@@ -21,8 +21,8 @@ v1::Point3 P(double x, double y, double z) {
   return p;
 }
 
-v1::PlanRequest3 Request() {
-  v1::PlanRequest3 r;
+v1::PlanPath3Request Request() {
+  v1::PlanPath3Request r;
   *r.mutable_scene()->mutable_workspace()->mutable_min() = P(0, 0, 0);
   *r.mutable_scene()->mutable_workspace()->mutable_max() = P(10, 10, 10);
   v1::Mesh3* m = r.mutable_scene()->add_meshes();
@@ -34,7 +34,7 @@ v1::PlanRequest3 Request() {
 }
 
 // The message of converting `r`, which must fail with `code`.
-std::string Error(const v1::PlanRequest3& r,
+std::string Error(const v1::PlanPath3Request& r,
                   absl::StatusCode code = absl::StatusCode::kInvalidArgument) {
   absl::StatusOr<PlanQuery3> q = PlanQuery3FromProto(r);
   EXPECT_FALSE(q.ok());
@@ -52,7 +52,7 @@ TEST(Convert3, AGoodRequestConvertsWithDefaults) {
 }
 
 TEST(Convert3, BadFieldsAreNamed) {
-  v1::PlanRequest3 r = Request();
+  v1::PlanPath3Request r = Request();
   r.mutable_scene()->mutable_meshes(0)->set_triangles(2, 7);
   EXPECT_TRUE(absl::StartsWith(Error(r), "scene.meshes[0].triangles[2]: vertex index 7"));
 
@@ -85,7 +85,7 @@ TEST(Convert3, BadFieldsAreNamed) {
 
   r = Request();
   r.mutable_options()->set_phi_slices(3600);
-  r.mutable_options()->set_theta_slices(3600);
+  r.mutable_options()->mutable_plan()->set_theta_slices(3600);
   EXPECT_TRUE(absl::StartsWith(Error(r, absl::StatusCode::kResourceExhausted),
                                "options.phi_slices"));
 
@@ -100,9 +100,10 @@ TEST(Convert3, BadFieldsAreNamed) {
       << Error(r);
 
   r = Request();
-  r.mutable_options()->set_objective(v1::FIRST_FOUND);
+  r.mutable_options()->mutable_plan()->set_objective(v1::OBJECTIVE_FIRST_FOUND);
   EXPECT_EQ(Error(r),
-            "options.objective: FIRST_FOUND is for 2D requests only (use SHORTEST)");
+            "options.plan.objective: OBJECTIVE_FIRST_FOUND is for 2D requests only (use "
+            "OBJECTIVE_SHORTEST)");
 
   r = Request();
   r.clear_goal();
@@ -132,8 +133,8 @@ TEST(Convert3, ResultsConvertBack) {
   absl::StatusOr<Plan3Result> r =
       Plan3(*q->scene, q->start, q->goal, q->options.plan, nullptr);
   ASSERT_TRUE(r.ok());
-  const v1::PlanResponse3 out = ToProto(*r, q->options);
-  EXPECT_EQ(out.status(), v1::FOUND);
+  const v1::PlanPath3Response out = ToProto(*r, q->options);
+  EXPECT_EQ(out.status(), v1::PLAN_STATUS_FOUND);
   EXPECT_EQ(out.path().control().x(), r->path->control.x);
   EXPECT_EQ(out.cps().planes_size(), 4);
   EXPECT_EQ(out.cps().planes(0).grid().slices_size(), 360);

@@ -34,8 +34,8 @@ void SetPoints(google::protobuf::RepeatedPtrField<v1::Point2>* points,
 
 // A 10 x 10 square workspace, a box obstacle [4, 6]^2, a wall from (2, 8) to
 // (8, 8); start (1, 1), goal (9, 1): the straight segment is clear.
-v1::PlanRequest BaseRequest() {
-  v1::PlanRequest r;
+v1::PlanPathRequest BaseRequest() {
+  v1::PlanPathRequest r;
   v1::Scene* scene = r.mutable_scene();
   SetPoints(scene->mutable_workspace()->mutable_points(),
             {{0, 0}, {10, 0}, {10, 10}, {0, 10}});
@@ -46,19 +46,19 @@ v1::PlanRequest BaseRequest() {
   return r;
 }
 
-v1::Point2* WorkspacePoint(v1::PlanRequest* r, int i) {
+v1::Point2* WorkspacePoint(v1::PlanPathRequest* r, int i) {
   return r->mutable_scene()->mutable_workspace()->mutable_points(i);
 }
-v1::Point2* ObstaclePoint(v1::PlanRequest* r, int i) {
+v1::Point2* ObstaclePoint(v1::PlanPathRequest* r, int i) {
   return r->mutable_scene()->mutable_obstacles(0)->mutable_points(i);
 }
-v1::Point2* WallPoint(v1::PlanRequest* r, int i) {
+v1::Point2* WallPoint(v1::PlanPathRequest* r, int i) {
   return r->mutable_scene()->mutable_walls(0)->mutable_points(i);
 }
 
 struct BadCase {
   std::string name;
-  std::function<void(v1::PlanRequest*)> mutate;
+  std::function<void(v1::PlanPathRequest*)> mutate;
   absl::StatusCode code;
   std::string prefix;  // The message must start with this (the field path).
   SceneLimits limits = SceneLimits();
@@ -303,7 +303,7 @@ std::vector<BadCase> BadCases() {
 TEST(PlanQueryFromProto, RejectsBadRequestsNamingTheField) {
   for (const BadCase& c : BadCases()) {
     SCOPED_TRACE(c.name);
-    v1::PlanRequest request = BaseRequest();
+    v1::PlanPathRequest request = BaseRequest();
     c.mutate(&request);
     const absl::StatusOr<PlanQuery> query = PlanQueryFromProto(request, c.limits);
     ASSERT_FALSE(query.ok());
@@ -314,8 +314,8 @@ TEST(PlanQueryFromProto, RejectsBadRequestsNamingTheField) {
 }
 
 TEST(PlanQueryFromProto, ConvertsAValidRequest) {
-  v1::PlanRequest request = BaseRequest();
-  request.mutable_options()->set_objective(v1::SAFEST);
+  v1::PlanPathRequest request = BaseRequest();
+  request.mutable_options()->set_objective(v1::OBJECTIVE_SAFEST);
   request.mutable_options()->set_robot_radius(0.25);
   request.mutable_options()->set_path_samples(16);
   request.mutable_options()->set_include_cps(true);
@@ -339,20 +339,28 @@ TEST(PlanQueryFromProto, ConvertsAValidRequest) {
 }
 
 TEST(PlanQueryFromProto, KeepsExplicitThetaSlices) {
-  v1::PlanRequest request = BaseRequest();
+  v1::PlanPathRequest request = BaseRequest();
   request.mutable_options()->set_theta_slices(kMinThetaSlices);
   const absl::StatusOr<PlanQuery> query = PlanQueryFromProto(request);
   ASSERT_TRUE(query.ok()) << query.status();
   EXPECT_EQ(query->options.plan.theta_slices, kMinThetaSlices);
 }
 
+TEST(ObjectiveFromProto, UnspecifiedIsShortest) {
+  const absl::StatusOr<Objective> converted =
+      ObjectiveFromProto(v1::OBJECTIVE_UNSPECIFIED);
+  ASSERT_TRUE(converted.ok()) << converted.status();
+  EXPECT_EQ(*converted, Objective::kShortest);
+  EXPECT_EQ(ToProto(Objective::kShortest), v1::OBJECTIVE_SHORTEST);
+}
+
 TEST(ObjectiveFromProto, MapsEveryValueBothWays) {
   const std::vector<std::pair<v1::Objective, Objective>> pairs = {
-      {v1::SHORTEST, Objective::kShortest},
-      {v1::SAFEST, Objective::kSafest},
-      {v1::CPS_CENTER, Objective::kCpsCenter},
-      {v1::WIDEST_RANGE, Objective::kWidestRange},
-      {v1::FIRST_FOUND, Objective::kFirstFound}};
+      {v1::OBJECTIVE_SHORTEST, Objective::kShortest},
+      {v1::OBJECTIVE_SAFEST, Objective::kSafest},
+      {v1::OBJECTIVE_CPS_CENTER, Objective::kCpsCenter},
+      {v1::OBJECTIVE_WIDEST_RANGE, Objective::kWidestRange},
+      {v1::OBJECTIVE_FIRST_FOUND, Objective::kFirstFound}};
   for (const auto& [proto, core] : pairs) {
     SCOPED_TRACE(v1::Objective_Name(proto));
     const absl::StatusOr<Objective> converted = ObjectiveFromProto(proto);
@@ -363,7 +371,7 @@ TEST(ObjectiveFromProto, MapsEveryValueBothWays) {
 }
 
 TEST(PlanQueryFromProto, ReportsASceneIdForTheCallerToLookUp) {
-  v1::PlanRequest request = BaseRequest();
+  v1::PlanPathRequest request = BaseRequest();
   request.set_scene_id("sha256:abc");
   const absl::StatusOr<PlanQuery> query = PlanQueryFromProto(request);
   ASSERT_TRUE(query.ok()) << query.status();
@@ -373,7 +381,7 @@ TEST(PlanQueryFromProto, ReportsASceneIdForTheCallerToLookUp) {
 }
 
 TEST(InlinePlanQueryFromProto, RefusesASceneId) {
-  v1::PlanRequest request = BaseRequest();
+  v1::PlanPathRequest request = BaseRequest();
   request.set_scene_id("sha256:abc");
   const absl::StatusOr<PlanQuery> query = InlinePlanQueryFromProto(request);
   ASSERT_FALSE(query.ok());
@@ -391,7 +399,7 @@ TEST(AttachScene, ValidatesTheEndpointsAgainstTheStoredScene) {
   ASSERT_TRUE(scene.ok()) << scene.status();
   auto stored = std::make_shared<const Scene>(*scene);
 
-  v1::PlanRequest request = BaseRequest();
+  v1::PlanPathRequest request = BaseRequest();
   request.set_scene_id("id");
   *request.mutable_start() = P(5, 5);
   absl::StatusOr<PlanQuery> query = PlanQueryFromProto(request);
@@ -461,6 +469,8 @@ TEST(SceneFromProto, RoundTripsThroughToProto) {
 TEST(OptionsFromProto, HeadingsCurvatureAndChainsRoundTrip) {
   v1::PlanOptions original;
   original.set_theta_slices(360);
+  // Unset (OBJECTIVE_UNSPECIFIED) reads as shortest and writes back named.
+  original.set_objective(v1::OBJECTIVE_SHORTEST);
   original.set_start_heading(-0.5);
   original.set_goal_heading(2.0);
   original.set_max_curvature(0.25);
@@ -496,8 +506,8 @@ TEST(ToProto, FoundChainCarriesTheSegments) {
   path.segments = {{{1, 1}, {2, 2}, {3, 2}}, {{3, 2}, {4, 2}, {5, 1}}};
   result.path = path;
   result.stats.route_lower_bound = 4.25;
-  const v1::PlanResponse out = ToProto(result, RequestOptions());
-  EXPECT_EQ(out.status(), v1::FOUND_CHAIN);
+  const v1::PlanPathResponse out = ToProto(result, RequestOptions());
+  EXPECT_EQ(out.status(), v1::PLAN_STATUS_FOUND_CHAIN);
   ASSERT_EQ(out.path().segments_size(), 2);
   EXPECT_EQ(out.path().segments(1).control().x(), 4.0);
   EXPECT_EQ(out.path().segments(1).goal().y(), 1.0);
@@ -508,7 +518,7 @@ TEST(ToProto, FoundChainCarriesTheSegments) {
 TEST(OptionsFromProto, RoundTripsThroughToProto) {
   v1::PlanOptions original;
   original.set_theta_slices(720);
-  original.set_objective(v1::CPS_CENTER);
+  original.set_objective(v1::OBJECTIVE_CPS_CENTER);
   original.set_robot_radius(0.5);
   original.set_include_cps(true);
   original.set_path_samples(10);
@@ -522,7 +532,7 @@ TEST(OptionsFromProto, RoundTripsThroughToProto) {
 TEST(OptionsFromProto, IncludeCpsAsksFirstFoundForTheFullCps) {
   v1::PlanOptions options;
   options.set_theta_slices(360);
-  options.set_objective(v1::FIRST_FOUND);
+  options.set_objective(v1::OBJECTIVE_FIRST_FOUND);
   absl::StatusOr<RequestOptions> converted = OptionsFromProto(options);
   ASSERT_TRUE(converted.ok()) << converted.status();
   EXPECT_EQ(converted->plan.objective, Objective::kFirstFound);
@@ -537,15 +547,16 @@ TEST(OptionsFromProto, IncludeCpsAsksFirstFoundForTheFullCps) {
 
 TEST(ObjectiveFromProto, UnknownValueListsFirstFound) {
   const absl::StatusOr<Objective> converted =
-      ObjectiveFromProto(static_cast<v1::Objective>(5));
+      ObjectiveFromProto(static_cast<v1::Objective>(6));
   ASSERT_FALSE(converted.ok());
   EXPECT_EQ(converted.status().message(),
-            "options.objective: unknown value 5 (expected SHORTEST, SAFEST, CPS_CENTER, "
-            "WIDEST_RANGE or FIRST_FOUND)");
+            "options.objective: unknown value 6 (expected OBJECTIVE_SHORTEST, "
+            "OBJECTIVE_SAFEST, OBJECTIVE_CPS_CENTER, OBJECTIVE_WIDEST_RANGE or "
+            "OBJECTIVE_FIRST_FOUND)");
 }
 
 // Plans the base request with `request_options`, in core.
-PlanResult PlanBase(const v1::PlanRequest& request, PlanQuery* query_out) {
+PlanResult PlanBase(const v1::PlanPathRequest& request, PlanQuery* query_out) {
   absl::StatusOr<PlanQuery> query = PlanQueryFromProto(request);
   EXPECT_TRUE(query.ok()) << query.status();
   ThreadPool pool(2);
@@ -562,7 +573,7 @@ void ExpectPoint(const v1::Point2& p, Point2 q) {
 }
 
 TEST(ToProto, PlanResponseKeepsTheNumbers) {
-  v1::PlanRequest request = BaseRequest();
+  v1::PlanPathRequest request = BaseRequest();
   *request.mutable_start() = P(1, 5);
   *request.mutable_goal() = P(9, 5);  // Through the obstacle: the path must bend.
   request.mutable_options()->set_include_cps(true);
@@ -574,8 +585,8 @@ TEST(ToProto, PlanResponseKeepsTheNumbers) {
   ASSERT_EQ(result.status, PlanStatus::kFound);
   ASSERT_TRUE(result.path.has_value());
 
-  const v1::PlanResponse response = ToProto(result, query.options);
-  EXPECT_EQ(response.status(), v1::FOUND);
+  const v1::PlanPathResponse response = ToProto(result, query.options);
+  EXPECT_EQ(response.status(), v1::PLAN_STATUS_FOUND);
   const PlannedPath& path = *result.path;
   ASSERT_TRUE(response.has_path());
   ExpectPoint(response.path().start(), path.start);
@@ -639,15 +650,15 @@ TEST(ToProto, PlanResponseKeepsTheNumbers) {
 TEST(ToProto, PlanResponseOmitsTheCpsUnlessAsked) {
   PlanQuery query;
   const PlanResult result = PlanBase(BaseRequest(), &query);
-  const v1::PlanResponse response = ToProto(result, query.options);
+  const v1::PlanPathResponse response = ToProto(result, query.options);
   EXPECT_FALSE(response.has_cps());
   EXPECT_TRUE(response.has_stats());
-  EXPECT_EQ(response.status(), v1::FOUND);
+  EXPECT_EQ(response.status(), v1::PLAN_STATUS_FOUND);
 }
 
 TEST(ToProto, CpsGridHasNoRasterByDefault) {
   PlanQuery query;
-  v1::PlanRequest request = BaseRequest();
+  v1::PlanPathRequest request = BaseRequest();
   request.mutable_options()->set_include_cps(true);  // SHORTEST maps every slice.
   const PlanResult result = PlanBase(request, &query);
   const v1::CpsGrid grid = ToProto(result.cps);
@@ -657,28 +668,28 @@ TEST(ToProto, CpsGridHasNoRasterByDefault) {
 }
 
 TEST(ToProto, NoParabolicPathHasNoPath) {
-  v1::PlanRequest request = BaseRequest();
+  v1::PlanPathRequest request = BaseRequest();
   // A wall across the whole workspace between start and goal.
   SetPoints(request.mutable_scene()->add_walls()->mutable_points(), {{3, 0}, {3, 10}});
   PlanQuery query;
   const PlanResult result = PlanBase(request, &query);
   ASSERT_EQ(result.status, PlanStatus::kNoParabolicPath);
-  const v1::PlanResponse response = ToProto(result, query.options);
-  EXPECT_EQ(response.status(), v1::NO_PARABOLIC_PATH);
+  const v1::PlanPathResponse response = ToProto(result, query.options);
+  EXPECT_EQ(response.status(), v1::PLAN_STATUS_NO_PARABOLIC_PATH);
   EXPECT_FALSE(response.has_path());
   EXPECT_EQ(response.stats().clear_fraction(), 0.0);
 }
 
 TEST(ToProto, FirstFoundCarriesSlicesMappedAndTheCpsOnlyWhenAsked) {
-  v1::PlanRequest request = BaseRequest();
+  v1::PlanPathRequest request = BaseRequest();
   *request.mutable_start() = P(1, 5);
   *request.mutable_goal() = P(9, 5);  // Through the obstacle: the path must bend.
-  request.mutable_options()->set_objective(v1::FIRST_FOUND);
+  request.mutable_options()->set_objective(v1::OBJECTIVE_FIRST_FOUND);
   PlanQuery query;
   const PlanResult early = PlanBase(request, &query);
   ASSERT_EQ(early.status, PlanStatus::kFound);
-  v1::PlanResponse response = ToProto(early, query.options);
-  EXPECT_EQ(response.status(), v1::FOUND);
+  v1::PlanPathResponse response = ToProto(early, query.options);
+  EXPECT_EQ(response.status(), v1::PLAN_STATUS_FOUND);
   EXPECT_FALSE(response.has_cps());
   EXPECT_GT(response.stats().slices_mapped(), 0u);
   EXPECT_LT(response.stats().slices_mapped(), 360u);

@@ -1,12 +1,17 @@
 #include "proto/json.h"
 
+#include <cmath>
 #include <fstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "absl/strings/match.h"
+#include "absl/strings/str_cat.h"
 #include "google/protobuf/util/message_differencer.h"
 #include "gtest/gtest.h"
 #include "parapath/v1/plan.pb.h"
+#include "parapath/v1/plan3.pb.h"
 #include "parapath/v1/queries.pb.h"
 
 namespace parapath {
@@ -19,11 +24,11 @@ std::string WriteTemp(const std::string& name, const std::string& text) {
 }
 
 TEST(ParseJson, AcceptsProtoAndJsonFieldNames) {
-  v1::PlanRequest a;
+  v1::PlanPathRequest a;
   ASSERT_TRUE(
       ParseJson(R"({"options": {"theta_slices": 90, "include_cps": true}})", "a", &a)
           .ok());
-  v1::PlanRequest b;
+  v1::PlanPathRequest b;
   ASSERT_TRUE(
       ParseJson(R"({"options": {"thetaSlices": 90, "includeCps": true}})", "b", &b).ok());
   EXPECT_EQ(a.options().theta_slices(), 90u);
@@ -32,14 +37,135 @@ TEST(ParseJson, AcceptsProtoAndJsonFieldNames) {
 }
 
 TEST(ParseJson, ReadsEnumNamesAndNonFiniteNumbers) {
-  v1::PlanRequest r;
+  v1::PlanPathRequest r;
   ASSERT_TRUE(ParseJson(R"({"start": {"x": "NaN", "y": "-Infinity"},
                              "options": {"objective": "CPS_CENTER"}})",
                         "r", &r)
                   .ok());
-  EXPECT_EQ(r.options().objective(), v1::CPS_CENTER);
+  EXPECT_EQ(r.options().objective(), v1::OBJECTIVE_CPS_CENTER);
   EXPECT_TRUE(std::isnan(r.start().x()));
   EXPECT_TRUE(std::isinf(r.start().y()));
+}
+
+// Files of v1's first draft (the shared scenes and queries, examples written
+// before the rename) name enum values without their type's prefix.
+TEST(ParseJson, ReadsTheDraftsEnumNamesAsTheCurrentOnes) {
+  const std::string old_style = R"({
+    "scene": {"workspace": {"points": [{"x": 0, "y": 0}, {"x": 10, "y": 0},
+                                       {"x": 10, "y": 10}]}},
+    "start": {"x": 1, "y": 1}, "goal": {"x": 8, "y": 2},
+    "options": {"theta_slices": 90, "objective": "SAFEST", "robotRadius": 0.5}})";
+  const std::string new_style = R"({
+    "scene": {"workspace": {"points": [{"x": 0, "y": 0}, {"x": 10, "y": 0},
+                                       {"x": 10, "y": 10}]}},
+    "start": {"x": 1, "y": 1}, "goal": {"x": 8, "y": 2},
+    "options": {"theta_slices": 90, "objective": "OBJECTIVE_SAFEST",
+                "robot_radius": 0.5}})";
+  v1::PlanPathRequest from_old;
+  ASSERT_TRUE(ParseJson(old_style, "old.json", &from_old).ok());
+  v1::PlanPathRequest from_new;
+  ASSERT_TRUE(ParseJson(new_style, "new.json", &from_new).ok());
+  EXPECT_EQ(from_old.options().objective(), v1::OBJECTIVE_SAFEST);
+  EXPECT_EQ(from_old.options().robot_radius(), 0.5);
+  EXPECT_TRUE(google::protobuf::util::MessageDifferencer::Equals(from_old, from_new))
+      << from_old.DebugString() << "\nvs\n"
+      << from_new.DebugString();
+
+  // Every old name, in a response too (status) and in a repeated message.
+  for (const auto& [old_name, value] : std::vector<std::pair<std::string, v1::Objective>>{
+           {"SHORTEST", v1::OBJECTIVE_SHORTEST},
+           {"SAFEST", v1::OBJECTIVE_SAFEST},
+           {"CPS_CENTER", v1::OBJECTIVE_CPS_CENTER},
+           {"WIDEST_RANGE", v1::OBJECTIVE_WIDEST_RANGE},
+           {"FIRST_FOUND", v1::OBJECTIVE_FIRST_FOUND}}) {
+    SCOPED_TRACE(old_name);
+    v1::PlanOptions options;
+    ASSERT_TRUE(
+        ParseJson(absl::StrCat(R"({"objective": ")", old_name, R"("})"), "o", &options)
+            .ok());
+    EXPECT_EQ(options.objective(), value);
+  }
+  for (const auto& [old_name, value] :
+       std::vector<std::pair<std::string, v1::PlanStatus>>{
+           {"FOUND", v1::PLAN_STATUS_FOUND},
+           {"NO_PARABOLIC_PATH", v1::PLAN_STATUS_NO_PARABOLIC_PATH},
+           {"FOUND_CHAIN", v1::PLAN_STATUS_FOUND_CHAIN}}) {
+    SCOPED_TRACE(old_name);
+    v1::PlanBatchResponse response;
+    ASSERT_TRUE(ParseJson(absl::StrCat(R"({"status": ")", old_name,
+                                       R"(", "index": 3, "path": {"length": 2.5}})"),
+                          "r", &response)
+                    .ok());
+    EXPECT_EQ(response.status(), value);
+    EXPECT_EQ(response.index(), 3u);
+    EXPECT_EQ(response.path().length(), 2.5);
+  }
+  // A name that is neither is still refused, naming the source.
+  v1::PlanOptions options;
+  const absl::Status s =
+      ParseJson(R"({"objective": "OBJECTIVE_FASTEST"})", "f.json", &options);
+  EXPECT_EQ(s.code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_TRUE(absl::StartsWith(s.message(), "f.json: ")) << s;
+}
+
+// The draft's PlanOptions3 had PlanOptions' fields flat; they now live in
+// PlanOptions3.plan.
+TEST(ParseJson, ReadsTheDraftsFlat3dOptionsIntoPlan) {
+  const std::string old_style = R"({
+    "start": {"x": 1, "y": 5, "z": 5}, "goal": {"x": 9, "y": 5, "z": 5},
+    "options": {"theta_slices": 90, "phiSlices": 8, "objective": "SAFEST",
+                "robot_radius": 0.25, "includeCps": true, "path_samples": 4,
+                "reference_normal": {"x": 0, "y": 1, "z": 0}}})";
+  const std::string new_style = R"({
+    "start": {"x": 1, "y": 5, "z": 5}, "goal": {"x": 9, "y": 5, "z": 5},
+    "options": {"plan": {"theta_slices": 90, "objective": "OBJECTIVE_SAFEST",
+                         "robot_radius": 0.25, "include_cps": true, "path_samples": 4},
+                "phi_slices": 8, "reference_normal": {"x": 0, "y": 1, "z": 0}}})";
+  v1::PlanPath3Request from_old;
+  ASSERT_TRUE(ParseJson(old_style, "old3.json", &from_old).ok());
+  v1::PlanPath3Request from_new;
+  ASSERT_TRUE(ParseJson(new_style, "new3.json", &from_new).ok());
+  EXPECT_EQ(from_old.options().plan().theta_slices(), 90u);
+  EXPECT_EQ(from_old.options().plan().objective(), v1::OBJECTIVE_SAFEST);
+  EXPECT_EQ(from_old.options().phi_slices(), 8u);
+  EXPECT_TRUE(google::protobuf::util::MessageDifferencer::Equals(from_old, from_new))
+      << from_old.DebugString() << "\nvs\n"
+      << from_new.DebugString();
+
+  // A key that is a field of neither PlanOptions3 nor PlanOptions is refused.
+  v1::PlanOptions3 options;
+  EXPECT_EQ(ParseJson(R"({"theta_slice": 90})", "typo.json", &options).code(),
+            absl::StatusCode::kInvalidArgument);
+}
+
+// Written JSON uses the current names, and reads back to the same message.
+TEST(ToJson, WritesTheCurrentEnumNamesThatReadBack) {
+  v1::PlanBatchResponse r;
+  r.set_status(v1::PLAN_STATUS_NO_PARABOLIC_PATH);
+  r.set_index(7);
+  r.mutable_error()->set_code(3);
+  r.mutable_error()->set_message("queries[7].start: inside scene.obstacles[0]");
+  const absl::StatusOr<std::string> json = ToJson(r, JsonStyle::kCompact);
+  ASSERT_TRUE(json.ok());
+  EXPECT_TRUE(absl::StrContains(*json, R"("status":"PLAN_STATUS_NO_PARABOLIC_PATH")"))
+      << *json;
+  EXPECT_TRUE(absl::StrContains(*json, R"("code":3)")) << *json;
+  v1::PlanBatchResponse back;
+  ASSERT_TRUE(ParseJson(*json, "line", &back).ok());
+  EXPECT_TRUE(google::protobuf::util::MessageDifferencer::Equals(r, back));
+}
+
+TEST(FindEnumValue, TakesTheNameWithOrWithoutThePrefix) {
+  const google::protobuf::EnumDescriptor& objective = *v1::Objective_descriptor();
+  ASSERT_NE(FindEnumValue(objective, "WIDEST_RANGE"), nullptr);
+  EXPECT_EQ(FindEnumValue(objective, "WIDEST_RANGE")->number(),
+            v1::OBJECTIVE_WIDEST_RANGE);
+  EXPECT_EQ(FindEnumValue(objective, "OBJECTIVE_WIDEST_RANGE")->number(),
+            v1::OBJECTIVE_WIDEST_RANGE);
+  EXPECT_EQ(FindEnumValue(*v1::PlanStatus_descriptor(), "FOUND_CHAIN")->number(),
+            v1::PLAN_STATUS_FOUND_CHAIN);
+  EXPECT_EQ(FindEnumValue(objective, "FASTEST"), nullptr);
+  EXPECT_EQ(FindEnumValue(objective, "PLAN_STATUS_FOUND"), nullptr);
 }
 
 TEST(ParseJson, NamesTheSourceOfEveryError) {
@@ -59,7 +185,7 @@ TEST(ParseJson, NamesTheSourceOfEveryError) {
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.name);
-    v1::PlanRequest r;
+    v1::PlanPathRequest r;
     const absl::Status s = ParseJson(c.json, "dir/request.json", &r);
     EXPECT_EQ(s.code(), absl::StatusCode::kInvalidArgument) << s;
     EXPECT_TRUE(absl::StartsWith(s.message(), "dir/request.json: ")) << s.message();
@@ -117,14 +243,14 @@ TEST(ReadJsonFile, RefusesAFileOverTheLimit) {
 }
 
 TEST(ToJson, WritesProtoNamesAndDefaults) {
-  v1::PlanResponse r;
-  r.set_status(v1::FOUND);
+  v1::PlanPathResponse r;
+  r.set_status(v1::PLAN_STATUS_FOUND);
   r.mutable_stats()->set_theta_slices(360);
   const absl::StatusOr<std::string> json = ToJson(r, JsonStyle::kCompact);
   ASSERT_TRUE(json.ok());
   EXPECT_TRUE(absl::StrContains(*json, R"("theta_slices":360)")) << *json;
   EXPECT_TRUE(absl::StrContains(*json, R"("candidates_checked":0)")) << *json;
-  EXPECT_TRUE(absl::StrContains(*json, R"("status":"FOUND")")) << *json;
+  EXPECT_TRUE(absl::StrContains(*json, R"("status":"PLAN_STATUS_FOUND")")) << *json;
   EXPECT_FALSE(absl::StrContains(*json, "\n"));
   EXPECT_FALSE(absl::StrContains(*json, R"("path")"))
       << *json;  // Unset messages stay out.
@@ -136,30 +262,30 @@ TEST(ToJson, WritesProtoNamesAndDefaults) {
 }
 
 TEST(ToJson, RoundTripsDoublesExactly) {
-  v1::PlanResponse r;
-  r.set_status(v1::FOUND);
+  v1::PlanPathResponse r;
+  r.set_status(v1::PLAN_STATUS_FOUND);
   r.mutable_path()->set_theta(0.1 + 0.2);
   r.mutable_path()->set_length(1.0 / 3.0);
   r.mutable_path()->mutable_control()->set_x(-1e-300);
   for (JsonStyle style : {JsonStyle::kCompact, JsonStyle::kPretty}) {
     const absl::StatusOr<std::string> json = ToJson(r, style);
     ASSERT_TRUE(json.ok());
-    v1::PlanResponse back;
+    v1::PlanPathResponse back;
     ASSERT_TRUE(ParseJson(*json, "json", &back).ok());
     EXPECT_TRUE(google::protobuf::util::MessageDifferencer::Equals(r, back)) << *json;
   }
 }
 
 TEST(ToJson, LeavesTheUnsetSceneSourceOut) {
-  v1::PlanRequest r;
+  v1::PlanPathRequest r;
   r.set_scene_id("abc");
   const absl::StatusOr<std::string> json = ToJson(r, JsonStyle::kCompact);
   ASSERT_TRUE(json.ok());
   EXPECT_TRUE(absl::StrContains(*json, R"("scene_id":"abc")")) << *json;
   EXPECT_FALSE(absl::StrContains(*json, R"("scene":)")) << *json;
-  v1::PlanRequest back;
+  v1::PlanPathRequest back;
   ASSERT_TRUE(ParseJson(*json, "json", &back).ok()) << *json;
-  EXPECT_EQ(back.scene_source_case(), v1::PlanRequest::kSceneId);
+  EXPECT_EQ(back.scene_source_case(), v1::PlanPathRequest::kSceneId);
 }
 
 }  // namespace

@@ -32,7 +32,7 @@ constexpr double kYaw = 0.5;
 // 6 x 4 cells of 0.25 from (1, 2) rotated by kYaw: row 0 free except an
 // occupied cell at col 1; row 1 unknown at col 4; row 3 (the top) all
 // occupied; one cell of occupancy 50 at (2, 2).
-MapDrawing Drawing(const v1::PlanResponse* response) {
+MapDrawing Drawing(const v1::PlanPathResponse* response) {
   MapDrawing d;
   v1::OccupancyGrid& g = d.grid;
   g.set_width(6);
@@ -92,8 +92,8 @@ std::vector<double> MatrixOf(const std::string& transform) {
 }
 
 TEST(MapRender, CellsArePlacedAndShadedAsTheGridSays) {
-  v1::PlanResponse response;
-  response.set_status(v1::FOUND);
+  v1::PlanPathResponse response;
+  response.set_status(v1::PLAN_STATUS_FOUND);
   v1::Path* path = response.mutable_path();
   path->mutable_start()->set_x(1.2);
   path->mutable_start()->set_y(2.4);

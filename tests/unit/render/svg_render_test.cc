@@ -56,8 +56,8 @@ void AddRing(v1::Polygon2* ring, const std::vector<std::pair<double, double>>& p
 }
 
 // The examples' two_boxes scene with a wall, from `start` to `goal`.
-v1::PlanRequest Request(v1::Point2 start = P(1, 5), v1::Point2 goal = P(9, 5)) {
-  v1::PlanRequest r;
+v1::PlanPathRequest Request(v1::Point2 start = P(1, 5), v1::Point2 goal = P(9, 5)) {
+  v1::PlanPathRequest r;
   v1::Scene* scene = r.mutable_scene();
   AddRing(scene->mutable_workspace(), {{0, 0}, {10, 0}, {10, 10}, {0, 10}});
   AddRing(scene->add_obstacles(), {{4, 4}, {6, 4}, {6, 6}, {4, 6}});
@@ -73,7 +73,7 @@ v1::PlanRequest Request(v1::Point2 start = P(1, 5), v1::Point2 goal = P(9, 5)) {
 
 // The CpsGrid of `request`'s frame with `n` slices, slice k clear on
 // clear(k).
-v1::CpsGrid Grid(const v1::PlanRequest& request, int n,
+v1::CpsGrid Grid(const v1::PlanPathRequest& request, int n,
                  const std::function<Intervals(int)>& clear) {
   v1::CpsGrid grid;
   grid.set_theta_slices(static_cast<uint32_t>(n));
@@ -112,9 +112,9 @@ v1::Point2 ControlPoint(const v1::CpsGrid& grid, double theta, double rho) {
            grid.center().y() + rho * grid.max_control_distance() * std::sin(a));
 }
 
-v1::PlanResponse Found(const v1::CpsGrid& grid, int k, double rho) {
-  v1::PlanResponse response;
-  response.set_status(v1::FOUND);
+v1::PlanPathResponse Found(const v1::CpsGrid& grid, int k, double rho) {
+  v1::PlanPathResponse response;
+  response.set_status(v1::PLAN_STATUS_FOUND);
   v1::Path* path = response.mutable_path();
   const double theta = 2 * M_PI * k / grid.slices_size();
   *path->mutable_start() = grid.start();
@@ -181,7 +181,7 @@ double Cross(Point a, Point b, Point c) {
 }
 
 TEST(SvgRender, IsWellFormedXmlWithThreePanelsALegendAndScaleBars) {
-  const v1::PlanRequest request = Request();
+  const v1::PlanPathRequest request = Request();
   const v1::CpsGrid grid = Grid(request, 72, ClearBand);
   SvgOptions options;
   options.title = "plan two_boxes.request.json";
@@ -217,7 +217,7 @@ TEST(SvgRender, IsWellFormedXmlWithThreePanelsALegendAndScaleBars) {
 }
 
 TEST(SvgRender, HasNoExternalReferences) {
-  const v1::PlanRequest request = Request();
+  const v1::PlanPathRequest request = Request();
   const v1::CpsGrid grid = Grid(request, 72, ClearBand);
   SvgOptions options;
   options.bundle = true;
@@ -263,9 +263,9 @@ TEST(SvgRender, HasNoExternalReferences) {
 }
 
 TEST(SvgRender, MarksStartGoalAndQWhereTheyMapInTheWorkspace) {
-  const v1::PlanRequest request = Request();
+  const v1::PlanPathRequest request = Request();
   const v1::CpsGrid grid = Grid(request, 72, ClearBand);
-  const v1::PlanResponse response = Found(grid, 18, 0.5);  // theta = pi/2.
+  const v1::PlanPathResponse response = Found(grid, 18, 0.5);  // theta = pi/2.
   const Document doc = Parse(RenderPlanSvg(request, response, {}));
   ASSERT_NE(doc.root, nullptr);
   const Element& root = *doc.root;
@@ -329,7 +329,7 @@ TEST(SvgRender, MarksStartGoalAndQWhereTheyMapInTheWorkspace) {
 }
 
 TEST(SvgRender, ObstaclesAreOneRingEachAndWallsArePolylines) {
-  const v1::PlanRequest request = Request();
+  const v1::PlanPathRequest request = Request();
   const Document doc =
       Parse(RenderPlanSvg(request, Found(Grid(request, 36, ClearBand), 9, 0.5), {}));
   ASSERT_NE(doc.root, nullptr);
@@ -382,12 +382,12 @@ PolarMap ReadPolarMap(const Element& root, const v1::CpsGrid& grid) {
 
 TEST(SvgRender, MarksQAtCPlusRhoDThetaInTheControlPointPlane) {
   // S->T along a diagonal, so that the rotation by the angle of L matters.
-  const v1::PlanRequest request = Request(P(2, 1.5), P(8, 7));
+  const v1::PlanPathRequest request = Request(P(2, 1.5), P(8, 7));
   const v1::CpsGrid grid = Grid(request, 72, ClearBand);
   for (const auto& [k, rho] : std::vector<std::pair<int, double>>{
            {0, 0.5}, {9, 0.3}, {18, 0.7}, {40, 0.6}, {63, 0.4}}) {
     SCOPED_TRACE(k);
-    const v1::PlanResponse response = Found(grid, k, rho);
+    const v1::PlanPathResponse response = Found(grid, k, rho);
     const Document doc = Parse(RenderPlanSvg(request, response, {}));
     ASSERT_NE(doc.root, nullptr);
     const PolarMap polar = ReadPolarMap(*doc.root, grid);
@@ -415,7 +415,7 @@ TEST(SvgRender, MarksQAtCPlusRhoDThetaInTheControlPointPlane) {
 }
 
 TEST(SvgRender, PolarPanelDrawsTheRimAndTheLineAlongL) {
-  const v1::PlanRequest request = Request(P(2, 1.5), P(8, 7));
+  const v1::PlanPathRequest request = Request(P(2, 1.5), P(8, 7));
   const v1::CpsGrid grid = Grid(request, 72, ClearBand);
   const Document doc = Parse(RenderPlanSvg(request, Found(grid, 9, 0.5), {}));
   ASSERT_NE(doc.root, nullptr);
@@ -442,7 +442,7 @@ TEST(SvgRender, UpperHalfIsDrawnLeftOfStartToGoal) {
   for (const auto& [start, goal] : std::vector<std::pair<v1::Point2, v1::Point2>>{
            {P(1, 5), P(9, 5)}, {P(5, 9), P(5, 1)}, {P(8, 2), P(2, 7)}}) {
     SCOPED_TRACE(start.DebugString() + goal.DebugString());
-    const v1::PlanRequest request = Request(start, goal);
+    const v1::PlanPathRequest request = Request(start, goal);
     constexpr int kN = 72;
     const v1::CpsGrid grid = Grid(request, kN, [](int k) {
       return k > 0 && k < kN / 2 ? Intervals{} : Intervals{{0.0, 1.0}};
@@ -560,7 +560,7 @@ Intervals Varied(int k) {
 }
 
 TEST(SvgRender, ChartDrawsEverySliceInItsColumn) {
-  const v1::PlanRequest request = Request();
+  const v1::PlanPathRequest request = Request();
   constexpr int kN = 36;
   const v1::CpsGrid grid = Grid(request, kN, Varied);
   const Document doc = Parse(RenderCpsSvg(request, grid, {}));
@@ -600,9 +600,9 @@ TEST(SvgRender, ChartDrawsEverySliceInItsColumn) {
 }
 
 TEST(SvgRender, MarksQAtThetaRhoInTheChart) {
-  const v1::PlanRequest request = Request();
+  const v1::PlanPathRequest request = Request();
   const v1::CpsGrid grid = Grid(request, 72, ClearBand);
-  const v1::PlanResponse response = Found(grid, 50, 0.4);
+  const v1::PlanPathResponse response = Found(grid, 50, 0.4);
   const Document doc = Parse(RenderPlanSvg(request, response, {}));
   ASSERT_NE(doc.root, nullptr);
   const ChartMap chart = ReadChartMap(*doc.root);
@@ -613,7 +613,7 @@ TEST(SvgRender, MarksQAtThetaRhoInTheChart) {
 }
 
 TEST(SvgRender, MergesRunsOfEqualSlices) {
-  const v1::PlanRequest request = Request();
+  const v1::PlanPathRequest request = Request();
   const v1::CpsGrid grid = Grid(request, 3600, ClearBand);
   const std::string svg = RenderCpsSvg(request, grid, {});
   const Document doc = Parse(svg);
@@ -633,9 +633,9 @@ TEST(SvgRender, MergesRunsOfEqualSlices) {
 }
 
 TEST(SvgRender, NoParabolicPathStillDrawsTheWholeCps) {
-  const v1::PlanRequest request = Request();
-  v1::PlanResponse response;
-  response.set_status(v1::NO_PARABOLIC_PATH);
+  const v1::PlanPathRequest request = Request();
+  v1::PlanPathResponse response;
+  response.set_status(v1::PLAN_STATUS_NO_PARABOLIC_PATH);
   *response.mutable_cps() = Grid(request, 360, AllBlocked);
   SvgOptions options;
   options.bundle = true;  // Nothing to draw it for.
@@ -680,8 +680,8 @@ TEST(SvgRender, NoParabolicPathStillDrawsTheWholeCps) {
 }
 
 TEST(SvgRender, WithoutACpsTheCpsPanelsSaySo) {
-  const v1::PlanRequest request = Request();
-  v1::PlanResponse response = Found(Grid(request, 36, ClearBand), 9, 0.5);
+  const v1::PlanPathRequest request = Request();
+  v1::PlanPathResponse response = Found(Grid(request, 36, ClearBand), 9, 0.5);
   response.clear_cps();
   const Document doc = Parse(RenderPlanSvg(request, response, {}));
   ASSERT_NE(doc.root, nullptr);
@@ -694,8 +694,8 @@ TEST(SvgRender, WithoutACpsTheCpsPanelsSaySo) {
 TEST(SvgRender, AGridWithoutSlicesDrawsAsNoCps) {
   // What a FIRST_FOUND plan that stopped early converts to when a CpsGrid is
   // asked of it: the frame and no slice.
-  const v1::PlanRequest request = Request();
-  v1::PlanResponse response = Found(Grid(request, 36, ClearBand), 9, 0.5);
+  const v1::PlanPathRequest request = Request();
+  v1::PlanPathResponse response = Found(Grid(request, 36, ClearBand), 9, 0.5);
   response.mutable_cps()->clear_slices();
   response.mutable_cps()->set_theta_slices(0);
   const Document doc = Parse(RenderPlanSvg(request, response, {}));
@@ -706,9 +706,9 @@ TEST(SvgRender, AGridWithoutSlicesDrawsAsNoCps) {
 }
 
 TEST(SvgRender, BundleDrawsTheParabolasOfTheChosenTheta) {
-  const v1::PlanRequest request = Request();
+  const v1::PlanPathRequest request = Request();
   const v1::CpsGrid grid = Grid(request, 72, ClearBand);
-  const v1::PlanResponse response = Found(grid, 14, 0.3);
+  const v1::PlanPathResponse response = Found(grid, 14, 0.3);
   SvgOptions options;
   EXPECT_EQ(Parse(RenderPlanSvg(request, response, options)).root->FindById("bundle"),
             nullptr);
@@ -735,7 +735,7 @@ TEST(SvgRender, BundleDrawsTheParabolasOfTheChosenTheta) {
 }
 
 TEST(SvgRender, CpsOnlyDrawsNoPath) {
-  const v1::PlanRequest request = Request();
+  const v1::PlanPathRequest request = Request();
   const Document doc = Parse(RenderCpsSvg(request, Grid(request, 90, Varied), {}));
   ASSERT_NE(doc.root, nullptr);
   EXPECT_EQ(doc.root->FindById("path-curve"), nullptr);
@@ -745,7 +745,7 @@ TEST(SvgRender, CpsOnlyDrawsNoPath) {
 }
 
 TEST(SvgRender, ASceneByIdDrawsWithoutTheScene) {
-  v1::PlanRequest request = Request();
+  v1::PlanPathRequest request = Request();
   const v1::CpsGrid grid = Grid(request, 36, ClearBand);
   request.set_scene_id("scene-1234");  // Replaces the inline scene.
   const Document doc = Parse(RenderPlanSvg(request, Found(grid, 9, 0.5), {}));
@@ -757,7 +757,7 @@ TEST(SvgRender, ASceneByIdDrawsWithoutTheScene) {
 }
 
 TEST(SvgRender, EscapesTheTitle) {
-  const v1::PlanRequest request = Request();
+  const v1::PlanPathRequest request = Request();
   SvgOptions options;
   options.title = "plan <a&b> \"c\" 'd'";
   const Document doc =
@@ -767,7 +767,7 @@ TEST(SvgRender, EscapesTheTitle) {
 }
 
 TEST(SvgRender, ScaleBarIsAsLongAsItSays) {
-  const v1::PlanRequest request = Request();
+  const v1::PlanPathRequest request = Request();
   const v1::CpsGrid grid = Grid(request, 36, ClearBand);
   const Document doc = Parse(RenderPlanSvg(request, Found(grid, 9, 0.5), {}));
   ASSERT_NE(doc.root, nullptr);
@@ -796,7 +796,7 @@ TEST(SvgRender, ScaleBarIsAsLongAsItSays) {
 // neighbours at the drawing's resolution (the worst case for merging):
 // still a file a browser opens.
 TEST(SvgRender, ABigSceneStaysSmall) {
-  v1::PlanRequest request;
+  v1::PlanPathRequest request;
   AddRing(request.mutable_scene()->mutable_workspace(),
           {{-55, -55}, {55, -55}, {55, 55}, {-55, 55}});
   std::mt19937 rng(7);
@@ -818,7 +818,7 @@ TEST(SvgRender, ABigSceneStaysSmall) {
                      {0.35 + 0.05 * std::sin(5 * t), 0.5},
                      {0.62, 0.8 + 0.1 * std::sin(11 * t)}};
   });
-  v1::PlanResponse response = Found(grid, 300, 0.15);
+  v1::PlanPathResponse response = Found(grid, 300, 0.15);
   SvgOptions options;
   options.bundle = true;
   const std::string svg = RenderPlanSvg(request, response, options);
