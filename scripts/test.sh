@@ -29,15 +29,12 @@ cxx_files | xargs clang-format --dry-run -Werror
 echo "== clang-tidy core/"
 cxx_files core | grep '\.cc$' | xargs -P"$(nproc)" -n1 clang-tidy -p "$BUILD_DIR" --quiet \
   --warnings-as-errors='*'
-echo "== buf lint proto/"
-if [ -x tools/buf/node_modules/.bin/buf ] && command -v node >/dev/null; then
-  # (buf 1.76 always warns that the DEFAULT category is now called STANDARD.)
-  if ! lint=$(cd proto && ../tools/buf/node_modules/.bin/buf lint 2>&1); then
-    echo "$lint"
-    exit 1
-  fi
-else
-  echo "skipped: buf (tools/buf, installed by scripts/install-node-deps.sh) or node is missing"
-fi
+echo "== buf lint and buf breaking proto/ (scripts/buf-check.sh)"
+# STANDARD lint with no exceptions, and no breaking change against the
+# committed v1 image (proto/v1-image.binpb); skipped (exit 77, with a message)
+# when buf, node, protoc or the googleapis protos are missing.
+buf_status=0
+scripts/buf-check.sh || buf_status=$?
+if [ "$buf_status" -ne 0 ] && [ "$buf_status" -ne 77 ]; then exit 1; fi
 echo "== ctest"
 ctest --test-dir "$BUILD_DIR" --output-on-failure -j"$(nproc)"
