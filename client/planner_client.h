@@ -106,7 +106,7 @@ struct ClientOptions {
 
 // The channel PlannerClient(target, options) calls on: to `target` with
 // options.credentials (plaintext when null) and
-// MakePlannerChannelArguments(options). Every client of the Planner service
+// MakePlannerChannelArguments(options). Every client of the PlannerService service
 // (PlannerClient, the CLI's 3D backend) makes its channel here.
 [[nodiscard]] std::shared_ptr<grpc::Channel> MakePlannerChannel(
     const std::string& target, const ClientOptions& options);

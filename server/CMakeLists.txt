@@ -34,7 +34,7 @@ target_link_libraries(parapath_metrics
   PRIVATE civetweb::civetweb parapath_warnings)
 
 # --- parapath_server_lib and parapath_server --------------------------------
-#   parapath_server_lib: the Planner service, health, reflection, limits and
+#   parapath_server_lib: the PlannerService service, health, reflection, limits and
 #     config (server.cc, ...) over parapath_core, parapath_convert, gRPC,
 #     spdlog and parapath_metrics;
 #   parapath_server: the executable (main.cc) linking parapath_server_lib.

@@ -283,7 +283,7 @@ class PlannerServiceTest : public ::testing::Test {
   }
 
   // The server still works: every call has finished, health is SERVING (for
-  // the server and the Planner service), and a small PlanPath is FOUND.
+  // the server and the PlannerService service), and a small PlanPath is FOUND.
   void ExpectHealthy() {
     EXPECT_TRUE(WaitIdle(std::chrono::seconds(5))) << Scrape();
     for (const std::string service : {"", "parapath.v1.PlannerService"}) {

@@ -1,5 +1,5 @@
 # Tests of the C++ client library and the CLI's server backend, against an
-# in-process fake of the Planner service (no real server needed).
+# in-process fake of the PlannerService service (no real server needed).
 add_library(parapath_fake_planner STATIC fake_planner.cc)
 target_link_libraries(parapath_fake_planner
   PUBLIC parapath_grpc absl::synchronization absl::flat_hash_map absl::time
