@@ -12,9 +12,10 @@
 // Errors print as one line "parapath: <where>: <status message>", the message
 // starting with the field path (e.g. "scene.obstacles[0].points: ...").
 //
-// batch: line i of `out` answers queries[i], so no query is ever dropped. A
-// query that fails gets, on its line, {"index": i, "error": {"code": "...",
-// "message": "queries[i]...."}} instead of a PlanPathResponse, and the same
+// batch: line i of `out` answers queries[i], so no query is ever dropped;
+// every line is a PlanBatchResponse in proto JSON. A query that fails gets
+// {"index": i, "error": {"code": 3, "message": "queries[i]...."}} (error is a
+// google.rpc.Status: the numeric code) instead of a plan, and the same
 // message goes to `err`; the other queries are still planned, and the exit code
 // is the worst one over all queries (2 before 1 before 0). A bad scene or bad
 // options fail the whole batch before any line is printed.

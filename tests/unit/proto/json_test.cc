@@ -1,6 +1,7 @@
 #include "proto/json.h"
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <string>
 #include <utility>
@@ -106,6 +107,29 @@ TEST(ParseJson, ReadsTheDraftsEnumNamesAsTheCurrentOnes) {
       ParseJson(R"({"objective": "OBJECTIVE_FASTEST"})", "f.json", &options);
   EXPECT_EQ(s.code(), absl::StatusCode::kInvalidArgument);
   EXPECT_TRUE(absl::StartsWith(s.message(), "f.json: ")) << s;
+}
+
+// The shared scenes are files of the draft ("objective": "SAFEST"); the
+// examples are the same requests written with the current names.
+TEST(ReadJsonFile, ReadsASharedDraftFileAsItsCurrentExample) {
+  const std::string shared = std::string(PARAPATH_SHARED_SCENES) + "/basic";
+  if (!std::filesystem::is_directory(shared)) {
+    GTEST_SKIP() << shared << " is absent (the shared data sits beside the checkout)";
+  }
+  for (const std::string name : {"walls", "hexagon_workspace"}) {
+    SCOPED_TRACE(name);
+    v1::PlanPathRequest old_file;
+    const absl::Status read_old =
+        ReadJsonFile(absl::StrCat(shared, "/", name, ".request.json"), &old_file);
+    ASSERT_TRUE(read_old.ok()) << read_old;
+    v1::PlanPathRequest new_file;
+    const absl::Status read_new = ReadJsonFile(
+        absl::StrCat(PARAPATH_SOURCE_DIR, "/examples/", name, ".request.json"),
+        &new_file);
+    ASSERT_TRUE(read_new.ok()) << read_new;
+    EXPECT_NE(old_file.options().objective(), v1::OBJECTIVE_UNSPECIFIED);
+    EXPECT_TRUE(google::protobuf::util::MessageDifferencer::Equals(old_file, new_file));
+  }
 }
 
 // The draft's PlanOptions3 had PlanOptions' fields flat; they now live in
