@@ -6,9 +6,11 @@
         [--node NODE] [--buf BUF]
 
 For each of examples/{two_boxes,walls,blocked}.request.json the chosen client
-calls PlannerService.PlanPath and must print the same PlanPathResponse as the embedded CLI
-(`parapath plan FILE`), apart from the PlanStats timings (map_seconds,
-select_seconds):
+calls PlannerService.PlanPath and must print the same PlanPathResponse as the
+embedded CLI (`parapath plan FILE`), apart from the PlanStats timings
+(map_seconds, select_seconds); the Python and Node clients must also read the
+walls example written in the API's first draft ("objective": "SAFEST") as the
+example itself:
   python  client/python/parapath_client.py plan, then `services` and `health`;
   node    client/node/client.js plan, then `health`;
   buf     `buf curl` through server reflection, then `buf curl --list-services`.
@@ -339,6 +341,32 @@ def test(args, stubs):
                 exact = "bit for bit" if got == want else "to 1e-12"
                 print(f"ok   {args.client} PlanPath {name}: {got['status']}, the same as "
                       f"parapath plan ({exact})")
+
+        if args.client in ("python", "node"):
+            # A request file of the API's first draft (enum values without their
+            # prefix, as the shared scenes have them) reads as the current one.
+            example = os.path.join(args.repo, "examples", "walls.request.json")
+            with open(example, encoding="utf-8") as f:
+                draft_text = f.read().replace('"OBJECTIVE_SAFEST"', '"SAFEST"')
+            if '"SAFEST"' not in draft_text:
+                failures.append(f"{example}: no OBJECTIVE_SAFEST to write in draft form")
+            with tempfile.NamedTemporaryFile("w", suffix=".request.json",
+                                             delete=False) as draft:
+                draft.write(draft_text)
+            try:
+                want = normalise(run([args.cli, "plan", example], "parapath plan"), stubs,
+                                 "parapath plan walls")
+                got = normalise(plan(args, address, draft.name), stubs,
+                                f"{args.client} walls in draft form")
+            finally:
+                os.unlink(draft.name)
+            diff = differences(want, got)
+            if diff:
+                failures.append(f"walls in draft form: {args.client} differs from "
+                                "`parapath plan` of the example:\n    " + "\n    ".join(diff))
+            else:
+                print(f"ok   {args.client} PlanPath walls in draft form (\"SAFEST\"): "
+                      f"{got['status']}, the same as the example")
 
         if args.client in ("python", "buf"):
             if args.client == "python":
