@@ -5,7 +5,7 @@
 //   plan  REQUEST3.json [--phi-slices M] [--slices N] [--svg OUT.svg]
 //                       [--html OUT.html]
 //   cps   REQUEST3.json [--phi-slices M] [--slices N]   prints the Cps3Grid
-//   batch SCENE3.json QUERIES3.json [--phi-slices M]    one PlanPath3Response a line
+//   batch SCENE3.json QUERIES3.json [--phi-slices M]    one PlanBatch3Response a line
 //
 // --svg draws the chosen plane's cross-section, the path and that plane's CPS
 // (client/render/svg_render3.h); --html writes the self-contained three.js

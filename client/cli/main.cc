@@ -4,7 +4,7 @@
 //                                             prints the PlanPathResponse JSON
 //   parapath cps   REQUEST.json [--svg OUT.svg]
 //                                             prints the CpsGrid JSON
-//   parapath batch SCENE.json QUERIES.json    one PlanPathResponse JSON a line
+//   parapath batch SCENE.json QUERIES.json    one PlanBatchResponse JSON a line
 //   parapath import MAP.yaml|MESH -o SCENE.json
 //                                             a map or mesh file as a Scene (Scene3)
 //   parapath plan --map MAP.yaml --start X,Y --goal X,Y [...]
@@ -243,7 +243,7 @@ int Main(int argc, char** argv) {
   bool allow_chain = false;
   double max_curvature = 0.0;
   CLI::App* batch = app.add_subcommand(
-      "batch", "Plan many queries against one scene; print one PlanPathResponse a line");
+      "batch", "Plan many queries against one scene; print one PlanBatchResponse a line");
   batch->add_option("SCENE", scene_path, "Scene JSON file")
       ->required()
       ->check(CLI::ExistingFile);
