@@ -104,7 +104,7 @@ int main(int argc, char** argv) {
     if (!only.empty() && !WorldListed(only, world)) continue;
     parapath::v1::Scene3 scene_proto;
     parapath::v1::QuerySet3 queries;
-    parapath::v1::PlanRequest3 own;
+    parapath::v1::PlanPath3Request own;
     if (!parapath::ReadJsonFile(dir + "/" + world + ".scene.json", &scene_proto).ok() ||
         !parapath::ReadJsonFile(dir + "/" + world + ".queries.json", &queries).ok() ||
         !parapath::ReadJsonFile(dir + "/" + world + ".request.json", &own).ok()) {
