@@ -26,7 +26,7 @@ target_include_directories(parapath_render PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(parapath_render PUBLIC parapath_proto absl::strings absl::statusor
                       PRIVATE PkgConfig::GraphicsMagickPP parapath_warnings)
 
-# The `parapath` CLI (design.md section 3). Subcommands run over a
+# The `parapath` CLI (docs/design.md section 3). Subcommands run over a
 # PlannerBackend (client/cli/planner_backend.h): the embedded backend plans
 # in-process, the server backend (--server) calls a parapath_server through
 # parapath_client_lib.

@@ -3,7 +3,7 @@
 // absl::Status or absl::StatusOr carrying the call's gRPC code and message
 // (StatusFromGrpc). FOUND and NO_PARABOLIC_PATH are answers (OK), not errors.
 //
-// Scenes (design.md section 2): a PlanPathRequest or PlanBatchRequest with an
+// Scenes (docs/design.md section 2): a PlanPathRequest or PlanBatchRequest with an
 // inline scene is sent by id. The client uploads the scene once with
 // PutScene, remembers the id in a SceneIdCache keyed by the scene's bytes, and
 // sends scene_id instead of the scene from then on. When the server answers
@@ -18,7 +18,7 @@
 // that already carry a scene_id are sent as they are, and
 // ClientOptions::scenes_by_id = false sends inline scenes inline.
 //
-// Retries (design.md section 2, scaling out): the channel's service config
+// Retries (docs/design.md section 2, scaling out): the channel's service config
 // (ClientOptions::service_config, kRetryServiceConfig unless set otherwise)
 // makes gRPC itself retry every parapath.v1.PlannerService call that ends UNAVAILABLE
 // (a replica that died or is draining, or a load balancer's 502/503/504), up

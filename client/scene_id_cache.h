@@ -1,6 +1,6 @@
 // SceneIdCache: which stored-scene id (PutSceneResponse.scene_id) a server
 // gave for a scene, so that a client uploads a scene once and then refers to
-// it by id (design.md section 2, "Scenes can be sent inline or stored once").
+// it by id (docs/design.md section 2, "Scenes can be sent inline or stored once").
 //
 // A scene is keyed by its content id, the SHA-256 of its deterministic binary
 // serialization (KeyOf: proto/content_id.h, as the server's SceneId), so equal scenes

@@ -19,7 +19,7 @@
 // below it, so the path is a shortest one. Paths cross only unconstrained
 // triangle sides, so they touch the scene's edges at most at the vertices
 // where they bend; the length is the infimum over collision-free paths (a
-// lower bound of every free path's length; design.md's taut string).
+// lower bound of every free path's length; docs/design.md's taut string).
 //
 // The work follows the part of the mesh whose lower bounds are below the
 // answer, not the whole scene.

@@ -4,7 +4,7 @@
 //
 // Queries name the edges whose boxes pass a test against a shape: a box, a
 // segment grown by a distance, a triangle, or the ellipse |PF1| + |PF2| <= L
-// (every curve of length at most L from F1 to F2 lies inside it, design.md's
+// (every curve of length at most L from F1 to F2 lies inside it, docs/design.md's
 // "big scenes" note), plus nearest-first iteration under a caller's lower
 // bound (tree().NearestFirst). Each test is conservative: it never rejects a
 // box that meets the shape, and may accept one that misses it by rounding

@@ -1,4 +1,4 @@
-// Picking points of the CPS's clear area by objective (design.md section 1,
+// Picking points of the CPS's clear area by objective (docs/design.md section 1,
 // "Picking a path from the clear area"; the seed paper, sec. 3.3).
 //
 //   kShortest    least exact arc length. Length grows with rho on every slice

@@ -1,4 +1,4 @@
-// The frame of one start-goal query (design.md section 1, paper eqs. 3-5).
+// The frame of one start-goal query (docs/design.md section 1, paper eqs. 3-5).
 //
 //   C = (S + T) / 2,  L = T - S,  R* = max_i |W_i - C| over workspace vertices,
 //   d(theta) = (2 R* / |L|) Rot(theta) L,   Q(theta, rho) = C + rho d(theta).

@@ -1,4 +1,4 @@
-// The Geometry Mapping slice kernel (design.md section 1; the seed paper,
+// The Geometry Mapping slice kernel (docs/design.md section 1; the seed paper,
 // Namgung, "A Global Collision-Free Path Planning Using Parametric Parabola
 // Through Geometry Mapping of Obstacles in Robot Work Space", sec. 3.2).
 //
@@ -150,7 +150,7 @@ struct SliceScratch {
 // The clear rho-set of slice p for edges in the normalised frame. Each edge
 // goes through, in order: the side of ST (an edge wholly on the side away from
 // the slice's curves blocks only rho < 0), the strip 0 < s < 1, and the
-// triangle S, Q_max, T (design.md section 1: the curves with rho in [0, 1]
+// triangle S, Q_max, T (docs/design.md section 1: the curves with rho in [0, 1]
 // lie inside it, so an edge wholly outside one of its sides blocks only
 // rho > 1; the test keeps a relative margin of 1e-9 so that it never drops an
 // edge whose computed interval would reach 1). An edge with both ends inside

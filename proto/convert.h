@@ -1,5 +1,5 @@
 // The one conversion unit between the parapath.v1 messages and core values
-// (design.md sections 2 and 3). The server and the CLI's embedded mode both use
+// (docs/design.md sections 2 and 3). The server and the CLI's embedded mode both use
 // it; nothing else touches both kinds of type.
 //
 // Requests become core values through the *FromProto functions, which

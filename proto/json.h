@@ -1,5 +1,5 @@
 // Protobuf JSON files and strings for the parapath.v1 messages (the protobuf
-// JSON mapping, design.md section 3).
+// JSON mapping, docs/design.md section 3).
 //
 // Reading accepts both the proto field names ("theta_slices") and the JSON
 // names ("thetaSlices"), and refuses unknown fields so that a typo is

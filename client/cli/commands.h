@@ -1,4 +1,4 @@
-// The subcommands of the `parapath` CLI (design.md section 3), over any
+// The subcommands of the `parapath` CLI (docs/design.md section 3), over any
 // PlannerBackend. Each reads its JSON files (protobuf JSON mapping), asks the
 // backend, prints JSON with the proto field names to `out` and problems to
 // `err`, and returns the process's exit code:

@@ -1,4 +1,4 @@
-// `parapath`: plans collision-free parabolic paths (design.md section 3).
+// `parapath`: plans collision-free parabolic paths (docs/design.md section 3).
 //
 //   parapath plan  REQUEST.json [--svg OUT.svg [--svg-bundle]]
 //                                             prints the PlanPathResponse JSON

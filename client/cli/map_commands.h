@@ -1,4 +1,4 @@
-// `parapath import` and `parapath plan --map` (design.md section 3): robots'
+// `parapath import` and `parapath plan --map` (docs/design.md section 3): robots'
 // maps in, conservatively (docs/maps.md). Output, exit codes and error lines
 // are as in commands.h.
 //

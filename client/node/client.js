@@ -192,7 +192,7 @@ function checkHealth(address, service = '', timeoutSeconds = 30, connection = co
 
 // With keepCase, protobuf.js knows a field only by its proto name and drops
 // any other key silently. The protobuf JSON mapping also accepts the
-// lowerCamelCase names (design.md section 3: read JSON accepts both forms), so
+// lowerCamelCase names (docs/design.md section 3: read JSON accepts both forms), so
 // this turns a request read from JSON into proto names, walking the message
 // types of the package definition, and rejects keys that are no field, as the
 // C++ CLI does ("options.objectiv: no field of parapath.v1.PlanOptions").

@@ -1,7 +1,7 @@
 // Geometry Mapping against the approach a user would try first: sample the
 // CPS. One program run, the same scene, query and slices for both.
 //
-// The sampler, per theta-slice (design.md section 1, in world coordinates):
+// The sampler, per theta-slice (docs/design.md section 1, in world coordinates):
 // the curve R(s) = S + s L + 2 rho s (1 - s) d(theta) is drawn as a polyline of
 // --chords chords, and a curve is blocked when a chord touches an edge of the
 // scene (bounding-box rejection, then exact orientation tests; the first hit

@@ -486,7 +486,7 @@ TEST_F(BadInputMatrix, EveryCaseGetsItsCodeNamingTheFieldAndTheServerKeepsServin
   std::printf("%zu bad-input cases, each on PlanPath and StreamCps\n", cases.size());
 }
 
-// theta_slices 0 is not bad input: design.md section 3 and PlanOptions
+// theta_slices 0 is not bad input: docs/design.md section 3 and PlanOptions
 // document 0 as "the default, 360 slices" (proto3 cannot tell 0 from unset),
 // so the matrix asserts that it is accepted and planned at 360 slices.
 TEST_F(BadInputMatrix, ThetaSlicesZeroMeansTheDefault360) {

@@ -6,7 +6,7 @@
 // independently by dense sampling (every sample strictly inside the workspace,
 // sampled distance to the walls never below the reported clearance). Prints how
 // many of the 160 queries are FOUND. The worlds' own start-goal pairs have no
-// single parabola (design.md section 3), which is checked too.
+// single parabola (docs/design.md section 3), which is checked too.
 //
 // Skips with a message when ../shared/scenes is absent.
 

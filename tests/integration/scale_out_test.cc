@@ -353,7 +353,7 @@ TEST_F(ScaleOutTest, KillingAReplicaMidwayFailsNoCall) {
 
   // One client, shared by the threads, with the library's defaults: the retry
   // policy and scenes sent by id (so replicas that lack the scene answer
-  // NOT_FOUND and the client uploads it again, as design.md describes).
+  // NOT_FOUND and the client uploads it again, as docs/design.md describes).
   auto client = std::make_unique<PlannerClient>(absl::StrCat("127.0.0.1:", proxy_port));
   std::atomic<int> next{0};
   std::atomic<int> answered{0};

@@ -674,7 +674,7 @@ TEST_F(PlannerServiceTest, ServerAnswersEqualEmbeddedOnTheOmplWorlds) {
     grpc::Status s = PlanPath(*request, &served);
     ASSERT_TRUE(s.ok()) << StatusText(s);
     EXPECT_EQ(served.status(),
-              v1::PLAN_STATUS_NO_PARABOLIC_PATH);  // design.md section 3.
+              v1::PLAN_STATUS_NO_PARABOLIC_PATH);  // docs/design.md section 3.
     ExpectSameResponse(*embedded, served);
 
     v1::Scene scene;

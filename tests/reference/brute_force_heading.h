@@ -19,7 +19,7 @@
 // by sampling kappa(s) = |R' x R''| / |R'|^3 at 1025 points of [0, 1] and a
 // golden-section refinement around the largest sample; the control point of a
 // slice is Q = C + rho (2 R* / |L|) Rot(theta) L, written here from
-// design.md section 1.
+// docs/design.md section 1.
 //
 // Pure functions; thread-safe.
 
@@ -44,7 +44,7 @@ namespace parapath::reference {
 // The maximum curvature of the quadratic Bezier s, q, t over [0, 1], sampled.
 [[nodiscard]] double SampledMaxCurvature(Point2 s, Point2 q, Point2 t);
 
-// Q(theta, rho) of design.md section 1 for the workspace radius r_star.
+// Q(theta, rho) of docs/design.md section 1 for the workspace radius r_star.
 [[nodiscard]] Point2 SliceControlPoint(Point2 s, Point2 t, double r_star, double theta,
                                        double rho);
 

@@ -2,7 +2,7 @@
 //
 // It answers the question the kernel answers -- which rho in [0, 1] of one
 // theta-slice give a curve that touches an edge -- by sampling, straight from
-// design.md section 1 in world coordinates, and shares no code with the kernel
+// docs/design.md section 1 in world coordinates, and shares no code with the kernel
 // (it does not include slice_kernel.h, query_frame.h, cps_mapper.h or
 // quadratic_bezier.h; it uses only the plain value types Point2, Segment2,
 // Interval, Polygon2, Polyline2 and Scene from core/).

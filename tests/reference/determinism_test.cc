@@ -1,4 +1,4 @@
-// Proves that the CPS does not depend on the thread count (design.md section
+// Proves that the CPS does not depend on the thread count (docs/design.md section
 // 2; cps_mapper.h): CpsMapper on a ThreadPool of 1, 2 and 8 threads, and with
 // no pool at all, gives bit-identical Cps values (Cps::operator==, which
 // compares every slice's theta and every interval end with ==) for several

@@ -1,5 +1,5 @@
 // Proves that the CPS depends only on the shape of the query, not on where it
-// sits, how it is turned or how large it is -- as design.md section 1 implies
+// sits, how it is turned or how large it is -- as docs/design.md section 1 implies
 // (every quantity is measured relative to S, T and R*): translating, rotating
 // or uniformly scaling the whole query (start, goal, workspace, obstacles and
 // walls) leaves every slice's clear intervals unchanged to 1e-9 (the same

@@ -1,4 +1,4 @@
-// Tests of core/query_frame.h against design.md section 1, recomputed here
+// Tests of core/query_frame.h against docs/design.md section 1, recomputed here
 // from the formulas: C = (S + T) / 2, L = T - S, R* = max |W_i - C|,
 // d(theta) = (2 R* / |L|) Rot(theta) L, Q = C + rho d.
 
