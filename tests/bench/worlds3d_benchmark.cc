@@ -22,8 +22,8 @@
 
 #include <algorithm>
 #include <bit>
-#include <cstdint>
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -215,9 +215,9 @@ int main(int argc, char** argv) {
       cut += static_cast<double>(r->stats.triangles_cut) / phi;
       if (r->status != parapath::PlanStatus3::kFound) continue;
       // The answer's bits, folded into one number to compare builds with.
-      for (const double v : {r->path->theta, r->path->rho, r->path->length,
-                             r->path->clearance, r->path->control.x, r->path->control.y,
-                             r->path->control.z}) {
+      for (const double v :
+           {r->path->theta, r->path->rho, r->path->length, r->path->clearance,
+            r->path->control.x, r->path->control.y, r->path->control.z}) {
         answers = (answers ^ std::bit_cast<uint64_t>(v)) * 0x100000001b3ull;
       }
       answers = (answers ^ r->path->phi_index) * 0x100000001b3ull;
@@ -255,9 +255,10 @@ int main(int argc, char** argv) {
         map_ms.empty() ? 0.0 : map_ms[map_ms.size() / 2],
         map_ms.empty() ? 0.0 : map_ms.back(), cpu_mean, visited / pairs.size(),
         cut / pairs.size(), own_found ? "FOUND" : "NO_PARABOLIC_PATH");
-    std::printf("%-10s answers (FNV-1a of every FOUND path's phi, theta, rho, length, "
-                "clearance and control point bits): %016llx\n",
-                world, static_cast<unsigned long long>(answers));
+    std::printf(
+        "%-10s answers (FNV-1a of every FOUND path's phi, theta, rho, length, "
+        "clearance and control point bits): %016llx\n",
+        world, static_cast<unsigned long long>(answers));
     if (!lazy_ms.empty()) {
       auto median = [](std::vector<double> v) {
         std::sort(v.begin(), v.end());

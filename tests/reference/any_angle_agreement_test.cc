@@ -80,7 +80,9 @@ void Compare(const Scene& scene, const NavMesh& mesh, Point2 s, Point2 t,
   double sum = 0.0;
   for (size_t i = 0; i + 1 < p.points.size(); ++i) {
     sum += Norm(p.points[i + 1] - p.points[i]);
-    if (i > 0) EXPECT_GE(p.vertex[i], 0) << "bend " << i << " is not a mesh vertex";
+    if (i > 0) {
+      EXPECT_GE(p.vertex[i], 0) << "bend " << i << " is not a mesh vertex";
+    }
     for (size_t e = 0; e < scene.num_edges(); ++e) {
       ASSERT_FALSE(ProperlyCrosses(scene.edges().edge(e), p.points[i], p.points[i + 1]))
           << "segment " << i << " crosses edge " << e;
