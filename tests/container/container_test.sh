@@ -162,8 +162,8 @@ want, got = load(sys.argv[1]), load(sys.argv[2])
 if want != got:
     print(f"embedded: {json.dumps(want)[:400]}\ncontainer: {json.dumps(got)[:400]}", file=sys.stderr)
     sys.exit(1)
-if got.get("status") != "FOUND":
-    print(f"status {got.get('status')}, want FOUND", file=sys.stderr)
+if got.get("status") != "PLAN_STATUS_FOUND":
+    print(f"status {got.get('status')}, want PLAN_STATUS_FOUND", file=sys.stderr)
     sys.exit(1)
 print(f"   FOUND, the same as embedded (control point {got['path']['control']})")
 EOF
