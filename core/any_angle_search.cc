@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/scene.h"
+#include "core/status_macros.h"
 
 namespace parapath {
 namespace {
@@ -332,7 +333,7 @@ class Search {
       const int32_t k = open_.top().index;
       open_.pop();
       if ((++popped & 1023) == 0) {
-        if (absl::Status st = stop.Check(); !st.ok()) return st;
+        RETURN_IF_ERROR(stop.Check());
       }
       if (options_.max_nodes > 0 && popped > options_.max_nodes) {
         least_open_f_ = pool_[static_cast<size_t>(k)].f;  // The least f: just popped.

@@ -13,6 +13,7 @@
 #include "core/path_verifier.h"
 #include "core/quadratic_bezier.h"
 #include "core/query_frame.h"
+#include "core/status_macros.h"
 #include "core/taut_route.h"
 #include "core/visibility_graph.h"
 
@@ -267,27 +268,25 @@ absl::StatusOr<ChainResult> PlanChain(const Scene& scene, Point2 start, Point2 g
   const EdgeArrays& edges = scene.edges();
   const QueryFrame frame = QueryFrame::Create(start, goal, scene.workspace());
   const NavMesh& mesh = scene.nav_mesh();
-  absl::StatusOr<std::optional<AnyAnglePath>> bound = ShortestOrBoundedPath(
-      mesh, edges, start, goal, AnyAngleOptions(), kExactRouteNodes, kRouteWeight, stop);
-  if (!bound.ok()) return bound.status();
-  if (!bound->has_value()) return result;
+  ASSIGN_OR_RETURN(std::optional<AnyAnglePath> bound,
+                   ShortestOrBoundedPath(mesh, edges, start, goal, AnyAngleOptions(),
+                                         kExactRouteNodes, kRouteWeight, stop));
+  if (!bound.has_value()) return result;
   result.connected = true;
-  result.lower_bound = (*bound)->lower_bound;
-  result.exact_bound = (*bound)->exact;
-  result.nodes_expanded = (*bound)->nodes_expanded;
+  result.lower_bound = bound->lower_bound;
+  result.exact_bound = bound->exact;
+  result.nodes_expanded = bound->nodes_expanded;
 
   const double r = options.robot_radius;
   // The string for the robot: passages narrower than its diameter are closed
   // (a triangle side shorter than 2 r has both ends on edges, and a disc
   // crossing it would come within r of one of them).
-  std::optional<AnyAnglePath> taut = **bound;
+  std::optional<AnyAnglePath> taut = *bound;
   if (r > 0.0) {
     AnyAngleOptions robot;
     robot.min_side = 2.0 * r;
-    absl::StatusOr<std::optional<AnyAnglePath>> narrow = ShortestOrBoundedPath(
-        mesh, edges, start, goal, robot, kExactRouteNodes, kRouteWeight, stop);
-    if (!narrow.ok()) return narrow.status();
-    taut = *std::move(narrow);
+    ASSIGN_OR_RETURN(taut, ShortestOrBoundedPath(mesh, edges, start, goal, robot,
+                                                 kExactRouteNodes, kRouteWeight, stop));
     if (!taut.has_value()) return result;
     result.nodes_expanded += taut->nodes_expanded;
   }
@@ -328,7 +327,7 @@ absl::StatusOr<ChainResult> PlanChain(const Scene& scene, Point2 start, Point2 g
     return true;
   };
   for (int attempt = 0; attempt < 3; ++attempt, route_options.margin_scale /= 16.0) {
-    if (absl::Status s = stop.Check(); !s.ok()) return s;
+    RETURN_IF_ERROR(stop.Check());
     const std::optional<Route> route =
         RouteAroundTautPath(edges, taut->points, route_options);
     if (route && chain_along(*route)) return result;
@@ -348,7 +347,7 @@ absl::StatusOr<ChainResult> PlanChain(const Scene& scene, Point2 start, Point2 g
     margin = std::max(margin, 1.25 / *options.max_curvature - r);
   }
   for (int attempt = 0; attempt < 3; ++attempt, margin /= 16.0) {
-    if (absl::Status s = stop.Check(); !s.ok()) return s;
+    RETURN_IF_ERROR(stop.Check());
     const VisibilityGraph graph = VisibilityGraph::Build(edges, r, margin);
     const std::optional<Route> route = graph.ShortestRoute(start, goal);
     if (route && chain_along(*route)) return result;

@@ -13,6 +13,7 @@
 #include "core/curvature_bound.h"
 #include "core/quadratic_bezier.h"
 #include "core/slice_kernel.h"
+#include "core/status_macros.h"
 
 namespace parapath {
 namespace {
@@ -133,7 +134,7 @@ absl::StatusOr<FirstFoundResult> FindFirstPath(const EdgeArrays& kernel_edges,
                                                ThreadPool* pool, const StopToken& stop) {
   const uint32_t n = options.theta_slices;
   FirstFoundResult result;
-  if (absl::Status s = stop.Check(); !s.ok()) return s;
+  RETURN_IF_ERROR(stop.Check());
   const QuerySlices query(kernel_edges, frame, n);
   result.straight_clear = query.straight_clear();
   const Point2 start = frame.start();
@@ -170,7 +171,7 @@ absl::StatusOr<FirstFoundResult> FindFirstPath(const EdgeArrays& kernel_edges,
   size_t done = 0;  // Positions mapped so far.
   size_t batch = 1;
   while (done < n) {
-    if (absl::Status s = stop.Check(); !s.ok()) return s;
+    RETURN_IF_ERROR(stop.Check());
     const size_t begin = done;
     const size_t end = std::min<size_t>(n, begin + batch);
     const bool verify = !result.found;

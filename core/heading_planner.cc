@@ -9,6 +9,7 @@
 
 #include "core/query_frame.h"
 #include "core/robot_offset.h"
+#include "core/status_macros.h"
 
 namespace parapath {
 namespace {
@@ -165,7 +166,7 @@ absl::StatusOr<PlanResult> PlanWithHeadings(const Scene& scene, Point2 start, Po
   result.stats.kernel_edges = kernel_edges.num_edges();
   result.stats.clear_fraction = clear.Measure();
   result.stats.map_seconds = SecondsSince(t0);
-  if (absl::Status s = stop.Check(); !s.ok()) return s;
+  RETURN_IF_ERROR(stop.Check());
   const auto t1 = std::chrono::steady_clock::now();
   std::optional<QuadraticBezier> curve = BestOnRay(
       ray, clear, edges, req, options.objective, &result.stats.candidates_checked);

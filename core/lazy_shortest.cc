@@ -15,6 +15,7 @@
 #include "core/quadratic_bezier.h"
 #include "core/shortest_merge.h"
 #include "core/slice_kernel.h"
+#include "core/status_macros.h"
 
 namespace parapath {
 namespace {
@@ -148,8 +149,7 @@ class PlanarSource final : public MergeSource {
                 : std::move(slice);
       }
     };
-    if (absl::Status s = MapInParallel(lists.size(), level.edges, body); !s.ok())
-      return s;
+    RETURN_IF_ERROR(MapInParallel(lists.size(), level.edges, body));
     for (const MergeList& l : lists) {
       if (!seen_[l.slice]) {
         seen_[l.slice] = 1;
@@ -327,7 +327,7 @@ absl::StatusOr<LazyShortestResult> FindShortestPath(const EdgeArrays& kernel_edg
                                                     const LazyShortestOptions& options,
                                                     ThreadPool* pool,
                                                     const StopToken& stop) {
-  if (absl::Status s = stop.Check(); !s.ok()) return s;
+  RETURN_IF_ERROR(stop.Check());
   PlanarSource source(kernel_edges, scene_edges, frame, options, pool, stop);
   const double base = frame.length();
   LazyShortestResult result;
@@ -345,10 +345,9 @@ absl::StatusOr<LazyShortestResult> FindShortestPath(const EdgeArrays& kernel_edg
   config.probe_lengths.clear();
   for (const double stretch : kProbeStretch)
     config.probe_lengths.push_back(stretch * base);
-  absl::StatusOr<MergeOutcome> outcome = RunShortestMerge(config, &source, stop);
-  if (!outcome.ok()) return outcome.status();
-  result.candidates_checked = outcome->candidates_checked;
-  switch (outcome->kind) {
+  ASSIGN_OR_RETURN(MergeOutcome outcome, RunShortestMerge(config, &source, stop));
+  result.candidates_checked = outcome.candidates_checked;
+  switch (outcome.kind) {
     case MergeOutcome::Kind::kAccepted:
       result.outcome = LazyOutcome::kAccepted;
       break;
@@ -362,22 +361,21 @@ absl::StatusOr<LazyShortestResult> FindShortestPath(const EdgeArrays& kernel_edg
       result.outcome = LazyOutcome::kInconsistent;
       break;
   }
-  if (outcome->kind == MergeOutcome::Kind::kAccepted) {
+  if (outcome.kind == MergeOutcome::Kind::kAccepted) {
     result.found = true;
-    result.point = {outcome->theta, outcome->rho, -outcome->length};
+    result.point = {outcome.theta, outcome.rho, -outcome.length};
     result.check = source.accepted_check();
     source.Report(&result);
     return result;
   }
   // No candidate, and ST blocked: the proof that no slice has a clear point,
   // each slice with only the edges it takes (ProveEmpty).
-  if (outcome->kind == MergeOutcome::Kind::kNoCandidate && !result.straight_clear) {
-    absl::StatusOr<std::optional<Cps>> empty = source.ProveEmpty();
-    if (!empty.ok()) return empty.status();
-    if (empty->has_value()) {
+  if (outcome.kind == MergeOutcome::Kind::kNoCandidate && !result.straight_clear) {
+    ASSIGN_OR_RETURN(std::optional<Cps> empty, source.ProveEmpty());
+    if (empty.has_value()) {
       source.Report(&result);
       result.outcome = LazyOutcome::kProvedNearby;
-      result.cps = **std::move(empty);
+      result.cps = *std::move(empty);
       return result;
     }
   }
@@ -385,9 +383,7 @@ absl::StatusOr<LazyShortestResult> FindShortestPath(const EdgeArrays& kernel_edg
   // shortest_merge.h) two levels disagreed: the full CPS, on which the
   // planner runs SHORTEST's usual selection.
   source.Report(&result);
-  absl::StatusOr<Cps> cps = source.FullCps(result.straight_clear);
-  if (!cps.ok()) return cps.status();
-  result.cps = *std::move(cps);
+  ASSIGN_OR_RETURN(result.cps, source.FullCps(result.straight_clear));
   return result;
 }
 

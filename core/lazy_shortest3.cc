@@ -12,6 +12,7 @@
 #include "core/first_found.h"
 #include "core/shortest_merge.h"
 #include "core/slice_kernel.h"
+#include "core/status_macros.h"
 
 namespace parapath {
 namespace {
@@ -265,10 +266,8 @@ class PlanesSource final : public MergeSource {
       p.edges = level.section.edges;
       p.triangles_visited = level.section.triangles_visited;
       p.triangles_cut = level.section.triangles_cut;
-      absl::StatusOr<Cps> cps =
-          CpsMapper(pool_).Map(p.edges, frame_, mapper_options, stop_);
-      if (!cps.ok()) return cps.status();
-      p.cps = *std::move(cps);
+      ASSIGN_OR_RETURN(p.cps,
+                       CpsMapper(pool_).Map(p.edges, frame_, mapper_options, stop_));
     }
     return out;
   }
@@ -308,7 +307,7 @@ absl::StatusOr<LazyShortest3Result> FindShortestPath3(
     const Scene3& scene, Point3 start, Point3 goal,
     const std::vector<CuttingPlane>& planes, const QueryFrame& frame,
     const LazyShortest3Options& options, ThreadPool* pool, const StopToken& stop) {
-  if (absl::Status s = stop.Check(); !s.ok()) return s;
+  RETURN_IF_ERROR(stop.Check());
   PlanesSource source(scene, start, goal, planes, frame, options, pool, stop);
   const double base = frame.length();
   const auto m = static_cast<uint32_t>(planes.size());
@@ -329,23 +328,20 @@ absl::StatusOr<LazyShortest3Result> FindShortestPath3(
   for (uint32_t i = 0; i < std::min(m, kProbePlanes); ++i) {
     config.probe_planes.push_back(i * m / std::min(m, kProbePlanes));
   }
-  absl::StatusOr<MergeOutcome> outcome = RunShortestMerge(config, &source, stop);
-  if (!outcome.ok()) return outcome.status();
+  ASSIGN_OR_RETURN(MergeOutcome outcome, RunShortestMerge(config, &source, stop));
   LazyShortest3Result result;
-  result.candidates_checked = outcome->candidates_checked;
-  if (outcome->kind == MergeOutcome::Kind::kAccepted) {
+  result.candidates_checked = outcome.candidates_checked;
+  if (outcome.kind == MergeOutcome::Kind::kAccepted) {
     result.found = true;
-    result.plane = outcome->plane;
-    result.point = {outcome->theta, outcome->rho, -outcome->length};
+    result.plane = outcome.plane;
+    result.point = {outcome.theta, outcome.rho, -outcome.length};
     result.check = source.accepted_check();
     result.residual = source.accepted_residual();
     source.Report(&result);
     return result;
   }
   source.Report(&result);
-  absl::StatusOr<std::vector<PlaneCps>> full = source.FullPlanes();
-  if (!full.ok()) return full.status();
-  result.planes = *std::move(full);
+  ASSIGN_OR_RETURN(result.planes, source.FullPlanes());
   return result;
 }
 

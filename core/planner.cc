@@ -20,6 +20,7 @@
 #include "core/query_frame.h"
 #include "core/robot_offset.h"
 #include "core/scene_validation.h"
+#include "core/status_macros.h"
 
 namespace parapath {
 namespace {
@@ -61,16 +62,10 @@ absl::Status ValidateQuery(const Scene& scene, Point2 start, Point2 goal,
         absl::StrCat("options.max_curvature: must be a finite number > 0, got ",
                      *options.max_curvature));
   }
-  if (absl::Status s =
-          ValidateEndpoint(scene, start, "start", options.robot_radius, scene_prefix);
-      !s.ok()) {
-    return s;
-  }
-  if (absl::Status s =
-          ValidateEndpoint(scene, goal, "goal", options.robot_radius, scene_prefix);
-      !s.ok()) {
-    return s;
-  }
+  RETURN_IF_ERROR(
+      ValidateEndpoint(scene, start, "start", options.robot_radius, scene_prefix));
+  RETURN_IF_ERROR(
+      ValidateEndpoint(scene, goal, "goal", options.robot_radius, scene_prefix));
   const QueryFrame frame = QueryFrame::Create(start, goal, scene.workspace());
   if (!(frame.length() > 1e-12 * frame.r_star())) {
     return absl::InvalidArgumentError("goal: coincides with start");
@@ -82,7 +77,7 @@ absl::StatusOr<Cps> MapQuery(
     const Scene& scene, Point2 start, Point2 goal, const PlanOptions& options,
     ThreadPool* pool, const StopToken& stop,
     std::function<void(const CpsSlice* slices, size_t begin, size_t end)> on_slices) {
-  if (absl::Status s = ValidateQuery(scene, start, goal, options); !s.ok()) return s;
+  RETURN_IF_ERROR(ValidateQuery(scene, start, goal, options));
   const QueryFrame frame = QueryFrame::Create(start, goal, scene.workspace());
   CpsMapperOptions mapper_options;
   mapper_options.theta_slices = options.theta_slices;
@@ -119,7 +114,7 @@ absl::StatusOr<std::variant<PlanResult, Cps>> FirstFound(const Scene& scene, Poi
                                                          ThreadPool* pool,
                                                          const StopToken& stop) {
   const auto t0 = std::chrono::steady_clock::now();
-  if (absl::Status s = ValidateQuery(scene, start, goal, options); !s.ok()) return s;
+  RETURN_IF_ERROR(ValidateQuery(scene, start, goal, options));
   const QueryFrame frame = QueryFrame::Create(start, goal, scene.workspace());
   FirstFoundOptions ff_options;
   ff_options.theta_slices = options.theta_slices;
@@ -127,36 +122,34 @@ absl::StatusOr<std::variant<PlanResult, Cps>> FirstFound(const Scene& scene, Poi
   ff_options.max_curvature = options.max_curvature;
   ff_options.map_every_slice = options.full_cps;
   const EdgeArrays& edges = scene.edges();
-  absl::StatusOr<FirstFoundResult> ff =
-      options.robot_radius > 0.0
-          ? FindFirstPath(*scene.GrownEdges(options.robot_radius), edges, frame,
-                          ff_options, pool, stop)
-          : FindFirstPath(edges, edges, frame, ff_options, pool, stop);
-  if (!ff.ok()) return ff.status();
-  if (!ff->found) return *std::move(ff->cps);  // Every slice mapped.
+  ASSIGN_OR_RETURN(FirstFoundResult ff,
+                   options.robot_radius > 0.0
+                       ? FindFirstPath(*scene.GrownEdges(options.robot_radius), edges,
+                                       frame, ff_options, pool, stop)
+                       : FindFirstPath(edges, edges, frame, ff_options, pool, stop));
+  if (!ff.found) return *std::move(ff.cps);  // Every slice mapped.
   // An early stop leaves slices unmapped: the CPS then has no slices rather
   // than claiming anything of them (planner.h).
-  Cps cps =
-      ff->cps.has_value() ? *std::move(ff->cps) : Cps(frame, {}, ff->straight_clear);
-  if (ff->cps.has_value() && options.max_curvature.has_value()) {
+  Cps cps = ff.cps.has_value() ? *std::move(ff.cps) : Cps(frame, {}, ff.straight_clear);
+  if (ff.cps.has_value() && options.max_curvature.has_value()) {
     cps = BoundCurvature(cps, *options.max_curvature);
   }
   PlanResult result{PlanStatus::kFound, std::nullopt, std::move(cps), {}};
-  const QuadraticBezier curve(start, frame.ControlPoint(ff->point.theta, ff->point.rho),
+  const QuadraticBezier curve(start, frame.ControlPoint(ff.point.theta, ff.point.rho),
                               goal);
-  result.path = MakePath(curve, ff->point, ff->check, options);
+  result.path = MakePath(curve, ff.point, ff.check, options);
   result.stats.theta_slices = options.theta_slices;
-  result.stats.slices_mapped = ff->slices_mapped;
+  result.stats.slices_mapped = ff.slices_mapped;
   result.stats.scene_edges = edges.num_edges();
   result.stats.kernel_edges = options.robot_radius > 0.0
                                   ? scene.GrownEdges(options.robot_radius)->num_edges()
                                   : edges.num_edges();
   result.stats.clear_fraction = result.cps.theta_slices() == options.theta_slices
                                     ? result.cps.ClearFraction()
-                                    : ff->mapped_clear_fraction;
-  result.stats.candidates_checked = ff->candidates_checked;
+                                    : ff.mapped_clear_fraction;
+  result.stats.candidates_checked = ff.candidates_checked;
   result.stats.edge_slices_mapped =
-      static_cast<uint64_t>(ff->slices_mapped) * result.stats.kernel_edges;
+      static_cast<uint64_t>(ff.slices_mapped) * result.stats.kernel_edges;
   result.stats.map_seconds = SecondsSince(t0);
   return result;
 }
@@ -174,7 +167,7 @@ absl::StatusOr<LazyShortestPlan> LazyShortest(const Scene& scene, Point2 start,
                                               Point2 goal, const PlanOptions& options,
                                               ThreadPool* pool, const StopToken& stop) {
   const auto t0 = std::chrono::steady_clock::now();
-  if (absl::Status s = ValidateQuery(scene, start, goal, options); !s.ok()) return s;
+  RETURN_IF_ERROR(ValidateQuery(scene, start, goal, options));
   const QueryFrame frame = QueryFrame::Create(start, goal, scene.workspace());
   LazyShortestOptions lazy_options;
   lazy_options.theta_slices = options.theta_slices;
@@ -184,11 +177,11 @@ absl::StatusOr<LazyShortestPlan> LazyShortest(const Scene& scene, Point2 start,
   const EdgeArrays& edges = scene.edges();
   const std::shared_ptr<const EdgeArrays> grown =
       options.robot_radius > 0.0 ? scene.GrownEdges(options.robot_radius) : nullptr;
-  absl::StatusOr<LazyShortestResult> lazy = FindShortestPath(
-      grown != nullptr ? *grown : edges, edges, frame, lazy_options, pool, stop);
-  if (!lazy.ok()) return lazy.status();
+  ASSIGN_OR_RETURN(LazyShortestResult lazy,
+                   FindShortestPath(grown != nullptr ? *grown : edges, edges, frame,
+                                    lazy_options, pool, stop));
   LazyShortestPlan plan;
-  switch (lazy->outcome) {
+  switch (lazy.outcome) {
     case LazyOutcome::kAccepted:
       plan.end = LazyShortestEnd::kAccepted;
       break;
@@ -205,26 +198,26 @@ absl::StatusOr<LazyShortestPlan> LazyShortest(const Scene& scene, Point2 start,
       plan.end = LazyShortestEnd::kProvedNearby;
       break;
   }
-  if (!lazy->found) {
-    plan.cps = *std::move(lazy->cps);  // Every slice mapped.
+  if (!lazy.found) {
+    plan.cps = *std::move(lazy.cps);  // Every slice mapped.
     return plan;
   }
   // Slices were mapped in part only: the CPS has no slices rather than
   // claiming anything of them (planner.h).
   PlanResult result{
-      PlanStatus::kFound, std::nullopt, Cps(frame, {}, lazy->straight_clear), {}};
-  const QuadraticBezier curve(
-      start, frame.ControlPoint(lazy->point.theta, lazy->point.rho), goal);
-  result.path = MakePath(curve, lazy->point, lazy->check, options);
+      PlanStatus::kFound, std::nullopt, Cps(frame, {}, lazy.straight_clear), {}};
+  const QuadraticBezier curve(start, frame.ControlPoint(lazy.point.theta, lazy.point.rho),
+                              goal);
+  result.path = MakePath(curve, lazy.point, lazy.check, options);
   result.stats.theta_slices = options.theta_slices;
-  result.stats.slices_mapped = lazy->slices_mapped;
+  result.stats.slices_mapped = lazy.slices_mapped;
   result.stats.scene_edges = edges.num_edges();
   result.stats.kernel_edges = options.robot_radius > 0.0
                                   ? scene.GrownEdges(options.robot_radius)->num_edges()
                                   : edges.num_edges();
-  result.stats.edge_slices_mapped = lazy->edge_slices;
-  result.stats.clear_fraction = lazy->full_clear_fraction;
-  result.stats.candidates_checked = lazy->candidates_checked;
+  result.stats.edge_slices_mapped = lazy.edge_slices;
+  result.stats.clear_fraction = lazy.full_clear_fraction;
+  result.stats.candidates_checked = lazy.candidates_checked;
   result.stats.lazy_end = plan.end;
   result.stats.map_seconds = SecondsSince(t0);
   plan.found = std::move(result);
@@ -236,7 +229,7 @@ absl::StatusOr<PlanResult> PlanParabola(const Scene& scene, Point2 start, Point2
                                         const PlanOptions& options, ThreadPool* pool,
                                         const StopToken& stop) {
   if (options.start_heading.has_value() || options.goal_heading.has_value()) {
-    if (absl::Status s = ValidateQuery(scene, start, goal, options); !s.ok()) return s;
+    RETURN_IF_ERROR(ValidateQuery(scene, start, goal, options));
     return PlanWithHeadings(scene, start, goal, options, stop);
   }
   auto t0 = std::chrono::steady_clock::now();
@@ -251,13 +244,12 @@ absl::StatusOr<PlanResult> PlanParabola(const Scene& scene, Point2 start, Point2
     // candidates) gives the usual answer: NO_PARABOLIC_PATH or the errors.
     cps = std::get<Cps>(*std::move(ff));
   } else if (options.objective == Objective::kShortest && !options.full_cps) {
-    absl::StatusOr<LazyShortestPlan> lazy =
-        LazyShortest(scene, start, goal, options, pool, stop);
-    if (!lazy.ok()) return lazy.status();
-    if (lazy->found.has_value()) return *std::move(lazy->found);
+    ASSIGN_OR_RETURN(LazyShortestPlan lazy,
+                     LazyShortest(scene, start, goal, options, pool, stop));
+    if (lazy.found.has_value()) return *std::move(lazy.found);
     // Nothing accepted: the full CPS, bit for bit MapQuery's.
-    cps = *std::move(lazy->cps);
-    lazy_end = lazy->end;
+    cps = *std::move(lazy.cps);
+    lazy_end = lazy.end;
   } else {
     cps = MapQuery(scene, start, goal, options, pool, stop);
   }
@@ -290,7 +282,7 @@ absl::StatusOr<PlanResult> PlanParabola(const Scene& scene, Point2 start, Point2
   // BoundCurvature is exact up to rounding at the cap).
   uint32_t curvature_rejected = 0;
   while (ranking.Next(&c)) {
-    if (absl::Status s = stop.Check(); !s.ok()) return s;
+    RETURN_IF_ERROR(stop.Check());
     ++result.stats.candidates_checked;
     const QuadraticBezier curve(start, frame.ControlPoint(c.theta, c.rho), goal);
     const CurveCheck check = CheckCurve(curve, edges);
@@ -381,13 +373,12 @@ absl::StatusOr<PlanResult> Plan(const Scene& scene, Point2 start, Point2 goal,
     return result;
   }
   const auto t0 = std::chrono::steady_clock::now();
-  absl::StatusOr<ChainResult> chain = PlanChain(scene, start, goal, options, stop);
-  if (!chain.ok()) return chain.status();
-  result->stats.route_lower_bound = chain->lower_bound;
+  ASSIGN_OR_RETURN(ChainResult chain, PlanChain(scene, start, goal, options, stop));
+  result->stats.route_lower_bound = chain.lower_bound;
   result->stats.chain_seconds = SecondsSince(t0);
-  if (chain->path.has_value()) {
+  if (chain.path.has_value()) {
     result->status = PlanStatus::kFoundChain;
-    result->path = *std::move(chain->path);
+    result->path = *std::move(chain.path);
   }
   return result;
 }

@@ -17,6 +17,7 @@
 #include "core/planner.h"
 #include "core/quadratic_bezier.h"
 #include "core/query_frame.h"
+#include "core/status_macros.h"
 
 namespace parapath {
 namespace {
@@ -77,16 +78,10 @@ absl::Status ValidateQuery3(const Scene3& scene, Point3 start, Point3 goal,
         absl::StrCat("options.path_samples: ", options.path_samples,
                      " is neither 0 nor in [2, ", kMaxPathSamples, "]"));
   }
-  if (absl::Status s =
-          ValidateEndpoint3(scene, start, "start", options.robot_radius, scene_prefix);
-      !s.ok()) {
-    return s;
-  }
-  if (absl::Status s =
-          ValidateEndpoint3(scene, goal, "goal", options.robot_radius, scene_prefix);
-      !s.ok()) {
-    return s;
-  }
+  RETURN_IF_ERROR(
+      ValidateEndpoint3(scene, start, "start", options.robot_radius, scene_prefix));
+  RETURN_IF_ERROR(
+      ValidateEndpoint3(scene, goal, "goal", options.robot_radius, scene_prefix));
   const double r_star = RStar(scene.workspace(), 0.5 * (start + goal));
   if (!(Norm(goal - start) > 1e-12 * r_star)) {
     return absl::InvalidArgumentError("goal: coincides with start");
@@ -102,7 +97,7 @@ absl::Status ValidateQuery3(const Scene3& scene, Point3 start, Point3 goal,
 absl::StatusOr<Cps3> MapQuery3(const Scene3& scene, Point3 start, Point3 goal,
                                const PlanOptions3& options, ThreadPool* pool,
                                const StopToken& stop) {
-  if (absl::Status s = ValidateQuery3(scene, start, goal, options); !s.ok()) return s;
+  RETURN_IF_ERROR(ValidateQuery3(scene, start, goal, options));
   const uint32_t m = options.phi_slices;
   const Point3 n_ref = ReferenceNormal(start, goal, options);
   Cps3 out;
@@ -148,7 +143,7 @@ absl::StatusOr<Cps3> MapQuery3(const Scene3& scene, Point3 start, Point3 goal,
   }
   if (failed.load()) {
     for (const absl::Status& s : status) {
-      if (!s.ok()) return s;
+      RETURN_IF_ERROR(s);
     }
     absl::Status s = stop.Check();
     return s.ok() ? absl::CancelledError("mapping stopped") : s;
@@ -196,7 +191,7 @@ absl::StatusOr<std::variant<Plan3Result, Cps3>> LazyShortest3(const Scene3& scen
                                                               ThreadPool* pool,
                                                               const StopToken& stop) {
   const auto t0 = std::chrono::steady_clock::now();
-  if (absl::Status s = ValidateQuery3(scene, start, goal, options); !s.ok()) return s;
+  RETURN_IF_ERROR(ValidateQuery3(scene, start, goal, options));
   const uint32_t m = options.phi_slices;
   const Point3 n_ref = ReferenceNormal(start, goal, options);
   const double r_star = RStar(scene.workspace(), 0.5 * (start + goal));
@@ -210,15 +205,15 @@ absl::StatusOr<std::variant<Plan3Result, Cps3>> LazyShortest3(const Scene3& scen
   lazy_options.robot_radius = options.robot_radius;
   lazy_options.required_clearance = RequiredClearance(options.robot_radius, r_star);
   lazy_options.plane_tolerance = 1e-9 * r_star;
-  absl::StatusOr<LazyShortest3Result> lazy =
-      FindShortestPath3(scene, start, goal, planes, frame, lazy_options, pool, stop);
-  if (!lazy.ok()) return lazy.status();
+  ASSIGN_OR_RETURN(
+      LazyShortest3Result lazy,
+      FindShortestPath3(scene, start, goal, planes, frame, lazy_options, pool, stop));
   const Point3 u = Normalized(goal - start);
   Cps3 cps;
   cps.r_star = r_star;
   cps.reference_normal = Normalized(n_ref - Dot(n_ref, u) * u);
-  if (!lazy->found) {
-    cps.planes = *std::move(lazy->planes);
+  if (!lazy.found) {
+    cps.planes = *std::move(lazy.planes);
     return cps;
   }
   // Planes mapped in part: planes without slices rather than claims of
@@ -230,22 +225,21 @@ absl::StatusOr<std::variant<Plan3Result, Cps3>> LazyShortest3(const Scene3& scen
   }
   Plan3Result result;
   result.status = PlanStatus3::kFound;
-  const CuttingPlane& plane = planes[lazy->plane];
+  const CuttingPlane& plane = planes[lazy.plane];
   const Bezier3 curve{
-      start, plane.FromPlane(frame.ControlPoint(lazy->point.theta, lazy->point.rho)),
-      goal};
-  result.path = MakePath3(plane, lazy->plane, lazy->point, curve, lazy->check,
-                          lazy->residual, options);
+      start, plane.FromPlane(frame.ControlPoint(lazy.point.theta, lazy.point.rho)), goal};
+  result.path =
+      MakePath3(plane, lazy.plane, lazy.point, curve, lazy.check, lazy.residual, options);
   result.cps = std::move(cps);
   Plan3Stats& stats = result.stats;
   stats.phi_slices = options.phi_slices;
   stats.theta_slices = options.theta_slices;
   stats.scene_triangles = scene.num_triangles();
-  stats.triangles_visited = lazy->triangles_visited;
-  stats.triangles_cut = lazy->triangles_cut;
-  stats.kernel_edges = lazy->kernel_edges;
-  stats.slices_mapped = lazy->slices_mapped;
-  stats.candidates_checked = lazy->candidates_checked;
+  stats.triangles_visited = lazy.triangles_visited;
+  stats.triangles_cut = lazy.triangles_cut;
+  stats.kernel_edges = lazy.kernel_edges;
+  stats.slices_mapped = lazy.slices_mapped;
+  stats.candidates_checked = lazy.candidates_checked;
   stats.map_seconds = SecondsSince(t0);
   return result;
 }
@@ -306,7 +300,7 @@ absl::StatusOr<Plan3Result> Plan3(const Scene3& scene, Point3 start, Point3 goal
   const double required = RequiredClearance(options.robot_radius, result.cps.r_star);
   const double plane_tolerance = 1e-9 * result.cps.r_star;
   while (!heads.empty()) {
-    if (absl::Status s = stop.Check(); !s.ok()) return s;
+    RETURN_IF_ERROR(stop.Check());
     const Head h = heads.top();
     heads.pop();
     {

@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "absl/strings/str_cat.h"
+#include "core/status_macros.h"
 
 namespace parapath {
 namespace {
@@ -47,12 +48,8 @@ absl::Status ValidateScene3(const Aabb3& workspace, const std::vector<Mesh3>& me
                             absl::string_view field) {
   const std::string f(field);
   const double max_abs = limits.max_abs_coordinate;
-  if (absl::Status s = CheckPoint(workspace.min, max_abs, f + "workspace.min"); !s.ok()) {
-    return s;
-  }
-  if (absl::Status s = CheckPoint(workspace.max, max_abs, f + "workspace.max"); !s.ok()) {
-    return s;
-  }
+  RETURN_IF_ERROR(CheckPoint(workspace.min, max_abs, f + "workspace.min"));
+  RETURN_IF_ERROR(CheckPoint(workspace.max, max_abs, f + "workspace.max"));
   if (!(workspace.min.x < workspace.max.x && workspace.min.y < workspace.max.y &&
         workspace.min.z < workspace.max.z)) {
     return absl::InvalidArgumentError(
@@ -68,11 +65,8 @@ absl::Status ValidateScene3(const Aabb3& workspace, const std::vector<Mesh3>& me
           mf, ".triangles: ", m.triangles.size(), " indices is not a multiple of 3"));
     }
     for (size_t j = 0; j < m.vertices.size(); ++j) {
-      if (absl::Status s =
-              CheckPoint(m.vertices[j], max_abs, absl::StrCat(mf, ".vertices[", j, "]"));
-          !s.ok()) {
-        return s;
-      }
+      RETURN_IF_ERROR(
+          CheckPoint(m.vertices[j], max_abs, absl::StrCat(mf, ".vertices[", j, "]")));
     }
     for (size_t j = 0; j < m.triangles.size(); ++j) {
       if (m.triangles[j] >= m.vertices.size()) {
@@ -85,10 +79,8 @@ absl::Status ValidateScene3(const Aabb3& workspace, const std::vector<Mesh3>& me
   }
   for (size_t i = 0; i < boxes.size(); ++i) {
     const std::string bf = absl::StrCat(f, "boxes[", i, "]");
-    if (absl::Status s = CheckPoint(boxes[i].min, max_abs, bf + ".min"); !s.ok())
-      return s;
-    if (absl::Status s = CheckPoint(boxes[i].max, max_abs, bf + ".max"); !s.ok())
-      return s;
+    RETURN_IF_ERROR(CheckPoint(boxes[i].min, max_abs, bf + ".min"));
+    RETURN_IF_ERROR(CheckPoint(boxes[i].max, max_abs, bf + ".max"));
     if (!(boxes[i].min.x <= boxes[i].max.x && boxes[i].min.y <= boxes[i].max.y &&
           boxes[i].min.z <= boxes[i].max.z)) {
       return absl::InvalidArgumentError(

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "absl/strings/str_cat.h"
+#include "core/status_macros.h"
 
 namespace parapath {
 namespace {
@@ -65,9 +66,7 @@ absl::Status ValidateScene(const Polygon2& workspace,
                      " edges, over the limit of ", limits.max_edges));
   }
   const std::string ws = Join(field, "workspace");
-  if (absl::Status s = CheckPoints(workspace.points, ws, 3, true, limits); !s.ok()) {
-    return s;
-  }
+  RETURN_IF_ERROR(CheckPoints(workspace.points, ws, 3, true, limits));
   if (const double extent = WorkspaceExtent(workspace); !(extent >= limits.min_extent)) {
     return absl::InvalidArgumentError(
         absl::StrCat(ws, ".points: the workspace spans ", extent,
@@ -86,20 +85,13 @@ absl::Status ValidateScene(const Polygon2& workspace,
         absl::StrCat(ws, ".points: the ring has zero area"));
   }
   for (size_t i = 0; i < obstacles.size(); ++i) {
-    if (absl::Status s =
-            CheckPoints(obstacles[i].points,
-                        Join(field, absl::StrCat("obstacles[", i, "]")), 3, true, limits);
-        !s.ok()) {
-      return s;
-    }
+    RETURN_IF_ERROR(CheckPoints(obstacles[i].points,
+                                Join(field, absl::StrCat("obstacles[", i, "]")), 3, true,
+                                limits));
   }
   for (size_t i = 0; i < walls.size(); ++i) {
-    if (absl::Status s =
-            CheckPoints(walls[i].points, Join(field, absl::StrCat("walls[", i, "]")), 2,
-                        false, limits);
-        !s.ok()) {
-      return s;
-    }
+    RETURN_IF_ERROR(CheckPoints(
+        walls[i].points, Join(field, absl::StrCat("walls[", i, "]")), 2, false, limits));
   }
   // Reach: distance of each point from the workspace's bounding box.
   double x0 = workspace.points[0].x;
@@ -129,18 +121,12 @@ absl::Status ValidateScene(const Polygon2& workspace,
     return absl::OkStatus();
   };
   for (size_t i = 0; i < obstacles.size(); ++i) {
-    if (absl::Status s = check_reach(obstacles[i].points,
-                                     Join(field, absl::StrCat("obstacles[", i, "]")));
-        !s.ok()) {
-      return s;
-    }
+    RETURN_IF_ERROR(check_reach(obstacles[i].points,
+                                Join(field, absl::StrCat("obstacles[", i, "]"))));
   }
   for (size_t i = 0; i < walls.size(); ++i) {
-    if (absl::Status s =
-            check_reach(walls[i].points, Join(field, absl::StrCat("walls[", i, "]")));
-        !s.ok()) {
-      return s;
-    }
+    RETURN_IF_ERROR(
+        check_reach(walls[i].points, Join(field, absl::StrCat("walls[", i, "]"))));
   }
   return absl::OkStatus();
 }
@@ -276,11 +262,8 @@ double Reach(const Scene& scene, double robot_radius, double* tolerance) {
 absl::Status ValidateEndpointByScan(const Scene& scene, Point2 p, absl::string_view field,
                                     double robot_radius, absl::string_view scene_prefix) {
   if (!IsFinite(p)) return NotFinite(field);
-  if (absl::Status s =
-          WorkspaceError(ClassifyPoint(scene.workspace(), p), field, scene_prefix);
-      !s.ok()) {
-    return s;
-  }
+  RETURN_IF_ERROR(
+      WorkspaceError(ClassifyPoint(scene.workspace(), p), field, scene_prefix));
   for (size_t i = 0; i < scene.obstacles().size(); ++i) {
     if (ClassifyPoint(scene.obstacles()[i], p) == RingSide::kInside) {
       return InsideObstacle(i, field, scene_prefix);
@@ -310,11 +293,8 @@ absl::Status ValidateEndpoint(const Scene& scene, Point2 p, absl::string_view fi
   const size_t workspace_edges = scene.workspace().num_edges();
   if (workspace_edges <= 64) {
     // A small ring (the usual rectangle) is cheaper to classify directly.
-    if (absl::Status s =
-            WorkspaceError(ClassifyPoint(scene.workspace(), p), field, scene_prefix);
-        !s.ok()) {
-      return s;
-    }
+    RETURN_IF_ERROR(
+        WorkspaceError(ClassifyPoint(scene.workspace(), p), field, scene_prefix));
   } else {
     bool on_edge = false;
     bool inside = false;
@@ -328,7 +308,7 @@ absl::Status ValidateEndpoint(const Scene& scene, Point2 p, absl::string_view fi
     const RingSide side = on_edge  ? RingSide::kOnBoundary
                           : inside ? RingSide::kInside
                                    : RingSide::kOutside;
-    if (absl::Status s = WorkspaceError(side, field, scene_prefix); !s.ok()) return s;
+    RETURN_IF_ERROR(WorkspaceError(side, field, scene_prefix));
   }
   // Obstacles: only one whose box holds p (to the slack in x) can hold p: to
   // its left every edge that straddles p.y is crossed, and a closed ring has

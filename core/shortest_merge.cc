@@ -7,6 +7,7 @@
 
 #include "core/path_selection.h"
 #include "core/quadratic_bezier.h"
+#include "core/status_macros.h"
 
 namespace parapath {
 namespace {
@@ -301,9 +302,7 @@ absl::StatusOr<MergeOutcome> RunShortestMerge(const MergeConfig& config,
         ++j;
       }
       mapped.clear();
-      if (absl::Status s = source->Map(requests[i].first, batch, &mapped); !s.ok()) {
-        return s;
-      }
+      RETURN_IF_ERROR(source->Map(requests[i].first, batch, &mapped));
       out.mappings += static_cast<uint32_t>(batch.size());
       for (size_t b = 0; b < batch.size(); ++b) {
         const size_t id = requests[i + b].second;
@@ -343,7 +342,7 @@ absl::StatusOr<MergeOutcome> RunShortestMerge(const MergeConfig& config,
   const size_t probe_end = std::min<size_t>(config.probe_order.size(), kMaxProbeSlices);
   std::vector<size_t> ids;
   while (true) {
-    if (absl::Status s = stop.Check(); !s.ok()) return s;
+    RETURN_IF_ERROR(stop.Check());
     if (inconsistent) {
       out.kind = MergeOutcome::Kind::kInconsistent;
       return out;
@@ -461,7 +460,7 @@ absl::StatusOr<MergeOutcome> RunShortestMerge(const MergeConfig& config,
     if (ids.empty()) continue;
     std::sort(ids.begin(), ids.end());
     ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
-    if (absl::Status s = map_lists(length, ids); !s.ok()) return s;
+    RETURN_IF_ERROR(map_lists(length, ids));
   }
 }
 

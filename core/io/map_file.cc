@@ -14,6 +14,7 @@
 #include "absl/strings/str_cat.h"
 #include "core/io/file_bytes.h"
 #include "core/map/field_path.h"
+#include "core/status_macros.h"
 
 namespace parapath {
 namespace {
@@ -124,10 +125,7 @@ absl::StatusOr<MapMetadata> ParseMapYaml(absl::string_view yaml,
           absl::StrCat(FieldPath(field, "image"), ": is empty"));
     }
   }
-  if (absl::Status s = GetRequiredNumber(doc, field, "resolution", &meta.resolution);
-      !s.ok()) {
-    return s;
-  }
+  RETURN_IF_ERROR(GetRequiredNumber(doc, field, "resolution", &meta.resolution));
   {
     const YAML::Node node = doc["origin"];
     if (!node.IsDefined() || node.IsNull()) return Missing(field, "origin");
@@ -138,23 +136,14 @@ absl::StatusOr<MapMetadata> ParseMapYaml(absl::string_view yaml,
     }
     std::array<double, 3> v{};
     for (size_t i = 0; i < 3; ++i) {
-      if (absl::Status s = GetNumber(
-              node[i], FieldPath(field, absl::StrCat("origin[", i, "]")), &v[i]);
-          !s.ok()) {
-        return s;
-      }
+      RETURN_IF_ERROR(
+          GetNumber(node[i], FieldPath(field, absl::StrCat("origin[", i, "]")), &v[i]));
     }
     meta.origin = {v[0], v[1], v[2]};
   }
-  if (absl::Status s = GetRequiredNumber(doc, field, "free_thresh", &meta.free_thresh);
-      !s.ok()) {
-    return s;
-  }
-  if (absl::Status s =
-          GetRequiredNumber(doc, field, "occupied_thresh", &meta.occupied_thresh);
-      !s.ok()) {
-    return s;
-  }
+  RETURN_IF_ERROR(GetRequiredNumber(doc, field, "free_thresh", &meta.free_thresh));
+  RETURN_IF_ERROR(
+      GetRequiredNumber(doc, field, "occupied_thresh", &meta.occupied_thresh));
   if (const YAML::Node node = doc["mode"]; node.IsDefined() && !node.IsNull()) {
     const std::string mode = node.IsScalar() ? node.Scalar() : "";
     if (mode == "trinary") {
@@ -193,7 +182,7 @@ absl::StatusOr<MapMetadata> ParseMapYaml(absl::string_view yaml,
                                                      Quoted(node)));
     }
   }
-  if (absl::Status s = ValidateMapMetadata(meta, field); !s.ok()) return s;
+  RETURN_IF_ERROR(ValidateMapMetadata(meta, field));
   return meta;
 }
 
@@ -201,7 +190,7 @@ absl::StatusOr<OccupancyGrid> DecodeMapImage(const std::string& image_bytes,
                                              const MapMetadata& meta,
                                              const GridLimits& limits,
                                              absl::string_view field) {
-  if (absl::Status s = ValidateMapMetadata(meta, ""); !s.ok()) return s;
+  RETURN_IF_ERROR(ValidateMapMetadata(meta, ""));
   if (image_bytes.empty()) {
     return absl::InvalidArgumentError(absl::StrCat(field, ": is empty, not an image"));
   }
@@ -294,21 +283,18 @@ absl::StatusOr<OccupancyGrid> DecodeMapImage(const std::string& image_bytes,
 
 absl::StatusOr<OccupancyGrid> LoadMapFile(const std::string& yaml_path,
                                           const GridLimits& limits) {
-  absl::StatusOr<std::string> text = ReadFileBytes(yaml_path, yaml_path);
-  if (!text.ok()) return text.status();
-  absl::StatusOr<MapMetadata> meta = ParseMapYaml(*text, yaml_path);
-  if (!meta.ok()) return meta.status();
+  ASSIGN_OR_RETURN(std::string text, ReadFileBytes(yaml_path, yaml_path));
+  ASSIGN_OR_RETURN(MapMetadata meta, ParseMapYaml(text, yaml_path));
   // As nav2: a relative image path is relative to the YAML file's folder.
-  std::string image_path = meta->image;
+  std::string image_path = meta.image;
   if (image_path.front() != '/') {
     std::string folder = std::filesystem::path(yaml_path).parent_path().string();
     if (folder.empty()) folder = ".";
     image_path = absl::StrCat(folder, "/", image_path);
   }
   const std::string label = absl::StrCat(yaml_path, ": image ", image_path);
-  absl::StatusOr<std::string> bytes = ReadFileBytes(image_path, label);
-  if (!bytes.ok()) return bytes.status();
-  return DecodeMapImage(*bytes, *meta, limits, label);
+  ASSIGN_OR_RETURN(std::string bytes, ReadFileBytes(image_path, label));
+  return DecodeMapImage(bytes, meta, limits, label);
 }
 
 }  // namespace parapath

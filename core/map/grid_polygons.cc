@@ -12,6 +12,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "core/scene_validation.h"
+#include "core/status_macros.h"
 
 namespace parapath {
 namespace {
@@ -720,7 +721,7 @@ double TwiceArea(const std::vector<FPoint>& ring) {
 
 absl::StatusOr<GridScene> GridToPolygons(const OccupancyGrid& grid,
                                          const GridPolygonOptions& options) {
-  if (absl::Status s = ValidateCellRule(options.rule, "options.rule."); !s.ok()) return s;
+  RETURN_IF_ERROR(ValidateCellRule(options.rule, "options.rule."));
   if (!(std::isfinite(options.simplify_tolerance) && options.simplify_tolerance >= 0)) {
     return absl::InvalidArgumentError(
         absl::StrCat("options.simplify_tolerance: must be finite and >= 0, is ",
