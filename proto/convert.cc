@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "absl/strings/str_cat.h"
+#include "core/status_macros.h"
 
 namespace parapath {
 namespace {
@@ -39,12 +40,10 @@ absl::Status EndpointsFromProto(const v1::Point2* start, const v1::Point2* goal,
   if (goal == nullptr) {
     return absl::InvalidArgumentError(absl::StrCat(prefix, "goal: missing"));
   }
-  absl::StatusOr<Point2> s = PointFromProto(*start, absl::StrCat(prefix, "start"));
-  if (!s.ok()) return s.status();
-  absl::StatusOr<Point2> g = PointFromProto(*goal, absl::StrCat(prefix, "goal"));
-  if (!g.ok()) return g.status();
-  out->start = *s;
-  out->goal = *g;
+  ASSIGN_OR_RETURN(Point2 s, PointFromProto(*start, absl::StrCat(prefix, "start")));
+  ASSIGN_OR_RETURN(Point2 g, PointFromProto(*goal, absl::StrCat(prefix, "goal")));
+  out->start = s;
+  out->goal = g;
   return absl::OkStatus();
 }
 
@@ -70,10 +69,7 @@ absl::StatusOr<Scene> SceneFromProto(const v1::Scene& scene, const SceneLimits& 
   walls.reserve(scene.walls_size());
   for (const v1::Polyline2& w : scene.walls())
     walls.push_back({PointsFromProto(w.points())});
-  if (absl::Status s = ValidateScene(workspace, obstacles, walls, limits, "scene");
-      !s.ok()) {
-    return s;
-  }
+  RETURN_IF_ERROR(ValidateScene(workspace, obstacles, walls, limits, "scene"));
   return Scene::Build(std::move(workspace), std::move(obstacles), std::move(walls));
 }
 
@@ -110,9 +106,7 @@ absl::StatusOr<RequestOptions> OptionsFromProto(const v1::PlanOptions& options) 
         "options.theta_slices: ", out.plan.theta_slices, " is outside [", kMinThetaSlices,
         ", ", kMaxThetaSlices, "] (0 means ", kDefaultThetaSlices, ")"));
   }
-  absl::StatusOr<Objective> objective = ObjectiveFromProto(options.objective());
-  if (!objective.ok()) return objective.status();
-  out.plan.objective = *objective;
+  ASSIGN_OR_RETURN(out.plan.objective, ObjectiveFromProto(options.objective()));
   out.plan.robot_radius = options.robot_radius();
   if (!std::isfinite(out.plan.robot_radius) || out.plan.robot_radius < 0.0) {
     return absl::InvalidArgumentError(
@@ -182,36 +176,27 @@ absl::StatusOr<PlanQuery> QueryOfRequest(const Request& request,
   PlanQuery query;
   switch (request.scene_source_case()) {
     case Request::kScene: {
-      absl::StatusOr<Scene> scene = SceneFromProto(request.scene(), limits);
-      if (!scene.ok()) return scene.status();
-      query.scene = std::make_shared<const Scene>(*std::move(scene));
+      ASSIGN_OR_RETURN(Scene scene, SceneFromProto(request.scene(), limits));
+      query.scene = std::make_shared<const Scene>(std::move(scene));
       break;
     }
     case Request::kSceneId:
-      if (absl::Status s = ValidateSceneId(request.scene_id()); !s.ok()) return s;
+      RETURN_IF_ERROR(ValidateSceneId(request.scene_id()));
       query.scene_id = request.scene_id();
       break;
     case Request::SCENE_SOURCE_NOT_SET:
       return absl::InvalidArgumentError("scene: missing (give scene or scene_id)");
   }
-  absl::StatusOr<RequestOptions> options = OptionsFromProto(request.options());
-  if (!options.ok()) return options.status();
-  query.options = *std::move(options);
+  ASSIGN_OR_RETURN(query.options, OptionsFromProto(request.options()));
   Endpoints endpoints;
-  if (absl::Status s = EndpointsFromProto(
-          request.has_start() ? &request.start() : nullptr,
-          request.has_goal() ? &request.goal() : nullptr, "", &endpoints);
-      !s.ok()) {
-    return s;
-  }
+  RETURN_IF_ERROR(EndpointsFromProto(request.has_start() ? &request.start() : nullptr,
+                                     request.has_goal() ? &request.goal() : nullptr, "",
+                                     &endpoints));
   query.start = endpoints.start;
   query.goal = endpoints.goal;
   if (query.scene != nullptr) {
-    if (absl::Status s = ValidateQuery(*query.scene, query.start, query.goal,
-                                       query.options.plan, "scene.");
-        !s.ok()) {
-      return s;
-    }
+    RETURN_IF_ERROR(ValidateQuery(*query.scene, query.start, query.goal,
+                                  query.options.plan, "scene."));
   }
   return query;
 }
@@ -283,11 +268,8 @@ v1::StreamCpsRequest ToStreamCpsRequest(v1::PlanPathRequest request) {
 }
 
 absl::Status AttachScene(std::shared_ptr<const Scene> scene, PlanQuery* query) {
-  if (absl::Status s =
-          ValidateQuery(*scene, query->start, query->goal, query->options.plan, "scene.");
-      !s.ok()) {
-    return s;
-  }
+  RETURN_IF_ERROR(
+      ValidateQuery(*scene, query->start, query->goal, query->options.plan, "scene."));
   query->scene = std::move(scene);
   return absl::OkStatus();
 }
@@ -297,12 +279,9 @@ absl::StatusOr<Endpoints> QueryFromProto(const v1::Query& query, const Scene& sc
                                          absl::string_view field) {
   const std::string prefix = absl::StrCat(field, ".");
   Endpoints out;
-  if (absl::Status s =
-          EndpointsFromProto(query.has_start() ? &query.start() : nullptr,
-                             query.has_goal() ? &query.goal() : nullptr, prefix, &out);
-      !s.ok()) {
-    return s;
-  }
+  RETURN_IF_ERROR(EndpointsFromProto(query.has_start() ? &query.start() : nullptr,
+                                     query.has_goal() ? &query.goal() : nullptr, prefix,
+                                     &out));
   if (absl::Status s = ValidateQuery(scene, out.start, out.goal, options, "scene.");
       !s.ok()) {
     return Prefixed(prefix, s);

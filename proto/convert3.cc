@@ -8,6 +8,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "core/planner.h"
+#include "core/status_macros.h"
 #include "proto/convert.h"
 
 namespace parapath {
@@ -34,12 +35,10 @@ absl::Status EndpointsFromProto(const v1::Point3* start, const v1::Point3* goal,
   if (goal == nullptr) {
     return absl::InvalidArgumentError(absl::StrCat(prefix, "goal: missing"));
   }
-  absl::StatusOr<Point3> s = PointFromProto(*start, absl::StrCat(prefix, "start"));
-  if (!s.ok()) return s.status();
-  absl::StatusOr<Point3> g = PointFromProto(*goal, absl::StrCat(prefix, "goal"));
-  if (!g.ok()) return g.status();
-  out->start = *s;
-  out->goal = *g;
+  ASSIGN_OR_RETURN(Point3 s, PointFromProto(*start, absl::StrCat(prefix, "start")));
+  ASSIGN_OR_RETURN(Point3 g, PointFromProto(*goal, absl::StrCat(prefix, "goal")));
+  out->start = s;
+  out->goal = g;
   return absl::OkStatus();
 }
 
@@ -70,10 +69,7 @@ absl::StatusOr<Scene3> Scene3FromProto(const v1::Scene3& scene,
   std::vector<Aabb3> boxes;
   boxes.reserve(scene.boxes_size());
   for (const v1::Box3& b : scene.boxes()) boxes.push_back(BoxFromProto(b));
-  if (absl::Status s = ValidateScene3(workspace, meshes, boxes, limits, "scene.");
-      !s.ok()) {
-    return s;
-  }
+  RETURN_IF_ERROR(ValidateScene3(workspace, meshes, boxes, limits, "scene."));
   return Scene3::Build(workspace, meshes, boxes);
 }
 
@@ -123,17 +119,16 @@ absl::StatusOr<RequestOptions3> OptionsFromProto(const v1::PlanOptions3& options
         "options.phi_slices: ", out.plan.phi_slices, " x options.plan.theta_slices ",
         out.plan.theta_slices, " exceeds the limit of ", kMaxCps3Slices, " slices"));
   }
-  absl::StatusOr<Objective> objective =
-      ObjectiveFromProto(options.objective(), "options.plan.objective");
-  if (!objective.ok()) return objective.status();
-  if (*objective == Objective::kFirstFound) {
+  ASSIGN_OR_RETURN(Objective objective,
+                   ObjectiveFromProto(options.objective(), "options.plan.objective"));
+  if (objective == Objective::kFirstFound) {
     // The 3D planner maps every phi-plane before it ranks; it has no lazy
     // mapping to stop early.
     return absl::InvalidArgumentError(
         "options.plan.objective: OBJECTIVE_FIRST_FOUND is for 2D requests only (use "
         "OBJECTIVE_SHORTEST)");
   }
-  out.plan.objective = *objective;
+  out.plan.objective = objective;
   out.plan.robot_radius = options.robot_radius();
   if (!std::isfinite(out.plan.robot_radius) || out.plan.robot_radius < 0.0) {
     return absl::InvalidArgumentError(
@@ -147,10 +142,9 @@ absl::StatusOr<RequestOptions3> OptionsFromProto(const v1::PlanOptions3& options
                      " is neither 0 nor in [2, ", kMaxPathSamples, "]"));
   }
   if (options3.has_reference_normal()) {
-    absl::StatusOr<Point3> n =
-        PointFromProto(options3.reference_normal(), "options.reference_normal");
-    if (!n.ok()) return n.status();
-    out.plan.reference_normal = *n;
+    ASSIGN_OR_RETURN(
+        out.plan.reference_normal,
+        PointFromProto(options3.reference_normal(), "options.reference_normal"));
   }
   out.include_cps = options.include_cps();
   out.plan.full_cps = out.include_cps;  // SHORTEST maps lazily otherwise.
@@ -166,36 +160,27 @@ absl::StatusOr<PlanQuery3> QueryOfRequest3(const Request& request,
   PlanQuery3 query;
   switch (request.scene_source_case()) {
     case Request::kScene: {
-      absl::StatusOr<Scene3> scene = Scene3FromProto(request.scene(), limits);
-      if (!scene.ok()) return scene.status();
-      query.scene = std::make_shared<const Scene3>(*std::move(scene));
+      ASSIGN_OR_RETURN(Scene3 scene, Scene3FromProto(request.scene(), limits));
+      query.scene = std::make_shared<const Scene3>(std::move(scene));
       break;
     }
     case Request::kSceneId:
-      if (absl::Status s = ValidateSceneId(request.scene_id()); !s.ok()) return s;
+      RETURN_IF_ERROR(ValidateSceneId(request.scene_id()));
       query.scene_id = request.scene_id();
       break;
     case Request::SCENE_SOURCE_NOT_SET:
       return absl::InvalidArgumentError("scene: missing (give scene or scene_id)");
   }
-  absl::StatusOr<RequestOptions3> options = OptionsFromProto(request.options());
-  if (!options.ok()) return options.status();
-  query.options = *std::move(options);
+  ASSIGN_OR_RETURN(query.options, OptionsFromProto(request.options()));
   Endpoints3 endpoints;
-  if (absl::Status s = EndpointsFromProto(
-          request.has_start() ? &request.start() : nullptr,
-          request.has_goal() ? &request.goal() : nullptr, "", &endpoints);
-      !s.ok()) {
-    return s;
-  }
+  RETURN_IF_ERROR(EndpointsFromProto(request.has_start() ? &request.start() : nullptr,
+                                     request.has_goal() ? &request.goal() : nullptr, "",
+                                     &endpoints));
   query.start = endpoints.start;
   query.goal = endpoints.goal;
   if (query.scene != nullptr) {
-    if (absl::Status s = ValidateQuery3(*query.scene, query.start, query.goal,
-                                        query.options.plan, "scene.");
-        !s.ok()) {
-      return s;
-    }
+    RETURN_IF_ERROR(ValidateQuery3(*query.scene, query.start, query.goal,
+                                   query.options.plan, "scene."));
   }
   return query;
 }
@@ -251,11 +236,8 @@ v1::ComputeCps3Request ToComputeCps3Request(v1::PlanPath3Request request) {
 }
 
 absl::Status AttachScene3(std::shared_ptr<const Scene3> scene, PlanQuery3* query) {
-  if (absl::Status s = ValidateQuery3(*scene, query->start, query->goal,
-                                      query->options.plan, "scene.");
-      !s.ok()) {
-    return s;
-  }
+  RETURN_IF_ERROR(
+      ValidateQuery3(*scene, query->start, query->goal, query->options.plan, "scene."));
   query->scene = std::move(scene);
   return absl::OkStatus();
 }
@@ -265,12 +247,9 @@ absl::StatusOr<Endpoints3> Query3FromProto(const v1::Query3& query, const Scene3
                                            absl::string_view field) {
   const std::string prefix = absl::StrCat(field, ".");
   Endpoints3 out;
-  if (absl::Status s =
-          EndpointsFromProto(query.has_start() ? &query.start() : nullptr,
-                             query.has_goal() ? &query.goal() : nullptr, prefix, &out);
-      !s.ok()) {
-    return s;
-  }
+  RETURN_IF_ERROR(EndpointsFromProto(query.has_start() ? &query.start() : nullptr,
+                                     query.has_goal() ? &query.goal() : nullptr, prefix,
+                                     &out));
   if (absl::Status s = ValidateQuery3(scene, out.start, out.goal, options, "scene.");
       !s.ok()) {
     return Prefixed(prefix, s);

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "absl/strings/str_cat.h"
+#include "core/status_macros.h"
 
 namespace parapath {
 namespace {
@@ -56,11 +57,7 @@ absl::StatusOr<GridPolygonOptions> MapOptionsFromProto(
         absl::StrCat(field, ".simplify_tolerance: must be a finite number >= 0 (world ",
                      "units), got ", out.simplify_tolerance));
   }
-  if (absl::Status s =
-          ValidateCellRule(out.rule, absl::StrCat(field, ".occupied_threshold"));
-      !s.ok()) {
-    return s;
-  }
+  RETURN_IF_ERROR(ValidateCellRule(out.rule, absl::StrCat(field, ".occupied_threshold")));
   return out;
 }
 
@@ -83,9 +80,9 @@ absl::StatusOr<OccupancyGrid> GridFromProto(const v1::OccupancyGrid& grid,
         field, ".data: ", grid.data().size(), " bytes, but width * height is ",
         grid.width(), " x ", grid.height(), " = ", cells, " (one int8 a cell)"));
   }
-  if (absl::Status s = CheckResolution(grid.resolution(), field); !s.ok()) return s;
+  RETURN_IF_ERROR(CheckResolution(grid.resolution(), field));
   GridPose origin;
-  if (absl::Status s = PoseFromProto(grid.origin(), field, &origin); !s.ok()) return s;
+  RETURN_IF_ERROR(PoseFromProto(grid.origin(), field, &origin));
   std::vector<int8_t> values(grid.data().size());
   for (size_t i = 0; i < values.size(); ++i) {
     const auto value = static_cast<int8_t>(static_cast<uint8_t>(grid.data()[i]));
@@ -103,11 +100,9 @@ absl::StatusOr<OccupancyGrid> GridFromProto(const v1::OccupancyGrid& grid,
 absl::StatusOr<MapMetadata> MapMetadataFromProto(const v1::MapImage& image,
                                                  absl::string_view field) {
   MapMetadata meta;
-  if (absl::Status s = CheckResolution(image.resolution(), field); !s.ok()) return s;
+  RETURN_IF_ERROR(CheckResolution(image.resolution(), field));
   meta.resolution = image.resolution();
-  if (absl::Status s = PoseFromProto(image.origin(), field, &meta.origin); !s.ok()) {
-    return s;
-  }
+  RETURN_IF_ERROR(PoseFromProto(image.origin(), field, &meta.origin));
   meta.negate = image.negate();
   meta.occupied_thresh =
       image.has_occupied_thresh() ? image.occupied_thresh() : kDefaultOccupiedThresh;
@@ -140,27 +135,25 @@ absl::StatusOr<MapMetadata> MapMetadataFromProto(const v1::MapImage& image,
           absl::StrCat(field, ".mode: unknown value ", static_cast<int>(image.mode()),
                        " (expected MAP_MODE_TRINARY, MAP_MODE_SCALE or MAP_MODE_RAW)"));
   }
-  if (absl::Status s = ValidateMapMetadata(meta, field); !s.ok()) return s;
+  RETURN_IF_ERROR(ValidateMapMetadata(meta, field));
   return meta;
 }
 
 absl::StatusOr<OccupancyGrid> GridFromProto(const v1::MapImage& image,
                                             const GridLimits& limits,
                                             absl::string_view field) {
-  absl::StatusOr<MapMetadata> meta = MapMetadataFromProto(image, field);
-  if (!meta.ok()) return meta.status();
+  ASSIGN_OR_RETURN(MapMetadata meta, MapMetadataFromProto(image, field));
   const std::string image_field = absl::StrCat(field, ".image");
   if (image.image().empty()) {
     return absl::InvalidArgumentError(
         absl::StrCat(image_field, ": missing (the image file's bytes: PNG, PGM, BMP)"));
   }
-  return DecodeMapImage(image.image(), *meta, limits, image_field);
+  return DecodeMapImage(image.image(), meta, limits, image_field);
 }
 
 absl::StatusOr<MapGrid> MapGridFromProto(const v1::ImportMapRequest& request,
                                          const GridLimits& limits) {
-  absl::StatusOr<GridPolygonOptions> options = MapOptionsFromProto(request.options());
-  if (!options.ok()) return options.status();
+  ASSIGN_OR_RETURN(GridPolygonOptions options, MapOptionsFromProto(request.options()));
   absl::StatusOr<OccupancyGrid> grid;
   switch (request.map_source_case()) {
     case v1::ImportMapRequest::kGrid:
@@ -173,24 +166,20 @@ absl::StatusOr<MapGrid> MapGridFromProto(const v1::ImportMapRequest& request,
       return absl::InvalidArgumentError("map_source: missing (give grid or map_image)");
   }
   if (!grid.ok()) return grid.status();
-  return MapGrid{*std::move(grid), *options};
+  return MapGrid{*std::move(grid), options};
 }
 
 absl::StatusOr<ImportedMap> ImportMapScene(MapGrid map, const SceneLimits& limits) {
   // The polygons stop as soon as they are over the limit (the workspace's 4
   // edges count too), before a huge scene is assembled.
   map.options.max_edges = limits.max_edges > 4 ? limits.max_edges - 4 : 0;
-  absl::StatusOr<GridScene> polygons = GridToPolygons(map.grid, map.options);
-  if (!polygons.ok()) return polygons.status();
-  if (absl::Status s =
-          ValidateScene(polygons->workspace, polygons->obstacles, {}, limits, "scene");
-      !s.ok()) {
-    return s;
-  }
+  ASSIGN_OR_RETURN(GridScene polygons, GridToPolygons(map.grid, map.options));
+  RETURN_IF_ERROR(
+      ValidateScene(polygons.workspace, polygons.obstacles, {}, limits, "scene"));
   Scene scene =
-      Scene::Build(std::move(polygons->workspace), std::move(polygons->obstacles), {});
+      Scene::Build(std::move(polygons.workspace), std::move(polygons.obstacles), {});
   return ImportedMap{std::move(map.grid), map.options.rule, std::move(scene),
-                     polygons->stats, 0.0};
+                     polygons.stats, 0.0};
 }
 
 v1::GridPose ToProto(const GridPose& pose) {
