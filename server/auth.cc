@@ -9,6 +9,7 @@
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
+#include "core/status_macros.h"
 #include "server/read_file.h"
 
 namespace parapath {
@@ -27,9 +28,8 @@ BearerTokens::Digest BearerTokens::Sha256(absl::string_view bytes) {
 }
 
 absl::StatusOr<BearerTokens> BearerTokens::FromFile(const std::string& path) {
-  absl::StatusOr<std::string> text = ReadFlagFile(kFlag, path);
-  if (!text.ok()) return text.status();
-  return FromText(*text, absl::StrCat(kFlag, " ", path));
+  ASSIGN_OR_RETURN(std::string text, ReadFlagFile(kFlag, path));
+  return FromText(text, absl::StrCat(kFlag, " ", path));
 }
 
 absl::StatusOr<BearerTokens> BearerTokens::FromText(absl::string_view text,

@@ -21,6 +21,7 @@
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
+#include "core/status_macros.h"
 
 namespace parapath {
 namespace {
@@ -140,7 +141,7 @@ absl::StatusOr<std::unique_ptr<MetricsHttpServer>> MetricsHttpServer::Start(
   if (metrics == nullptr) {
     return absl::InvalidArgumentError("MetricsHttpServer::Start: metrics is null");
   }
-  if (absl::Status valid = ValidateListen(listen); !valid.ok()) return valid;
+  RETURN_IF_ERROR(ValidateListen(listen));
   InitCivetwebOnce();
 
   // Not make_unique: the constructor is private.

@@ -13,6 +13,7 @@
 #include "absl/strings/str_cat.h"
 #include "core/planner.h"
 #include "core/planner3.h"
+#include "core/status_macros.h"
 #include "proto/convert_map.h"
 #include "spdlog/spdlog.h"
 
@@ -33,11 +34,8 @@ absl::Status NameFlag(const absl::Status& s, absl::string_view flag) {
 absl::Status CheckMapEndpoints(const StoredScene& stored, Point2 start, Point2 goal,
                                absl::string_view prefix) {
   if (!stored.grid.has_value()) return absl::OkStatus();
-  if (absl::Status s = CheckEndpointCell(*stored.grid, stored.rule, start,
-                                         absl::StrCat(prefix, "start"));
-      !s.ok()) {
-    return s;
-  }
+  RETURN_IF_ERROR(
+      CheckEndpointCell(*stored.grid, stored.rule, start, absl::StrCat(prefix, "start")));
   return CheckEndpointCell(*stored.grid, stored.rule, goal, absl::StrCat(prefix, "goal"));
 }
 
@@ -93,11 +91,8 @@ class CallBase {
   // Authenticates the call, then counts it against max_concurrent_calls: OK,
   // or why it is refused. A call refused for its token takes no place.
   [[nodiscard]] absl::Status Admit() {
-    if (absl::Status s = service_->Authenticate(
-            authorization_.has_value() ? &*authorization_ : nullptr);
-        !s.ok()) {
-      return s;
-    }
+    RETURN_IF_ERROR(
+        service_->Authenticate(authorization_.has_value() ? &*authorization_ : nullptr));
     absl::Status s = service_->Admit(&cancelled_);
     admitted_ = s.ok();
     return s;
@@ -276,13 +271,12 @@ class CpsStreamCall final : public StreamCall<v1::StreamCpsResponse> {
 
  private:
   absl::Status Produce() {
-    if (absl::Status s = stop().Check(); !s.ok()) return s;
-    absl::StatusOr<PlanQuery> q = service_->ResolveQuery(*request_, &record());
-    if (!q.ok()) return q.status();
-    const uint32_t n = q->options.plan.theta_slices;
+    RETURN_IF_ERROR(stop().Check());
+    ASSIGN_OR_RETURN(PlanQuery q, service_->ResolveQuery(*request_, &record()));
+    const uint32_t n = q.options.plan.theta_slices;
     done_.assign(n, false);
     absl::StatusOr<Cps> cps =
-        MapQuery(*q->scene, q->start, q->goal, q->options.plan, service_->mapper_pool(),
+        MapQuery(*q.scene, q.start, q.goal, q.options.plan, service_->mapper_pool(),
                  stop(), [this, n](const CpsSlice* slices, size_t begin, size_t end) {
                    OnSlices(slices, begin, end, n);
                  });
@@ -293,8 +287,8 @@ class CpsStreamCall final : public StreamCall<v1::StreamCpsResponse> {
     last.set_first_slice(n);
     last.set_slices_done(n);
     *last.mutable_frame() = FrameToProto(*cps);
-    if (q->options.cps_raster_rho_cells > 0) {
-      const v1::CpsGrid with_raster = ToProto(*cps, q->options.cps_raster_rho_cells);
+    if (q.options.cps_raster_rho_cells > 0) {
+      const v1::CpsGrid with_raster = ToProto(*cps, q.options.cps_raster_rho_cells);
       last.mutable_frame()->set_rho_cells(with_raster.rho_cells());
       last.mutable_frame()->set_raster(with_raster.raster());
     }
@@ -351,25 +345,17 @@ struct Batch2D {
     const v1::Query& query = request.queries(i);
     if (stored.grid.has_value() && query.has_start() && query.has_goal()) {
       // The cell's reason first: it says more than "inside scene.obstacles[k]".
-      absl::StatusOr<Point2> start =
-          PointFromProto(query.start(), absl::StrCat(field, ".start"));
-      if (!start.ok()) return start.status();
-      absl::StatusOr<Point2> goal =
-          PointFromProto(query.goal(), absl::StrCat(field, ".goal"));
-      if (!goal.ok()) return goal.status();
-      if (absl::Status s =
-              CheckMapEndpoints(stored, *start, *goal, absl::StrCat(field, "."));
-          !s.ok()) {
-        return s;
-      }
+      ASSIGN_OR_RETURN(Point2 start,
+                       PointFromProto(query.start(), absl::StrCat(field, ".start")));
+      ASSIGN_OR_RETURN(Point2 goal,
+                       PointFromProto(query.goal(), absl::StrCat(field, ".goal")));
+      RETURN_IF_ERROR(CheckMapEndpoints(stored, start, goal, absl::StrCat(field, ".")));
     }
-    absl::StatusOr<Endpoints> q =
-        QueryFromProto(request.queries(i), stored.scene, options.plan, field);
-    if (!q.ok()) return q.status();
-    absl::StatusOr<PlanResult> r =
-        Plan(stored.scene, q->start, q->goal, options.plan, pool, stop);
-    if (!r.ok()) return r.status();
-    *response = ToBatchResponse(ToProto(*r, options), static_cast<uint32_t>(i));
+    ASSIGN_OR_RETURN(Endpoints q, QueryFromProto(request.queries(i), stored.scene,
+                                                 options.plan, field));
+    ASSIGN_OR_RETURN(PlanResult r,
+                     Plan(stored.scene, q.start, q.goal, options.plan, pool, stop));
+    *response = ToBatchResponse(ToProto(r, options), static_cast<uint32_t>(i));
     return absl::OkStatus();
   }
 };
@@ -394,13 +380,12 @@ struct Batch3D {
   static absl::Status PlanOne(const Request& request, const Scene& scene,
                               const RequestOptions3& options, int i, ThreadPool* pool,
                               const StopToken& stop, Response* response) {
-    absl::StatusOr<Endpoints3> q = Query3FromProto(
-        request.queries(i), scene, options.plan, absl::StrCat("queries[", i, "]"));
-    if (!q.ok()) return q.status();
-    absl::StatusOr<Plan3Result> r =
-        Plan3(scene, q->start, q->goal, options.plan, pool, stop);
-    if (!r.ok()) return r.status();
-    *response = ToBatchResponse(ToProto(*r, options), static_cast<uint32_t>(i));
+    ASSIGN_OR_RETURN(Endpoints3 q,
+                     Query3FromProto(request.queries(i), scene, options.plan,
+                                     absl::StrCat("queries[", i, "]")));
+    ASSIGN_OR_RETURN(Plan3Result r,
+                     Plan3(scene, q.start, q.goal, options.plan, pool, stop));
+    *response = ToBatchResponse(ToProto(r, options), static_cast<uint32_t>(i));
     return absl::OkStatus();
   }
 };
@@ -428,7 +413,7 @@ class BatchCall final : public StreamCall<typename Kind::Response> {
  private:
   absl::Status Produce() {
     PlannerService* const service = this->service_;
-    if (absl::Status s = this->stop().Check(); !s.ok()) return s;
+    RETURN_IF_ERROR(this->stop().Check());
     const int count = request_->queries_size();
     this->record().queries = static_cast<size_t>(count);
     if (static_cast<size_t>(count) > service->config().max_batch_queries) {
@@ -436,21 +421,16 @@ class BatchCall final : public StreamCall<typename Kind::Response> {
           absl::StrCat("queries: ", count, " queries, over this server's limit of ",
                        service->config().max_batch_queries, " (--max-batch-queries)"));
     }
-    auto options = Kind::Options(*request_);
-    if (!options.ok()) return options.status();
-    if (absl::Status s = service->CheckSliceLimit(options->plan.theta_slices); !s.ok()) {
-      return s;
-    }
-    absl::StatusOr<std::shared_ptr<const typename Kind::Scene>> scene =
-        service->ResolveScene(*request_, options->plan.robot_radius);
-    if (!scene.ok()) return scene.status();
-    Kind::Count(**scene, *options, &this->record());
+    ASSIGN_OR_RETURN(auto options, Kind::Options(*request_));
+    RETURN_IF_ERROR(service->CheckSliceLimit(options.plan.theta_slices));
+    ASSIGN_OR_RETURN(std::shared_ptr<const typename Kind::Scene> scene,
+                     service->ResolveScene(*request_, options.plan.robot_radius));
+    Kind::Count(*scene, options, &this->record());
     for (int i = 0; i < count; ++i) {
-      if (absl::Status s = this->stop().Check(); !s.ok()) return s;
+      RETURN_IF_ERROR(this->stop().Check());
       Response response;
-      absl::Status query_status =
-          Kind::PlanOne(*request_, **scene, *options, i, service->mapper_pool(),
-                        this->stop(), &response);
+      absl::Status query_status = Kind::PlanOne(
+          *request_, *scene, options, i, service->mapper_pool(), this->stop(), &response);
       if (query_status.code() == absl::StatusCode::kCancelled ||
           query_status.code() == absl::StatusCode::kDeadlineExceeded) {
         return query_status;
@@ -543,7 +523,7 @@ absl::StatusOr<PlanQuery> PlannerService::ResolveQuery(const Request& request,
   absl::StatusOr<PlanQuery> q = PlanQueryFromProto(request, limits);
   if (!q.ok()) return q.status();
   record->slices = q->options.plan.theta_slices;
-  if (absl::Status s = CheckSliceLimit(q->options.plan.theta_slices); !s.ok()) return s;
+  RETURN_IF_ERROR(CheckSliceLimit(q->options.plan.theta_slices));
   if (q->scene == nullptr) {
     std::shared_ptr<const StoredScene> stored = store_->Get<StoredScene>(q->scene_id);
     if (stored == nullptr) {
@@ -552,13 +532,11 @@ absl::StatusOr<PlanQuery> PlannerService::ResolveQuery(const Request& request,
           "\" is stored on this server (never stored here, or evicted); store it "
           "with PutScene or send it inline"));
     }
-    if (absl::Status s = CheckMapEndpoints(*stored, q->start, q->goal, ""); !s.ok()) {
-      return s;
-    }
+    RETURN_IF_ERROR(CheckMapEndpoints(*stored, q->start, q->goal, ""));
     GrowStored(q->scene_id, *stored, q->options.plan.robot_radius);
     // The scene inside the stored value, sharing its ownership.
     std::shared_ptr<const Scene> scene(stored, &stored->scene);
-    if (absl::Status s = AttachScene(std::move(scene), &*q); !s.ok()) return s;
+    RETURN_IF_ERROR(AttachScene(std::move(scene), &*q));
   }
   record->edges = q->scene->num_edges();
   return q;
@@ -578,12 +556,11 @@ absl::StatusOr<std::shared_ptr<const StoredScene>> PlannerService::ResolveScene(
     case v1::PlanBatchRequest::kScene: {
       SceneLimits limits;
       limits.max_edges = config_.max_edges;
-      absl::StatusOr<Scene> scene = SceneFromProto(request.scene(), limits);
-      if (!scene.ok()) return scene.status();
-      return std::make_shared<const StoredScene>(StoredScene{*std::move(scene), {}, {}});
+      ASSIGN_OR_RETURN(Scene scene, SceneFromProto(request.scene(), limits));
+      return std::make_shared<const StoredScene>(StoredScene{std::move(scene), {}, {}});
     }
     case v1::PlanBatchRequest::kSceneId: {
-      if (absl::Status s = ValidateSceneId(request.scene_id()); !s.ok()) return s;
+      RETURN_IF_ERROR(ValidateSceneId(request.scene_id()));
       std::shared_ptr<const StoredScene> scene =
           store_->Get<StoredScene>(request.scene_id());
       if (scene == nullptr) {
@@ -606,12 +583,10 @@ grpc::ServerUnaryReactor* PlannerService::PlanPath(grpc::CallbackServerContext* 
                                                    v1::PlanPathResponse* response) {
   auto* call = new UnaryCall(this, context, "PlanPath");
   call->Run([this, request, response](UnaryCall* c) -> absl::Status {
-    absl::StatusOr<PlanQuery> q = ResolveQuery(*request, &c->record());
-    if (!q.ok()) return q.status();
-    absl::StatusOr<PlanResult> r =
-        Plan(*q->scene, q->start, q->goal, q->options.plan, mapper_pool_, c->stop());
-    if (!r.ok()) return r.status();
-    *response = ToProto(*r, q->options);
+    ASSIGN_OR_RETURN(PlanQuery q, ResolveQuery(*request, &c->record()));
+    ASSIGN_OR_RETURN(PlanResult r, Plan(*q.scene, q.start, q.goal, q.options.plan,
+                                        mapper_pool_, c->stop()));
+    *response = ToProto(r, q.options);
     return absl::OkStatus();
   });
   return call;
@@ -622,12 +597,10 @@ grpc::ServerUnaryReactor* PlannerService::ComputeCps(grpc::CallbackServerContext
                                                      v1::ComputeCpsResponse* response) {
   auto* call = new UnaryCall(this, context, "ComputeCps");
   call->Run([this, request, response](UnaryCall* c) -> absl::Status {
-    absl::StatusOr<PlanQuery> q = ResolveQuery(*request, &c->record());
-    if (!q.ok()) return q.status();
-    absl::StatusOr<Cps> cps =
-        MapQuery(*q->scene, q->start, q->goal, q->options.plan, mapper_pool_, c->stop());
-    if (!cps.ok()) return cps.status();
-    *response->mutable_cps() = ToProto(*cps, q->options.cps_raster_rho_cells);
+    ASSIGN_OR_RETURN(PlanQuery q, ResolveQuery(*request, &c->record()));
+    ASSIGN_OR_RETURN(Cps cps, MapQuery(*q.scene, q.start, q.goal, q.options.plan,
+                                       mapper_pool_, c->stop()));
+    *response->mutable_cps() = ToProto(cps, q.options.cps_raster_rho_cells);
     return absl::OkStatus();
   });
   return call;
@@ -647,18 +620,17 @@ grpc::ServerUnaryReactor* PlannerService::PutScene(grpc::CallbackServerContext* 
   call->Run([this, request, response](UnaryCall* c) -> absl::Status {
     SceneLimits limits;
     limits.max_edges = config_.max_edges;
-    absl::StatusOr<Scene> scene = SceneFromProto(request->scene(), limits);
-    if (!scene.ok()) return scene.status();
-    c->record().edges = scene->num_edges();
+    ASSIGN_OR_RETURN(Scene scene, SceneFromProto(request->scene(), limits));
+    c->record().edges = scene.num_edges();
     auto stored =
-        std::make_shared<const StoredScene>(StoredScene{*std::move(scene), {}, {}});
+        std::make_shared<const StoredScene>(StoredScene{std::move(scene), {}, {}});
     // A stored scene keeps the navigation mesh its chains route on; build it
     // now, so that the store's byte budget counts it.
     static_cast<void>(stored->scene.nav_mesh());
     std::string id = SceneId(request->scene());
     const size_t bytes = stored->ByteSize() + id.size();
     const size_t edges = stored->scene.num_edges();
-    if (absl::Status s = store_->Put(id, std::move(stored)); !s.ok()) return s;
+    RETURN_IF_ERROR(store_->Put(id, std::move(stored)));
     response->set_scene_id(std::move(id));
     response->set_edges(static_cast<uint32_t>(edges));
     response->set_stored_bytes(bytes);
@@ -690,7 +662,7 @@ grpc::ServerUnaryReactor* PlannerService::ImportMap(grpc::CallbackServerContext*
     if (!map.ok()) return NameFlag(map.status(), "--max-edges");
     map->seconds = std::chrono::duration<double>(Clock::now() - start).count();
     c->record().edges = map->scene.num_edges();
-    if (absl::Status s = c->stop().Check(); !s.ok()) return s;
+    RETURN_IF_ERROR(c->stop().Check());
     v1::Scene scene = ToProto(map->scene);
     std::string id = MapSceneId(scene, ToProto(map->grid), map->rule);
     *response->mutable_stats() = ToProto(*map);
@@ -699,7 +671,7 @@ grpc::ServerUnaryReactor* PlannerService::ImportMap(grpc::CallbackServerContext*
         StoredScene{std::move(map->scene), std::move(map->grid), map->rule});
     static_cast<void>(stored->scene.nav_mesh());  // Counted by the budget, as PutScene's.
     const size_t bytes = stored->ByteSize() + id.size();
-    if (absl::Status s = store_->Put(id, std::move(stored)); !s.ok()) return s;
+    RETURN_IF_ERROR(store_->Put(id, std::move(stored)));
     response->set_scene_id(std::move(id));
     response->set_stored_bytes(bytes);
     return absl::OkStatus();
@@ -717,7 +689,7 @@ absl::StatusOr<PlanQuery3> PlannerService::ResolveQuery3(const Request& request,
   absl::StatusOr<PlanQuery3> q = PlanQuery3FromProto(request, limits);
   if (!q.ok()) return q.status();
   record->slices = q->options.plan.theta_slices * q->options.plan.phi_slices;
-  if (absl::Status s = CheckSliceLimit(q->options.plan.theta_slices); !s.ok()) return s;
+  RETURN_IF_ERROR(CheckSliceLimit(q->options.plan.theta_slices));
   if (q->scene == nullptr) {
     std::shared_ptr<const Scene3> scene = store_->Get<Scene3>(q->scene_id);
     if (scene == nullptr) {
@@ -726,7 +698,7 @@ absl::StatusOr<PlanQuery3> PlannerService::ResolveQuery3(const Request& request,
           "\" is stored on this server (never stored here, or evicted); store it "
           "with PutScene3 or send it inline"));
     }
-    if (absl::Status s = AttachScene3(std::move(scene), &*q); !s.ok()) return s;
+    RETURN_IF_ERROR(AttachScene3(std::move(scene), &*q));
   }
   record->edges = q->scene->num_triangles();
   return q;
@@ -738,12 +710,11 @@ absl::StatusOr<std::shared_ptr<const Scene3>> PlannerService::ResolveScene(
     case v1::PlanBatch3Request::kScene: {
       Scene3Limits limits;
       limits.max_triangles = config_.max_edges;
-      absl::StatusOr<Scene3> scene = Scene3FromProto(request.scene(), limits);
-      if (!scene.ok()) return scene.status();
-      return std::make_shared<const Scene3>(*std::move(scene));
+      ASSIGN_OR_RETURN(Scene3 scene, Scene3FromProto(request.scene(), limits));
+      return std::make_shared<const Scene3>(std::move(scene));
     }
     case v1::PlanBatch3Request::kSceneId: {
-      if (absl::Status s = ValidateSceneId(request.scene_id()); !s.ok()) return s;
+      RETURN_IF_ERROR(ValidateSceneId(request.scene_id()));
       std::shared_ptr<const Scene3> scene = store_->Get<Scene3>(request.scene_id());
       if (scene == nullptr) {
         return absl::NotFoundError(absl::StrCat(
@@ -764,12 +735,10 @@ grpc::ServerUnaryReactor* PlannerService::PlanPath3(grpc::CallbackServerContext*
                                                     v1::PlanPath3Response* response) {
   auto* call = new UnaryCall(this, context, "PlanPath3");
   call->Run([this, request, response](UnaryCall* c) -> absl::Status {
-    absl::StatusOr<PlanQuery3> q = ResolveQuery3(*request, &c->record());
-    if (!q.ok()) return q.status();
-    absl::StatusOr<Plan3Result> r =
-        Plan3(*q->scene, q->start, q->goal, q->options.plan, mapper_pool_, c->stop());
-    if (!r.ok()) return r.status();
-    *response = ToProto(*r, q->options);
+    ASSIGN_OR_RETURN(PlanQuery3 q, ResolveQuery3(*request, &c->record()));
+    ASSIGN_OR_RETURN(Plan3Result r, Plan3(*q.scene, q.start, q.goal, q.options.plan,
+                                          mapper_pool_, c->stop()));
+    *response = ToProto(r, q.options);
     return absl::OkStatus();
   });
   return call;
@@ -780,12 +749,10 @@ grpc::ServerUnaryReactor* PlannerService::ComputeCps3(
     v1::ComputeCps3Response* response) {
   auto* call = new UnaryCall(this, context, "ComputeCps3");
   call->Run([this, request, response](UnaryCall* c) -> absl::Status {
-    absl::StatusOr<PlanQuery3> q = ResolveQuery3(*request, &c->record());
-    if (!q.ok()) return q.status();
-    absl::StatusOr<Cps3> cps =
-        MapQuery3(*q->scene, q->start, q->goal, q->options.plan, mapper_pool_, c->stop());
-    if (!cps.ok()) return cps.status();
-    *response->mutable_cps() = ToProto(*cps);
+    ASSIGN_OR_RETURN(PlanQuery3 q, ResolveQuery3(*request, &c->record()));
+    ASSIGN_OR_RETURN(Cps3 cps, MapQuery3(*q.scene, q.start, q.goal, q.options.plan,
+                                         mapper_pool_, c->stop()));
+    *response->mutable_cps() = ToProto(cps);
     return absl::OkStatus();
   });
   return call;
@@ -798,14 +765,13 @@ grpc::ServerUnaryReactor* PlannerService::PutScene3(grpc::CallbackServerContext*
   call->Run([this, request, response](UnaryCall* c) -> absl::Status {
     Scene3Limits limits;
     limits.max_triangles = config_.max_edges;
-    absl::StatusOr<Scene3> scene = Scene3FromProto(request->scene(), limits);
-    if (!scene.ok()) return scene.status();
-    c->record().edges = scene->num_triangles();
-    auto stored = std::make_shared<const Scene3>(*std::move(scene));
+    ASSIGN_OR_RETURN(Scene3 scene, Scene3FromProto(request->scene(), limits));
+    c->record().edges = scene.num_triangles();
+    auto stored = std::make_shared<const Scene3>(std::move(scene));
     std::string id = Scene3Id(request->scene());
     const size_t bytes = stored->ByteSize() + id.size();
     const size_t triangles = stored->num_triangles();
-    if (absl::Status s = store_->Put(id, std::move(stored)); !s.ok()) return s;
+    RETURN_IF_ERROR(store_->Put(id, std::move(stored)));
     response->set_scene_id(std::move(id));
     response->set_triangles(static_cast<uint32_t>(triangles));
     response->set_stored_bytes(bytes);

@@ -16,6 +16,7 @@
 #include "absl/strings/ascii.h"
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
+#include "core/status_macros.h"
 #include "core/thread_pool.h"
 #include "grpcpp/ext/proto_server_reflection_plugin.h"
 #include "grpcpp/grpcpp.h"
@@ -284,21 +285,16 @@ absl::StatusOr<std::unique_ptr<PlannerServer>> PlannerServer::Start(
   }
   std::string host;
   std::string port;
-  if (absl::Status s = SplitListen("--listen", config.listen, &host, &port); !s.ok()) {
-    return s;
-  }
-  absl::StatusOr<std::shared_ptr<grpc::ServerCredentials>> credentials =
-      ServerCredentialsFromFiles(
-          {config.tls_cert_file, config.tls_key_file, config.tls_client_ca_file});
-  if (!credentials.ok()) return credentials.status();
+  RETURN_IF_ERROR(SplitListen("--listen", config.listen, &host, &port));
+  ASSIGN_OR_RETURN(std::shared_ptr<grpc::ServerCredentials> credentials,
+                   ServerCredentialsFromFiles({config.tls_cert_file, config.tls_key_file,
+                                               config.tls_client_ca_file}));
   std::optional<BearerTokens> tokens;
   if (!config.auth_token_file.empty()) {
-    absl::StatusOr<BearerTokens> read = BearerTokens::FromFile(config.auth_token_file);
-    if (!read.ok()) return read.status();
-    tokens = *std::move(read);
+    ASSIGN_OR_RETURN(tokens, BearerTokens::FromFile(config.auth_token_file));
   }
   auto impl = std::make_unique<Impl>(config, std::move(tokens));
-  if (absl::Status s = impl->Start(*credentials); !s.ok()) return s;
+  RETURN_IF_ERROR(impl->Start(credentials));
   return std::unique_ptr<PlannerServer>(new PlannerServer(std::move(impl)));
 }
 

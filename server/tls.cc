@@ -10,6 +10,7 @@
 
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
+#include "core/status_macros.h"
 #include "grpcpp/security/server_credentials.h"
 #include "server/read_file.h"
 
@@ -77,26 +78,23 @@ absl::StatusOr<std::shared_ptr<grpc::ServerCredentials>> ServerCredentialsFromFi
   }
   if (files.key.empty()) return absl::InvalidArgumentError("--tls-cert needs --tls-key");
 
-  absl::StatusOr<std::string> cert = ReadFlagFile("--tls-cert", files.cert);
-  if (!cert.ok()) return cert.status();
-  if (CountCertificates(*cert) == 0) {
+  ASSIGN_OR_RETURN(std::string cert, ReadFlagFile("--tls-cert", files.cert));
+  if (CountCertificates(cert) == 0) {
     return absl::InvalidArgumentError(
         absl::StrCat("--tls-cert ", files.cert, ": holds no PEM certificate"));
   }
-  absl::StatusOr<std::string> key = ReadFlagFile("--tls-key", files.key);
-  if (!key.ok()) return key.status();
-  if (absl::Status s = CheckKeyMatches(*cert, *key, files); !s.ok()) return s;
+  ASSIGN_OR_RETURN(std::string key, ReadFlagFile("--tls-key", files.key));
+  RETURN_IF_ERROR(CheckKeyMatches(cert, key, files));
 
   grpc::SslServerCredentialsOptions options(GRPC_SSL_DONT_REQUEST_CLIENT_CERTIFICATE);
-  options.pem_key_cert_pairs.push_back({*key, *cert});
+  options.pem_key_cert_pairs.push_back({key, cert});
   if (!files.client_ca.empty()) {
-    absl::StatusOr<std::string> ca = ReadFlagFile("--tls-client-ca", files.client_ca);
-    if (!ca.ok()) return ca.status();
-    if (CountCertificates(*ca) == 0) {
+    ASSIGN_OR_RETURN(std::string ca, ReadFlagFile("--tls-client-ca", files.client_ca));
+    if (CountCertificates(ca) == 0) {
       return absl::InvalidArgumentError(absl::StrCat("--tls-client-ca ", files.client_ca,
                                                      ": holds no PEM certificate"));
     }
-    options.pem_root_certs = *ca;
+    options.pem_root_certs = ca;
     options.client_certificate_request =
         GRPC_SSL_REQUEST_AND_REQUIRE_CLIENT_CERTIFICATE_AND_VERIFY;
   }
