@@ -9,6 +9,7 @@
 #include "absl/strings/ascii.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
+#include "core/status_macros.h"
 
 namespace parapath {
 namespace {
@@ -37,25 +38,20 @@ absl::StatusOr<std::shared_ptr<grpc::ChannelCredentials>> TlsChannelCredentialsF
   }
   grpc::SslCredentialsOptions options;
   if (!files.ca.empty()) {
-    absl::StatusOr<std::string> ca = ReadFile("--tls-ca", files.ca);
-    if (!ca.ok()) return ca.status();
-    options.pem_root_certs = *std::move(ca);
+    ASSIGN_OR_RETURN(options.pem_root_certs, ReadFile("--tls-ca", files.ca));
   }
   if (!files.cert.empty()) {
-    absl::StatusOr<std::string> cert = ReadFile("--tls-cert", files.cert);
-    if (!cert.ok()) return cert.status();
-    absl::StatusOr<std::string> key = ReadFile("--tls-key", files.key);
-    if (!key.ok()) return key.status();
-    options.pem_cert_chain = *std::move(cert);
-    options.pem_private_key = *std::move(key);
+    ASSIGN_OR_RETURN(std::string cert, ReadFile("--tls-cert", files.cert));
+    ASSIGN_OR_RETURN(std::string key, ReadFile("--tls-key", files.key));
+    options.pem_cert_chain = std::move(cert);
+    options.pem_private_key = std::move(key);
   }
   return grpc::SslCredentials(options);
 }
 
 absl::StatusOr<std::string> ReadTokenFile(const std::string& path) {
-  absl::StatusOr<std::string> text = ReadFile("--auth-token-file", path);
-  if (!text.ok()) return text.status();
-  for (absl::string_view line : absl::StrSplit(*text, '\n')) {
+  ASSIGN_OR_RETURN(std::string text, ReadFile("--auth-token-file", path));
+  for (absl::string_view line : absl::StrSplit(text, '\n')) {
     const absl::string_view token = absl::StripAsciiWhitespace(line);
     if (!token.empty() && token.front() != '#') return std::string(token);
   }

@@ -12,6 +12,7 @@
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
+#include "core/status_macros.h"
 
 namespace parapath {
 namespace {
@@ -96,7 +97,7 @@ absl::Status CheckHostPort(absl::string_view hostport, Host kind) {
 // A comma-separated list of HOST:PORT (the ipv4: and ipv6: schemes).
 absl::Status CheckAddressList(absl::string_view list, Host kind) {
   for (absl::string_view address : absl::StrSplit(list, ',')) {
-    if (absl::Status s = CheckHostPort(address, kind); !s.ok()) return s;
+    RETURN_IF_ERROR(CheckHostPort(address, kind));
   }
   return absl::OkStatus();
 }

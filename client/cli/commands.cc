@@ -13,6 +13,7 @@
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "client/render/svg_render.h"
+#include "core/status_macros.h"
 #include "parapath/v1/queries.pb.h"
 #include "parapath/v1/scene.pb.h"
 #include "proto/convert.h"
@@ -32,7 +33,7 @@ int Fail(std::ostream& err, absl::string_view where, const absl::Status& status)
 absl::StatusOr<v1::PlanPathRequest> ReadRequest(const std::string& path,
                                                 const RequestOverrides& overrides) {
   v1::PlanPathRequest request;
-  if (absl::Status s = ReadJsonFile(path, &request); !s.ok()) return s;
+  RETURN_IF_ERROR(ReadJsonFile(path, &request));
   if (overrides.theta_slices.has_value()) {
     request.mutable_options()->set_theta_slices(*overrides.theta_slices);
   }

@@ -12,6 +12,7 @@
 #include "client/cli/commands.h"
 #include "client/render/svg_render3.h"
 #include "client/render/viewer3d.h"
+#include "core/status_macros.h"
 #include "parapath/v1/scene3.pb.h"
 #include "proto/convert3.h"
 #include "proto/json.h"
@@ -55,7 +56,7 @@ bool HasZ(const std::string& path) {
 absl::StatusOr<v1::PlanPath3Request> ReadRequest3(const std::string& path,
                                                   const Request3Overrides& overrides) {
   v1::PlanPath3Request request;
-  if (absl::Status s = ReadJsonFile(path, &request); !s.ok()) return s;
+  RETURN_IF_ERROR(ReadJsonFile(path, &request));
   if (overrides.theta_slices.has_value()) {
     request.mutable_options()->mutable_plan()->set_theta_slices(*overrides.theta_slices);
   }

@@ -5,6 +5,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "core/planner.h"
+#include "core/status_macros.h"
 #include "proto/convert.h"
 
 namespace parapath::cli {
@@ -22,43 +23,32 @@ EmbeddedBackend::EmbeddedBackend(int num_threads, const SceneLimits& limits,
 
 absl::StatusOr<v1::PlanPathResponse> EmbeddedBackend::Plan(
     const v1::PlanPathRequest& request) {
-  absl::StatusOr<PlanQuery> query = InlinePlanQueryFromProto(request, limits_);
-  if (!query.ok()) return query.status();
-  if (absl::Status s =
-          CheckEmbeddedSliceLimit(query->options.plan.theta_slices, max_slices_);
-      !s.ok()) {
-    return s;
-  }
-  absl::StatusOr<PlanResult> result = parapath::Plan(
-      *query->scene, query->start, query->goal, query->options.plan, &pool_);
-  if (!result.ok()) return result.status();
-  return ToProto(*result, query->options);
+  ASSIGN_OR_RETURN(PlanQuery query, InlinePlanQueryFromProto(request, limits_));
+  RETURN_IF_ERROR(CheckEmbeddedSliceLimit(query.options.plan.theta_slices, max_slices_));
+  ASSIGN_OR_RETURN(
+      PlanResult result,
+      parapath::Plan(*query.scene, query.start, query.goal, query.options.plan, &pool_));
+  return ToProto(result, query.options);
 }
 
 absl::Status EmbeddedBackend::PlanBatch(const v1::Scene& scene,
                                         const v1::QuerySet& queries,
                                         const v1::PlanOptions& options,
                                         const BatchSink& sink) {
-  absl::StatusOr<Scene> core_scene = SceneFromProto(scene, limits_);
-  if (!core_scene.ok()) return core_scene.status();
-  absl::StatusOr<RequestOptions> core_options = OptionsFromProto(options);
-  if (!core_options.ok()) return core_options.status();
-  if (absl::Status s =
-          CheckEmbeddedSliceLimit(core_options->plan.theta_slices, max_slices_);
-      !s.ok()) {
-    return s;
-  }
+  ASSIGN_OR_RETURN(Scene core_scene, SceneFromProto(scene, limits_));
+  ASSIGN_OR_RETURN(RequestOptions core_options, OptionsFromProto(options));
+  RETURN_IF_ERROR(CheckEmbeddedSliceLimit(core_options.plan.theta_slices, max_slices_));
   for (int i = 0; i < queries.queries_size(); ++i) {
     const size_t index = static_cast<size_t>(i);
     absl::StatusOr<Endpoints> endpoints =
-        QueryFromProto(queries.queries(i), *core_scene, core_options->plan,
+        QueryFromProto(queries.queries(i), core_scene, core_options.plan,
                        absl::StrCat("queries[", i, "]"));
     if (!endpoints.ok()) {
       sink(index, endpoints.status());
       continue;
     }
     absl::StatusOr<PlanResult> result = parapath::Plan(
-        *core_scene, endpoints->start, endpoints->goal, core_options->plan, &pool_);
+        core_scene, endpoints->start, endpoints->goal, core_options.plan, &pool_);
     if (!result.ok()) {
       sink(index,
            absl::Status(result.status().code(),
@@ -67,7 +57,7 @@ absl::Status EmbeddedBackend::PlanBatch(const v1::Scene& scene,
     }
     // As in a PlanBatch stream.
     sink(index,
-         ToBatchResponse(ToProto(*result, *core_options), static_cast<uint32_t>(i)));
+         ToBatchResponse(ToProto(*result, core_options), static_cast<uint32_t>(i)));
   }
   return absl::OkStatus();
 }

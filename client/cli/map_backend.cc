@@ -7,6 +7,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "core/planner.h"
+#include "core/status_macros.h"
 #include "core/thread_pool.h"
 #include "proto/convert.h"
 #include "proto/convert_map.h"
@@ -21,48 +22,35 @@ class EmbeddedMapBackend final : public MapBackend {
   absl::StatusOr<v1::ImportMapResponse> ImportMap(
       const v1::ImportMapRequest& request) override {
     const auto start = std::chrono::steady_clock::now();
-    absl::StatusOr<MapGrid> grid = MapGridFromProto(request);
-    if (!grid.ok()) return grid.status();
-    absl::StatusOr<ImportedMap> map = ImportMapScene(*std::move(grid));
-    if (!map.ok()) return map.status();
-    map->seconds =
+    ASSIGN_OR_RETURN(MapGrid grid, MapGridFromProto(request));
+    ASSIGN_OR_RETURN(ImportedMap map, ImportMapScene(std::move(grid)));
+    map.seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     v1::ImportMapResponse response;
     response.set_scene_id(absl::StrCat("local:", maps_.size() + 1));
-    *response.mutable_stats() = ToProto(*map);
-    if (request.include_scene()) *response.mutable_scene() = ToProto(map->scene);
-    response.set_stored_bytes(map->ByteSize());
-    maps_[response.scene_id()] = std::make_shared<const ImportedMap>(*std::move(map));
+    *response.mutable_stats() = ToProto(map);
+    if (request.include_scene()) *response.mutable_scene() = ToProto(map.scene);
+    response.set_stored_bytes(map.ByteSize());
+    maps_[response.scene_id()] = std::make_shared<const ImportedMap>(std::move(map));
     return response;
   }
 
   absl::StatusOr<v1::PlanPathResponse> Plan(const v1::PlanPathRequest& request) override {
-    absl::StatusOr<PlanQuery> query = PlanQueryFromProto(request);
-    if (!query.ok()) return query.status();
-    auto it = maps_.find(query->scene_id);
-    if (query->scene != nullptr || it == maps_.end()) {
+    ASSIGN_OR_RETURN(PlanQuery query, PlanQueryFromProto(request));
+    auto it = maps_.find(query.scene_id);
+    if (query.scene != nullptr || it == maps_.end()) {
       return absl::InvalidArgumentError(
           "scene_id: not a map imported by this command (embedded mode plans only on "
           "the map it imported)");
     }
     const std::shared_ptr<const ImportedMap>& map = it->second;
-    if (absl::Status s = CheckEndpointCell(map->grid, map->rule, query->start, "start");
-        !s.ok()) {
-      return s;
-    }
-    if (absl::Status s = CheckEndpointCell(map->grid, map->rule, query->goal, "goal");
-        !s.ok()) {
-      return s;
-    }
-    if (absl::Status s =
-            AttachScene(std::shared_ptr<const Scene>(map, &map->scene), &*query);
-        !s.ok()) {
-      return s;
-    }
-    absl::StatusOr<PlanResult> result = parapath::Plan(
-        *query->scene, query->start, query->goal, query->options.plan, &pool_);
-    if (!result.ok()) return result.status();
-    return ToProto(*result, query->options);
+    RETURN_IF_ERROR(CheckEndpointCell(map->grid, map->rule, query.start, "start"));
+    RETURN_IF_ERROR(CheckEndpointCell(map->grid, map->rule, query.goal, "goal"));
+    RETURN_IF_ERROR(AttachScene(std::shared_ptr<const Scene>(map, &map->scene), &query));
+    ASSIGN_OR_RETURN(PlanResult result,
+                     parapath::Plan(*query.scene, query.start, query.goal,
+                                    query.options.plan, &pool_));
+    return ToProto(result, query.options);
   }
 
  private:

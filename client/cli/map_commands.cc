@@ -20,6 +20,7 @@
 #include "client/cli/commands.h"
 #include "client/render/map_render.h"
 #include "core/io/map_file.h"
+#include "core/status_macros.h"
 #include "proto/convert.h"
 #include "proto/convert3.h"
 #include "proto/convert_map.h"
@@ -168,17 +169,14 @@ bool IsMapYamlPath(const std::string& path) {
 
 absl::StatusOr<v1::ImportMapRequest> ReadMapRequest(const std::string& yaml_path,
                                                     const v1::MapImportOptions& options) {
-  absl::StatusOr<std::string> yaml = ReadBytes(yaml_path, yaml_path);
-  if (!yaml.ok()) return yaml.status();
-  absl::StatusOr<MapMetadata> meta = ParseMapYaml(*yaml, yaml_path);
-  if (!meta.ok()) return meta.status();
-  std::filesystem::path image = meta->image;
+  ASSIGN_OR_RETURN(std::string yaml, ReadBytes(yaml_path, yaml_path));
+  ASSIGN_OR_RETURN(MapMetadata meta, ParseMapYaml(yaml, yaml_path));
+  std::filesystem::path image = meta.image;
   if (image.is_relative()) image = std::filesystem::path(yaml_path).parent_path() / image;
-  absl::StatusOr<std::string> bytes =
-      ReadBytes(image.string(), absl::StrCat(yaml_path, ": image"));
-  if (!bytes.ok()) return bytes.status();
+  ASSIGN_OR_RETURN(std::string bytes,
+                   ReadBytes(image.string(), absl::StrCat(yaml_path, ": image")));
   v1::ImportMapRequest request;
-  *request.mutable_map_image() = ToProto(*meta, *std::move(bytes));
+  *request.mutable_map_image() = ToProto(meta, std::move(bytes));
   *request.mutable_options() = options;
   return request;
 }

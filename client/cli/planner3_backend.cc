@@ -5,6 +5,7 @@
 #include "absl/strings/str_cat.h"
 #include "client/cli/embedded_backend.h"
 #include "core/planner3.h"
+#include "core/status_macros.h"
 #include "grpcpp/grpcpp.h"
 #include "proto/convert3.h"
 
@@ -18,31 +19,19 @@ class Embedded3Backend final : public Planner3Backend {
 
   absl::StatusOr<v1::PlanPath3Response> Plan(
       const v1::PlanPath3Request& request) override {
-    absl::StatusOr<PlanQuery3> q = InlinePlanQuery3FromProto(request);
-    if (!q.ok()) return q.status();
-    if (absl::Status s =
-            CheckEmbeddedSliceLimit(q->options.plan.theta_slices, max_slices_);
-        !s.ok()) {
-      return s;
-    }
-    absl::StatusOr<Plan3Result> r =
-        Plan3(*q->scene, q->start, q->goal, q->options.plan, &pool_);
-    if (!r.ok()) return r.status();
-    return ToProto(*r, q->options);
+    ASSIGN_OR_RETURN(PlanQuery3 q, InlinePlanQuery3FromProto(request));
+    RETURN_IF_ERROR(CheckEmbeddedSliceLimit(q.options.plan.theta_slices, max_slices_));
+    ASSIGN_OR_RETURN(Plan3Result r,
+                     Plan3(*q.scene, q.start, q.goal, q.options.plan, &pool_));
+    return ToProto(r, q.options);
   }
 
   absl::StatusOr<v1::Cps3Grid> ComputeCps(const v1::PlanPath3Request& request) override {
-    absl::StatusOr<PlanQuery3> q = InlinePlanQuery3FromProto(request);
-    if (!q.ok()) return q.status();
-    if (absl::Status s =
-            CheckEmbeddedSliceLimit(q->options.plan.theta_slices, max_slices_);
-        !s.ok()) {
-      return s;
-    }
-    absl::StatusOr<Cps3> cps =
-        MapQuery3(*q->scene, q->start, q->goal, q->options.plan, &pool_);
-    if (!cps.ok()) return cps.status();
-    return ToProto(*cps);
+    ASSIGN_OR_RETURN(PlanQuery3 q, InlinePlanQuery3FromProto(request));
+    RETURN_IF_ERROR(CheckEmbeddedSliceLimit(q.options.plan.theta_slices, max_slices_));
+    ASSIGN_OR_RETURN(Cps3 cps,
+                     MapQuery3(*q.scene, q.start, q.goal, q.options.plan, &pool_));
+    return ToProto(cps);
   }
 
   absl::Status PlanBatch(const v1::PlanBatch3Request& request,
@@ -51,29 +40,24 @@ class Embedded3Backend final : public Planner3Backend {
       return absl::InvalidArgumentError(
           "scene: the embedded planner needs the scene inline");
     }
-    absl::StatusOr<Scene3> scene = Scene3FromProto(request.scene());
-    if (!scene.ok()) return scene.status();
-    absl::StatusOr<RequestOptions3> options = OptionsFromProto(request.options());
-    if (!options.ok()) return options.status();
-    if (absl::Status s = CheckEmbeddedSliceLimit(options->plan.theta_slices, max_slices_);
-        !s.ok()) {
-      return s;
-    }
+    ASSIGN_OR_RETURN(Scene3 scene, Scene3FromProto(request.scene()));
+    ASSIGN_OR_RETURN(RequestOptions3 options, OptionsFromProto(request.options()));
+    RETURN_IF_ERROR(CheckEmbeddedSliceLimit(options.plan.theta_slices, max_slices_));
     for (int i = 0; i < request.queries_size(); ++i) {
       absl::StatusOr<Endpoints3> q = Query3FromProto(
-          request.queries(i), *scene, options->plan, absl::StrCat("queries[", i, "]"));
+          request.queries(i), scene, options.plan, absl::StrCat("queries[", i, "]"));
       if (!q.ok()) {
         sink(static_cast<size_t>(i), q.status());
         continue;
       }
       absl::StatusOr<Plan3Result> r =
-          Plan3(*scene, q->start, q->goal, options->plan, &pool_);
+          Plan3(scene, q->start, q->goal, options.plan, &pool_);
       if (!r.ok()) {
         sink(static_cast<size_t>(i), r.status());
         continue;
       }
       sink(static_cast<size_t>(i),
-           ToBatchResponse(ToProto(*r, *options), static_cast<uint32_t>(i)));
+           ToBatchResponse(ToProto(*r, options), static_cast<uint32_t>(i)));
     }
     return absl::OkStatus();
   }
@@ -105,11 +89,7 @@ class Server3Backend final : public Planner3Backend {
     grpc::ClientContext context;
     PreparePlannerCall(options_, &context);
     v1::PlanPath3Response response;
-    if (absl::Status s =
-            FromGrpc(stub_->PlanPath3(&context, request, &response), target_);
-        !s.ok()) {
-      return s;
-    }
+    RETURN_IF_ERROR(FromGrpc(stub_->PlanPath3(&context, request, &response), target_));
     return response;
   }
 
@@ -117,12 +97,8 @@ class Server3Backend final : public Planner3Backend {
     grpc::ClientContext context;
     PreparePlannerCall(options_, &context);
     v1::ComputeCps3Response response;
-    if (absl::Status s = FromGrpc(
-            stub_->ComputeCps3(&context, ToComputeCps3Request(request), &response),
-            target_);
-        !s.ok()) {
-      return s;
-    }
+    RETURN_IF_ERROR(FromGrpc(
+        stub_->ComputeCps3(&context, ToComputeCps3Request(request), &response), target_));
     return std::move(*response.mutable_cps());
   }
 

@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "absl/strings/str_cat.h"
+#include "core/status_macros.h"
 #include "grpcpp/support/status.h"
 
 namespace parapath::cli {
@@ -23,16 +24,11 @@ absl::Status QueryErrorStatus(const google::rpc::Status& error) {
 absl::StatusOr<ClientOptions> ServerClientOptions(const ServerFlags& flags) {
   ClientOptions options = ServerBackend::DefaultOptions();
   if (flags.use_tls) {
-    absl::StatusOr<std::shared_ptr<grpc::ChannelCredentials>> credentials =
-        TlsChannelCredentialsFromFiles(flags.tls);
-    if (!credentials.ok()) return credentials.status();
-    options.credentials = *std::move(credentials);
+    ASSIGN_OR_RETURN(options.credentials, TlsChannelCredentialsFromFiles(flags.tls));
     options.tls_server_name = flags.tls_server_name;
   }
   if (!flags.token_file.empty()) {
-    absl::StatusOr<std::string> token = ReadTokenFile(flags.token_file);
-    if (!token.ok()) return token.status();
-    options.auth_token = *std::move(token);
+    ASSIGN_OR_RETURN(options.auth_token, ReadTokenFile(flags.token_file));
   }
   return options;
 }

@@ -13,6 +13,7 @@
 #include "absl/strings/escaping.h"
 #include "absl/strings/str_cat.h"
 #include "client/render/png_image.h"
+#include "core/status_macros.h"
 
 namespace parapath::render {
 namespace {
@@ -185,8 +186,7 @@ absl::StatusOr<std::string> RenderMapSvg(const MapDrawing& drawing,
       pixels[static_cast<size_t>(h - 1 - row) * w + col] = gray;
     }
   }
-  absl::StatusOr<std::string> png = EncodeGrayPng(w, h, pixels);
-  if (!png.ok()) return png.status();
+  ASSIGN_OR_RETURN(std::string png, EncodeGrayPng(w, h, pixels));
 
   // What to show, in world units.
   Bounds shown;
@@ -282,7 +282,7 @@ absl::StatusOr<std::string> RenderMapSvg(const MapDrawing& drawing,
       "style=\"image-rendering:pixelated\" transform=\"matrix(",
       Sig(a, 12), " ", Sig(b, 12), " ", Sig(c, 12), " ", Sig(d, 12), " ",
       Sig(top_left.x, 12), " ", Sig(top_left.y, 12),
-      ")\" xlink:href=\"data:image/png;base64,", absl::Base64Escape(*png), "\"/>\n");
+      ")\" xlink:href=\"data:image/png;base64,", absl::Base64Escape(png), "\"/>\n");
 
   auto ring_path = [&view](const v1::Polygon2& ring, std::string* d_attr) {
     for (int i = 0; i < ring.points_size(); ++i) {
