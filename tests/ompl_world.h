@@ -11,6 +11,7 @@
 #include "absl/status/statusor.h"
 #include "core/planner.h"
 #include "core/scene.h"
+#include "core/status_macros.h"
 #include "parapath/v1/plan.pb.h"
 #include "parapath/v1/queries.pb.h"
 #include "proto/convert.h"
@@ -36,27 +37,22 @@ inline constexpr const char* kOmplWorlds[] = {"BugTrap", "Maze", "RandomPolygons
 [[nodiscard]] inline absl::StatusOr<OmplWorld> LoadOmplWorld(const std::string& name) {
   const std::string prefix = OmplDir() + "/" + name;
   v1::Scene scene_proto;
-  if (absl::Status s = ReadJsonFile(prefix + ".scene.json", &scene_proto); !s.ok())
-    return s;
-  absl::StatusOr<Scene> scene = SceneFromProto(scene_proto);
-  if (!scene.ok()) return scene.status();
+  RETURN_IF_ERROR(ReadJsonFile(prefix + ".scene.json", &scene_proto));
+  ASSIGN_OR_RETURN(Scene scene, SceneFromProto(scene_proto));
   v1::PlanPathRequest own;
-  if (absl::Status s = ReadJsonFile(prefix + ".request.json", &own); !s.ok()) return s;
+  RETURN_IF_ERROR(ReadJsonFile(prefix + ".request.json", &own));
   v1::QuerySet set;
-  if (absl::Status s = ReadJsonFile(prefix + ".queries.json", &set); !s.ok()) return s;
-  OmplWorld w{name, *std::move(scene), {}, {}};
+  RETURN_IF_ERROR(ReadJsonFile(prefix + ".queries.json", &set));
+  OmplWorld w{name, std::move(scene), {}, {}};
   const PlanOptions options;
   v1::Query own_query;
   *own_query.mutable_start() = own.start();
   *own_query.mutable_goal() = own.goal();
-  absl::StatusOr<Endpoints> e = QueryFromProto(own_query, w.scene, options, "request");
-  if (!e.ok()) return e.status();
-  w.own = *e;
+  ASSIGN_OR_RETURN(w.own, QueryFromProto(own_query, w.scene, options, "request"));
   for (int i = 0; i < set.queries_size(); ++i) {
-    absl::StatusOr<Endpoints> q = QueryFromProto(set.queries(i), w.scene, options,
-                                                 "queries[" + std::to_string(i) + "]");
-    if (!q.ok()) return q.status();
-    w.queries.push_back(*q);
+    ASSIGN_OR_RETURN(Endpoints q, QueryFromProto(set.queries(i), w.scene, options,
+                                                 "queries[" + std::to_string(i) + "]"));
+    w.queries.push_back(q);
   }
   return w;
 }

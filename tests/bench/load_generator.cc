@@ -90,6 +90,7 @@
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
 #include "absl/strings/str_split.h"
+#include "core/status_macros.h"
 #include "grpcpp/grpcpp.h"
 #include "parapath/v1/plan.pb.h"
 #include "parapath/v1/planner.grpc.pb.h"
@@ -302,7 +303,7 @@ absl::StatusOr<std::vector<v1::PlanPathRequest>> LoadRequests(const Flags& flags
   v1::PlanPathRequest request;
   std::vector<v1::PlanPathRequest> out;
   if (flags.scene_path.empty()) {
-    if (absl::Status s = ReadJsonFile(flags.request_path, &request); !s.ok()) return s;
+    RETURN_IF_ERROR(ReadJsonFile(flags.request_path, &request));
     if (flags.slices != 0) request.mutable_options()->set_theta_slices(flags.slices);
     out.push_back(std::move(request));
   } else {
@@ -317,11 +318,8 @@ absl::StatusOr<std::vector<v1::PlanPathRequest>> LoadRequests(const Flags& flags
           flags.scene_path.substr(0, flags.scene_path.size() - 11) + ".queries.json";
     }
     v1::QuerySet queries;
-    if (absl::Status s = ReadJsonFile(flags.scene_path, request.mutable_scene());
-        !s.ok()) {
-      return s;
-    }
-    if (absl::Status s = ReadJsonFile(queries_path, &queries); !s.ok()) return s;
+    RETURN_IF_ERROR(ReadJsonFile(flags.scene_path, request.mutable_scene()));
+    RETURN_IF_ERROR(ReadJsonFile(queries_path, &queries));
     if (flags.slices != 0) request.mutable_options()->set_theta_slices(flags.slices);
     if (flags.all_queries) {
       if (queries.queries_size() == 0) {

@@ -25,6 +25,7 @@
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
 #include "absl/strings/str_cat.h"
+#include "core/status_macros.h"
 #include "grpc/health/v1/health.grpc.pb.h"
 #include "grpcpp/grpcpp.h"
 #include "parapath/v1/plan.pb.h"
@@ -41,7 +42,7 @@ inline std::string OmplDir() { return std::string(PARAPATH_SHARED_SCENES) + "/om
 // The request in a JSON file, e.g. examples/two_boxes.request.json.
 inline absl::StatusOr<v1::PlanPathRequest> ReadRequest(const std::string& path) {
   v1::PlanPathRequest request;
-  if (absl::Status s = ReadJsonFile(path, &request); !s.ok()) return s;
+  RETURN_IF_ERROR(ReadJsonFile(path, &request));
   return request;
 }
 

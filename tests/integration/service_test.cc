@@ -29,6 +29,7 @@
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "core/planner.h"
+#include "core/status_macros.h"
 #include "core/thread_pool.h"
 #include "google/protobuf/util/message_differencer.h"
 #include "grpcpp/grpcpp.h"
@@ -134,21 +135,16 @@ void ExpectSameResponse(Response expected, Response actual) {
 
 absl::StatusOr<v1::PlanPathResponse> EmbeddedPlan(const v1::PlanPathRequest& request,
                                                   ThreadPool* pool) {
-  absl::StatusOr<PlanQuery> q = InlinePlanQueryFromProto(request);
-  if (!q.ok()) return q.status();
-  absl::StatusOr<PlanResult> r =
-      Plan(*q->scene, q->start, q->goal, q->options.plan, pool);
-  if (!r.ok()) return r.status();
-  return ToProto(*r, q->options);
+  ASSIGN_OR_RETURN(PlanQuery q, InlinePlanQueryFromProto(request));
+  ASSIGN_OR_RETURN(PlanResult r, Plan(*q.scene, q.start, q.goal, q.options.plan, pool));
+  return ToProto(r, q.options);
 }
 
 absl::StatusOr<v1::CpsGrid> EmbeddedCps(const v1::PlanPathRequest& request,
                                         ThreadPool* pool) {
-  absl::StatusOr<PlanQuery> q = InlinePlanQueryFromProto(request);
-  if (!q.ok()) return q.status();
-  absl::StatusOr<Cps> cps = MapQuery(*q->scene, q->start, q->goal, q->options.plan, pool);
-  if (!cps.ok()) return cps.status();
-  return ToProto(*cps, q->options.cps_raster_rho_cells);
+  ASSIGN_OR_RETURN(PlanQuery q, InlinePlanQueryFromProto(request));
+  ASSIGN_OR_RETURN(Cps cps, MapQuery(*q.scene, q.start, q.goal, q.options.plan, pool));
+  return ToProto(cps, q.options.cps_raster_rho_cells);
 }
 
 // What PlanBatch should stream: one response per query, in order, with its
@@ -156,20 +152,18 @@ absl::StatusOr<v1::CpsGrid> EmbeddedCps(const v1::PlanPathRequest& request,
 absl::StatusOr<std::vector<v1::PlanBatchResponse>> EmbeddedBatch(
     const v1::Scene& scene_proto, const v1::QuerySet& queries,
     const v1::PlanOptions& options, ThreadPool* pool) {
-  absl::StatusOr<Scene> scene = SceneFromProto(scene_proto);
-  if (!scene.ok()) return scene.status();
-  absl::StatusOr<RequestOptions> opts = OptionsFromProto(options);
-  if (!opts.ok()) return opts.status();
+  ASSIGN_OR_RETURN(Scene scene, SceneFromProto(scene_proto));
+  ASSIGN_OR_RETURN(RequestOptions opts, OptionsFromProto(options));
   std::vector<v1::PlanBatchResponse> out;
   for (int i = 0; i < queries.queries_size(); ++i) {
     v1::PlanPathResponse response;
     absl::Status status;
-    absl::StatusOr<Endpoints> q = QueryFromProto(queries.queries(i), *scene, opts->plan,
+    absl::StatusOr<Endpoints> q = QueryFromProto(queries.queries(i), scene, opts.plan,
                                                  absl::StrCat("queries[", i, "]"));
     if (q.ok()) {
-      absl::StatusOr<PlanResult> r = Plan(*scene, q->start, q->goal, opts->plan, pool);
+      absl::StatusOr<PlanResult> r = Plan(scene, q->start, q->goal, opts.plan, pool);
       if (r.ok()) {
-        response = ToProto(*r, *opts);
+        response = ToProto(*r, opts);
       } else {
         status = r.status();
       }

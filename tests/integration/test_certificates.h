@@ -24,6 +24,7 @@
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
 #include "absl/strings/str_cat.h"
+#include "core/status_macros.h"
 
 namespace parapath::integration {
 
@@ -41,7 +42,7 @@ class TestCertificates {
       return absl::InternalError("mkdtemp failed");
     }
     TestCertificates certs(pattern);
-    if (absl::Status s = certs.MakeAll(); !s.ok()) return s;
+    RETURN_IF_ERROR(certs.MakeAll());
     return certs;
   }
 
@@ -100,30 +101,21 @@ class TestCertificates {
   absl::Status MakeLeaf(const std::string& name, const std::string& ca,
                         const std::string& extensions) const {
     Write(name + ".ext", extensions);
-    if (absl::Status s = Run(absl::StrCat(
-            "req -newkey ec -pkeyopt ec_paramgen_curve:prime256v1 -nodes -keyout ", name,
-            ".key -out ", name, ".csr -subj /CN=parapath-test-", name));
-        !s.ok()) {
-      return s;
-    }
+    RETURN_IF_ERROR(Run(absl::StrCat(
+        "req -newkey ec -pkeyopt ec_paramgen_curve:prime256v1 -nodes -keyout ", name,
+        ".key -out ", name, ".csr -subj /CN=parapath-test-", name)));
     return Run(absl::StrCat("x509 -req -days 1 -in ", name, ".csr -CA ", ca,
                             ".pem -CAkey ", ca, ".key -CAcreateserial -out ", name,
                             ".pem -extfile ", name, ".ext"));
   }
 
   absl::Status MakeAll() const {
-    if (absl::Status s = MakeCa("ca"); !s.ok()) return s;
-    if (absl::Status s = MakeCa("other_ca"); !s.ok()) return s;
-    if (absl::Status s = MakeLeaf("server", "ca",
-                                  "subjectAltName=DNS:localhost,IP:127.0.0.1\n"
-                                  "extendedKeyUsage=serverAuth\n");
-        !s.ok()) {
-      return s;
-    }
-    if (absl::Status s = MakeLeaf("client", "ca", "extendedKeyUsage=clientAuth\n");
-        !s.ok()) {
-      return s;
-    }
+    RETURN_IF_ERROR(MakeCa("ca"));
+    RETURN_IF_ERROR(MakeCa("other_ca"));
+    RETURN_IF_ERROR(MakeLeaf("server", "ca",
+                             "subjectAltName=DNS:localhost,IP:127.0.0.1\n"
+                             "extendedKeyUsage=serverAuth\n"));
+    RETURN_IF_ERROR(MakeLeaf("client", "ca", "extendedKeyUsage=clientAuth\n"));
     return MakeLeaf("other_client", "other_ca", "extendedKeyUsage=clientAuth\n");
   }
 

@@ -31,6 +31,7 @@
 #include "core/planner.h"
 #include "core/scene.h"
 #include "core/scene_validation.h"
+#include "core/status_macros.h"
 #include "gtest/gtest.h"
 #include "parapath/v1/plan.pb.h"
 #include "proto/convert.h"
@@ -51,9 +52,8 @@ v1::PlanPathRequest ReadRequest(const std::string& path) {
 }
 
 absl::StatusOr<PlanResult> PlanRequestProto(const v1::PlanPathRequest& request) {
-  absl::StatusOr<PlanQuery> q = InlinePlanQueryFromProto(request);
-  if (!q.ok()) return q.status();
-  return Plan(*q->scene, q->start, q->goal, q->options.plan, /*pool=*/nullptr);
+  ASSIGN_OR_RETURN(PlanQuery q, InlinePlanQueryFromProto(request));
+  return Plan(*q.scene, q.start, q.goal, q.options.plan, /*pool=*/nullptr);
 }
 
 void ScalePoint(double k, v1::Point2* p) {
